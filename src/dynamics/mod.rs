@@ -1,0 +1,7 @@
+//! Plant dynamics: attitude (paper eq. 1 / A15, A9), orbit (eq. 3), disturbances, integrators.
+
+pub mod attitude;
+pub mod disturbances;
+pub mod integrator;
+pub mod orbit;
+pub mod spacecraft;

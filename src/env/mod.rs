@@ -1,0 +1,8 @@
+//! Environment models: gravity, geomagnetic field, atmosphere, ephemerides, eclipse, space weather.
+
+pub mod atmosphere;
+pub mod eclipse;
+pub mod ephemeris;
+pub mod gravity;
+pub mod magnetic;
+pub mod space_weather;

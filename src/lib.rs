@@ -1,0 +1,13 @@
+//! `adcs-hil`: a real-time Hardware-in-the-Loop / Onboard-In-the-Loop simulator for CubeSat
+//! attitude control, emulating a Hyperion iADCS-100 over UART, CAN or UDP.
+//!
+//! Architecture: `../shared/DESIGN.md` (summarised in `README.md`). The plant is pure,
+//! deterministic physics (SI units, frames named in identifiers); devices turn truth into what
+//! hardware reports; links only move bytes.
+
+pub mod config;
+pub mod devices;
+pub mod dynamics;
+pub mod env;
+pub mod frames;
+pub mod time;
