@@ -1,0 +1,586 @@
+//! Fault injection: the fault kinds, each device's active-fault state, the schedule from the
+//! configuration (inject at `at_s`, clear after `duration_s`) and the wire bit flipper.
+//!
+//! The same [`FaultKind`] values arrive from two places: the scenario's `[[devices.faults]]`
+//! schedule (applied by [`super::Devices::apply_schedule`]) and the live simulator-control
+//! channel (which calls [`super::Devices::inject`] / [`super::Devices::clear`]). A clear removes
+//! the fault kind whatever injected it. Every active fault sets a bit of [`FaultFlags`], and every
+//! device output carries the flags of the faults active when it was produced, so recorded
+//! telemetry shows them.
+//!
+//! Bit flips are not applied by the devices (they produce SI values, not bytes): a device output
+//! carries the active bit error rate, and the link layer flips bits of the frame it encodes with
+//! [`BitFlipper::apply`].
+
+use nalgebra::Vector3;
+use serde::{Deserialize, Serialize};
+use thiserror::Error;
+
+use super::rng::{DeviceRng, Stream};
+use super::{ns_from_s, DeviceId, SimTimeNs};
+
+/// A fault to inject, with its parameters (SI units, named in each key).
+#[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
+#[serde(tag = "kind", rename_all = "snake_case", deny_unknown_fields)]
+pub enum FaultKind {
+    /// Sensor values freeze at the last output; frames keep coming with new timestamps.
+    Stuck,
+    /// The whole last frame (values, measurement time, sequence number) is re-sent.
+    Frozen,
+    /// A constant added to the output: rad/s (gyro, sensor axes), T (magnetometer, sensor
+    /// axes), rad (rotation vector of the star-tracker error, ST axes).
+    BiasStep { bias_si: [f64; 3] },
+    /// Every white-noise standard deviation of the device multiplied by `factor`.
+    NoiseScale { factor: f64 },
+    /// No frames at all.
+    Dropout,
+    /// Each frame dropped independently with probability `drop_probability`.
+    IntermittentDropout { drop_probability: f64 },
+    /// The link layer flips each bit of the device's wire frames with this probability.
+    BitFlips { bit_error_rate: f64 },
+    /// Frames become available this much later than the configured latency.
+    ExtraLatency { latency_s: f64 },
+    /// Gyro: every axis reads the range limit (railed output), with the sign of the rate.
+    GyroSaturation,
+    /// Wheel: the bearing seizes; the rotor stops relative to the body within one step
+    /// (mechanical torque, not limited by the motor) and stays locked.
+    WheelStuck,
+    /// Wheel: the motor delivers only `remaining_fraction` (0…1) of its torque.
+    TorqueLoss { remaining_fraction: f64 },
+    /// Wheel: viscous and Coulomb friction multiplied by `factor`.
+    FrictionScale { factor: f64 },
+    /// Wheel: the drive electronics reset: motor off and controller cleared while active; after
+    /// the clear the wheel stays idle until it is commanded again.
+    WheelReset,
+    /// Magnetorquer: the driver is stuck on at `level` (−1…1) times the maximum dipole.
+    MtqStuckOn { level: f64 },
+    /// Magnetorquer: open coil; no current, only the core's residual dipole remains.
+    MtqOpen,
+    /// Star tracker: lost-in-space acquisition never succeeds (PicSat's failure).
+    StNeverAcquires,
+    /// Star tracker: tracking is lost; invalid output, and it must re-acquire after the clear.
+    StLosesTrack,
+    /// Star tracker: a valid-flagged but wrong solution, rotated by this rotation vector (rad,
+    /// ST axes) from the truth.
+    StWrongSolution { rotation_rad: [f64; 3] },
+    /// The device is powered off while active and boots (re-initialises) when cleared.
+    PowerCycle,
+}
+
+/// A fault kind without its parameters (what [`super::Devices::clear`] takes).
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Hash, Serialize, Deserialize)]
+#[serde(rename_all = "snake_case")]
+pub enum FaultTag {
+    Stuck = 0,
+    Frozen = 1,
+    BiasStep = 2,
+    NoiseScale = 3,
+    Dropout = 4,
+    IntermittentDropout = 5,
+    BitFlips = 6,
+    ExtraLatency = 7,
+    GyroSaturation = 8,
+    WheelStuck = 9,
+    TorqueLoss = 10,
+    FrictionScale = 11,
+    WheelReset = 12,
+    MtqStuckOn = 13,
+    MtqOpen = 14,
+    StNeverAcquires = 15,
+    StLosesTrack = 16,
+    StWrongSolution = 17,
+    PowerCycle = 18,
+}
+
+impl FaultTag {
+    pub const ALL: [FaultTag; 19] = [
+        FaultTag::Stuck,
+        FaultTag::Frozen,
+        FaultTag::BiasStep,
+        FaultTag::NoiseScale,
+        FaultTag::Dropout,
+        FaultTag::IntermittentDropout,
+        FaultTag::BitFlips,
+        FaultTag::ExtraLatency,
+        FaultTag::GyroSaturation,
+        FaultTag::WheelStuck,
+        FaultTag::TorqueLoss,
+        FaultTag::FrictionScale,
+        FaultTag::WheelReset,
+        FaultTag::MtqStuckOn,
+        FaultTag::MtqOpen,
+        FaultTag::StNeverAcquires,
+        FaultTag::StLosesTrack,
+        FaultTag::StWrongSolution,
+        FaultTag::PowerCycle,
+    ];
+
+    /// The bit of this fault in [`FaultFlags`].
+    pub const fn bit(self) -> u32 {
+        1 << (self as u32)
+    }
+
+    /// The snake_case name used in the configuration and in telemetry.
+    pub const fn name(self) -> &'static str {
+        match self {
+            FaultTag::Stuck => "stuck",
+            FaultTag::Frozen => "frozen",
+            FaultTag::BiasStep => "bias_step",
+            FaultTag::NoiseScale => "noise_scale",
+            FaultTag::Dropout => "dropout",
+            FaultTag::IntermittentDropout => "intermittent_dropout",
+            FaultTag::BitFlips => "bit_flips",
+            FaultTag::ExtraLatency => "extra_latency",
+            FaultTag::GyroSaturation => "gyro_saturation",
+            FaultTag::WheelStuck => "wheel_stuck",
+            FaultTag::TorqueLoss => "torque_loss",
+            FaultTag::FrictionScale => "friction_scale",
+            FaultTag::WheelReset => "wheel_reset",
+            FaultTag::MtqStuckOn => "mtq_stuck_on",
+            FaultTag::MtqOpen => "mtq_open",
+            FaultTag::StNeverAcquires => "st_never_acquires",
+            FaultTag::StLosesTrack => "st_loses_track",
+            FaultTag::StWrongSolution => "st_wrong_solution",
+            FaultTag::PowerCycle => "power_cycle",
+        }
+    }
+}
+
+impl FaultKind {
+    pub const fn tag(&self) -> FaultTag {
+        match self {
+            FaultKind::Stuck => FaultTag::Stuck,
+            FaultKind::Frozen => FaultTag::Frozen,
+            FaultKind::BiasStep { .. } => FaultTag::BiasStep,
+            FaultKind::NoiseScale { .. } => FaultTag::NoiseScale,
+            FaultKind::Dropout => FaultTag::Dropout,
+            FaultKind::IntermittentDropout { .. } => FaultTag::IntermittentDropout,
+            FaultKind::BitFlips { .. } => FaultTag::BitFlips,
+            FaultKind::ExtraLatency { .. } => FaultTag::ExtraLatency,
+            FaultKind::GyroSaturation => FaultTag::GyroSaturation,
+            FaultKind::WheelStuck => FaultTag::WheelStuck,
+            FaultKind::TorqueLoss { .. } => FaultTag::TorqueLoss,
+            FaultKind::FrictionScale { .. } => FaultTag::FrictionScale,
+            FaultKind::WheelReset => FaultTag::WheelReset,
+            FaultKind::MtqStuckOn { .. } => FaultTag::MtqStuckOn,
+            FaultKind::MtqOpen => FaultTag::MtqOpen,
+            FaultKind::StNeverAcquires => FaultTag::StNeverAcquires,
+            FaultKind::StLosesTrack => FaultTag::StLosesTrack,
+            FaultKind::StWrongSolution { .. } => FaultTag::StWrongSolution,
+            FaultKind::PowerCycle => FaultTag::PowerCycle,
+        }
+    }
+
+    /// Checks the parameters: (key, message) for the first bad one.
+    pub fn check(&self, max_extra_latency_s: f64) -> Result<(), (&'static str, String)> {
+        let finite3 = |v: &[f64; 3]| v.iter().all(|x| x.is_finite());
+        match *self {
+            FaultKind::BiasStep { bias_si } if !finite3(&bias_si) => {
+                Err(("bias_si", "must be finite".into()))
+            }
+            FaultKind::NoiseScale { factor } if !(factor.is_finite() && factor >= 0.0) => {
+                Err(("factor", format!("must be finite and >= 0, got {factor}")))
+            }
+            FaultKind::IntermittentDropout { drop_probability }
+                if !(0.0..=1.0).contains(&drop_probability) =>
+            {
+                Err((
+                    "drop_probability",
+                    format!("must be in [0, 1], got {drop_probability}"),
+                ))
+            }
+            FaultKind::BitFlips { bit_error_rate } if !(0.0..=1.0).contains(&bit_error_rate) => {
+                Err((
+                    "bit_error_rate",
+                    format!("must be in [0, 1], got {bit_error_rate}"),
+                ))
+            }
+            FaultKind::ExtraLatency { latency_s }
+                if !(latency_s.is_finite() && (0.0..=max_extra_latency_s).contains(&latency_s)) =>
+            {
+                Err((
+                    "latency_s",
+                    format!(
+                        "must be in [0, devices.max_extra_latency_s = {max_extra_latency_s}], got {latency_s}"
+                    ),
+                ))
+            }
+            FaultKind::TorqueLoss { remaining_fraction }
+                if !(0.0..=1.0).contains(&remaining_fraction) =>
+            {
+                Err((
+                    "remaining_fraction",
+                    format!("must be in [0, 1], got {remaining_fraction}"),
+                ))
+            }
+            FaultKind::FrictionScale { factor } if !(factor.is_finite() && factor >= 0.0) => {
+                Err(("factor", format!("must be finite and >= 0, got {factor}")))
+            }
+            FaultKind::MtqStuckOn { level } if !(-1.0..=1.0).contains(&level) => {
+                Err(("level", format!("must be in [-1, 1], got {level}")))
+            }
+            FaultKind::StWrongSolution { rotation_rad } if !finite3(&rotation_rad) => {
+                Err(("rotation_rad", "must be finite".into()))
+            }
+            _ => Ok(()),
+        }
+    }
+}
+
+/// The set of active faults of a device, one bit per [`FaultTag`].
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Default, Hash)]
+pub struct FaultFlags(pub u32);
+
+impl FaultFlags {
+    pub const NONE: FaultFlags = FaultFlags(0);
+
+    pub const fn of(tags: &[FaultTag]) -> FaultFlags {
+        let mut bits = 0;
+        let mut i = 0;
+        while i < tags.len() {
+            bits |= tags[i].bit();
+            i += 1;
+        }
+        FaultFlags(bits)
+    }
+    pub const fn contains(self, tag: FaultTag) -> bool {
+        self.0 & tag.bit() != 0
+    }
+    pub const fn is_empty(self) -> bool {
+        self.0 == 0
+    }
+    pub fn insert(&mut self, tag: FaultTag) {
+        self.0 |= tag.bit();
+    }
+    pub fn remove(&mut self, tag: FaultTag) {
+        self.0 &= !tag.bit();
+    }
+    /// The active tags, in [`FaultTag::ALL`] order.
+    pub fn tags(self) -> impl Iterator<Item = FaultTag> {
+        FaultTag::ALL.into_iter().filter(move |t| self.contains(*t))
+    }
+}
+
+/// Faults every sensor (gyro, magnetometer, star tracker) accepts.
+pub const SENSOR_FAULTS: FaultFlags = FaultFlags::of(&[
+    FaultTag::Stuck,
+    FaultTag::Frozen,
+    FaultTag::BiasStep,
+    FaultTag::NoiseScale,
+    FaultTag::Dropout,
+    FaultTag::IntermittentDropout,
+    FaultTag::BitFlips,
+    FaultTag::ExtraLatency,
+    FaultTag::PowerCycle,
+]);
+
+/// Errors of live fault injection.
+#[derive(Debug, Clone, PartialEq, Error)]
+pub enum FaultError {
+    #[error("device {device} does not support fault {fault}")]
+    NotSupported {
+        device: &'static str,
+        fault: &'static str,
+    },
+    #[error("fault {fault} on {device}: {key} {message}")]
+    InvalidParameter {
+        device: &'static str,
+        fault: &'static str,
+        key: &'static str,
+        message: String,
+    },
+}
+
+/// A device's active faults and their parameters. Allocation-free; devices own one each.
+#[derive(Debug, Clone)]
+pub struct FaultState {
+    supported: FaultFlags,
+    flags: FaultFlags,
+    /// Constant added to the output (bias step), device units.
+    pub bias_step: Vector3<f64>,
+    /// Multiplier of every white-noise σ (1 when no noise fault).
+    pub noise_factor: f64,
+    pub drop_probability: f64,
+    pub bit_error_rate: f64,
+    pub extra_latency_ns: SimTimeNs,
+    pub torque_fraction: f64,
+    pub friction_factor: f64,
+    pub mtq_level: f64,
+    pub st_rotation_rad: Vector3<f64>,
+}
+
+impl FaultState {
+    pub fn new(supported: FaultFlags) -> Self {
+        Self {
+            supported,
+            flags: FaultFlags::NONE,
+            bias_step: Vector3::zeros(),
+            noise_factor: 1.0,
+            drop_probability: 0.0,
+            bit_error_rate: 0.0,
+            extra_latency_ns: 0,
+            torque_fraction: 1.0,
+            friction_factor: 1.0,
+            mtq_level: 0.0,
+            st_rotation_rad: Vector3::zeros(),
+        }
+    }
+
+    pub fn flags(&self) -> FaultFlags {
+        self.flags
+    }
+    pub fn supported(&self) -> FaultFlags {
+        self.supported
+    }
+    pub fn active(&self, tag: FaultTag) -> bool {
+        self.flags.contains(tag)
+    }
+
+    /// Activates `kind` (re-injecting an active kind replaces its parameters). Returns whether
+    /// it was inactive before (a rising edge).
+    pub fn inject(
+        &mut self,
+        device: DeviceId,
+        kind: FaultKind,
+        max_extra_latency_s: f64,
+    ) -> Result<bool, FaultError> {
+        let tag = kind.tag();
+        if !self.supported.contains(tag) {
+            return Err(FaultError::NotSupported {
+                device: device.name(),
+                fault: tag.name(),
+            });
+        }
+        kind.check(max_extra_latency_s)
+            .map_err(|(key, message)| FaultError::InvalidParameter {
+                device: device.name(),
+                fault: tag.name(),
+                key,
+                message,
+            })?;
+        match kind {
+            FaultKind::BiasStep { bias_si } => self.bias_step = Vector3::from(bias_si),
+            FaultKind::NoiseScale { factor } => self.noise_factor = factor,
+            FaultKind::IntermittentDropout { drop_probability } => {
+                self.drop_probability = drop_probability
+            }
+            FaultKind::BitFlips { bit_error_rate } => self.bit_error_rate = bit_error_rate,
+            FaultKind::ExtraLatency { latency_s } => self.extra_latency_ns = ns_from_s(latency_s),
+            FaultKind::TorqueLoss { remaining_fraction } => {
+                self.torque_fraction = remaining_fraction
+            }
+            FaultKind::FrictionScale { factor } => self.friction_factor = factor,
+            FaultKind::MtqStuckOn { level } => self.mtq_level = level,
+            FaultKind::StWrongSolution { rotation_rad } => {
+                self.st_rotation_rad = Vector3::from(rotation_rad)
+            }
+            _ => {}
+        }
+        let rising = !self.flags.contains(tag);
+        self.flags.insert(tag);
+        Ok(rising)
+    }
+
+    /// Deactivates `tag` and resets its parameter. Returns whether it was active (a falling
+    /// edge). Clearing an unsupported or inactive fault is not an error.
+    pub fn clear(&mut self, tag: FaultTag) -> bool {
+        let was = self.flags.contains(tag);
+        self.flags.remove(tag);
+        match tag {
+            FaultTag::BiasStep => self.bias_step = Vector3::zeros(),
+            FaultTag::NoiseScale => self.noise_factor = 1.0,
+            FaultTag::IntermittentDropout => self.drop_probability = 0.0,
+            FaultTag::BitFlips => self.bit_error_rate = 0.0,
+            FaultTag::ExtraLatency => self.extra_latency_ns = 0,
+            FaultTag::TorqueLoss => self.torque_fraction = 1.0,
+            FaultTag::FrictionScale => self.friction_factor = 1.0,
+            FaultTag::MtqStuckOn => self.mtq_level = 0.0,
+            FaultTag::StWrongSolution => self.st_rotation_rad = Vector3::zeros(),
+            _ => {}
+        }
+        was
+    }
+}
+
+/// One entry of the configured fault schedule (`[[devices.faults]]`).
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct ScheduledFault {
+    /// Device name: gyro1, gyro2, magnetometer, star_tracker, mtq_x/y/z, rw_x/y/z, or unit
+    /// (every device of the iADCS-100 at once).
+    pub device: DeviceId,
+    /// Injection time, s since the scenario epoch.
+    pub at_s: f64,
+    /// How long the fault stays active, s; absent = until the end of the run.
+    #[serde(default)]
+    pub duration_s: Option<f64>,
+    /// The fault and its parameters, e.g. `{ kind = "bias_step", bias_si = [1e-3, 0, 0] }`.
+    pub fault: FaultKind,
+}
+
+/// What the schedule asks for at a given time.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub enum ScheduleAction {
+    Inject(DeviceId, FaultKind),
+    Clear(DeviceId, FaultTag),
+}
+
+/// The configured schedule as a time-ordered list of actions (built once; stepping through it
+/// does not allocate). At equal times clears come before injections.
+#[derive(Debug, Clone, Default)]
+pub struct FaultSchedule {
+    events: Vec<(SimTimeNs, ScheduleAction)>,
+    next: usize,
+}
+
+impl FaultSchedule {
+    pub fn new(entries: &[ScheduledFault]) -> Self {
+        let mut keyed: Vec<(SimTimeNs, u8, usize, ScheduleAction)> = Vec::new();
+        for (i, e) in entries.iter().enumerate() {
+            let t0 = ns_from_s(e.at_s);
+            keyed.push((t0, 1, i, ScheduleAction::Inject(e.device, e.fault)));
+            if let Some(d) = e.duration_s {
+                keyed.push((
+                    t0.saturating_add(ns_from_s(d)),
+                    0,
+                    i,
+                    ScheduleAction::Clear(e.device, e.fault.tag()),
+                ));
+            }
+        }
+        keyed.sort_by_key(|k| (k.0, k.1, k.2));
+        Self {
+            events: keyed.into_iter().map(|k| (k.0, k.3)).collect(),
+            next: 0,
+        }
+    }
+
+    /// The next action due at or before `t`, if any (call until `None`).
+    pub fn pop_due(&mut self, t: SimTimeNs) -> Option<ScheduleAction> {
+        let (te, action) = *self.events.get(self.next)?;
+        if te <= t {
+            self.next += 1;
+            Some(action)
+        } else {
+            None
+        }
+    }
+
+    /// Number of actions not yet applied.
+    pub fn remaining(&self) -> usize {
+        self.events.len() - self.next
+    }
+}
+
+/// Flips bits of encoded frames with a given bit error rate, from its own seeded stream.
+#[derive(Debug, Clone)]
+pub struct BitFlipper {
+    rng: DeviceRng,
+}
+
+impl BitFlipper {
+    /// The wire-bit-flip stream of `device` in the scenario seeded `scenario_seed`.
+    pub fn new(scenario_seed: u64, device: DeviceId) -> Self {
+        Self {
+            rng: DeviceRng::for_device(scenario_seed, device.name(), Stream::Wire),
+        }
+    }
+
+    /// Flips each bit of `buf` independently with probability `bit_error_rate`; returns the
+    /// number of bits flipped. Gaps between flips are drawn from the geometric distribution, so
+    /// the cost is proportional to the number of flips, not of bits.
+    pub fn apply(&mut self, buf: &mut [u8], bit_error_rate: f64) -> u32 {
+        let nbits = buf.len() as u64 * 8;
+        if bit_error_rate.is_nan() || bit_error_rate <= 0.0 || nbits == 0 {
+            return 0;
+        }
+        if bit_error_rate >= 1.0 {
+            for b in buf.iter_mut() {
+                *b = !*b;
+            }
+            return nbits as u32;
+        }
+        let log_q = (-bit_error_rate).ln_1p();
+        let mut pos: u64 = 0;
+        let mut flips = 0u32;
+        loop {
+            // Number of unflipped bits before the next flip: floor(ln U / ln(1 - p)).
+            let gap = (self.rng.uniform_open().ln() / log_q).floor();
+            if gap >= (nbits - pos) as f64 {
+                break;
+            }
+            pos += gap as u64;
+            buf[(pos / 8) as usize] ^= 1 << (pos % 8);
+            flips += 1;
+            pos += 1;
+            if pos >= nbits {
+                break;
+            }
+        }
+        flips
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn tags_have_distinct_bits_and_names() {
+        let mut all = 0u32;
+        for t in FaultTag::ALL {
+            assert_eq!(all & t.bit(), 0);
+            all |= t.bit();
+        }
+        let names: std::collections::HashSet<_> = FaultTag::ALL.iter().map(|t| t.name()).collect();
+        assert_eq!(names.len(), FaultTag::ALL.len());
+    }
+
+    #[test]
+    fn schedule_orders_clear_before_inject() {
+        let e = |at: f64, d: Option<f64>, f: FaultKind| ScheduledFault {
+            device: DeviceId::Gyro1,
+            at_s: at,
+            duration_s: d,
+            fault: f,
+        };
+        let mut s = FaultSchedule::new(&[
+            e(2.0, None, FaultKind::NoiseScale { factor: 3.0 }),
+            e(1.0, Some(1.0), FaultKind::NoiseScale { factor: 2.0 }),
+        ]);
+        assert_eq!(s.pop_due(500_000_000), None);
+        assert!(matches!(
+            s.pop_due(1_000_000_000),
+            Some(ScheduleAction::Inject(_, FaultKind::NoiseScale { factor: 2.0 }))
+        ));
+        assert_eq!(s.pop_due(1_999_999_999), None);
+        assert!(matches!(
+            s.pop_due(2_000_000_000),
+            Some(ScheduleAction::Clear(_, FaultTag::NoiseScale))
+        ));
+        assert!(matches!(
+            s.pop_due(2_000_000_000),
+            Some(ScheduleAction::Inject(_, FaultKind::NoiseScale { factor: 3.0 }))
+        ));
+        assert_eq!(s.remaining(), 0);
+    }
+
+    #[test]
+    fn bit_flipper_rate_matches() {
+        let mut f = BitFlipper::new(3, DeviceId::StarTracker);
+        let mut buf = [0u8; 1000];
+        let mut flips = 0u64;
+        for _ in 0..100 {
+            flips += u64::from(f.apply(&mut buf, 1e-3));
+        }
+        // 800 000 bits at p = 1e-3: mean 800, sd 28.
+        assert!((flips as f64 - 800.0).abs() < 150.0, "flips {flips}");
+        let ones: u32 = buf.iter().map(|b| b.count_ones()).sum();
+        assert!(ones > 0 && ones as u64 <= flips);
+        let mut b2 = [0u8; 4];
+        assert_eq!(f.apply(&mut b2, 0.0), 0);
+        assert_eq!(b2, [0; 4]);
+        assert_eq!(f.apply(&mut b2, 1.0), 32);
+        assert_eq!(b2, [0xff; 4]);
+    }
+}

@@ -1,0 +1,296 @@
+//! Rate gyro (paper eq. 5: ω = ω_actual + b_ω + σ_ω), with the error terms of 42's integrating
+//! gyro model (anchors §1.3) in Allan-variance parameters (IEEE Std 952-1997 Annex C):
+//!
+//! - bias = turn-on bias + first-order Gauss-Markov bias (bias instability) + rate random walk;
+//! - angle random walk (white rate noise), white angle (readout) noise;
+//! - scale-factor error and misalignment, saturation at the range;
+//! - integrate-then-difference output: the true rate is integrated between calls (trapezoid),
+//!   the measured rate of each output interval is accumulated into an angle register quantized
+//!   to `angle_quantization_rad`, and the output is the difference of quantized counts over the
+//!   interval divided by its length. Quantization errors therefore do not accumulate, as in an
+//!   integrating gyro.
+//!
+//! The Gauss-Markov bias b with stationary σ_b and correlation time T is propagated exactly:
+//! b_{k+1} = φ b_k + σ_b √(1-φ²) n, φ = exp(-Δ/T) (Maybeck 1979 §4.9). Its Allan variance is
+//! σ_b²/x² (2x − 3 + 4e^{−x} − e^{−2x}), x = τ/T, whose maximum ([`GM_ADEV_PEAK_FACTOR`] σ_b at
+//! τ ≈ 1.89 T) is what `bias_instability_radps` sets.
+
+use nalgebra::{Matrix3, UnitQuaternion, Vector3};
+
+use super::config::GyroConfig;
+use super::faults::{FaultError, FaultFlags, FaultKind, FaultState, FaultTag, SENSOR_FAULTS};
+use super::rng::{DeviceRng, Stream};
+use super::sampling::{SampleClock, SensorFrontEnd, SensorOutput};
+use super::{error_matrix, ns_from_s, r_sensor_a, s_from_ns, DeviceId, SimTimeNs};
+
+/// Faults a gyro accepts.
+pub const SUPPORTED_FAULTS: FaultFlags =
+    FaultFlags(SENSOR_FAULTS.0 | FaultTag::GyroSaturation.bit());
+
+/// Allan variance of a first-order Gauss-Markov process of unit stationary variance at
+/// x = τ / T (derived from its autocorrelation e^{−|s|/T}).
+pub fn gm_allan_variance_shape(x: f64) -> f64 {
+    if x < 1e-2 {
+        // Taylor series (the closed form cancels badly for small x).
+        return x * (2.0 / 3.0 + x * (-0.5 + x * (7.0 / 30.0 - x / 12.0)));
+    }
+    (2.0 * x - 3.0 + 4.0 * (-x).exp() - (-2.0 * x).exp()) / (x * x)
+}
+
+/// Peak Allan deviation of a unit-variance Gauss-Markov process, at x = τ/T ≈ 1.893.
+pub const GM_ADEV_PEAK_FACTOR: f64 = 0.617_364_3;
+/// Where that peak lies, τ/T.
+pub const GM_ADEV_PEAK_X: f64 = 1.892_6;
+
+/// Gyro truth: the body rate in A.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct GyroTruth {
+    /// Angular velocity of A w.r.t. ECI, in A, rad/s.
+    pub omega_a_radps: Vector3<f64>,
+}
+
+/// What the gyro reports: the mean rate over the last output interval, in its sensor frame.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct GyroReading {
+    pub omega_g_radps: Vector3<f64>,
+}
+
+pub type GyroOutput = SensorOutput<GyroReading>;
+
+/// One three-axis integrating rate gyro.
+#[derive(Debug, Clone)]
+pub struct Gyro {
+    id: DeviceId,
+    r_g_a: Matrix3<f64>,
+    m_err: Matrix3<f64>,
+    bias_fixed: Vector3<f64>,
+    bias_sigma: Vector3<f64>,
+    bias_turn_on: Vector3<f64>,
+    gm_sigma: Vector3<f64>,
+    gm_tau_s: f64,
+    rrw: Vector3<f64>,
+    arw: Vector3<f64>,
+    angle_noise: Vector3<f64>,
+    quant: f64,
+    range: f64,
+    // state
+    b_gm: Vector3<f64>,
+    b_rrw: Vector3<f64>,
+    theta_true_g: Vector3<f64>,
+    last_t: Option<SimTimeNs>,
+    last_omega_g: Vector3<f64>,
+    last_out_t: SimTimeNs,
+    angle_res: Vector3<f64>,
+    prev_readout_noise: Vector3<f64>,
+    powered: bool,
+    booting: bool,
+    max_extra_latency_s: f64,
+    rng: DeviceRng,
+    faults: FaultState,
+    fe: SensorFrontEnd<GyroReading>,
+}
+
+impl Gyro {
+    pub fn new(
+        id: DeviceId,
+        cfg: &GyroConfig,
+        q_a_s: &UnitQuaternion<f64>,
+        scenario_seed: u64,
+        max_extra_latency_s: f64,
+    ) -> Self {
+        let mut rng = DeviceRng::for_device(scenario_seed, id.name(), Stream::Noise);
+        let bias_fixed = Vector3::from(cfg.initial_bias_radps);
+        let bias_sigma = Vector3::from(cfg.initial_bias_sigma_radps);
+        let gm_sigma = Vector3::from(cfg.bias_instability_radps) / GM_ADEV_PEAK_FACTOR;
+        // Turn-on bias draw, then the Gauss-Markov bias starts in its stationary distribution.
+        let bias_turn_on = bias_fixed + bias_sigma.map(|s| s * rng.normal());
+        let b_gm = gm_sigma.map(|s| s * rng.normal());
+        let period_ns = ns_from_s(cfg.sample_period_s).max(1);
+        let fe = SensorFrontEnd::new(
+            SampleClock::new(period_ns, period_ns),
+            ns_from_s(cfg.latency_s),
+            ns_from_s(max_extra_latency_s),
+            GyroReading {
+                omega_g_radps: Vector3::zeros(),
+            },
+            DeviceRng::for_device(scenario_seed, id.name(), Stream::Fault),
+        );
+        Self {
+            id,
+            r_g_a: r_sensor_a(&cfg.mount_q_sensor_s, q_a_s),
+            m_err: error_matrix(&cfg.scale_factor_error_ppm, &cfg.misalignment_rad),
+            bias_fixed,
+            bias_sigma,
+            bias_turn_on,
+            gm_sigma,
+            gm_tau_s: cfg.bias_correlation_time_s,
+            rrw: Vector3::from(cfg.rate_random_walk_radps_per_sqrt_s),
+            arw: Vector3::from(cfg.arw_rad_per_sqrt_s),
+            angle_noise: Vector3::from(cfg.angle_white_noise_rad),
+            quant: cfg.angle_quantization_rad,
+            range: cfg.range_radps,
+            b_gm,
+            b_rrw: Vector3::zeros(),
+            theta_true_g: Vector3::zeros(),
+            last_t: None,
+            last_omega_g: Vector3::zeros(),
+            last_out_t: 0,
+            angle_res: Vector3::zeros(),
+            prev_readout_noise: Vector3::zeros(),
+            powered: true,
+            booting: true,
+            max_extra_latency_s,
+            rng,
+            faults: FaultState::new(SUPPORTED_FAULTS),
+            fe,
+        }
+    }
+
+    pub fn id(&self) -> DeviceId {
+        self.id
+    }
+
+    /// Rotation taking A coordinates into this gyro's sensor frame.
+    pub fn r_g_a(&self) -> &Matrix3<f64> {
+        &self.r_g_a
+    }
+
+    /// The current total bias (turn-on + Gauss-Markov + random walk) in sensor axes, rad/s
+    /// (truth, for recording and tests).
+    pub fn true_bias_radps(&self) -> Vector3<f64> {
+        self.bias_turn_on + self.b_gm + self.b_rrw
+    }
+
+    pub fn faults(&self) -> FaultFlags {
+        self.faults.flags()
+    }
+
+    /// Call every simulation step with the truth at `t`; returns the newest available output.
+    pub fn sample(&mut self, truth: &GyroTruth, t: SimTimeNs) -> GyroOutput {
+        let omega_g = self.r_g_a * truth.omega_a_radps;
+        if !self.powered {
+            self.last_t = Some(t);
+            self.last_omega_g = omega_g;
+            return self.fe.output(t, &self.faults);
+        }
+        if self.booting {
+            self.booting = false;
+            self.theta_true_g = Vector3::zeros();
+            self.angle_res = Vector3::zeros();
+            self.prev_readout_noise = Vector3::zeros();
+            self.last_out_t = t;
+            self.fe.power_on(t);
+        } else if let Some(t0) = self.last_t {
+            if t > t0 {
+                // Trapezoidal integral of the true rate over the step.
+                self.theta_true_g += (self.last_omega_g + omega_g) * (0.5 * s_from_ns(t - t0));
+            }
+        }
+        self.last_t = Some(t);
+        self.last_omega_g = omega_g;
+
+        if self.fe.clock.due(t) && t > self.last_out_t {
+            let dt = s_from_ns(t - self.last_out_t);
+            let reading = self.measure(dt);
+            self.last_out_t = t;
+            self.fe.emit(t, true, reading, &self.faults);
+        }
+        self.fe.output(t, &self.faults)
+    }
+
+    fn measure(&mut self, dt: f64) -> GyroReading {
+        let k = self.faults.noise_factor;
+        let phi = (-dt / self.gm_tau_s).exp();
+        let drive = (1.0 - phi * phi).max(0.0).sqrt();
+        let sqrt_dt = dt.sqrt();
+        let mut bias_mean = Vector3::zeros();
+        for i in 0..3 {
+            let b_old = self.b_gm[i];
+            self.b_gm[i] = phi * b_old + self.gm_sigma[i] * drive * self.rng.normal();
+            let r_old = self.b_rrw[i];
+            self.b_rrw[i] = r_old + self.rrw[i] * sqrt_dt * self.rng.normal();
+            // Mean bias over the interval (trapezoid of the end points).
+            bias_mean[i] =
+                self.bias_turn_on[i] + 0.5 * (b_old + self.b_gm[i]) + 0.5 * (r_old + self.b_rrw[i]);
+        }
+        let mut rate = self.m_err * (self.theta_true_g / dt) + bias_mean + self.faults.bias_step;
+        self.theta_true_g = Vector3::zeros();
+        let saturate = self.faults.active(FaultTag::GyroSaturation);
+        for i in 0..3 {
+            // Angle random walk: white rate noise, σ = N/√Δ over an interval Δ.
+            rate[i] += k * self.arw[i] / sqrt_dt * self.rng.normal();
+            rate[i] = rate[i].clamp(-self.range, self.range);
+            if saturate {
+                rate[i] = if rate[i] < 0.0 { -self.range } else { self.range };
+            }
+        }
+        // Integrate into the angle register, read out with white angle noise, quantize, and
+        // difference the counts.
+        let mut out = Vector3::zeros();
+        for i in 0..3 {
+            self.angle_res[i] += rate[i] * dt;
+            let e = k * self.angle_noise[i] * self.rng.normal();
+            let d_angle = if self.quant > 0.0 {
+                let counts = ((self.angle_res[i] + e) / self.quant).round();
+                let a = counts * self.quant;
+                self.angle_res[i] -= a;
+                a
+            } else {
+                let a = self.angle_res[i] + e - self.prev_readout_noise[i];
+                self.angle_res[i] = 0.0;
+                self.prev_readout_noise[i] = e;
+                a
+            };
+            out[i] = d_angle / dt;
+        }
+        GyroReading { omega_g_radps: out }
+    }
+
+    /// Injects a fault (see [`FaultKind`]).
+    pub fn inject(&mut self, kind: FaultKind) -> Result<(), FaultError> {
+        let rising = self.faults.inject(self.id, kind, self.max_extra_latency_s)?;
+        if rising && kind.tag() == FaultTag::PowerCycle {
+            self.powered = false;
+            self.fe.power_off();
+        }
+        Ok(())
+    }
+
+    /// Clears a fault; clearing a power cycle boots the gyro (angle register reset, a new
+    /// turn-on bias drawn when `initial_bias_sigma_radps` > 0).
+    pub fn clear(&mut self, tag: FaultTag) {
+        if self.faults.clear(tag) && tag == FaultTag::PowerCycle {
+            self.powered = true;
+            self.booting = true;
+            if self.bias_sigma.iter().any(|s| *s > 0.0) {
+                self.bias_turn_on = self.bias_fixed + self.bias_sigma.map(|s| s * self.rng.normal());
+            }
+        }
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn gm_peak_constants() {
+        // Scan the shape function for its maximum.
+        let mut best = (0.0, 0.0);
+        let mut x = 0.5;
+        while x < 5.0 {
+            let v = gm_allan_variance_shape(x).sqrt();
+            if v > best.1 {
+                best = (x, v);
+            }
+            x += 1e-4;
+        }
+        assert!((best.0 - GM_ADEV_PEAK_X).abs() < 2e-3, "peak at {}", best.0);
+        assert!((best.1 - GM_ADEV_PEAK_FACTOR).abs() < 1e-6, "peak {}", best.1);
+        // Series branch continuity.
+        let a = gm_allan_variance_shape(0.999_999e-2);
+        let b = gm_allan_variance_shape(1.000_001e-2);
+        // The two points are 2e-8 apart and the slope is ≈ 2/3.
+        assert!((a - b).abs() < 1.4e-8, "{a} {b}");
+    }
+}
