@@ -7,8 +7,9 @@
 //!   ±m_max (saturation);
 //! - the coil dipole relaxes exactly: m(t+Δ) = m* + (m(t) − m*) e^{−Δ/τ}; the step returns the
 //!   mean dipole over the step, m* + (m(t) − m*) τ/Δ (1 − e^{−Δ/τ}), for the plant's torque;
-//! - core remanence: a residual dipole of the sign of the last drive polarity adds to the coil
-//!   dipole (so an "off" rod keeps `residual_dipole_am2`); the total is clipped to ±m_max.
+//! - core remanence: when the command is zero (or the driver is off) the dipole relaxes to the
+//!   residual dipole `residual_dipole_am2` of the sign of the last drive polarity instead of to
+//!   zero; a driven rod delivers its (quantized, clipped) command.
 //!
 //! Torque on the spacecraft (paper eq. A13): T_a = m_a × B_a, with m_a = R_a_s Σ m_i axis_i.
 
@@ -37,7 +38,7 @@ pub struct Magnetorquer {
     quant: f64,
     tau_s: f64,
     residual: f64,
-    m_coil: f64,
+    m: f64,
     polarity: f64,
     faults: FaultState,
 }
@@ -64,7 +65,7 @@ impl Magnetorquer {
             quant: cfg.command_quantization_am2,
             tau_s: cfg.time_constant_s,
             residual: cfg.residual_dipole_am2,
-            m_coil: 0.0,
+            m: 0.0,
             polarity: 0.0,
             faults: FaultState::new(SUPPORTED_FAULTS),
         }
@@ -80,13 +81,9 @@ impl Magnetorquer {
         self.faults.flags()
     }
 
-    /// The total dipole now (coil + remanence), A·m².
+    /// The total dipole now (coil current + core remanence), A·m².
     pub fn dipole_am2(&self) -> f64 {
-        self.total(self.m_coil)
-    }
-
-    fn total(&self, m_coil: f64) -> f64 {
-        (m_coil + self.polarity * self.residual).clamp(-self.m_max, self.m_max)
+        self.m
     }
 
     /// The driver's target for a commanded dipole (quantized, clipped), before faults.
@@ -103,9 +100,8 @@ impl Magnetorquer {
     /// Advances the rod by `dt_ns` under the command `cmd_am2` (SI).
     pub fn step(&mut self, cmd_am2: f64, dt_ns: SimTimeNs) -> MtqStep {
         let accepted = self.accept(cmd_am2);
-        let target = if self.faults.active(FaultTag::MtqOpen) {
-            // Open coil: the current is interrupted at once.
-            self.m_coil = 0.0;
+        let open = self.faults.active(FaultTag::MtqOpen);
+        let target = if open {
             0.0
         } else if self.faults.active(FaultTag::MtqStuckOn) {
             self.faults.mtq_level * self.m_max
@@ -117,8 +113,18 @@ impl Magnetorquer {
         if target != 0.0 {
             self.polarity = target.signum();
         }
+        // Undriven, the core keeps its remanence.
+        let target = if target == 0.0 {
+            self.polarity * self.residual
+        } else {
+            target
+        };
+        if open {
+            // Open coil: the current is interrupted at once; only the remanence remains.
+            self.m = target;
+        }
         let dt = s_from_ns(dt_ns).max(0.0);
-        let m0 = self.m_coil;
+        let m0 = self.m;
         let (mean_coil, end_coil) = if self.tau_s > 0.0 && dt > 0.0 {
             let decay = (-dt / self.tau_s).exp();
             let mean = target + (m0 - target) * self.tau_s / dt * (1.0 - decay);
@@ -126,11 +132,11 @@ impl Magnetorquer {
         } else {
             (target, target)
         };
-        self.m_coil = end_coil;
+        self.m = end_coil;
         MtqStep {
             target_am2: accepted,
-            mean_am2: self.total(mean_coil),
-            end_am2: self.total(end_coil),
+            mean_am2: mean_coil,
+            end_am2: end_coil,
         }
     }
 }
