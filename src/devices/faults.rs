@@ -19,9 +19,11 @@ use thiserror::Error;
 use super::rng::{DeviceRng, Stream};
 use super::{ns_from_s, DeviceId, SimTimeNs};
 
-/// A fault to inject, with its parameters (SI units, named in each key).
+/// A fault to inject, with its parameters (SI units, named in each key). In TOML an inline
+/// table `{ kind = "<snake_case name>", <parameters> }`; a parameter that the kind does not
+/// take is an error.
 #[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
-#[serde(tag = "kind", rename_all = "snake_case", deny_unknown_fields)]
+#[serde(tag = "kind", rename_all = "snake_case", try_from = "FaultKindRepr")]
 pub enum FaultKind {
     /// Sensor values freeze at the last output; frames keep coming with new timestamps.
     Stuck,
@@ -65,6 +67,118 @@ pub enum FaultKind {
     StWrongSolution { rotation_rad: [f64; 3] },
     /// The device is powered off while active and boots (re-initialises) when cleared.
     PowerCycle,
+}
+
+/// The flat form a fault is read from: the tag plus every possible parameter; the conversion
+/// requires exactly the parameters of the kind (serde's internally tagged enums would let
+/// unknown keys through on parameterless kinds).
+#[derive(Debug, Deserialize)]
+#[serde(deny_unknown_fields)]
+struct FaultKindRepr {
+    kind: FaultTag,
+    bias_si: Option<[f64; 3]>,
+    factor: Option<f64>,
+    drop_probability: Option<f64>,
+    bit_error_rate: Option<f64>,
+    latency_s: Option<f64>,
+    remaining_fraction: Option<f64>,
+    level: Option<f64>,
+    rotation_rad: Option<[f64; 3]>,
+}
+
+impl TryFrom<FaultKindRepr> for FaultKind {
+    type Error = String;
+
+    fn try_from(r: FaultKindRepr) -> Result<Self, String> {
+        let present: [(&str, bool); 8] = [
+            ("bias_si", r.bias_si.is_some()),
+            ("factor", r.factor.is_some()),
+            ("drop_probability", r.drop_probability.is_some()),
+            ("bit_error_rate", r.bit_error_rate.is_some()),
+            ("latency_s", r.latency_s.is_some()),
+            ("remaining_fraction", r.remaining_fraction.is_some()),
+            ("level", r.level.is_some()),
+            ("rotation_rad", r.rotation_rad.is_some()),
+        ];
+        let need = |v: Option<f64>, key: &str| {
+            v.ok_or_else(|| format!("fault {} needs `{key}`", r.kind.name()))
+        };
+        let need3 = |v: Option<[f64; 3]>, key: &str| {
+            v.ok_or_else(|| format!("fault {} needs `{key}`", r.kind.name()))
+        };
+        let (kind, takes) = match r.kind {
+            FaultTag::Stuck => (FaultKind::Stuck, ""),
+            FaultTag::Frozen => (FaultKind::Frozen, ""),
+            FaultTag::BiasStep => (
+                FaultKind::BiasStep {
+                    bias_si: need3(r.bias_si, "bias_si")?,
+                },
+                "bias_si",
+            ),
+            FaultTag::NoiseScale => (
+                FaultKind::NoiseScale {
+                    factor: need(r.factor, "factor")?,
+                },
+                "factor",
+            ),
+            FaultTag::Dropout => (FaultKind::Dropout, ""),
+            FaultTag::IntermittentDropout => (
+                FaultKind::IntermittentDropout {
+                    drop_probability: need(r.drop_probability, "drop_probability")?,
+                },
+                "drop_probability",
+            ),
+            FaultTag::BitFlips => (
+                FaultKind::BitFlips {
+                    bit_error_rate: need(r.bit_error_rate, "bit_error_rate")?,
+                },
+                "bit_error_rate",
+            ),
+            FaultTag::ExtraLatency => (
+                FaultKind::ExtraLatency {
+                    latency_s: need(r.latency_s, "latency_s")?,
+                },
+                "latency_s",
+            ),
+            FaultTag::GyroSaturation => (FaultKind::GyroSaturation, ""),
+            FaultTag::WheelStuck => (FaultKind::WheelStuck, ""),
+            FaultTag::TorqueLoss => (
+                FaultKind::TorqueLoss {
+                    remaining_fraction: need(r.remaining_fraction, "remaining_fraction")?,
+                },
+                "remaining_fraction",
+            ),
+            FaultTag::FrictionScale => (
+                FaultKind::FrictionScale {
+                    factor: need(r.factor, "factor")?,
+                },
+                "factor",
+            ),
+            FaultTag::WheelReset => (FaultKind::WheelReset, ""),
+            FaultTag::MtqStuckOn => (
+                FaultKind::MtqStuckOn {
+                    level: need(r.level, "level")?,
+                },
+                "level",
+            ),
+            FaultTag::MtqOpen => (FaultKind::MtqOpen, ""),
+            FaultTag::StNeverAcquires => (FaultKind::StNeverAcquires, ""),
+            FaultTag::StLosesTrack => (FaultKind::StLosesTrack, ""),
+            FaultTag::StWrongSolution => (
+                FaultKind::StWrongSolution {
+                    rotation_rad: need3(r.rotation_rad, "rotation_rad")?,
+                },
+                "rotation_rad",
+            ),
+            FaultTag::PowerCycle => (FaultKind::PowerCycle, ""),
+        };
+        for (key, is) in present {
+            if is && key != takes {
+                return Err(format!("fault {} takes no `{key}`", r.kind.name()));
+            }
+        }
+        Ok(kind)
+    }
 }
 
 /// A fault kind without its parameters (what [`super::Devices::clear`] takes).
