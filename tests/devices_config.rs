@@ -16,7 +16,11 @@ struct Wrapper {
 fn key_paths(v: &toml::Value, prefix: &str, out: &mut Vec<String>) {
     if let toml::Value::Table(t) = v {
         for (k, v) in t {
-            let p = if prefix.is_empty() { k.clone() } else { format!("{prefix}.{k}") };
+            let p = if prefix.is_empty() {
+                k.clone()
+            } else {
+                format!("{prefix}.{k}")
+            };
             key_paths(v, &p, out);
             out.push(p);
         }
@@ -26,11 +30,18 @@ fn key_paths(v: &toml::Value, prefix: &str, out: &mut Vec<String>) {
 #[test]
 fn shipped_file_equals_the_defaults_and_is_complete() {
     let w: Wrapper = toml::from_str(FILE).expect("picsat.devices.toml parses");
-    assert_eq!(w.devices, DevicesConfig::default(), "file and Default differ");
+    assert_eq!(
+        w.devices,
+        DevicesConfig::default(),
+        "file and Default differ"
+    );
     w.devices.validate().expect("defaults validate");
     // Completeness: every key of the serialised defaults is written in the file (a missing key
     // would silently take its default and lose its source comment).
-    let defaults = toml::Value::try_from(Wrapper { devices: DevicesConfig::default() }).unwrap();
+    let defaults = toml::Value::try_from(Wrapper {
+        devices: DevicesConfig::default(),
+    })
+    .unwrap();
     let file: toml::Value = toml::from_str(FILE).unwrap();
     let (mut want, mut have) = (Vec::new(), Vec::new());
     key_paths(&defaults, "", &mut want);
@@ -110,22 +121,32 @@ fn every_fault_kind_round_trips_through_toml() {
     let kinds = [
         FaultKind::Stuck,
         FaultKind::Frozen,
-        FaultKind::BiasStep { bias_si: [1e-3, 0.0, -2e-3] },
+        FaultKind::BiasStep {
+            bias_si: [1e-3, 0.0, -2e-3],
+        },
         FaultKind::NoiseScale { factor: 3.0 },
         FaultKind::Dropout,
-        FaultKind::IntermittentDropout { drop_probability: 0.25 },
-        FaultKind::BitFlips { bit_error_rate: 1e-4 },
+        FaultKind::IntermittentDropout {
+            drop_probability: 0.25,
+        },
+        FaultKind::BitFlips {
+            bit_error_rate: 1e-4,
+        },
         FaultKind::ExtraLatency { latency_s: 0.4 },
         FaultKind::GyroSaturation,
         FaultKind::WheelStuck,
-        FaultKind::TorqueLoss { remaining_fraction: 0.5 },
+        FaultKind::TorqueLoss {
+            remaining_fraction: 0.5,
+        },
         FaultKind::FrictionScale { factor: 4.0 },
         FaultKind::WheelReset,
         FaultKind::MtqStuckOn { level: -1.0 },
         FaultKind::MtqOpen,
         FaultKind::StNeverAcquires,
         FaultKind::StLosesTrack,
-        FaultKind::StWrongSolution { rotation_rad: [0.0, 0.0, 3.14] },
+        FaultKind::StWrongSolution {
+            rotation_rad: [0.0, 0.0, 2.5],
+        },
         FaultKind::PowerCycle,
     ];
     assert_eq!(kinds.len(), FaultTag::ALL.len());

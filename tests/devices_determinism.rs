@@ -15,12 +15,26 @@ use nalgebra::{UnitQuaternion, Vector3};
 fn trace(seed: u64) -> Vec<u64> {
     let q_a_s = UnitQuaternion::from_euler_angles(0.01, -0.02, 0.03);
     let mut d = Devices::new(&DevicesConfig::default(), &q_a_s, seed).unwrap();
-    d.inject(DeviceId::Gyro2, FaultKind::IntermittentDropout { drop_probability: 0.2 }).unwrap();
-    d.inject(DeviceId::StarTracker, FaultKind::BitFlips { bit_error_rate: 1e-3 }).unwrap();
+    d.inject(
+        DeviceId::Gyro2,
+        FaultKind::IntermittentDropout {
+            drop_probability: 0.2,
+        },
+    )
+    .unwrap();
+    d.inject(
+        DeviceId::StarTracker,
+        FaultKind::BitFlips {
+            bit_error_rate: 1e-3,
+        },
+    )
+    .unwrap();
     let mut flipper = adcs_hil::devices::faults::BitFlipper::new(seed, DeviceId::StarTracker);
     let mut h = [0.0f64; 3];
     for (i, w) in d.wheels.iter_mut().enumerate() {
-        w.command(WheelCommand::Speed { radps: 100.0 * (i as f64 + 1.0) });
+        w.command(WheelCommand::Speed {
+            radps: 100.0 * (i as f64 + 1.0),
+        });
     }
     let mut bits = Vec::new();
     let dt = 10_000_000i64;
@@ -30,7 +44,9 @@ fn trace(seed: u64) -> Vec<u64> {
         let s = t as f64 * 1e-9;
         let q_a_i = UnitQuaternion::from_scaled_axis(omega * s).inverse();
         let b_a = q_a_i * Vector3::new(2e-5, -1e-5, 3e-5);
-        let g = GyroTruth { omega_a_radps: omega };
+        let g = GyroTruth {
+            omega_a_radps: omega,
+        };
         for o in [d.gyro1.sample(&g, t), d.gyro2.sample(&g, t)] {
             bits.extend(o.value.omega_g_radps.iter().map(|x| x.to_bits()));
             bits.push(u64::from(o.fresh));
@@ -61,7 +77,10 @@ fn trace(seed: u64) -> Vec<u64> {
                 wire[8 * i..8 * i + 8].copy_from_slice(&c.to_be_bytes());
             }
             flipper.apply(&mut wire, st.bit_error_rate);
-            bits.extend(wire.chunks(8).map(|c| u64::from_be_bytes(c.try_into().unwrap())));
+            bits.extend(
+                wire.chunks(8)
+                    .map(|c| u64::from_be_bytes(c.try_into().unwrap())),
+            );
         }
         let mo = d.mtq.step(&[0.05 * (s * 0.3).sin(), -0.1, 0.02], &b_a, dt);
         bits.extend(mo.torque_a_nm.iter().map(|x| x.to_bits()));
@@ -84,7 +103,11 @@ fn same_seed_is_bit_identical_and_different_seed_differs() {
     assert_eq!(a.len(), c.len());
     let differing = a.iter().zip(&c).filter(|(x, y)| x != y).count();
     // The noisy sensor outputs differ almost everywhere; the actuator torques (noise-free) do not.
-    assert!(differing > a.len() / 4, "only {differing} of {} values differ", a.len());
+    assert!(
+        differing > a.len() / 4,
+        "only {differing} of {} values differ",
+        a.len()
+    );
 }
 
 #[test]

@@ -109,7 +109,9 @@ fn stuck_output_freezes_values_but_frames_keep_coming() {
     }
     d.clear(DeviceId::Gyro1, FaultTag::Stuck);
     let (after, _) = gyro_frames(&mut d, t, 2.0);
-    assert!(after.iter().all(|o| o.value != last.value && o.faults.is_empty()));
+    assert!(after
+        .iter()
+        .all(|o| o.value != last.value && o.faults.is_empty()));
     // Recovered: tracking the true rate again (within bias + noise).
     let o = after.last().unwrap();
     let truth = gyro_truth(o.t_meas_ns).omega_a_radps;
@@ -125,7 +127,10 @@ fn frozen_frame_repeats_whole_frame() {
     let (during, t) = mag_frames(&mut d, t, 3.0);
     assert!(during.len() >= 29);
     for o in &during {
-        assert_eq!((o.value, o.seq, o.t_meas_ns), (last.value, last.seq, last.t_meas_ns));
+        assert_eq!(
+            (o.value, o.seq, o.t_meas_ns),
+            (last.value, last.seq, last.t_meas_ns)
+        );
         assert!(o.faults.contains(FaultTag::Frozen));
     }
     d.clear(DeviceId::Magnetometer, FaultTag::Frozen);
@@ -140,18 +145,20 @@ fn bias_step_shifts_output_by_exactly_the_step() {
     let step = [2e-3, -1e-3, 0.5e-3];
     let (_, t) = gyro_frames(&mut a, 0, 2.0);
     let _ = gyro_frames(&mut b, 0, 2.0);
-    b.inject(DeviceId::Gyro1, FaultKind::BiasStep { bias_si: step }).unwrap();
+    b.inject(DeviceId::Gyro1, FaultKind::BiasStep { bias_si: step })
+        .unwrap();
     let (fa, t1) = gyro_frames(&mut a, t, 10.0);
     let (fb, _) = gyro_frames(&mut b, t, 10.0);
     // The integrating output carries the step exactly on average (quantization residues
     // stay in the angle register): mean difference over 100 frames within LSB/100.
     let n = fa.len() as f64;
-    let mean_diff: Vector3<f64> = fa
-        .iter()
-        .zip(&fb)
-        .fold(Vector3::zeros(), |acc, (x, y)| acc + (y.value.omega_g_radps - x.value.omega_g_radps))
-        / n;
-    assert!((mean_diff - Vector3::from(step)).norm() < 2e-6, "{mean_diff:?}");
+    let mean_diff: Vector3<f64> = fa.iter().zip(&fb).fold(Vector3::zeros(), |acc, (x, y)| {
+        acc + (y.value.omega_g_radps - x.value.omega_g_radps)
+    }) / n;
+    assert!(
+        (mean_diff - Vector3::from(step)).norm() < 2e-6,
+        "{mean_diff:?}"
+    );
     assert!(fb.iter().all(|o| o.faults.contains(FaultTag::BiasStep)));
     b.clear(DeviceId::Gyro1, FaultTag::BiasStep);
     let (ga, _) = gyro_frames(&mut a, t1, 5.0);
@@ -169,7 +176,11 @@ fn bias_step_shifts_output_by_exactly_the_step() {
 #[test]
 fn noise_scale_multiplies_the_noise() {
     let (mut a, mut b) = (devices(), devices());
-    b.inject(DeviceId::Magnetometer, FaultKind::NoiseScale { factor: 5.0 }).unwrap();
+    b.inject(
+        DeviceId::Magnetometer,
+        FaultKind::NoiseScale { factor: 5.0 },
+    )
+    .unwrap();
     let (fa, t) = mag_frames(&mut a, 0, 300.0);
     let (fb, _) = mag_frames(&mut b, 0, 300.0);
     let rms = |f: &[MagOutput]| {
@@ -207,8 +218,13 @@ fn dropout_stops_frames() {
 #[test]
 fn intermittent_dropout_drops_the_given_fraction() {
     let mut d = devices();
-    d.inject(DeviceId::Gyro2, FaultKind::IntermittentDropout { drop_probability: 0.3 })
-        .unwrap();
+    d.inject(
+        DeviceId::Gyro2,
+        FaultKind::IntermittentDropout {
+            drop_probability: 0.3,
+        },
+    )
+    .unwrap();
     let mut fresh = 0;
     let mut t = 0;
     let n_periods = 5000;
@@ -236,7 +252,13 @@ fn intermittent_dropout_drops_the_given_fraction() {
 #[test]
 fn bit_flips_are_flagged_for_the_link_and_applied_to_bytes() {
     let mut d = devices();
-    d.inject(DeviceId::StarTracker, FaultKind::BitFlips { bit_error_rate: 1e-2 }).unwrap();
+    d.inject(
+        DeviceId::StarTracker,
+        FaultKind::BitFlips {
+            bit_error_rate: 1e-2,
+        },
+    )
+    .unwrap();
     let (frames, t) = st_frames(&mut d, 0, 2.0);
     let mut flipper = BitFlipper::new(SEED, DeviceId::StarTracker);
     let mut total = 0;
@@ -246,7 +268,11 @@ fn bit_flips_are_flagged_for_the_link_and_applied_to_bytes() {
         let clean = [0x5au8; 64];
         let mut wire = clean;
         let n = flipper.apply(&mut wire, o.bit_error_rate);
-        let differing: u32 = clean.iter().zip(&wire).map(|(a, b)| (a ^ b).count_ones()).sum();
+        let differing: u32 = clean
+            .iter()
+            .zip(&wire)
+            .map(|(a, b)| (a ^ b).count_ones())
+            .sum();
         assert_eq!(differing, n);
         total += n;
     }
@@ -266,7 +292,7 @@ fn extra_latency_delays_frames() {
     let mut d = devices();
     let latency = |o: &MagOutput, t: i64| t - o.t_meas_ns;
     let mut t = 0;
-    let mut check = |d: &mut Devices, t: &mut i64, secs: f64, want: i64, flag: bool| {
+    let check = |d: &mut Devices, t: &mut i64, secs: f64, want: i64, flag: bool| {
         let mut n = 0;
         let end = *t + ns_from_s(secs);
         while *t < end {
@@ -281,7 +307,11 @@ fn extra_latency_delays_frames() {
         n
     };
     assert!(check(&mut d, &mut t, 3.0, 0, false) > 0);
-    d.inject(DeviceId::Magnetometer, FaultKind::ExtraLatency { latency_s: 0.5 }).unwrap();
+    d.inject(
+        DeviceId::Magnetometer,
+        FaultKind::ExtraLatency { latency_s: 0.5 },
+    )
+    .unwrap();
     // Skip the 0.5 s gap, then every frame arrives 0.5 s after its measurement.
     let mut skip = 0;
     while skip < 60 {
@@ -299,7 +329,10 @@ fn extra_latency_delays_frames() {
     assert!(check(&mut d, &mut t, 2.0, 0, false) >= 19);
     // An extra latency beyond the configured maximum is refused, not truncated.
     assert!(matches!(
-        d.inject(DeviceId::Magnetometer, FaultKind::ExtraLatency { latency_s: 10.0 }),
+        d.inject(
+            DeviceId::Magnetometer,
+            FaultKind::ExtraLatency { latency_s: 10.0 }
+        ),
         Err(FaultError::InvalidParameter { .. })
     ));
 }
@@ -309,12 +342,17 @@ fn gyro_saturation_rails_the_output() {
     let mut d = devices();
     let range = DevicesConfig::default().gyro1.range_radps;
     let (_, t) = gyro_frames(&mut d, 0, 1.0);
-    d.inject(DeviceId::Gyro1, FaultKind::GyroSaturation).unwrap();
+    d.inject(DeviceId::Gyro1, FaultKind::GyroSaturation)
+        .unwrap();
     let (during, t) = gyro_frames(&mut d, t, 2.0);
     // Skip the first frame (its angle register straddles the injection).
     for o in &during[1..] {
         for i in 0..3 {
-            assert!((o.value.omega_g_radps[i].abs() - range).abs() < 1.6e-3, "{:?}", o.value);
+            assert!(
+                (o.value.omega_g_radps[i].abs() - range).abs() < 1.6e-3,
+                "{:?}",
+                o.value
+            );
         }
         assert!(o.faults.contains(FaultTag::GyroSaturation));
     }
@@ -322,7 +360,11 @@ fn gyro_saturation_rails_the_output() {
     let (after, _) = gyro_frames(&mut d, t, 2.0);
     for o in &after[2..] {
         let truth = gyro_truth(o.t_meas_ns).omega_a_radps;
-        assert!((o.value.omega_g_radps - truth).norm() < 0.01, "{:?}", o.value);
+        assert!(
+            (o.value.omega_g_radps - truth).norm() < 0.01,
+            "{:?}",
+            o.value
+        );
     }
 }
 
@@ -360,7 +402,10 @@ fn wheel_stuck_seizes_the_rotor() {
     assert!(h.abs() < 1e-18 && o.speed_meas_radps == 0.0);
     d.clear(DeviceId::RwX, FaultTag::WheelStuck);
     run_wheel(&mut d, 0, &mut h, 10.0);
-    assert!(h / d.wheels[0].rotor_inertia_kgm2() > 100.0, "spins up again");
+    assert!(
+        h / d.wheels[0].rotor_inertia_kgm2() > 100.0,
+        "spins up again"
+    );
 }
 
 #[test]
@@ -370,10 +415,22 @@ fn torque_loss_reduces_motor_torque() {
     d.wheels[1].command(WheelCommand::Torque { nm: 5e-5 });
     let o = run_wheel(&mut d, 1, &mut h, 2.0);
     assert!((o.tau_motor_nm - 5e-5).abs() < 1e-12);
-    d.inject(DeviceId::RwY, FaultKind::TorqueLoss { remaining_fraction: 0.4 }).unwrap();
+    d.inject(
+        DeviceId::RwY,
+        FaultKind::TorqueLoss {
+            remaining_fraction: 0.4,
+        },
+    )
+    .unwrap();
     let o = run_wheel(&mut d, 1, &mut h, 0.5);
     assert!((o.tau_motor_nm - 2e-5).abs() < 1e-12 && o.faults.contains(FaultTag::TorqueLoss));
-    d.inject(DeviceId::RwY, FaultKind::TorqueLoss { remaining_fraction: 0.0 }).unwrap();
+    d.inject(
+        DeviceId::RwY,
+        FaultKind::TorqueLoss {
+            remaining_fraction: 0.0,
+        },
+    )
+    .unwrap();
     let o = run_wheel(&mut d, 1, &mut h, 0.5);
     assert_eq!(o.tau_motor_nm, 0.0);
     assert!(o.tau_nm < 0.0, "friction alone");
@@ -389,9 +446,13 @@ fn friction_scale_multiplies_friction() {
     let h = 500.0 * j;
     let base = d.wheels[2].step(h, ns_from_s(0.01)).tau_friction_nm;
     assert!(base < 0.0);
-    d.inject(DeviceId::RwZ, FaultKind::FrictionScale { factor: 3.0 }).unwrap();
+    d.inject(DeviceId::RwZ, FaultKind::FrictionScale { factor: 3.0 })
+        .unwrap();
     let o = d.wheels[2].step(h, ns_from_s(0.01));
-    assert!((o.tau_friction_nm / base - 3.0).abs() < 1e-12 && o.faults.contains(FaultTag::FrictionScale));
+    assert!(
+        (o.tau_friction_nm / base - 3.0).abs() < 1e-12
+            && o.faults.contains(FaultTag::FrictionScale)
+    );
     d.clear(DeviceId::RwZ, FaultTag::FrictionScale);
     assert_eq!(d.wheels[2].step(h, ns_from_s(0.01)).tau_friction_nm, base);
 }
@@ -403,7 +464,10 @@ fn wheel_reset_stops_the_motor_until_recommanded() {
     d.wheels[0].command(WheelCommand::Torque { nm: 8e-5 });
     run_wheel(&mut d, 0, &mut h, 1.0);
     d.inject(DeviceId::RwX, FaultKind::WheelReset).unwrap();
-    assert!(!d.wheels[0].command(WheelCommand::Torque { nm: 8e-5 }), "ignored in reset");
+    assert!(
+        !d.wheels[0].command(WheelCommand::Torque { nm: 8e-5 }),
+        "ignored in reset"
+    );
     let o = run_wheel(&mut d, 0, &mut h, 1.0);
     assert_eq!((o.mode, o.tau_motor_nm), (WheelMode::Off, 0.0));
     assert!(o.faults.contains(FaultTag::WheelReset));
@@ -430,7 +494,8 @@ fn mtq_stuck_on_and_open() {
     };
     step_n(&mut d, [0.1, 0.0, 0.0], 100);
     // Stuck on at full positive dipole whatever the command.
-    d.inject(DeviceId::MtqX, FaultKind::MtqStuckOn { level: 1.0 }).unwrap();
+    d.inject(DeviceId::MtqX, FaultKind::MtqStuckOn { level: 1.0 })
+        .unwrap();
     let o = step_n(&mut d, [-0.1, 0.0, 0.0], 100);
     assert!((o.rods[0].end_am2 - 0.2).abs() < 1e-12);
     assert!(o.faults[0].contains(FaultTag::MtqStuckOn) && o.faults[1].is_empty());
@@ -452,7 +517,8 @@ fn mtq_stuck_on_and_open() {
 #[test]
 fn st_never_acquires_until_cleared() {
     let mut d = devices();
-    d.inject(DeviceId::StarTracker, FaultKind::StNeverAcquires).unwrap();
+    d.inject(DeviceId::StarTracker, FaultKind::StNeverAcquires)
+        .unwrap();
     let (frames, t) = st_frames(&mut d, 0, 60.0);
     assert!(frames.len() > 290);
     assert!(frames.iter().all(|o| !o.valid
@@ -460,9 +526,15 @@ fn st_never_acquires_until_cleared() {
         && o.faults.contains(FaultTag::StNeverAcquires)));
     d.clear(DeviceId::StarTracker, FaultTag::StNeverAcquires);
     let (frames, _) = st_frames(&mut d, t, 15.0);
-    let first = frames.iter().find(|o| o.valid).expect("acquires after the clear");
+    let first = frames
+        .iter()
+        .find(|o| o.valid)
+        .expect("acquires after the clear");
     let acq = first.t_meas_ns - t;
-    assert!(acq >= ns_from_s(10.0) && acq <= ns_from_s(10.4), "acquired after {acq} ns");
+    assert!(
+        acq >= ns_from_s(10.0) && acq <= ns_from_s(10.4),
+        "acquired after {acq} ns"
+    );
 }
 
 #[test]
@@ -470,15 +542,23 @@ fn st_loses_track_and_reacquires() {
     let mut d = devices();
     let (frames, t) = st_frames(&mut d, 0, 15.0);
     assert!(frames.last().unwrap().valid);
-    d.inject(DeviceId::StarTracker, FaultKind::StLosesTrack).unwrap();
+    d.inject(DeviceId::StarTracker, FaultKind::StLosesTrack)
+        .unwrap();
     let (during, t) = st_frames(&mut d, t, 5.0);
     // The first frame may still be in the latency line from before the fault.
-    assert!(during[1..].iter().all(|o| !o.valid && o.value.mode == StMode::Acquiring));
-    assert!(during.iter().all(|o| o.faults.contains(FaultTag::StLosesTrack)));
+    assert!(during[1..]
+        .iter()
+        .all(|o| !o.valid && o.value.mode == StMode::Acquiring));
+    assert!(during
+        .iter()
+        .all(|o| o.faults.contains(FaultTag::StLosesTrack)));
     d.clear(DeviceId::StarTracker, FaultTag::StLosesTrack);
     let (after, _) = st_frames(&mut d, t, 15.0);
     let first = after.iter().find(|o| o.valid).expect("re-acquires");
-    assert!(first.t_meas_ns - t >= ns_from_s(10.0), "must redo lost-in-space");
+    assert!(
+        first.t_meas_ns - t >= ns_from_s(10.0),
+        "must redo lost-in-space"
+    );
 }
 
 #[test]
@@ -486,7 +566,11 @@ fn st_wrong_solution_is_valid_but_wrong() {
     let mut d = devices();
     let (_, t) = st_frames(&mut d, 0, 12.0);
     let rot = [0.0, 0.0, std::f64::consts::PI]; // 180° about the boresight: a mis-identification
-    d.inject(DeviceId::StarTracker, FaultKind::StWrongSolution { rotation_rad: rot }).unwrap();
+    d.inject(
+        DeviceId::StarTracker,
+        FaultKind::StWrongSolution { rotation_rad: rot },
+    )
+    .unwrap();
     let (during, t) = st_frames(&mut d, t, 3.0);
     for o in &during[1..] {
         assert!(o.valid && o.faults.contains(FaultTag::StWrongSolution));
@@ -495,7 +579,9 @@ fn st_wrong_solution_is_valid_but_wrong() {
     d.clear(DeviceId::StarTracker, FaultTag::StWrongSolution);
     let (after, _) = st_frames(&mut d, t, 3.0);
     for o in &after[1..] {
-        assert!(o.valid && st_error(&d, o) < 20.0 * 200.0 * adcs_hil::devices::config::ARCSEC_RAD / 5.0);
+        assert!(
+            o.valid && st_error(&d, o) < 20.0 * 200.0 * adcs_hil::devices::config::ARCSEC_RAD / 5.0
+        );
     }
 }
 
@@ -503,7 +589,8 @@ fn st_wrong_solution_is_valid_but_wrong() {
 fn power_cycle_of_one_device_and_of_the_unit() {
     let mut d = devices();
     let (_, t) = st_frames(&mut d, 0, 12.0);
-    d.inject(DeviceId::StarTracker, FaultKind::PowerCycle).unwrap();
+    d.inject(DeviceId::StarTracker, FaultKind::PowerCycle)
+        .unwrap();
     let mut t2 = t;
     while t2 < t + ns_from_s(3.0) {
         let o = d.star_tracker.sample(&st_truth(t2), t2);
@@ -513,7 +600,10 @@ fn power_cycle_of_one_device_and_of_the_unit() {
     d.clear(DeviceId::StarTracker, FaultTag::PowerCycle);
     let (after, t3) = st_frames(&mut d, t2, 12.0);
     assert!(!after.is_empty());
-    let first = after.iter().find(|o| o.valid).expect("valid after reboot + acquisition");
+    let first = after
+        .iter()
+        .find(|o| o.valid)
+        .expect("valid after reboot + acquisition");
     assert!(first.t_meas_ns - t2 >= ns_from_s(10.0));
 
     // The whole unit: every device off; wheels coast, MTQs decay; all flagged.
@@ -522,7 +612,10 @@ fn power_cycle_of_one_device_and_of_the_unit() {
     run_wheel(&mut d, 1, &mut h, 1.0);
     d.inject(DeviceId::Unit, FaultKind::PowerCycle).unwrap();
     for dev in DeviceId::DEVICES {
-        assert!(d.active_faults(dev).contains(FaultTag::PowerCycle), "{dev:?}");
+        assert!(
+            d.active_faults(dev).contains(FaultTag::PowerCycle),
+            "{dev:?}"
+        );
     }
     let (g, t4) = gyro_frames(&mut d, t3, 1.0);
     assert!(g.is_empty());
@@ -530,7 +623,9 @@ fn power_cycle_of_one_device_and_of_the_unit() {
     assert!(m.is_empty());
     let o = run_wheel(&mut d, 1, &mut h, 1.0);
     assert_eq!((o.mode, o.tau_motor_nm), (WheelMode::Off, 0.0));
-    let mo = d.mtq.step(&[0.2, 0.2, 0.1], &Vector3::zeros(), ns_from_s(1.0));
+    let mo = d
+        .mtq
+        .step(&[0.2, 0.2, 0.1], &Vector3::zeros(), ns_from_s(1.0));
     assert!(mo.rods.iter().all(|r| r.end_am2.abs() < 1e-3 + 1e-12));
     d.clear(DeviceId::Unit, FaultTag::PowerCycle);
     assert!(d.active_faults(DeviceId::Unit).is_empty());
@@ -545,14 +640,28 @@ fn unsupported_and_invalid_faults_are_refused() {
     let mut d = devices();
     assert!(matches!(
         d.inject(DeviceId::Gyro1, FaultKind::WheelStuck),
-        Err(FaultError::NotSupported { device: "gyro1", fault: "wheel_stuck" })
+        Err(FaultError::NotSupported {
+            device: "gyro1",
+            fault: "wheel_stuck"
+        })
     ));
     assert!(matches!(
-        d.inject(DeviceId::RwX, FaultKind::TorqueLoss { remaining_fraction: 1.5 }),
-        Err(FaultError::InvalidParameter { key: "remaining_fraction", .. })
+        d.inject(
+            DeviceId::RwX,
+            FaultKind::TorqueLoss {
+                remaining_fraction: 1.5
+            }
+        ),
+        Err(FaultError::InvalidParameter {
+            key: "remaining_fraction",
+            ..
+        })
     ));
     assert!(matches!(
-        d.inject(DeviceId::Magnetometer, FaultKind::NoiseScale { factor: f64::NAN }),
+        d.inject(
+            DeviceId::Magnetometer,
+            FaultKind::NoiseScale { factor: f64::NAN }
+        ),
         Err(FaultError::InvalidParameter { .. })
     ));
     assert!(d.active_faults(DeviceId::Unit).is_empty());
@@ -590,5 +699,7 @@ fn scheduled_faults_inject_and_clear_on_time() {
     }
     assert_eq!(saw_bias.0, ns_from_s(2.0));
     assert!(saw_bias.1 < ns_from_s(5.0) && saw_bias.1 >= ns_from_s(4.9));
-    assert!(!d.active_faults(DeviceId::Gyro1).contains(FaultTag::BiasStep));
+    assert!(!d
+        .active_faults(DeviceId::Gyro1)
+        .contains(FaultTag::BiasStep));
 }

@@ -7,7 +7,9 @@ use adcs_hil::devices::config::{
 };
 use adcs_hil::devices::magnetorquer::MagnetorquerSet;
 use adcs_hil::devices::reaction_wheel::{ReactionWheel, WheelCommand};
-use adcs_hil::devices::star_tracker::{blocked, StTruth, StarTracker, EARTH_RADIUS_M, MOON_RADIUS_M};
+use adcs_hil::devices::star_tracker::{
+    blocked, StTruth, StarTracker, EARTH_RADIUS_M, MOON_RADIUS_M,
+};
 use adcs_hil::devices::{ns_from_s, DeviceId};
 use nalgebra::{Unit, UnitQuaternion, Vector3};
 
@@ -45,7 +47,10 @@ fn tracker() -> (StarTracker, StarTrackerConfig) {
         mean_star_count: 60.0,
         ..StarTrackerConfig::default()
     };
-    (StarTracker::new(&cfg, &UnitQuaternion::identity(), 1, 0.0), cfg)
+    (
+        StarTracker::new(&cfg, &UnitQuaternion::identity(), 1, 0.0),
+        cfg,
+    )
 }
 
 /// Runs the tracker on `truth` from `t0` for `secs`, returning the (valid, invalid) counts of
@@ -85,7 +90,10 @@ fn star_tracker_exclusion_cones_and_rate_limit() {
     let mut cases: Vec<(StTruth, StTruth, u8, &str)> = Vec::new();
 
     // Sun: move the Sun to within/just outside the 30° cone around the boresight.
-    for (ang, inside) in [(cfg.sun_exclusion_rad - margin, true), (cfg.sun_exclusion_rad + margin, false)] {
+    for (ang, inside) in [
+        (cfg.sun_exclusion_rad - margin, true),
+        (cfg.sun_exclusion_rad + margin, false),
+    ] {
         let mut s = base;
         s.sun_gcrf_m = base.r_sc_gcrf_m + SUN_DIST * tilt(&z, &Vector3::y(), ang);
         if inside {
@@ -137,12 +145,21 @@ fn star_tracker_exclusion_cones_and_rate_limit() {
         assert_eq!(st.blocking(&outside), 0, "{name}: just outside the cone");
         // Outside the cone the tracker keeps tracking: every frame valid.
         let (v, inv, t1) = run(&mut st, &outside, t, 3.0);
-        assert!(v >= 14 && inv == 0, "{name} outside: valid {v} invalid {inv}");
+        assert!(
+            v >= 14 && inv == 0,
+            "{name} outside: valid {v} invalid {inv}"
+        );
         // Inside: every frame invalid, with the reason in the frame.
         let (v, inv, t2) = run(&mut st, &inside, t1, 3.0);
-        assert!(v == 0 && inv >= 14, "{name} inside: valid {v} invalid {inv}");
+        assert!(
+            v == 0 && inv >= 14,
+            "{name} inside: valid {v} invalid {inv}"
+        );
         let o = st.sample(&inside, t2);
-        assert!(!o.valid && o.value.blocked & bit != 0 && o.value.star_count == 0, "{name}");
+        assert!(
+            !o.valid && o.value.blocked & bit != 0 && o.value.star_count == 0,
+            "{name}"
+        );
         // Back outside: lost in space again; the first valid frame comes one acquisition time
         // (within a frame period) after the first good frame.
         let step = ns_from_s(0.05);
@@ -158,7 +175,10 @@ fn star_tracker_exclusion_cones_and_rate_limit() {
         };
         let acq = first_valid - t2;
         let acq_ns = ns_from_s(cfg.acquisition_time_s);
-        assert!(acq >= acq_ns && acq <= acq_ns + 2 * period, "{name}: re-acquired after {acq} ns");
+        assert!(
+            acq >= acq_ns && acq <= acq_ns + 2 * period,
+            "{name}: re-acquired after {acq} ns"
+        );
         t = t3 + step;
     }
 }
@@ -226,7 +246,11 @@ fn mtq_rl_rise_decay_and_residual() {
         o = set.step(&[0.2, 0.0, 0.0], &b, dt);
     }
     let want = 0.2 * (1.0 - (-1.0f64).exp());
-    assert!((o.rods[0].end_am2 - want).abs() < 1e-12, "{} vs {want}", o.rods[0].end_am2);
+    assert!(
+        (o.rods[0].end_am2 - want).abs() < 1e-12,
+        "{} vs {want}",
+        o.rods[0].end_am2
+    );
     for _ in 0..5000 {
         set.step(&[0.2, 0.0, 0.0], &b, dt);
     }
@@ -236,7 +260,11 @@ fn mtq_rl_rise_decay_and_residual() {
     }
     let r = cfg.residual_dipole_am2;
     let want = r + (0.2 - r) * (-1.0f64).exp();
-    assert!((o.rods[0].end_am2 - want).abs() < 1e-12, "{} vs {want}", o.rods[0].end_am2);
+    assert!(
+        (o.rods[0].end_am2 - want).abs() < 1e-12,
+        "{} vs {want}",
+        o.rods[0].end_am2
+    );
     for _ in 0..6000 {
         o = set.step(&[0.0, 0.0, 0.0], &b, dt);
     }
@@ -266,9 +294,16 @@ fn wheel_never_exceeds_torque_or_momentum_limit() {
         assert!(w.command(cmd));
         for _ in 0..(secs / dt_s) as usize {
             let o = w.step(h, dt);
-            assert!(o.tau_motor_nm.abs() <= cfg.max_torque_nm, "{cmd:?}: motor {}", o.tau_motor_nm);
+            assert!(
+                o.tau_motor_nm.abs() <= cfg.max_torque_nm,
+                "{cmd:?}: motor {}",
+                o.tau_motor_nm
+            );
             h += o.tau_nm * dt_s;
-            assert!(h.abs() <= cfg.max_momentum_nms * (1.0 + 1e-12), "{cmd:?}: h {h}");
+            assert!(
+                h.abs() <= cfg.max_momentum_nms * (1.0 + 1e-12),
+                "{cmd:?}: h {h}"
+            );
             reached = reached.max(h.abs());
         }
     }
@@ -307,4 +342,145 @@ fn wheel_speed_loop_tracks_and_friction_spins_down() {
         assert!(h >= 0.0);
     }
     assert!(h < 0.9 * h0, "friction spin-down: {h} of {h0}");
+}
+
+/// MTQ → magnetometer interference: with the coils on, the reading carries the coupling
+/// matrix times the dipole; switched off, the error decays with the coil time constant, so a
+/// sample taken before the iADCS "MTQ relax time" is corrupted and one after it is not.
+#[test]
+fn mtq_interference_makes_the_relax_time_matter() {
+    use adcs_hil::devices::config::MagnetometerConfig;
+    use adcs_hil::devices::magnetometer::{MagTruth, Magnetometer};
+    let mcfg = MagnetometerConfig {
+        sample_period_s: 0.001,
+        ..MagnetometerConfig::default()
+    };
+    let mut mag = Magnetometer::new(&mcfg, &UnitQuaternion::identity(), 5, 0.0);
+    let cfgs = [
+        MagnetorquerConfig::mtq200_20([1.0, 0.0, 0.0]),
+        MagnetorquerConfig::mtq200_20([0.0, 1.0, 0.0]),
+        MagnetorquerConfig::mtq200_10s([0.0, 0.0, 1.0]),
+    ];
+    let mut set = MagnetorquerSet::new([&cfgs[0], &cfgs[1], &cfgs[2]], &UnitQuaternion::identity());
+    let b = Vector3::new(20e-6, -10e-6, 30e-6);
+    let dt = ns_from_s(0.001);
+    let mut t = 0;
+    let mut read = |set: &mut MagnetorquerSet, cmd: [f64; 3], t: &mut i64| {
+        let o = mag.sample(
+            &MagTruth {
+                b_a_t: b,
+                m_mtq_s_am2: set.dipole_s_am2(),
+            },
+            *t,
+        );
+        set.step(&cmd, &b, dt);
+        *t += dt;
+        o.value.b_m_t
+    };
+    let on = [0.2, -0.2, 0.1];
+    let mut r = Vector3::zeros();
+    for _ in 0..500 {
+        r = read(&mut set, on, &mut t);
+    }
+    // Coils on: reading = B + C m (2e-4 T per A·m² on the diagonal) within noise.
+    let c = mcfg.mtq_coupling_t_per_am2[0][0];
+    let expect_on = b + Vector3::new(0.2, -0.2, 0.1) * c;
+    assert!((r - expect_on).norm() < 1e-6, "{r:?} vs {expect_on:?}");
+    // Switch off and sample 1 ms later: still tens of µT off.
+    let early = read(&mut set, [0.0; 3], &mut t);
+    assert!(
+        (early - b).norm() > 20e-6,
+        "early error {:e}",
+        (early - b).norm()
+    );
+    // After 5 time constants (100 ms) only the core remanence (≈ 0.2 µT) and noise remain.
+    for _ in 0..100 {
+        read(&mut set, [0.0; 3], &mut t);
+    }
+    let late = read(&mut set, [0.0; 3], &mut t);
+    let residual = Vector3::new(1e-3, -1e-3, 0.5e-3) * c;
+    assert!(
+        (late - b - residual).norm() < 1e-6,
+        "late error {:e}",
+        (late - b).norm()
+    );
+}
+
+/// Noise-free gyro: mounting, scale factor, misalignment, saturation and the integrating
+/// output (mean rate over each interval, quantization residue carried, not lost).
+#[test]
+fn gyro_mounting_scale_misalignment_range_and_integration() {
+    use adcs_hil::devices::config::GyroConfig;
+    use adcs_hil::devices::gyro::{Gyro, GyroTruth};
+    let half = std::f64::consts::FRAC_1_SQRT_2;
+    let cfg = GyroConfig {
+        // q_sensor_s = +90° about z: a rate about S +x reads on sensor +y.
+        mount_q_sensor_s: [half, 0.0, 0.0, half],
+        initial_bias_radps: [0.0; 3],
+        bias_instability_radps: [0.0; 3],
+        arw_rad_per_sqrt_s: [0.0; 3],
+        scale_factor_error_ppm: [0.0, 2000.0, 0.0],
+        misalignment_rad: [[0.0, 0.0, 0.0], [0.0, 0.0, 0.0], [0.0, 0.01, 0.0]],
+        ..GyroConfig::default()
+    };
+    let q_sensor_s = adcs_hil::devices::unit_quaternion_wxyz(&cfg.mount_q_sensor_s);
+    assert!((q_sensor_s * Vector3::x() - Vector3::y()).norm() < 1e-15);
+    let mut g = Gyro::new(DeviceId::Gyro1, &cfg, &UnitQuaternion::identity(), 0, 0.0);
+    let dt = ns_from_s(0.01);
+    let w = 0.05;
+    let truth = GyroTruth {
+        omega_a_radps: Vector3::new(w, 0.0, 0.0),
+    };
+    let (mut sum, mut n) = (Vector3::zeros(), 0.0);
+    for k in 0..10_000 {
+        let o = g.sample(&truth, k * dt);
+        if o.fresh {
+            sum += o.value.omega_g_radps;
+            n += 1.0;
+        }
+    }
+    let mean = sum / n;
+    // Sensor y = (1 + 2000 ppm) w; sensor z picks up 0.01 of sensor y.
+    assert!((mean[1] - w * 1.002).abs() < 2e-6, "{mean:?}");
+    assert!((mean[2] - 0.01 * w).abs() < 2e-6, "{mean:?}");
+    assert!(mean[0].abs() < 2e-6);
+    // Saturation at the range.
+    let fast = GyroTruth {
+        omega_a_radps: Vector3::new(10.0, 0.0, 0.0),
+    };
+    let mut last = None;
+    for k in 10_000..10_200 {
+        let o = g.sample(&fast, k * dt);
+        if o.fresh {
+            last = Some(o);
+        }
+    }
+    let o = last.unwrap();
+    assert!(
+        (o.value.omega_g_radps[1] - cfg.range_radps).abs() < 2e-3,
+        "{:?}",
+        o.value
+    );
+}
+
+#[test]
+fn magnetometer_saturates_and_quantizes() {
+    use adcs_hil::devices::config::MagnetometerConfig;
+    use adcs_hil::devices::magnetometer::{MagTruth, Magnetometer};
+    let cfg = MagnetometerConfig {
+        noise_sigma_t: [0.0; 3],
+        ..MagnetometerConfig::default()
+    };
+    let mut m = Magnetometer::new(&cfg, &UnitQuaternion::identity(), 0, 0.0);
+    let o = m.sample(
+        &MagTruth {
+            b_a_t: Vector3::new(1e-3, -2e-3, 12.345_678e-6),
+            m_mtq_s_am2: Vector3::zeros(),
+        },
+        0,
+    );
+    assert_eq!(o.value.b_m_t[0], cfg.range_t);
+    assert_eq!(o.value.b_m_t[1], -cfg.range_t);
+    let q = cfg.quantization_t;
+    assert_eq!(o.value.b_m_t[2], (12.345_678e-6 / q).round() * q);
 }

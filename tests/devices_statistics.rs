@@ -3,6 +3,8 @@
 //! the star-tracker and magnetometer error standard deviations are within 5 % of the
 //! configuration. Fixed seeds; tolerances are several times the expected sampling spread,
 //! stated at each test.
+// Axis loops index several per-axis arrays at once.
+#![allow(clippy::needless_range_loop)]
 
 mod common;
 
@@ -93,13 +95,25 @@ fn gyro_allan_deviation_recovers_arw_and_bias_instability() {
             c[0],
             cfg.angle_quantization_rad.powi(2) / 4.0,
         );
-        assert!((n_fit / n_cfg - 1.0).abs() < 0.10, "axis {axis}: ARW fit {n_fit} vs {n_cfg}");
-        assert!((adev_1s / n_cfg - 1.0).abs() < 0.10, "axis {axis}: ADEV(1 s) {adev_1s} vs {n_cfg}");
-        assert!((b_fit / b_cfg - 1.0).abs() < 0.10, "axis {axis}: BI fit {b_fit} vs {b_cfg}");
+        assert!(
+            (n_fit / n_cfg - 1.0).abs() < 0.10,
+            "axis {axis}: ARW fit {n_fit} vs {n_cfg}"
+        );
+        assert!(
+            (adev_1s / n_cfg - 1.0).abs() < 0.10,
+            "axis {axis}: ADEV(1 s) {adev_1s} vs {n_cfg}"
+        );
+        assert!(
+            (b_fit / b_cfg - 1.0).abs() < 0.10,
+            "axis {axis}: BI fit {b_fit} vs {b_cfg}"
+        );
         // The plateau is only exposed where white noise is small there (X, Y: N²/τ is 2 % of
         // B² at τ = 1.89 T; on the noisy Z axis it is 15 %, and the curve has no plateau).
         if n_cfg * n_cfg / (1.89 * t_c) < 0.05 * b_cfg * b_cfg {
-            assert!((b_peak / b_cfg - 1.0).abs() < 0.10, "axis {axis}: BI peak {b_peak} vs {b_cfg}");
+            assert!(
+                (b_peak / b_cfg - 1.0).abs() < 0.10,
+                "axis {axis}: BI peak {b_peak} vs {b_cfg}"
+            );
         }
     }
 }
@@ -164,7 +178,11 @@ fn star_tracker_error_sigmas_match_configuration() {
             want[i] / adcs_hil::devices::config::ARCSEC_RAD,
             100.0 * (s / want[i] - 1.0)
         );
-        assert!((s / want[i] - 1.0).abs() < 0.05, "axis {i}: {s} vs {}", want[i]);
+        assert!(
+            (s / want[i] - 1.0).abs() < 0.05,
+            "axis {i}: {s} vs {}",
+            want[i]
+        );
     }
 }
 
@@ -193,10 +211,16 @@ fn magnetometer_noise_sigma_matches_configuration() {
     for i in 0..3 {
         let s = std_dev(&errs[i]);
         let want = cfg.noise_sigma_t[i];
-        println!("mag axis {i}: sigma {s:.4e} T vs {want:.4e} T ({:+.2} %)", 100.0 * (s / want - 1.0));
+        println!(
+            "mag axis {i}: sigma {s:.4e} T vs {want:.4e} T ({:+.2} %)",
+            100.0 * (s / want - 1.0)
+        );
         assert!((s / want - 1.0).abs() < 0.05, "axis {i}: {s} vs {want}");
         let mean = errs[i].iter().sum::<f64>() / errs[i].len() as f64;
         // No bias by default: |mean| < 5 σ/√n.
-        assert!(mean.abs() < 5.0 * want / (errs[i].len() as f64).sqrt(), "bias {mean}");
+        assert!(
+            mean.abs() < 5.0 * want / (errs[i].len() as f64).sqrt(),
+            "bias {mean}"
+        );
     }
 }

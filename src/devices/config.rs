@@ -369,7 +369,10 @@ impl Check<'_> {
     fn non_negative3(&mut self, key: &str, v: &[f64; 3]) {
         for (i, x) in v.iter().enumerate() {
             if !(x.is_finite() && *x >= 0.0) {
-                self.bad(&format!("{key}[{i}]"), format!("must be finite and >= 0, got {x}"));
+                self.bad(
+                    &format!("{key}[{i}]"),
+                    format!("must be finite and >= 0, got {x}"),
+                );
             }
         }
     }
@@ -397,7 +400,10 @@ impl Check<'_> {
     fn unit_vector(&mut self, key: &str, v: &[f64; 3]) {
         let n = v.iter().map(|x| x * x).sum::<f64>().sqrt();
         if !(n.is_finite() && (n - 1.0).abs() < 1e-6) {
-            self.bad(key, format!("must be a unit vector (norm 1 ± 1e-6), norm is {n}"));
+            self.bad(
+                key,
+                format!("must be a unit vector (norm 1 ± 1e-6), norm is {n}"),
+            );
         }
     }
     fn misalignment(&mut self, key: &str, m: &[[f64; 3]; 3]) {
@@ -415,7 +421,10 @@ impl Check<'_> {
     fn ppm(&mut self, key: &str, v: &[f64; 3]) {
         for (i, x) in v.iter().enumerate() {
             if !(x.is_finite() && x.abs() < 1e5) {
-                self.bad(&format!("{key}[{i}]"), format!("must be finite and |x| < 1e5 ppm, got {x}"));
+                self.bad(
+                    &format!("{key}[{i}]"),
+                    format!("must be finite and |x| < 1e5 ppm, got {x}"),
+                );
             }
         }
     }
@@ -558,7 +567,10 @@ impl MagnetorquerConfig {
         c.non_negative("time_constant_s", self.time_constant_s);
         c.non_negative("residual_dipole_am2", self.residual_dipole_am2);
         if self.residual_dipole_am2 > self.max_dipole_am2 {
-            c.bad("residual_dipole_am2", "must not exceed max_dipole_am2".into());
+            c.bad(
+                "residual_dipole_am2",
+                "must not exceed max_dipole_am2".into(),
+            );
         }
     }
 }

@@ -665,7 +665,10 @@ mod tests {
         assert_eq!(s.pop_due(500_000_000), None);
         assert!(matches!(
             s.pop_due(1_000_000_000),
-            Some(ScheduleAction::Inject(_, FaultKind::NoiseScale { factor: 2.0 }))
+            Some(ScheduleAction::Inject(
+                _,
+                FaultKind::NoiseScale { factor: 2.0 }
+            ))
         ));
         assert_eq!(s.pop_due(1_999_999_999), None);
         assert!(matches!(
@@ -674,7 +677,10 @@ mod tests {
         ));
         assert!(matches!(
             s.pop_due(2_000_000_000),
-            Some(ScheduleAction::Inject(_, FaultKind::NoiseScale { factor: 3.0 }))
+            Some(ScheduleAction::Inject(
+                _,
+                FaultKind::NoiseScale { factor: 3.0 }
+            ))
         ));
         assert_eq!(s.remaining(), 0);
     }

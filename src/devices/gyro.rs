@@ -221,7 +221,11 @@ impl Gyro {
             rate[i] += k * self.arw[i] / sqrt_dt * self.rng.normal();
             rate[i] = rate[i].clamp(-self.range, self.range);
             if saturate {
-                rate[i] = if rate[i] < 0.0 { -self.range } else { self.range };
+                rate[i] = if rate[i] < 0.0 {
+                    -self.range
+                } else {
+                    self.range
+                };
             }
         }
         // Integrate into the angle register, read out with white angle noise, quantize, and
@@ -248,7 +252,9 @@ impl Gyro {
 
     /// Injects a fault (see [`FaultKind`]).
     pub fn inject(&mut self, kind: FaultKind) -> Result<(), FaultError> {
-        let rising = self.faults.inject(self.id, kind, self.max_extra_latency_s)?;
+        let rising = self
+            .faults
+            .inject(self.id, kind, self.max_extra_latency_s)?;
         if rising && kind.tag() == FaultTag::PowerCycle {
             self.powered = false;
             self.fe.power_off();
@@ -263,7 +269,8 @@ impl Gyro {
             self.powered = true;
             self.booting = true;
             if self.bias_sigma.iter().any(|s| *s > 0.0) {
-                self.bias_turn_on = self.bias_fixed + self.bias_sigma.map(|s| s * self.rng.normal());
+                self.bias_turn_on =
+                    self.bias_fixed + self.bias_sigma.map(|s| s * self.rng.normal());
             }
         }
     }
@@ -286,7 +293,11 @@ mod tests {
             x += 1e-4;
         }
         assert!((best.0 - GM_ADEV_PEAK_X).abs() < 2e-3, "peak at {}", best.0);
-        assert!((best.1 - GM_ADEV_PEAK_FACTOR).abs() < 1e-6, "peak {}", best.1);
+        assert!(
+            (best.1 - GM_ADEV_PEAK_FACTOR).abs() < 1e-6,
+            "peak {}",
+            best.1
+        );
         // Series branch continuity.
         let a = gm_allan_variance_shape(0.999_999e-2);
         let b = gm_allan_variance_shape(1.000_001e-2);

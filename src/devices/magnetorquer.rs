@@ -190,7 +190,12 @@ impl MagnetorquerSet {
 
     /// Advances all rods by `dt_ns` under commands `cmd_am2` (X, Y, Z rods, SI) in the field
     /// `b_a_t` (A, T), and returns the dipoles and the torque over the step.
-    pub fn step(&mut self, cmd_am2: &[f64; 3], b_a_t: &Vector3<f64>, dt_ns: SimTimeNs) -> MtqSetOutput {
+    pub fn step(
+        &mut self,
+        cmd_am2: &[f64; 3],
+        b_a_t: &Vector3<f64>,
+        dt_ns: SimTimeNs,
+    ) -> MtqSetOutput {
         let mut steps = [MtqStep {
             target_am2: 0.0,
             mean_am2: 0.0,

@@ -134,7 +134,10 @@ pub fn r_sensor_a(q_sensor_s: &[f64; 4], q_a_s: &UnitQuaternion<f64>) -> Matrix3
 }
 
 /// The error matrix `I + diag(scale factor) + misalignment` of a three-axis sensor.
-pub fn error_matrix(scale_factor_error_ppm: &[f64; 3], misalignment_rad: &[[f64; 3]; 3]) -> Matrix3<f64> {
+pub fn error_matrix(
+    scale_factor_error_ppm: &[f64; 3],
+    misalignment_rad: &[[f64; 3]; 3],
+) -> Matrix3<f64> {
     let mut m = Matrix3::identity();
     for i in 0..3 {
         m[(i, i)] += scale_factor_error_ppm[i] * 1e-6;

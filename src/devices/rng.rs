@@ -193,7 +193,10 @@ mod tests {
             let mean = s1 / n as f64;
             let var = s2 / n as f64 - mean * mean;
             assert!((mean - lambda).abs() < 5.0 * (lambda / n as f64).sqrt() + 0.01);
-            assert!((var / lambda - 1.0).abs() < 0.03, "lambda {lambda} var {var}");
+            assert!(
+                (var / lambda - 1.0).abs() < 0.03,
+                "lambda {lambda} var {var}"
+            );
         }
     }
 }
