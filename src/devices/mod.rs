@@ -15,6 +15,19 @@
 //! - Every random draw comes from a per-device [`rng::DeviceRng`] derived from the scenario seed
 //!   and the device name: same seed ⇒ bit-identical outputs.
 //! - Real time: nothing here allocates, locks or does I/O after construction.
+//!
+//! # API at a glance
+//! - [`Devices::new`]`(&cfg, &q_a_s, seed)` builds the whole unit; per step:
+//!   [`Devices::apply_schedule`]`(t)`, then `gyro1/gyro2.sample(&GyroTruth, t)`,
+//!   `magnetometer.sample(&MagTruth { b_a_t, m_mtq_s_am2: mtq.dipole_s_am2() }, t)`,
+//!   `star_tracker.sample(&StTruth, t)`; then `mtq.step(&cmd_am2, &b_a_t, dt)` (torque in A,
+//!   eq. A13) and `wheels[i].command(..)` / `wheels[i].step(h_i, dt)`.
+//! - Wheel torque for the plant: [`reaction_wheel::WheelOutput::tau_nm`] is the *net* torque on
+//!   the rotor (motor + friction, both internal to the spacecraft), which is what
+//!   `dh_i/dt = tau_i` of the plant contract needs; the motor part alone is `tau_motor_nm`.
+//! - Faults: [`Devices::inject`]`(device, FaultKind)`, [`Devices::clear`]`(device, FaultTag)`,
+//!   [`Devices::clear_all`], [`Devices::active_faults`] (the live control channel's entry points);
+//!   bit flips on the wire: [`faults::BitFlipper::apply`] with the output's `bit_error_rate`.
 
 pub mod config;
 pub mod faults;
@@ -230,7 +243,11 @@ impl Devices {
             DeviceId::RwX => self.wheels[0].inject(kind),
             DeviceId::RwY => self.wheels[1].inject(kind),
             DeviceId::RwZ => self.wheels[2].inject(kind),
-            DeviceId::Unit => unreachable!("Unit is expanded by inject"),
+            // `inject` expands Unit into the single devices before calling this.
+            DeviceId::Unit => Err(FaultError::NotSupported {
+                device: device.name(),
+                fault: kind.tag().name(),
+            }),
         }
     }
 
