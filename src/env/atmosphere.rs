@@ -1,1 +1,290 @@
-//! (to be written: see the issue that owns `src/env/atmosphere.rs`)
+//! Neutral atmosphere: NRLMSISE-00 (the default, [`nrlmsise00`]) or the piecewise exponential
+//! model of Vallado Table 8-4 (the cheap option, [`exponential`]), plus the log-linear
+//! [`DensityCache`] the attitude step uses between orbit-rate evaluations.
+//!
+//! Everything here is a pure function of explicit inputs, allocation-free per call, so the plant
+//! can call it from the step thread (at the orbit rate).
+//!
+//! **Domain.** Both models accept geodetic altitudes 0 ≤ h ≤ 1000 km. Outside it (and for any
+//! non-finite or out-of-range input) the result is an [`MsisError`], never a clamp, a panic or a
+//! NaN. Above 1000 km the caller decides (drag is then negligible for a CubeSat: ρ < 3e-15
+//! kg m⁻³).
+//!
+//! **Local solar time** is an explicit model input (NRLMSISE-00 uses UT, longitude and local time
+//! independently). [`mean_local_solar_time_h`] is the model documentation's
+//! `STL = SEC/3600 + GLONG/15`; [`apparent_local_solar_time_h`] is the apparent solar time from the
+//! Sun's longitude, Orekit's default. [`Atmosphere::density_kgm3`] uses the one the configuration
+//! names.
+
+use std::path::Path;
+
+use hifitime::Epoch;
+use serde::{Deserialize, Serialize};
+use thiserror::Error;
+
+use super::space_weather::{
+    utc_day_doy_seconds, SpaceWeather, SpaceWeatherConfig, SpaceWeatherError, SpaceWeatherIndices,
+};
+
+mod cache;
+mod coefficients;
+pub mod exponential;
+pub mod nrlmsise00;
+
+pub use cache::{DensityCache, DensityCacheError};
+pub use exponential::exponential_density_kgm3;
+pub use nrlmsise00::{
+    gtd7, gtd7d, MsisInput, MsisOutput, Switches, MSIS_MAX_ALT_KM, MSIS_MIN_ALT_KM,
+};
+
+/// Errors of the atmosphere models.
+#[derive(Debug, Clone, Copy, PartialEq, Error)]
+pub enum MsisError {
+    /// Altitude outside 0..=1000 km (or not finite).
+    #[error("altitude {alt_km} km is outside the atmosphere model's domain 0..=1000 km")]
+    AltitudeOutOfRange {
+        /// the rejected altitude, km
+        alt_km: f64,
+    },
+    /// Another input outside its domain (or not finite).
+    #[error("NRLMSISE-00 input {name} = {value} is outside {min}..={max}")]
+    InputOutOfRange {
+        /// input name (field of [`MsisInput`])
+        name: &'static str,
+        /// rejected value
+        value: f64,
+        /// lowest accepted
+        min: f64,
+        /// highest accepted
+        max: f64,
+    },
+    /// A switch index outside 1..=23, or a value other than 0/1/2 (switch 9 also −1).
+    #[error("NRLMSISE-00 switch {index} = {value} is invalid (1..=23; 0, 1 or 2; switch 9 also -1)")]
+    InvalidSwitch {
+        /// switch number
+        index: usize,
+        /// rejected value
+        value: i8,
+    },
+    /// The model produced a non-finite number: the inputs are valid individually but outside
+    /// the range the model was fitted to, where its temperature profile degenerates (e.g. an
+    /// F10.7 hundreds of sfu away from its 81-day mean makes TINF fall below the lower-boundary
+    /// temperature; a daily Ap above ~300 at polar latitudes near 115 km). Never seen for
+    /// F10.7A ≤ 300, F10.7 ≤ 400 and ap ≤ 300 (tests/atmosphere_msis.rs sweeps that domain).
+    #[error(
+        "NRLMSISE-00 produced a non-finite output: inputs outside the model's fitted range \
+         (F10.7 far from F10.7A, or extreme ap)"
+    )]
+    NonFiniteOutput,
+}
+
+/// Errors of [`Atmosphere`].
+#[derive(Debug, Clone, PartialEq, Error)]
+pub enum AtmosphereError {
+    /// The model rejected its input.
+    #[error(transparent)]
+    Model(#[from] MsisError),
+    /// Space weather unavailable at the epoch (or unreadable).
+    #[error(transparent)]
+    SpaceWeather(#[from] SpaceWeatherError),
+}
+
+/// Mean local solar time, hours: `UT/3600 + lon/15` (NRLMSISE-00 GTD7 notes). Not wrapped, like
+/// the model's own formula (range −12…36 h for |lon| ≤ 180°; the model is 24-h periodic).
+pub fn mean_local_solar_time_h(ut_s: f64, lon_deg: f64) -> f64 {
+    ut_s / 3600.0 + lon_deg / 15.0
+}
+
+/// Apparent local solar time, hours in [0, 24): `12 h + (λ_sat − λ_sun)/15°`, with both
+/// longitudes (rad) in the same Earth-fixed frame (ITRF): the hour angle of the true Sun, as
+/// Orekit's NRLMSISE-00 APPARENT mode computes it.
+pub fn apparent_local_solar_time_h(lon_sat_rad: f64, lon_sun_rad: f64) -> f64 {
+    let h = 12.0 + (lon_sat_rad - lon_sun_rad).to_degrees() / 15.0;
+    let w = h.rem_euclid(24.0);
+    if w >= 24.0 {
+        0.0
+    } else {
+        w
+    }
+}
+
+/// Which density model.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize, Deserialize, Default)]
+#[serde(rename_all = "snake_case")]
+pub enum AtmosphereModelKind {
+    /// NRLMSISE-00, total mass density including anomalous oxygen (GTD7D).
+    #[default]
+    Nrlmsise00,
+    /// Vallado Table 8-4 exponential model (no space-weather dependence).
+    Exponential,
+}
+
+/// How the local solar time fed to NRLMSISE-00 is computed.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize, Deserialize, Default)]
+#[serde(rename_all = "snake_case")]
+pub enum LocalSolarTimeMode {
+    /// `UT/3600 + lon/15` (the model documentation's formula).
+    Mean,
+    /// From the Sun's Earth-fixed longitude (Orekit's default; needs the Sun position).
+    #[default]
+    Apparent,
+}
+
+/// How NRLMSISE-00 uses geomagnetic activity (switch 9).
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize, Deserialize, Default)]
+#[serde(rename_all = "snake_case")]
+pub enum ApMode {
+    /// Daily Ap only (switch 9 = 1), the standard mode.
+    #[default]
+    Daily,
+    /// The 7-element 3-h ap history (switch 9 = −1), the storm-time mode.
+    Storm,
+}
+
+/// `[atmosphere]` configuration.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields, default)]
+pub struct AtmosphereConfig {
+    /// `"nrlmsise00"` or `"exponential"`.
+    pub model: AtmosphereModelKind,
+    /// `"apparent"` or `"mean"` local solar time for NRLMSISE-00.
+    pub local_solar_time: LocalSolarTimeMode,
+    /// `"daily"` (switch 9 = 1) or `"storm"` (switch 9 = −1, 7-element ap array).
+    pub ap_mode: ApMode,
+    /// Space weather for NRLMSISE-00.
+    pub space_weather: SpaceWeatherConfig,
+}
+
+impl Default for AtmosphereConfig {
+    /// NRLMSISE-00 with daily Ap and the apparent local time (as Orekit, our reference
+    /// propagator), PicSat-era space weather (see [`SpaceWeatherConfig::default`]).
+    fn default() -> Self {
+        Self {
+            model: AtmosphereModelKind::Nrlmsise00,
+            local_solar_time: LocalSolarTimeMode::Apparent,
+            ap_mode: ApMode::Daily,
+            space_weather: SpaceWeatherConfig::default(),
+        }
+    }
+}
+
+impl AtmosphereConfig {
+    /// Check the values; errors are (dotted key path, message), section mounted at `atmosphere`.
+    pub fn validate(&self) -> Result<(), Vec<(String, String)>> {
+        let mut errs = Vec::new();
+        self.space_weather
+            .validate_at("atmosphere.space_weather", &mut errs);
+        if errs.is_empty() {
+            Ok(())
+        } else {
+            Err(errs)
+        }
+    }
+}
+
+/// Where and when to evaluate the atmosphere (SI; geodetic on WGS84).
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct AtmospherePoint {
+    /// Epoch (UTC day, day of year and UT seconds for the model and space weather).
+    pub epoch: Epoch,
+    /// Geodetic latitude, rad.
+    pub lat_rad: f64,
+    /// Geodetic longitude, rad.
+    pub lon_rad: f64,
+    /// Height above the ellipsoid, m.
+    pub h_m: f64,
+    /// Sun's Earth-fixed longitude, rad (used only with the apparent local solar time).
+    pub lon_sun_rad: f64,
+}
+
+/// The configured atmosphere: model, switches and space weather.
+#[derive(Debug, Clone, PartialEq)]
+pub struct Atmosphere {
+    model: AtmosphereModelKind,
+    lst_mode: LocalSolarTimeMode,
+    switches: Switches,
+    space_weather: SpaceWeather,
+}
+
+impl Atmosphere {
+    /// From its parts.
+    pub fn new(
+        model: AtmosphereModelKind,
+        lst_mode: LocalSolarTimeMode,
+        switches: Switches,
+        space_weather: SpaceWeather,
+    ) -> Self {
+        Self {
+            model,
+            lst_mode,
+            switches,
+            space_weather,
+        }
+    }
+
+    /// From the configuration (reads the space-weather file if one is configured, relative to
+    /// `base_dir`). Not for the step thread.
+    pub fn from_config(cfg: &AtmosphereConfig, base_dir: &Path) -> Result<Self, AtmosphereError> {
+        let switches = match cfg.ap_mode {
+            ApMode::Daily => Switches::all_on(),
+            ApMode::Storm => Switches::storm(),
+        };
+        let sw = SpaceWeather::from_config(&cfg.space_weather, base_dir)?;
+        Ok(Self::new(cfg.model, cfg.local_solar_time, switches, sw))
+    }
+
+    /// The model's inputs at a point (space weather looked up at its epoch).
+    pub fn msis_input(&self, p: &AtmospherePoint) -> Result<MsisInput, AtmosphereError> {
+        let (_, doy, ut_s) = utc_day_doy_seconds(p.epoch);
+        let SpaceWeatherIndices {
+            f107_sfu,
+            f107a_sfu,
+            ap,
+        } = self.space_weather.indices_at(p.epoch)?;
+        let lon_deg = p.lon_rad.to_degrees();
+        let lst_h = match self.lst_mode {
+            LocalSolarTimeMode::Mean => mean_local_solar_time_h(ut_s, lon_deg),
+            LocalSolarTimeMode::Apparent => apparent_local_solar_time_h(p.lon_rad, p.lon_sun_rad),
+        };
+        Ok(MsisInput {
+            doy,
+            ut_s,
+            alt_km: p.h_m / 1000.0,
+            lat_deg: p.lat_rad.to_degrees(),
+            lon_deg,
+            lst_h,
+            f107a_sfu,
+            f107_sfu,
+            ap,
+        })
+    }
+
+    /// Total mass density for drag at a point, kg m⁻³ (NRLMSISE-00 GTD7D, or the exponential
+    /// model). Allocation-free; at the orbit rate, with [`DensityCache`] in between.
+    pub fn density_kgm3(&self, p: &AtmospherePoint) -> Result<f64, AtmosphereError> {
+        match self.model {
+            AtmosphereModelKind::Exponential => Ok(exponential_density_kgm3(p.h_m / 1000.0)?),
+            AtmosphereModelKind::Nrlmsise00 => {
+                let input = self.msis_input(p)?;
+                Ok(gtd7d(&input, &self.switches)?.rho_kgm3)
+            }
+        }
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn local_solar_time_helpers() {
+        assert!((mean_local_solar_time_h(29000.0, -70.0) - (29000.0 / 3600.0 - 70.0 / 15.0)).abs() < 1e-15);
+        // satellite 90° east of the Sun: 18 h
+        let lst = apparent_local_solar_time_h(100f64.to_radians(), 10f64.to_radians());
+        assert!((lst - 18.0).abs() < 1e-12);
+        // wraps into [0, 24)
+        let lst = apparent_local_solar_time_h(-170f64.to_radians(), 170f64.to_radians());
+        assert!((lst - (12.0 + 20.0 / 15.0)).abs() < 1e-12, "{lst}"); // −340° ≡ +20°
+        assert!((0.0..24.0).contains(&apparent_local_solar_time_h(3.0, -3.0)));
+    }
+}
