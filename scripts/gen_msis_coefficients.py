@@ -98,7 +98,7 @@ def main():
         f"// sha256 of that file: {hashlib.sha256(raw).hexdigest()}\n"
         "// Layout is that of COMMON/PARM7g, LOWER7 and the C release (Brodowski):\n"
         "// PT(150), PD(150,9), PS(150), PDL(25,2), PTL(100,4), PMA(100,10), PTM(10), PDM(10,8),\n"
-        "// PAVGM(10); SAM(100) is unused by the model and omitted.\n\n")
+        "// PAVGM(10); SAM(100) is unused by the model and omitted.\n")
     out.append(arr1("PT", pt, "Temperature (TINF) parameters."))
     out.append(arr2("PD", pd, "Density parameters: He, O, N2, TLB, O2, Ar, H, N, anomalous O.",
                     ["He", "O", "N2", "TLB", "O2", "Ar", "H", "N", "anomalous O"]))

@@ -135,10 +135,22 @@ fn classic_17_test_cases_match_the_c_release() {
             max_doc = max_doc.max(rel_err(d[i], doc, 1e-30));
         }
         let want_rho = r.f("got_rho_gcm3") * 1e3;
-        max.add("rho", rel_err(out.rho_kgm3, want_rho, 0.0), format!("case {case} rho"));
+        max.add(
+            "rho",
+            rel_err(out.rho_kgm3, want_rho, 0.0),
+            format!("case {case} rho"),
+        );
         max_doc = max_doc.max(rel_err(out.rho_kgm3, r.f("exp_rho_gcm3") * 1e3, 0.0));
-        max.add("t", rel_err(out.t_alt_k, r.f("got_Talt_K"), 0.0), String::new());
-        max.add("t", rel_err(out.t_exo_k, r.f("got_Tinf_K"), 0.0), String::new());
+        max.add(
+            "t",
+            rel_err(out.t_alt_k, r.f("got_Talt_K"), 0.0),
+            String::new(),
+        );
+        max.add(
+            "t",
+            rel_err(out.t_exo_k, r.f("got_Tinf_K"), 0.0),
+            String::new(),
+        );
         max_doc = max_doc.max(rel_err(out.t_alt_k, r.f("exp_Talt_K"), 0.0));
         max_doc = max_doc.max(rel_err(out.t_exo_k, r.f("exp_Tinf_K"), 0.0));
     }
@@ -218,8 +230,16 @@ fn two_hundred_points_match_the_c_release_gtd7d() {
             rel_err(out.rho_kgm3, r.f("c_gtd7d_rho_kgm3"), 0.0),
             format!("id {id} rho"),
         );
-        max.add("t", rel_err(out.t_alt_k, r.f("c_Talt_K"), 0.0), String::new());
-        max.add("t", rel_err(out.t_exo_k, r.f("c_Tinf_K"), 0.0), String::new());
+        max.add(
+            "t",
+            rel_err(out.t_alt_k, r.f("c_Talt_K"), 0.0),
+            String::new(),
+        );
+        max.add(
+            "t",
+            rel_err(out.t_exo_k, r.f("c_Tinf_K"), 0.0),
+            String::new(),
+        );
         let d = out.d_si();
         for (name, i) in species {
             let e = rel_err(d[i], r.f(&format!("c_{name}_m3")), 1e-24);
@@ -237,14 +257,22 @@ fn two_hundred_points_match_the_c_release_gtd7d() {
             "200 points, {mode} ap: max rel err vs C gtd7d rho {:.3e}, T {:.3e}, number densities {:.3e} ({})",
             m.rho, m.t, m.n, m.worst
         );
-        assert!(m.rho <= 1e-9 && m.t <= 1e-9, "{mode}: rho {} T {}", m.rho, m.t);
+        assert!(
+            m.rho <= 1e-9 && m.t <= 1e-9,
+            "{mode}: rho {} T {}",
+            m.rho,
+            m.t
+        );
         assert!(m.n <= 1e-9, "{mode}: n {} at {}", m.n, m.worst);
     }
     println!(
         "200 points: gtd7 (no anomalous O) rho vs C {max_gtd7:.3e}; vs pymsis (float32 Fortran) rho {py_rho:.3e}, T {py_t:.3e}"
     );
     assert!(max_gtd7 <= 1e-9);
-    assert!(py_rho <= 3e-5 && py_t <= 1e-5, "pymsis rho {py_rho} T {py_t}");
+    assert!(
+        py_rho <= 3e-5 && py_t <= 1e-5,
+        "pymsis rho {py_rho} T {py_t}"
+    );
 }
 
 #[test]
@@ -260,7 +288,14 @@ fn altitude_outside_0_to_1000_km_is_an_error() {
         f107_sfu: 150.0,
         ap: [4.0; 7],
     };
-    for alt in [-1e-9, -10.0, 1000.0 + 1e-9, 2000.0, f64::NAN, f64::NEG_INFINITY] {
+    for alt in [
+        -1e-9,
+        -10.0,
+        1000.0 + 1e-9,
+        2000.0,
+        f64::NAN,
+        f64::NEG_INFINITY,
+    ] {
         let input = MsisInput {
             alt_km: alt,
             ..base
@@ -275,7 +310,14 @@ fn altitude_outside_0_to_1000_km_is_an_error() {
     }
     // the edges themselves are in the domain and finite
     for alt in [0.0, 1000.0] {
-        let o = gtd7d(&MsisInput { alt_km: alt, ..base }, &Switches::all_on()).unwrap();
+        let o = gtd7d(
+            &MsisInput {
+                alt_km: alt,
+                ..base
+            },
+            &Switches::all_on(),
+        )
+        .unwrap();
         assert!(o.rho_kgm3.is_finite() && o.rho_kgm3 > 0.0);
     }
     // a sweep across the whole domain, both ap modes, never NaN
@@ -319,7 +361,10 @@ fn physical_domain_is_always_finite() {
         };
         for sw in [Switches::all_on(), Switches::storm()] {
             let o = gtd7d(&input, &sw).unwrap_or_else(|e| panic!("{input:?}: {e}"));
-            assert!(o.rho_kgm3 > 0.0 && o.t_alt_k > 0.0 && o.t_exo_k > 0.0, "{input:?}");
+            assert!(
+                o.rho_kgm3 > 0.0 && o.t_alt_k > 0.0 && o.t_exo_k > 0.0,
+                "{input:?}"
+            );
         }
     }
     let at = |alt_km: f64| {

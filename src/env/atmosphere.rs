@@ -59,7 +59,9 @@ pub enum MsisError {
         max: f64,
     },
     /// A switch index outside 1..=23, or a value other than 0/1/2 (switch 9 also −1).
-    #[error("NRLMSISE-00 switch {index} = {value} is invalid (1..=23; 0, 1 or 2; switch 9 also -1)")]
+    #[error(
+        "NRLMSISE-00 switch {index} = {value} is invalid (1..=23; 0, 1 or 2; switch 9 also -1)"
+    )]
     InvalidSwitch {
         /// switch number
         index: usize,
@@ -278,7 +280,10 @@ mod tests {
 
     #[test]
     fn local_solar_time_helpers() {
-        assert!((mean_local_solar_time_h(29000.0, -70.0) - (29000.0 / 3600.0 - 70.0 / 15.0)).abs() < 1e-15);
+        assert!(
+            (mean_local_solar_time_h(29000.0, -70.0) - (29000.0 / 3600.0 - 70.0 / 15.0)).abs()
+                < 1e-15
+        );
         // satellite 90° east of the Sun: 18 h
         let lst = apparent_local_solar_time_h(100f64.to_radians(), 10f64.to_radians());
         assert!((lst - 18.0).abs() < 1e-12);

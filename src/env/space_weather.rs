@@ -484,7 +484,10 @@ pub enum SpaceWeather {
 impl SpaceWeather {
     /// Build from the configuration, reading the file if one is configured (relative paths
     /// against `base_dir`). Not for the step thread: it may read a file.
-    pub fn from_config(cfg: &SpaceWeatherConfig, base_dir: &Path) -> Result<Self, SpaceWeatherError> {
+    pub fn from_config(
+        cfg: &SpaceWeatherConfig,
+        base_dir: &Path,
+    ) -> Result<Self, SpaceWeatherError> {
         if let Err(errs) = cfg.validate() {
             let msg = errs
                 .iter()

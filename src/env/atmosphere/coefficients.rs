@@ -8,7 +8,6 @@
 // PT(150), PD(150,9), PS(150), PDL(25,2), PTL(100,4), PMA(100,10), PTM(10), PDM(10,8),
 // PAVGM(10); SAM(100) is unused by the model and omitted.
 
-
 /// Temperature (TINF) parameters.
 #[rustfmt::skip]
 pub(super) static PT: [f64; 150] = [

@@ -313,13 +313,8 @@ fn finish(d: &[f64; 9], t: &[f64; 2], rho_gcm3: f64) -> Result<MsisOutput, MsisE
 
 /// Total mass density, g cm⁻³ (GTD7 / GTD7D `D(6)`).
 fn mass_density_gcm3(d: &[f64; 9], with_anomalous_o: bool) -> f64 {
-    let mut sum = 4.0 * d[0]
-        + 16.0 * d[1]
-        + 28.0 * d[2]
-        + 32.0 * d[3]
-        + 40.0 * d[4]
-        + d[6]
-        + 14.0 * d[7];
+    let mut sum =
+        4.0 * d[0] + 16.0 * d[1] + 28.0 * d[2] + 32.0 * d[3] + 40.0 * d[4] + d[6] + 14.0 * d[7];
     if with_anomalous_o {
         sum += 16.0 * d[8];
     }
@@ -454,7 +449,8 @@ fn splini(xa: &[f64], ya: &[f64], y2a: &[f64], x: f64) -> f64 {
         let b2 = b * b;
         yi += ((1.0 - a2) * ya[klo] / 2.0
             + b2 * ya[khi] / 2.0
-            + ((-(1.0 + a2 * a2) / 4.0 + a2 / 2.0) * y2a[klo] + (b2 * b2 / 4.0 - b2 / 2.0) * y2a[khi])
+            + ((-(1.0 + a2 * a2) / 4.0 + a2 / 2.0) * y2a[klo]
+                + (b2 * b2 / 4.0 - b2 / 2.0) * y2a[khi])
                 * h
                 * h
                 / 6.0)
@@ -725,11 +721,7 @@ impl Model {
             }
         }
         if alt > ZN3[0] {
-            return if xm == 0.0 {
-                (tz, tz)
-            } else {
-                (densm_tmp, tz)
-            };
+            return if xm == 0.0 { (tz, tz) } else { (densm_tmp, tz) };
         }
 
         // troposphere/stratosphere temperature
@@ -769,14 +761,10 @@ impl Model {
         }
     }
 
-    /// G(L) function of the upper thermosphere (the model's `globe7`). Also sets the Legendre
-    /// polynomials, local-time harmonics, `dfa`, `apdf` and `apt0` used later by `glob7s`.
-    fn globe7(&mut self, p: &[f64; 150]) -> f64 {
-        let mut t = [0.0_f64; 15];
-        let tloc = self.lst;
-        let sw = self.sw;
-        let swc = self.swc;
-
+    /// Legendre polynomials of the latitude and harmonics of the local time. The reference codes
+    /// recompute them in every globe7 call from the same inputs; once per model call gives the
+    /// same numbers.
+    fn setup_harmonics(&mut self) {
         // Legendre polynomials
         let c = (self.g_lat * DGTR).sin();
         let s = (self.g_lat * DGTR).cos();
@@ -806,17 +794,25 @@ impl Model {
         plg[3][4] = 105.0 * s2 * s * c;
         plg[3][5] = (9.0 * c * plg[3][4] - 7.0 * plg[3][3]) / 2.0;
         plg[3][6] = (11.0 * c * plg[3][5] - 8.0 * plg[3][4]) / 3.0;
-        let plg = self.plg;
 
-        if !(sw[7] == 0.0 && sw[8] == 0.0 && sw[14] == 0.0) {
-            self.stloc = (HR * tloc).sin();
-            self.ctloc = (HR * tloc).cos();
-            self.s2tloc = (2.0 * HR * tloc).sin();
-            self.c2tloc = (2.0 * HR * tloc).cos();
-            self.s3tloc = (3.0 * HR * tloc).sin();
-            self.c3tloc = (3.0 * HR * tloc).cos();
+        if !(self.sw[7] == 0.0 && self.sw[8] == 0.0 && self.sw[14] == 0.0) {
+            self.stloc = (HR * self.lst).sin();
+            self.ctloc = (HR * self.lst).cos();
+            self.s2tloc = (2.0 * HR * self.lst).sin();
+            self.c2tloc = (2.0 * HR * self.lst).cos();
+            self.s3tloc = (3.0 * HR * self.lst).sin();
+            self.c3tloc = (3.0 * HR * self.lst).cos();
         }
+    }
 
+    /// G(L) function of the upper thermosphere (the model's `globe7`). Also sets `dfa`, `apdf`
+    /// and `apt0` used later by `glob7s`.
+    fn globe7(&mut self, p: &[f64; 150]) -> f64 {
+        let mut t = [0.0_f64; 15];
+        let tloc = self.lst;
+        let sw = self.sw;
+        let swc = self.swc;
+        let plg = self.plg;
         let doy = self.doy;
         let cd32 = (DR * (doy - p[31])).cos();
         let cd18 = (2.0 * DR * (doy - p[17])).cos();
@@ -827,7 +823,10 @@ impl Model {
         let df = self.f107 - self.f107a;
         self.dfa = self.f107a - 150.0;
         let dfa = self.dfa;
-        t[0] = p[19] * df * (1.0 + p[59] * dfa) + p[20] * df * df + p[21] * dfa + p[29] * dfa.powf(2.0);
+        t[0] = p[19] * df * (1.0 + p[59] * dfa)
+            + p[20] * df * df
+            + p[21] * dfa
+            + p[29] * dfa.powf(2.0);
         let f1 = 1.0 + (p[47] * dfa + p[19] * df + p[20] * df * df) * swc[1];
         let f2 = 1.0 + (p[49] * dfa + p[19] * df + p[20] * df * df) * swc[1];
 
@@ -865,7 +864,8 @@ impl Model {
             t[13] = f2
                 * ((p[39] * plg[3][3] + (p[93] * plg[3][4] + p[46] * plg[3][6]) * cd14 * swc[5])
                     * self.s3tloc
-                    + (p[40] * plg[3][3] + (p[94] * plg[3][4] + p[48] * plg[3][6]) * cd14 * swc[5])
+                    + (p[40] * plg[3][3]
+                        + (p[94] * plg[3][4] + p[48] * plg[3][6]) * cd14 * swc[5])
                         * self.c3tloc);
         }
 
@@ -1006,7 +1006,7 @@ impl Model {
     }
 
     /// Version of globe7 for the lower atmosphere (the model's `glob7s`, 10/26/99). Uses the
-    /// Legendre polynomials, local-time harmonics, `dfa`, `apdf` and `apt0` of the last globe7.
+    /// `dfa`, `apdf` and `apt0` of the last globe7.
     fn glob7s(&self, p: &[f64; 100]) -> f64 {
         // p[99] is the parameter-set marker 2 (checked by the coefficient generator).
         let mut t = [0.0_f64; 14];
@@ -1146,7 +1146,11 @@ impl Model {
         let g28 = sw[21] * self.globe7(&PD[2]);
         // variation of turbopause height
         let zhf = PDL[1][24]
-            * (1.0 + sw[5] * PDL[0][24] * (DGTR * self.g_lat).sin() * (DR * (self.doy - PT[13])).cos());
+            * (1.0
+                + sw[5]
+                    * PDL[0][24]
+                    * (DGTR * self.g_lat).sin()
+                    * (DR * (self.doy - PT[13])).cos());
         let xmm = PDM[2][4];
         let z = alt;
         let zlb = PTM[5];
@@ -1155,13 +1159,17 @@ impl Model {
         // diffusive density at Zlb
         let db28 = PDM[2][0] * g28.exp() * PD[2][0];
         // diffusive density at alt
-        d[2] = self.densu(z, db28, tinf, tlb, 28.0, ALPHA[2], zlb, s, &zn1).0;
+        d[2] = self
+            .densu(z, db28, tinf, tlb, 28.0, ALPHA[2], zlb, s, &zn1)
+            .0;
         // turbopause
         let zh28 = PDM[2][2] * zhf;
         let zhm28 = PDM[2][3] * PDL[1][5];
         let xmd = 28.0 - xmm;
         // mixed density at Zlb
-        let b28 = self.densu(zh28, db28, tinf, tlb, xmd, ALPHA[2] - 1.0, zlb, s, &zn1).0;
+        let b28 = self
+            .densu(zh28, db28, tinf, tlb, xmd, ALPHA[2] - 1.0, zlb, s, &zn1)
+            .0;
         if z <= ALTL[2] {
             // mixed density at alt (also needed by gtd7 below 72.5 km, see the module docs)
             self.dm28 = self.densu(z, b28, tinf, tlb, xmm, ALPHA[2], zlb, s, &zn1).0;
@@ -1174,10 +1182,24 @@ impl Model {
         // ---- He density ----
         let g4 = sw[21] * self.globe7(&PD[0]);
         let db04 = PDM[0][0] * g4.exp() * PD[0][0];
-        d[0] = self.densu(z, db04, tinf, tlb, 4.0, ALPHA[0], zlb, s, &zn1).0;
+        d[0] = self
+            .densu(z, db04, tinf, tlb, 4.0, ALPHA[0], zlb, s, &zn1)
+            .0;
         if sw[15] != 0.0 && z < ALTL[0] {
             let zh04 = PDM[0][2];
-            let b04 = self.densu(zh04, db04, tinf, tlb, 4.0 - xmm, ALPHA[0] - 1.0, zlb, s, &zn1).0;
+            let b04 = self
+                .densu(
+                    zh04,
+                    db04,
+                    tinf,
+                    tlb,
+                    4.0 - xmm,
+                    ALPHA[0] - 1.0,
+                    zlb,
+                    s,
+                    &zn1,
+                )
+                .0;
             let dm04 = self.densu(z, b04, tinf, tlb, xmm, 0.0, zlb, s, &zn1).0;
             let zhm04 = zhm28;
             d[0] = dnet(d[0], dm04, zhm04, xmm, 4.0);
@@ -1191,11 +1213,24 @@ impl Model {
         // ---- O density ----
         let g16 = sw[21] * self.globe7(&PD[1]);
         let db16 = PDM[1][0] * g16.exp() * PD[1][0];
-        d[1] = self.densu(z, db16, tinf, tlb, 16.0, ALPHA[1], zlb, s, &zn1).0;
+        d[1] = self
+            .densu(z, db16, tinf, tlb, 16.0, ALPHA[1], zlb, s, &zn1)
+            .0;
         if sw[15] != 0.0 && z <= ALTL[1] {
             let zh16 = PDM[1][2];
-            let b16 =
-                self.densu(zh16, db16, tinf, tlb, 16.0 - xmm, ALPHA[1] - 1.0, zlb, s, &zn1).0;
+            let b16 = self
+                .densu(
+                    zh16,
+                    db16,
+                    tinf,
+                    tlb,
+                    16.0 - xmm,
+                    ALPHA[1] - 1.0,
+                    zlb,
+                    s,
+                    &zn1,
+                )
+                .0;
             let dm16 = self.densu(z, b16, tinf, tlb, xmm, 0.0, zlb, s, &zn1).0;
             let zhm16 = zhm28;
             d[1] = dnet(d[1], dm16, zhm16, xmm, 16.0);
@@ -1214,12 +1249,25 @@ impl Model {
         // ---- O2 density ----
         let g32 = sw[21] * self.globe7(&PD[4]);
         let db32 = PDM[3][0] * g32.exp() * PD[4][0];
-        d[3] = self.densu(z, db32, tinf, tlb, 32.0, ALPHA[3], zlb, s, &zn1).0;
+        d[3] = self
+            .densu(z, db32, tinf, tlb, 32.0, ALPHA[3], zlb, s, &zn1)
+            .0;
         if sw[15] != 0.0 {
             if z <= ALTL[3] {
                 let zh32 = PDM[3][2];
-                let b32 =
-                    self.densu(zh32, db32, tinf, tlb, 32.0 - xmm, ALPHA[3] - 1.0, zlb, s, &zn1).0;
+                let b32 = self
+                    .densu(
+                        zh32,
+                        db32,
+                        tinf,
+                        tlb,
+                        32.0 - xmm,
+                        ALPHA[3] - 1.0,
+                        zlb,
+                        s,
+                        &zn1,
+                    )
+                    .0;
                 let dm32 = self.densu(z, b32, tinf, tlb, xmm, 0.0, zlb, s, &zn1).0;
                 let zhm32 = zhm28;
                 d[3] = dnet(d[3], dm32, zhm32, xmm, 32.0);
@@ -1240,11 +1288,24 @@ impl Model {
         // ---- Ar density ----
         let g40 = sw[21] * self.globe7(&PD[5]);
         let db40 = PDM[4][0] * g40.exp() * PD[5][0];
-        d[4] = self.densu(z, db40, tinf, tlb, 40.0, ALPHA[4], zlb, s, &zn1).0;
+        d[4] = self
+            .densu(z, db40, tinf, tlb, 40.0, ALPHA[4], zlb, s, &zn1)
+            .0;
         if sw[15] != 0.0 && z <= ALTL[4] {
             let zh40 = PDM[4][2];
-            let b40 =
-                self.densu(zh40, db40, tinf, tlb, 40.0 - xmm, ALPHA[4] - 1.0, zlb, s, &zn1).0;
+            let b40 = self
+                .densu(
+                    zh40,
+                    db40,
+                    tinf,
+                    tlb,
+                    40.0 - xmm,
+                    ALPHA[4] - 1.0,
+                    zlb,
+                    s,
+                    &zn1,
+                )
+                .0;
             let dm40 = self.densu(z, b40, tinf, tlb, xmm, 0.0, zlb, s, &zn1).0;
             let zhm40 = zhm28;
             d[4] = dnet(d[4], dm40, zhm40, xmm, 40.0);
@@ -1257,10 +1318,24 @@ impl Model {
         // ---- H density ----
         let g1 = sw[21] * self.globe7(&PD[6]);
         let db01 = PDM[5][0] * g1.exp() * PD[6][0];
-        d[6] = self.densu(z, db01, tinf, tlb, 1.0, ALPHA[6], zlb, s, &zn1).0;
+        d[6] = self
+            .densu(z, db01, tinf, tlb, 1.0, ALPHA[6], zlb, s, &zn1)
+            .0;
         if sw[15] != 0.0 && z <= ALTL[6] {
             let zh01 = PDM[5][2];
-            let b01 = self.densu(zh01, db01, tinf, tlb, 1.0 - xmm, ALPHA[6] - 1.0, zlb, s, &zn1).0;
+            let b01 = self
+                .densu(
+                    zh01,
+                    db01,
+                    tinf,
+                    tlb,
+                    1.0 - xmm,
+                    ALPHA[6] - 1.0,
+                    zlb,
+                    s,
+                    &zn1,
+                )
+                .0;
             let dm01 = self.densu(z, b01, tinf, tlb, xmm, 0.0, zlb, s, &zn1).0;
             let zhm01 = zhm28;
             d[6] = dnet(d[6], dm01, zhm01, xmm, 1.0);
@@ -1278,11 +1353,24 @@ impl Model {
         // ---- N density ----
         let g14 = sw[21] * self.globe7(&PD[7]);
         let db14 = PDM[6][0] * g14.exp() * PD[7][0];
-        d[7] = self.densu(z, db14, tinf, tlb, 14.0, ALPHA[7], zlb, s, &zn1).0;
+        d[7] = self
+            .densu(z, db14, tinf, tlb, 14.0, ALPHA[7], zlb, s, &zn1)
+            .0;
         if sw[15] != 0.0 && z <= ALTL[7] {
             let zh14 = PDM[6][2];
-            let b14 =
-                self.densu(zh14, db14, tinf, tlb, 14.0 - xmm, ALPHA[7] - 1.0, zlb, s, &zn1).0;
+            let b14 = self
+                .densu(
+                    zh14,
+                    db14,
+                    tinf,
+                    tlb,
+                    14.0 - xmm,
+                    ALPHA[7] - 1.0,
+                    zlb,
+                    s,
+                    &zn1,
+                )
+                .0;
             let dm14 = self.densu(z, b14, tinf, tlb, xmm, 0.0, zlb, s, &zn1).0;
             let zhm14 = zhm28;
             d[7] = dnet(d[7], dm14, zhm14, xmm, 14.0);
@@ -1301,7 +1389,9 @@ impl Model {
         let g16h = sw[21] * self.globe7(&PD[8]);
         let db16h = PDM[7][0] * g16h.exp() * PD[8][0];
         let tho = PDM[7][9] * PDL[0][6];
-        let dd = self.densu(z, db16h, tho, tho, 16.0, ALPHA[8], zlb, s, &zn1).0;
+        let dd = self
+            .densu(z, db16h, tho, tho, 16.0, ALPHA[8], zlb, s, &zn1)
+            .0;
         let zsht = PDM[7][5];
         let zmho = PDM[7][4];
         let zsho = self.scalh(zmho, 16.0, tho);
@@ -1322,10 +1412,15 @@ impl Model {
         // latitude variation of gravity (none for sw[2] = 0)
         let xlat = if self.sw[2] == 0.0 { 45.0 } else { self.g_lat };
         self.glatf(xlat);
+        self.setup_harmonics();
         let xmm = PDM[2][4];
 
         // thermosphere/mesosphere (above ZN2(1))
-        let altt = if self.alt > ZN2_TOP { self.alt } else { ZN2_TOP };
+        let altt = if self.alt > ZN2_TOP {
+            self.alt
+        } else {
+            ZN2_TOP
+        };
         let (ds, ts) = self.gts7(altt);
         let dm28m = self.dm28;
         let mut d = [0.0_f64; 9];
