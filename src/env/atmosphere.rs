@@ -92,7 +92,10 @@ pub enum AtmosphereError {
 }
 
 /// Mean local solar time, hours: `UT/3600 + lon/15` (NRLMSISE-00 GTD7 notes). Not wrapped, like
-/// the model's own formula (range −12…36 h for |lon| ≤ 180°; the model is 24-h periodic).
+/// the model's own formula and the reference points in tests/data (range −12…36 h for
+/// |lon| ≤ 180°). The model is 24-h periodic only up to its rounded constant `HR = 0.2618`
+/// (π/12 + 6.1e-7): wrapping into [0, 24) h, as Orekit's MEAN mode does, moves the density by up
+/// to a few 1e-6 relative.
 pub fn mean_local_solar_time_h(ut_s: f64, lon_deg: f64) -> f64 {
     ut_s / 3600.0 + lon_deg / 15.0
 }

@@ -153,8 +153,9 @@ pub struct MsisInput {
     pub lat_deg: f64,
     /// Geodetic longitude, degrees east, −360..=360.
     pub lon_deg: f64,
-    /// Local solar time, hours (|lst_h| ≤ 48; not wrapped by the model: it is 24-h periodic up
-    /// to the rounding of its constant `HR = 0.2618`, a 1.5e-5 rad phase per day).
+    /// Local solar time, hours (|lst_h| ≤ 48). Not wrapped by the model, which is 24-h periodic
+    /// only up to its rounded constant `HR = 0.2618` (a 1.5e-5 rad phase per 24 h): adding 24 h
+    /// changes the density by up to a few 1e-6 relative.
     pub lst_h: f64,
     /// 81-day average of the observed F10.7 flux, centred on the day, sfu (10⁻²² W m⁻² Hz⁻¹).
     pub f107a_sfu: f64,
