@@ -238,7 +238,9 @@ impl Atmosphere {
         Ok(Self::new(cfg.model, cfg.local_solar_time, switches, sw))
     }
 
-    /// The model's inputs at a point (space weather looked up at its epoch).
+    /// The model's inputs at a point (space weather looked up at its epoch). Day of year and
+    /// seconds of day are taken in UTC; Orekit takes them in UT1 (|UT1 − UTC| < 0.9 s, a
+    /// negligible density change: the t0 cross-check in tests/atmosphere_orekit.rs uses UT1).
     pub fn msis_input(&self, p: &AtmospherePoint) -> Result<MsisInput, AtmosphereError> {
         let (_, doy, ut_s) = utc_day_doy_seconds(p.epoch);
         let SpaceWeatherIndices {
