@@ -5,3 +5,5 @@ pub mod disturbances;
 pub mod integrator;
 pub mod orbit;
 pub mod spacecraft;
+pub mod surface_forces;
+pub mod surfaces;
