@@ -4,7 +4,8 @@
 //! # Model
 //! Scalar potential with Schmidt semi-normalised associated Legendre functions `P_n^m` (no
 //! Condon–Shortley phase), reference radius a = 6371.2 km (IGRF-14 release,
-//! doi 10.5281/zenodo.14012302; Alken et al. 2021, Earth Planets Space 73:49, eq. 1):
+//! doi 10.5281/zenodo.14012302; model form as in Alken et al. 2021, *IGRF-13*, Earth Planets
+//! Space 73:49, eq. 1):
 //!
 //! `V(r,θ,φ,t) = a Σ_{n=1}^{N} (a/r)^{n+1} Σ_{m=0}^{n} [g_n^m(t) cos mφ + h_n^m(t) sin mφ] P_n^m(cos θ)`,
 //! `B = −∇V`, with θ the geocentric colatitude and φ the longitude (ITRF). Synthesised to degree
@@ -342,7 +343,7 @@ impl Igrf {
             let (mut p2, mut dp2) = (0.0, 0.0); // P_{n-1}^m
             let (mut sr_c, mut sr_s, mut st_c, mut st_s, mut sp_c, mut sp_s) =
                 (0.0, 0.0, 0.0, 0.0, 0.0, 0.0);
-            for n in m..=nmax {
+            for (n, &w) in arn.iter().enumerate().take(nmax + 1).skip(m) {
                 if n > m {
                     let k = tri(n, m);
                     let (a, b) = (self.rec_a[k], self.rec_b[k]);
@@ -357,7 +358,7 @@ impl Igrf {
                     continue;
                 }
                 let k = tri(n, m);
-                let (gk, hk, w) = (g[k], h[k], arn[n]);
+                let (gk, hk) = (g[k], h[k]);
                 let (wp, wdp) = (w * p1, w * dp1);
                 let np1 = (n + 1) as f64;
                 sr_c += np1 * gk * wp;
