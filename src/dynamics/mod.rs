@@ -3,5 +3,6 @@
 pub mod attitude;
 pub mod disturbances;
 pub mod integrator;
+pub mod kepler;
 pub mod orbit;
 pub mod spacecraft;

@@ -1,1 +1,370 @@
-//! (to be written: see the issue that owns `src/dynamics/orbit.rs`)
+//! Orbit propagation by Cowell's formulation (paper eq. 3): `r̈ = Σ a_k(t, r, v, context)` in
+//! GCRF, integrated by fixed-step DOP853 (`integrator.rs`) with every acceleration evaluated in
+//! every stage.
+//!
+//! Accelerations are pluggable: anything implementing [`Acceleration`] (Earth gravity and third
+//! bodies here; drag and SRP in later modules). Each says what it [`Needs`] from the per-stage
+//! [`ForceContext`] (Earth orientation, Sun, Moon); an [`Environment`] fills those fields once per
+//! stage, so gravity and drag share one GCRF→ITRF rotation. The spacecraft attitude and mass in the
+//! context are set by the caller before a step and held over it (the orbit step is taken before
+//! the attitude sub-steps that use its interpolant).
+//!
+//! [`OrbitPropagator::step`] allocates nothing (accelerations and environment are built once).
+
+use super::integrator::{dop853_step, HermiteSegment};
+use crate::env::gravity::{GravityField, GravityKind};
+use hifitime::{Duration, Epoch};
+use nalgebra::{Rotation3, UnitQuaternion, Vector3, Vector6};
+
+/// What an acceleration reads from the [`ForceContext`].
+#[derive(Debug, Clone, Copy, Default, PartialEq, Eq)]
+pub struct Needs {
+    /// `r_itrf_gcrf`, `omega_earth_itrf_radps`.
+    pub earth_rotation: bool,
+    /// `sun_gcrf_m`.
+    pub sun: bool,
+    /// `moon_gcrf_m`.
+    pub moon: bool,
+}
+
+impl Needs {
+    /// Union.
+    pub fn or(self, o: Needs) -> Needs {
+        Needs {
+            earth_rotation: self.earth_rotation || o.earth_rotation,
+            sun: self.sun || o.sun,
+            moon: self.moon || o.moon,
+        }
+    }
+
+    /// True if every need of `o` is in `self`.
+    pub fn covers(self, o: Needs) -> bool {
+        (self.earth_rotation || !o.earth_rotation) && (self.sun || !o.sun) && (self.moon || !o.moon)
+    }
+}
+
+/// Per-stage inputs of the accelerations. Fields an acceleration did not declare in [`Needs`]
+/// may be stale.
+#[derive(Debug, Clone, Copy)]
+pub struct ForceContext {
+    /// Absolute epoch of the stage.
+    pub epoch: Epoch,
+    /// Seconds since the scenario epoch.
+    pub t_s: f64,
+    /// GCRF → ITRF rotation (`v_itrf = R v_gcrf`).
+    pub r_itrf_gcrf: Rotation3<f64>,
+    /// Earth angular velocity in ITRF, rad/s.
+    pub omega_earth_itrf_radps: Vector3<f64>,
+    /// Geocentric Sun and Moon in GCRF, m.
+    pub sun_gcrf_m: Vector3<f64>,
+    pub moon_gcrf_m: Vector3<f64>,
+    /// Spacecraft attitude (held over the orbit step) and mass.
+    pub q_a_i: UnitQuaternion<f64>,
+    pub mass_kg: f64,
+}
+
+impl ForceContext {
+    /// A context at `epoch` with identity rotation, no Sun/Moon, identity attitude.
+    pub fn new(epoch: Epoch, mass_kg: f64) -> Self {
+        Self {
+            epoch,
+            t_s: 0.0,
+            r_itrf_gcrf: Rotation3::identity(),
+            omega_earth_itrf_radps: Vector3::new(0.0, 0.0, 7.292115146706979e-5),
+            sun_gcrf_m: Vector3::zeros(),
+            moon_gcrf_m: Vector3::zeros(),
+            q_a_i: UnitQuaternion::identity(),
+            mass_kg,
+        }
+    }
+}
+
+/// One term of eq. 3 (or eq. 4): an acceleration in GCRF.
+pub trait Acceleration: Send {
+    /// Short name for logs and errors.
+    fn name(&self) -> &'static str;
+    /// What it reads from the context.
+    fn needs(&self) -> Needs;
+    /// Acceleration at `(r, v)` (GCRF, m and m/s), m/s². Called in every integrator stage; must
+    /// not allocate.
+    fn accel_gcrf_mps2(&mut self, ctx: &ForceContext, r_gcrf_m: &Vector3<f64>, v_gcrf_mps: &Vector3<f64>) -> Vector3<f64>;
+}
+
+/// Fills the environment fields of a [`ForceContext`] at `ctx.epoch` (Earth orientation,
+/// ephemerides). Called once per integrator stage; must not allocate.
+pub trait Environment: Send {
+    /// What this environment can provide.
+    fn provides(&self) -> Needs;
+    /// Fill the fields in `needs`.
+    fn fill(&mut self, needs: Needs, ctx: &mut ForceContext);
+}
+
+/// An environment with no Earth rotation and no ephemerides: enough for point-mass runs, and
+/// for zonal-only fields when the pole's precession/nutation (arcseconds) may be neglected.
+#[derive(Debug, Clone, Copy, Default)]
+pub struct InertialEnvironment {
+    /// Pretend ITRF = GCRF (valid for zonal fields only).
+    pub assume_itrf_is_gcrf: bool,
+}
+
+impl Environment for InertialEnvironment {
+    fn provides(&self) -> Needs {
+        Needs {
+            earth_rotation: self.assume_itrf_is_gcrf,
+            sun: false,
+            moon: false,
+        }
+    }
+    fn fill(&mut self, _needs: Needs, ctx: &mut ForceContext) {
+        ctx.r_itrf_gcrf = Rotation3::identity();
+    }
+}
+
+/// Earth gravity (central term + harmonics) evaluated in ITRF and rotated back to GCRF.
+pub struct EarthGravity {
+    field: GravityField,
+}
+
+impl EarthGravity {
+    pub fn new(field: GravityField) -> Self {
+        Self { field }
+    }
+    pub fn field(&self) -> &GravityField {
+        &self.field
+    }
+}
+
+impl Acceleration for EarthGravity {
+    fn name(&self) -> &'static str {
+        "earth-gravity"
+    }
+    fn needs(&self) -> Needs {
+        Needs {
+            earth_rotation: self.field.kind() != GravityKind::PointMass,
+            ..Needs::default()
+        }
+    }
+    #[inline]
+    fn accel_gcrf_mps2(&mut self, ctx: &ForceContext, r: &Vector3<f64>, _v: &Vector3<f64>) -> Vector3<f64> {
+        if self.field.kind() == GravityKind::PointMass {
+            return self.field.accel_itrf_mps2(r);
+        }
+        let r_itrf = ctx.r_itrf_gcrf * r;
+        ctx.r_itrf_gcrf.inverse_transform_vector(&self.field.accel_itrf_mps2(&r_itrf))
+    }
+}
+
+/// Which third body.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub enum Body {
+    Sun,
+    Moon,
+}
+
+/// Third-body point-mass perturbation with the indirect term (paper eq. A26; Montenbruck & Gill
+/// eq. 3.37).
+pub struct ThirdBody {
+    pub body: Body,
+    pub gm_m3s2: f64,
+}
+
+impl Acceleration for ThirdBody {
+    fn name(&self) -> &'static str {
+        match self.body {
+            Body::Sun => "sun",
+            Body::Moon => "moon",
+        }
+    }
+    fn needs(&self) -> Needs {
+        Needs {
+            sun: self.body == Body::Sun,
+            moon: self.body == Body::Moon,
+            ..Needs::default()
+        }
+    }
+    #[inline]
+    fn accel_gcrf_mps2(&mut self, ctx: &ForceContext, r: &Vector3<f64>, _v: &Vector3<f64>) -> Vector3<f64> {
+        let rb = match self.body {
+            Body::Sun => ctx.sun_gcrf_m,
+            Body::Moon => ctx.moon_gcrf_m,
+        };
+        let d = rb - r; // body relative to spacecraft
+        let dn = d.norm();
+        let rbn = rb.norm();
+        self.gm_m3s2 * (d / (dn * dn * dn) - rb / (rbn * rbn * rbn))
+    }
+}
+
+/// Errors building a propagator.
+#[derive(Debug, thiserror::Error)]
+pub enum OrbitError {
+    #[error("orbit step must be positive and a whole number of nanoseconds, got {0} s")]
+    BadStep(f64),
+    #[error("acceleration `{0}` needs {1} which the environment does not provide")]
+    MissingEnvironment(&'static str, &'static str),
+    #[error("initial state is not finite")]
+    NonFinite,
+}
+
+/// Orbit state in GCRF.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct OrbitState {
+    pub r_gcrf_m: Vector3<f64>,
+    pub v_gcrf_mps: Vector3<f64>,
+}
+
+/// Fixed-step Cowell propagator with a pluggable list of accelerations.
+pub struct OrbitPropagator<E: Environment> {
+    epoch0: Epoch,
+    t_ns: i64,
+    step_ns: i64,
+    y: Vector6<f64>,
+    f: Vector6<f64>,
+    accels: Vec<Box<dyn Acceleration>>,
+    env: E,
+    needs: Needs,
+    ctx: ForceContext,
+}
+
+fn rhs<E: Environment>(
+    accels: &mut [Box<dyn Acceleration>],
+    env: &mut E,
+    needs: Needs,
+    ctx: &mut ForceContext,
+    epoch_base: Epoch,
+    t_base_s: f64,
+    t_off_s: f64,
+    y: &Vector6<f64>,
+) -> Vector6<f64> {
+    ctx.epoch = epoch_base + Duration::from_seconds(t_off_s);
+    ctx.t_s = t_base_s + t_off_s;
+    env.fill(needs, ctx);
+    let r = y.fixed_rows::<3>(0).into_owned();
+    let v = y.fixed_rows::<3>(3).into_owned();
+    let mut a = Vector3::zeros();
+    for acc in accels.iter_mut() {
+        a += acc.accel_gcrf_mps2(ctx, &r, &v);
+    }
+    Vector6::new(v.x, v.y, v.z, a.x, a.y, a.z)
+}
+
+impl<E: Environment> OrbitPropagator<E> {
+    /// A propagator from `(r, v)` at `epoch0` with a fixed step. Evaluates the forces once at t0.
+    pub fn new(
+        epoch0: Epoch,
+        state: OrbitState,
+        step_s: f64,
+        accels: Vec<Box<dyn Acceleration>>,
+        env: E,
+        mass_kg: f64,
+    ) -> Result<Self, OrbitError> {
+        let step_ns = (step_s * 1e9).round();
+        if !(step_s > 0.0) || !step_ns.is_finite() || (step_ns - step_s * 1e9).abs() > 1e-3 || step_ns > 1e15 {
+            return Err(OrbitError::BadStep(step_s));
+        }
+        let mut needs = Needs::default();
+        for a in &accels {
+            let n = a.needs();
+            if !env.provides().covers(n) {
+                let what = if n.earth_rotation && !env.provides().earth_rotation {
+                    "Earth orientation"
+                } else if n.sun && !env.provides().sun {
+                    "the Sun ephemeris"
+                } else {
+                    "the Moon ephemeris"
+                };
+                return Err(OrbitError::MissingEnvironment(a.name(), what));
+            }
+            needs = needs.or(n);
+        }
+        let y = Vector6::new(
+            state.r_gcrf_m.x,
+            state.r_gcrf_m.y,
+            state.r_gcrf_m.z,
+            state.v_gcrf_mps.x,
+            state.v_gcrf_mps.y,
+            state.v_gcrf_mps.z,
+        );
+        if !y.iter().all(|x| x.is_finite()) {
+            return Err(OrbitError::NonFinite);
+        }
+        let mut p = Self {
+            epoch0,
+            t_ns: 0,
+            step_ns: step_ns as i64,
+            y,
+            f: Vector6::zeros(),
+            accels,
+            env,
+            needs,
+            ctx: ForceContext::new(epoch0, mass_kg),
+        };
+        p.f = rhs(&mut p.accels, &mut p.env, p.needs, &mut p.ctx, epoch0, 0.0, 0.0, &p.y);
+        Ok(p)
+    }
+
+    /// Sets the attitude and mass that attitude-dependent accelerations see during the next
+    /// step(s).
+    pub fn set_attitude(&mut self, q_a_i: UnitQuaternion<f64>, mass_kg: f64) {
+        self.ctx.q_a_i = q_a_i;
+        self.ctx.mass_kg = mass_kg;
+    }
+
+    /// Nanoseconds since the scenario epoch.
+    pub fn time_ns(&self) -> i64 {
+        self.t_ns
+    }
+
+    /// Step in nanoseconds.
+    pub fn step_ns(&self) -> i64 {
+        self.step_ns
+    }
+
+    /// Scenario epoch.
+    pub fn epoch0(&self) -> Epoch {
+        self.epoch0
+    }
+
+    /// Current state.
+    pub fn state(&self) -> OrbitState {
+        OrbitState {
+            r_gcrf_m: self.y.fixed_rows::<3>(0).into_owned(),
+            v_gcrf_mps: self.y.fixed_rows::<3>(3).into_owned(),
+        }
+    }
+
+    /// Current total acceleration (GCRF), m/s².
+    pub fn accel_gcrf_mps2(&self) -> Vector3<f64> {
+        self.f.fixed_rows::<3>(3).into_owned()
+    }
+
+    /// The environment (e.g. to read its caches' statistics).
+    pub fn environment(&self) -> &E {
+        &self.env
+    }
+
+    /// Advances one fixed step; returns the Hermite segment over the step just taken.
+    pub fn step(&mut self) -> HermiteSegment {
+        let t0_s = self.t_ns as f64 * 1e-9;
+        let h = self.step_ns as f64 * 1e-9;
+        let epoch_base = self.epoch0 + Duration::from_total_nanoseconds(self.t_ns as i128);
+        let (accels, env, ctx, needs) = (&mut self.accels, &mut self.env, &mut self.ctx, self.needs);
+        let (y1, f1) = dop853_step(0.0, &self.y, &self.f, h, |t, y| {
+            rhs(accels, env, needs, ctx, epoch_base, t0_s, t, y)
+        });
+        let seg = HermiteSegment {
+            t0_s,
+            h_s: h,
+            r0: self.y.fixed_rows::<3>(0).into_owned(),
+            v0: self.y.fixed_rows::<3>(3).into_owned(),
+            a0: self.f.fixed_rows::<3>(3).into_owned(),
+            r1: y1.fixed_rows::<3>(0).into_owned(),
+            v1: y1.fixed_rows::<3>(3).into_owned(),
+            a1: f1.fixed_rows::<3>(3).into_owned(),
+        };
+        self.y = y1;
+        self.f = f1;
+        self.t_ns += self.step_ns;
+        seg
+    }
+}

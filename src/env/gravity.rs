@@ -308,9 +308,10 @@ pub struct GravityField {
     /// Recursion factors per (n, m) in the V/W layout: a_nm, b_nm (n ≥ m+2), sectoral s_m at (m, m).
     rec_a: Vec<f64>,
     rec_b: Vec<f64>,
-    /// Per coefficient (n ≥ 2, m ≤ min(n, order)), in coefficient order: C̄, S̄ and the factors of
-    /// the V̄_{n+1,m±1} and V̄_{n+1,m} terms of M&G eq. 3.33 in normalised form.
-    cs: Vec<[f64; 5]>,
+    /// Per coefficient (n ≥ 2, m ≤ min(n, order)), m outer: C̄ and S̄ times the factors of the
+    /// V̄_{n+1,m+1}, V̄_{n+1,m−1} and V̄_{n+1,m} terms of M&G eq. 3.33 in normalised form
+    /// `[fa·C̄, fa·S̄, fb·C̄, fb·S̄, fz·C̄, fz·S̄]`.
+    cs: Vec<[f64; 6]>,
 }
 
 impl GravityField {
@@ -414,14 +415,18 @@ impl GravityField {
                 }
             }
         }
+        // Column-major (m outer, n inner) to match the accumulation loop.
         let mut cs = Vec::new();
-        for n in 2..=degree {
-            for m in 0..=n.min(order) {
+        for m in 0..=order {
+            for n in m.max(2)..=degree {
                 let (nf, mf) = (n as f64, m as f64);
                 let q = (2.0 * nf + 1.0) / (2.0 * nf + 3.0);
                 let (fa, fb) = if m == 0 {
                     // ẍ = −C_n0 V_{n+1,1}: N_n0/N_{n+1,1}
-                    (((2.0 * nf + 1.0) * (nf + 1.0) * (nf + 2.0) / (2.0 * (2.0 * nf + 3.0))).sqrt(), 0.0)
+                    (
+                        ((2.0 * nf + 1.0) * (nf + 1.0) * (nf + 2.0) / (2.0 * (2.0 * nf + 3.0))).sqrt(),
+                        0.0,
+                    )
                 } else {
                     let k = if m == 1 { 2.0 } else { 1.0 };
                     (
@@ -430,7 +435,8 @@ impl GravityField {
                     )
                 };
                 let fz = (q * (nf + mf + 1.0) * (nf - mf + 1.0)).sqrt();
-                cs.push([coeffs.c(n, m), coeffs.s(n, m), fa, fb, fz]);
+                let (c, sn) = (coeffs.c(n, m), coeffs.s(n, m));
+                cs.push([fa * c, fa * sn, fb * c, fb * sn, fz * c, fz * sn]);
             }
         }
         Ok(Self {
@@ -527,26 +533,39 @@ impl GravityField {
                 }
             }
         }
-        let vv = |n: usize, m: usize| self.col_off[m] + (n - m);
+        // Accumulate M&G eq. 3.33 column by column: degree n uses row n+1 of columns m−1, m, m+1.
         let (mut ax, mut ay, mut az) = (0.0, 0.0, 0.0);
-        let mut idx = 0;
-        for n in 2..=self.degree {
-            for m in 0..=n.min(self.order) {
-                let [c, s, fa, fb, fz] = self.cs[idx];
-                idx += 1;
-                let i0 = vv(n + 1, m);
-                az -= fz * (c * v[i0] + s * w[i0]);
-                let ip = vv(n + 1, m + 1);
-                if m == 0 {
-                    ax -= fa * c * v[ip];
-                    ay -= fa * c * w[ip];
-                } else {
-                    let im = vv(n + 1, m - 1);
-                    ax += 0.5
-                        * (-fa * (c * v[ip] + s * w[ip]) + fb * (c * v[im] + s * w[im]));
-                    ay += 0.5
-                        * (-fa * (c * w[ip] - s * v[ip]) + fb * (-c * w[im] + s * v[im]));
+        let mut cs = self.cs.as_slice();
+        for m in 0..=self.order {
+            let n0 = m.max(2);
+            let count = self.degree + 1 - n0;
+            let (here, rest) = cs.split_at(count);
+            cs = rest;
+            // Column slices starting at row n0+1.
+            let c0 = self.col_off[m] + (n0 + 1 - m);
+            let cp = self.col_off[m + 1] + (n0 - m);
+            let v0 = &v[c0..c0 + count];
+            let w0 = &w[c0..c0 + count];
+            let vp = &v[cp..cp + count];
+            let wp = &w[cp..cp + count];
+            if m == 0 {
+                for (k, &[fac, _, _, _, fzc, _]) in here.iter().enumerate() {
+                    az -= fzc * v0[k];
+                    ax -= fac * vp[k];
+                    ay -= fac * wp[k];
                 }
+            } else {
+                let cm = self.col_off[m - 1] + (n0 + 2 - m);
+                let vm = &v[cm..cm + count];
+                let wm = &w[cm..cm + count];
+                let (mut sx, mut sy) = (0.0, 0.0);
+                for (k, &[fac, fas, fbc, fbs, fzc, fzs]) in here.iter().enumerate() {
+                    az -= fzc * v0[k] + fzs * w0[k];
+                    sx += fbc * vm[k] + fbs * wm[k] - (fac * vp[k] + fas * wp[k]);
+                    sy += fbs * vm[k] - fbc * wm[k] - (fac * wp[k] - fas * vp[k]);
+                }
+                ax += 0.5 * sx;
+                ay += 0.5 * sy;
             }
         }
         let k = self.gm / (rr * rr);
