@@ -1,1 +1,1101 @@
-//! (to be written: see the issue that owns `src/config.rs`)
+//! Scenario configuration: the TOML schema, its defaults (= the PicSat scenario of
+//! `hil-config/picsat.toml`), and validation whose every error names the **file, line and key**.
+//!
+//! Units: every dimensional value carries its unit in its key (`mass_kg`, `inertia_s_kgm2`,
+//! `altitude_m`, `tipoff_rate_degps` …). A key without its unit is simply an unknown key; the error
+//! then names the unit-suffixed key that was meant.
+//!
+//! Growth: the top-level [`Config`] is declared by the `sections!` macro, one line per section.
+//! A section type needs `Deserialize + Default` (PicSat values), `#[serde(deny_unknown_fields)]`,
+//! and a method `validate(&self) -> Result<(), Vec<(String, String)>>` returning *dotted key paths
+//! relative to the section* (`"wheels[1].axis_s"`) with messages. The loader prefixes the section
+//! name and maps every path to its line through the TOML spans ([`locate`]), so a section written
+//! in another module gets file/line/key errors without further code.
+
+use crate::dynamics::attitude::MAX_WHEELS;
+use nalgebra::{Matrix3, Vector3};
+use serde::Deserialize;
+use std::fmt;
+use std::ops::Range;
+use std::path::Path;
+
+/// One problem found in a configuration file.
+#[derive(Debug, Clone, PartialEq)]
+pub struct ConfigIssue {
+    pub file: String,
+    /// 1-based line and column of the key (or of the closest enclosing table if the key is absent).
+    pub line: usize,
+    pub column: usize,
+    /// Dotted key path, e.g. `spacecraft.inertia_s_kgm2` or `spacecraft.wheels[0].axis_s`.
+    pub key: String,
+    pub message: String,
+}
+
+impl fmt::Display for ConfigIssue {
+    fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
+        write!(
+            f,
+            "{}:{}:{}: key `{}`: {}",
+            self.file, self.line, self.column, self.key, self.message
+        )
+    }
+}
+
+/// Errors loading a configuration.
+#[derive(Debug, thiserror::Error)]
+pub enum ConfigError {
+    #[error("cannot read config file {file}: {message}")]
+    Io { file: String, message: String },
+    #[error("{}", issues.iter().map(|i| i.to_string()).collect::<Vec<_>>().join("\n"))]
+    Invalid { issues: Vec<ConfigIssue> },
+}
+
+impl ConfigError {
+    /// The individual issues (empty for I/O errors).
+    pub fn issues(&self) -> &[ConfigIssue] {
+        match self {
+            ConfigError::Invalid { issues } => issues,
+            ConfigError::Io { .. } => &[],
+        }
+    }
+}
+
+/// Validation result of a section: dotted key paths (relative to the section) and messages.
+pub type Issues = Vec<(String, String)>;
+
+fn check(issues: &mut Issues, ok: bool, key: &str, msg: impl FnOnce() -> String) {
+    if !ok {
+        issues.push((key.to_string(), msg()));
+    }
+}
+
+fn done(issues: Issues) -> Result<(), Issues> {
+    if issues.is_empty() {
+        Ok(())
+    } else {
+        Err(issues)
+    }
+}
+
+macro_rules! sections {
+    ($( $(#[$doc:meta])* $name:ident : $ty:ty ),* $(,)?) => {
+        /// The whole scenario. Every section defaults to PicSat values.
+        #[derive(Debug, Clone, Default, PartialEq, Deserialize)]
+        #[serde(deny_unknown_fields)]
+        pub struct Config {
+            $( $(#[$doc])* #[serde(default)] pub $name: $ty, )*
+        }
+
+        impl Config {
+            /// Validates every section; key paths are prefixed with the section name.
+            pub fn validate(&self) -> Result<(), Issues> {
+                let mut all = Issues::new();
+                $(
+                    if let Err(v) = self.$name.validate() {
+                        all.extend(v.into_iter().map(|(k, m)| (join_key(stringify!($name), &k), m)));
+                    }
+                )*
+                all.extend(self.cross_checks());
+                done(all)
+            }
+        }
+    };
+}
+
+fn join_key(section: &str, key: &str) -> String {
+    if key.is_empty() {
+        section.to_string()
+    } else if key.starts_with('[') {
+        format!("{section}{key}")
+    } else {
+        format!("{section}.{key}")
+    }
+}
+
+sections! {
+    /// Epoch and duration.
+    scenario: ScenarioConfig,
+    /// Initial orbit.
+    orbit: OrbitConfig,
+    /// Orbit force model (eq. 3-4).
+    forces: ForcesConfig,
+    /// Earth orientation (GCRF↔ITRF) options.
+    frames: FramesConfig,
+    /// Integrator steps.
+    integration: IntegrationConfig,
+    /// Mass properties, wheels, magnetorquers.
+    spacecraft: SpacecraftConfig,
+    /// Initial attitude state.
+    attitude: AttitudeConfig,
+    /// Recorder options.
+    output: OutputConfig,
+}
+
+impl Config {
+    /// Checks that span sections.
+    fn cross_checks(&self) -> Issues {
+        let mut v = Issues::new();
+        if self.attitude.wheel_momentum_nms.len() != self.spacecraft.wheels.len() {
+            v.push((
+                "attitude.wheel_momentum_nms".into(),
+                format!(
+                    "has {} entries but spacecraft.wheels lists {} wheels",
+                    self.attitude.wheel_momentum_nms.len(),
+                    self.spacecraft.wheels.len()
+                ),
+            ));
+        }
+        for (i, (h, w)) in self
+            .attitude
+            .wheel_momentum_nms
+            .iter()
+            .zip(self.spacecraft.wheels.iter())
+            .enumerate()
+        {
+            if h.abs() > w.max_momentum_nms {
+                v.push((
+                    format!("attitude.wheel_momentum_nms[{i}]"),
+                    format!(
+                        "{h} N·m·s exceeds wheel {i}'s max_momentum_nms {}",
+                        w.max_momentum_nms
+                    ),
+                ));
+            }
+        }
+        if self.forces.drag && self.spacecraft.drag_area_m2 <= 0.0 {
+            v.push((
+                "spacecraft.drag_area_m2".into(),
+                "must be > 0 when forces.drag is on".into(),
+            ));
+        }
+        v
+    }
+}
+
+/// `[scenario]`
+#[derive(Debug, Clone, PartialEq, Deserialize)]
+#[serde(deny_unknown_fields, default)]
+pub struct ScenarioConfig {
+    /// Free text.
+    pub name: String,
+    /// Scenario epoch, UTC, ISO 8601 (`2018-01-22T00:00:00Z`).
+    pub epoch_utc: String,
+    /// Length of a batch simulation, s.
+    pub duration_s: f64,
+}
+
+impl Default for ScenarioConfig {
+    fn default() -> Self {
+        Self {
+            name: "picsat".into(),
+            epoch_utc: "2018-01-22T00:00:00Z".into(),
+            duration_s: 5683.0,
+        }
+    }
+}
+
+impl ScenarioConfig {
+    /// The parsed epoch.
+    pub fn epoch(&self) -> Result<hifitime::Epoch, String> {
+        use std::str::FromStr;
+        hifitime::Epoch::from_str(self.epoch_utc.trim())
+            .map_err(|e| format!("`{}` is not an ISO 8601 UTC epoch: {e}", self.epoch_utc))
+    }
+
+    pub fn validate(&self) -> Result<(), Issues> {
+        let mut v = Issues::new();
+        if let Err(e) = self.epoch() {
+            v.push(("epoch_utc".into(), e));
+        }
+        check(
+            &mut v,
+            self.duration_s.is_finite() && self.duration_s > 0.0,
+            "duration_s",
+            || format!("must be > 0, got {}", self.duration_s),
+        );
+        done(v)
+    }
+}
+
+/// `[orbit]`: exactly one of `[orbit.keplerian]`, `[orbit.state]`, `[orbit.tle]`.
+#[derive(Debug, Clone, PartialEq, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct OrbitConfig {
+    #[serde(default)]
+    pub keplerian: Option<KeplerianConfig>,
+    #[serde(default)]
+    pub state: Option<StateVectorConfig>,
+    #[serde(default)]
+    pub tle: Option<TleConfig>,
+}
+
+impl Default for OrbitConfig {
+    fn default() -> Self {
+        Self {
+            keplerian: Some(KeplerianConfig::default()),
+            state: None,
+            tle: None,
+        }
+    }
+}
+
+/// Osculating Keplerian elements in GCRF at the scenario epoch.
+#[derive(Debug, Clone, PartialEq, Deserialize)]
+#[serde(deny_unknown_fields, default)]
+pub struct KeplerianConfig {
+    /// Semi-major axis minus the WGS84 equatorial radius 6378137 m (altitude of a circular orbit), m.
+    pub altitude_m: f64,
+    pub eccentricity: f64,
+    pub inclination_deg: f64,
+    pub raan_deg: f64,
+    pub arg_perigee_deg: f64,
+    pub true_anomaly_deg: f64,
+}
+
+/// WGS84 equatorial radius, the reference of `altitude_m`.
+pub const WGS84_A_M: f64 = 6378137.0;
+
+impl Default for KeplerianConfig {
+    fn default() -> Self {
+        Self {
+            altitude_m: 505000.0,
+            eccentricity: 0.0,
+            inclination_deg: 97.45,
+            raan_deg: 100.0,
+            arg_perigee_deg: 0.0,
+            true_anomaly_deg: 0.0,
+        }
+    }
+}
+
+/// Cartesian state in GCRF.
+#[derive(Debug, Clone, PartialEq, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct StateVectorConfig {
+    pub r_gcrf_m: [f64; 3],
+    pub v_gcrf_mps: [f64; 3],
+}
+
+/// A two-line element set (SGP4 → TEME → GCRF at the scenario epoch).
+#[derive(Debug, Clone, PartialEq, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct TleConfig {
+    pub line1: String,
+    pub line2: String,
+}
+
+impl OrbitConfig {
+    pub fn validate(&self) -> Result<(), Issues> {
+        let mut v = Issues::new();
+        let n =
+            self.keplerian.is_some() as u8 + self.state.is_some() as u8 + self.tle.is_some() as u8;
+        if n != 1 {
+            v.push((
+                String::new(),
+                format!(
+                    "give exactly one of [orbit.keplerian], [orbit.state], [orbit.tle] ({n} given)"
+                ),
+            ));
+        }
+        if let Some(k) = &self.keplerian {
+            let a = WGS84_A_M + k.altitude_m;
+            check(
+                &mut v,
+                k.eccentricity.is_finite() && (0.0..1.0).contains(&k.eccentricity),
+                "keplerian.eccentricity",
+                || format!("must be in [0, 1), got {}", k.eccentricity),
+            );
+            check(
+                &mut v,
+                k.altitude_m.is_finite() && a * (1.0 - k.eccentricity) - WGS84_A_M > 100e3,
+                "keplerian.altitude_m",
+                || {
+                    format!(
+                        "perigee must be above 100 km, got altitude_m = {} with e = {}",
+                        k.altitude_m, k.eccentricity
+                    )
+                },
+            );
+            check(
+                &mut v,
+                (0.0..=180.0).contains(&k.inclination_deg),
+                "keplerian.inclination_deg",
+                || format!("must be in [0, 180], got {}", k.inclination_deg),
+            );
+            for (key, x) in [
+                ("keplerian.raan_deg", k.raan_deg),
+                ("keplerian.arg_perigee_deg", k.arg_perigee_deg),
+                ("keplerian.true_anomaly_deg", k.true_anomaly_deg),
+            ] {
+                check(&mut v, x.is_finite(), key, || "must be finite".into());
+            }
+        }
+        if let Some(s) = &self.state {
+            let r = Vector3::from(s.r_gcrf_m);
+            check(
+                &mut v,
+                r.iter().all(|x| x.is_finite()) && r.norm() > WGS84_A_M,
+                "state.r_gcrf_m",
+                || format!("must be finite and outside the Earth, |r| = {} m", r.norm()),
+            );
+            check(
+                &mut v,
+                s.v_gcrf_mps.iter().all(|x| x.is_finite()),
+                "state.v_gcrf_mps",
+                || "must be finite".into(),
+            );
+        }
+        if let Some(t) = &self.tle {
+            check(
+                &mut v,
+                t.line1.trim_start().starts_with('1'),
+                "tle.line1",
+                || "a TLE line 1 starts with `1`".into(),
+            );
+            check(
+                &mut v,
+                t.line2.trim_start().starts_with('2'),
+                "tle.line2",
+                || "a TLE line 2 starts with `2`".into(),
+            );
+        }
+        done(v)
+    }
+}
+
+/// Earth gravity model choice.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Deserialize)]
+#[serde(rename_all = "kebab-case")]
+pub enum GravityModelConfig {
+    PointMass,
+    J2,
+    Harmonics,
+}
+
+/// `[forces]`: the orbit force model of eq. 3-4.
+#[derive(Debug, Clone, PartialEq, Deserialize)]
+#[serde(deny_unknown_fields, default)]
+pub struct ForcesConfig {
+    /// `point-mass`, `j2` or `harmonics` (EGM2008 to `gravity_degree` × `gravity_order`).
+    pub gravity: GravityModelConfig,
+    pub gravity_degree: usize,
+    pub gravity_order: usize,
+    /// ICGEM `.gfc`/`.gfc.gz` relative to the config file; empty = the embedded EGM2008 70×70.
+    pub gravity_file: String,
+    pub sun: bool,
+    pub moon: bool,
+    /// Atmospheric drag (eq. A24): needs the atmosphere model of a later issue.
+    pub drag: bool,
+    /// Solar radiation pressure (eq. A25): needs the SRP model of a later issue.
+    pub srp: bool,
+}
+
+impl Default for ForcesConfig {
+    fn default() -> Self {
+        Self {
+            gravity: GravityModelConfig::Harmonics,
+            gravity_degree: 70,
+            gravity_order: 70,
+            gravity_file: String::new(),
+            sun: true,
+            moon: true,
+            drag: false,
+            srp: false,
+        }
+    }
+}
+
+impl ForcesConfig {
+    pub fn validate(&self) -> Result<(), Issues> {
+        let mut v = Issues::new();
+        if self.gravity == GravityModelConfig::Harmonics {
+            check(&mut v, self.gravity_degree >= 2, "gravity_degree", || {
+                format!("must be ≥ 2, got {}", self.gravity_degree)
+            });
+            check(
+                &mut v,
+                self.gravity_order <= self.gravity_degree,
+                "gravity_order",
+                || {
+                    format!(
+                        "{} exceeds gravity_degree {}",
+                        self.gravity_order, self.gravity_degree
+                    )
+                },
+            );
+            if self.gravity_file.is_empty() {
+                check(&mut v, self.gravity_degree <= 70, "gravity_degree", || {
+                    format!(
+                        "the embedded EGM2008 file goes to degree 70, got {}",
+                        self.gravity_degree
+                    )
+                });
+            }
+        }
+        check(&mut v, !self.drag, "drag", || {
+            "atmospheric drag is not available yet (it needs the NRLMSISE-00 atmosphere of a later issue)".into()
+        });
+        check(&mut v, !self.srp, "srp", || {
+            "solar radiation pressure is not available yet (it needs the SRP/eclipse model of a later issue)".into()
+        });
+        done(v)
+    }
+}
+
+/// `[frames]`: GCRF↔ITRF options.
+#[derive(Debug, Clone, PartialEq, Deserialize)]
+#[serde(deny_unknown_fields, default)]
+pub struct FramesConfig {
+    /// `iau2006-cio` (full IAU 2006/2000A + EOP), `era-only` or `gmst-a3a4` (paper eq. A3-A4).
+    pub earth_rotation: String,
+    /// `vendored` (embedded IERS finals2000A 2015-2030) or `zero`.
+    pub eop: String,
+}
+
+impl Default for FramesConfig {
+    fn default() -> Self {
+        Self {
+            earth_rotation: "iau2006-cio".into(),
+            eop: "vendored".into(),
+        }
+    }
+}
+
+impl FramesConfig {
+    pub fn validate(&self) -> Result<(), Issues> {
+        let mut v = Issues::new();
+        check(
+            &mut v,
+            ["iau2006-cio", "era-only", "gmst-a3a4"].contains(&self.earth_rotation.as_str()),
+            "earth_rotation",
+            || {
+                format!(
+                    "`{}` is not one of iau2006-cio, era-only, gmst-a3a4",
+                    self.earth_rotation
+                )
+            },
+        );
+        check(
+            &mut v,
+            ["vendored", "zero"].contains(&self.eop.as_str()),
+            "eop",
+            || format!("`{}` is not one of vendored, zero", self.eop),
+        );
+        done(v)
+    }
+}
+
+/// `[integration]`
+#[derive(Debug, Clone, PartialEq, Deserialize)]
+#[serde(deny_unknown_fields, default)]
+pub struct IntegrationConfig {
+    /// DOP853 orbit step, s (1-60).
+    pub orbit_step_s: f64,
+    /// RK4 attitude step, s (0.001-1); the orbit step must be a whole multiple of it.
+    pub attitude_step_s: f64,
+}
+
+impl Default for IntegrationConfig {
+    fn default() -> Self {
+        Self {
+            orbit_step_s: 10.0,
+            attitude_step_s: 0.1,
+        }
+    }
+}
+
+impl IntegrationConfig {
+    /// Steps in integer nanoseconds.
+    pub fn steps_ns(&self) -> (i64, i64) {
+        (
+            (self.orbit_step_s * 1e9).round() as i64,
+            (self.attitude_step_s * 1e9).round() as i64,
+        )
+    }
+
+    pub fn validate(&self) -> Result<(), Issues> {
+        let mut v = Issues::new();
+        check(
+            &mut v,
+            self.orbit_step_s.is_finite() && (0.001..=60.0).contains(&self.orbit_step_s),
+            "orbit_step_s",
+            || format!("must be in [0.001, 60] s, got {}", self.orbit_step_s),
+        );
+        check(
+            &mut v,
+            self.attitude_step_s.is_finite() && (1e-4..=1.0).contains(&self.attitude_step_s),
+            "attitude_step_s",
+            || format!("must be in [1e-4, 1] s, got {}", self.attitude_step_s),
+        );
+        if v.is_empty() {
+            let (o, a) = self.steps_ns();
+            check(&mut v, o % a == 0, "orbit_step_s", || {
+                format!(
+                    "{} s is not a whole multiple of attitude_step_s = {} s",
+                    self.orbit_step_s, self.attitude_step_s
+                )
+            });
+        }
+        done(v)
+    }
+}
+
+/// `[spacecraft]`: mass properties and actuators (paper §5, Tables 1, 3-5).
+#[derive(Debug, Clone, PartialEq, Deserialize)]
+#[serde(deny_unknown_fields, default)]
+pub struct SpacecraftConfig {
+    pub mass_kg: f64,
+    /// Inertia about the CoM, in S (symmetric, positive definite), kg·m².
+    pub inertia_s_kgm2: [[f64; 3]; 3],
+    /// Centre of mass w.r.t. the geometric centre, in S, m.
+    pub com_s_m: [f64; 3],
+    /// Cannonball drag and SRP area (orbit only), m².
+    pub drag_area_m2: f64,
+    pub drag_coefficient: f64,
+    pub srp_coefficient: f64,
+    pub wheels: Vec<WheelConfig>,
+    pub magnetorquers: Vec<MagnetorquerConfig>,
+}
+
+/// `[[spacecraft.wheels]]`: one reaction wheel.
+#[derive(Debug, Clone, PartialEq, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct WheelConfig {
+    /// Spin axis in S (normalised on use).
+    pub axis_s: [f64; 3],
+    pub max_torque_nm: f64,
+    pub max_momentum_nms: f64,
+}
+
+/// `[[spacecraft.magnetorquers]]`: one magnetorquer.
+#[derive(Debug, Clone, PartialEq, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct MagnetorquerConfig {
+    /// Dipole axis in S (normalised on use).
+    pub axis_s: [f64; 3],
+    pub max_dipole_am2: f64,
+}
+
+impl Default for SpacecraftConfig {
+    fn default() -> Self {
+        let wheel = |axis_s| WheelConfig {
+            axis_s,
+            max_torque_nm: 1.0e-4,
+            max_momentum_nms: 6.0e-3,
+        };
+        let mtq = |axis_s, max_dipole_am2| MagnetorquerConfig {
+            axis_s,
+            max_dipole_am2,
+        };
+        Self {
+            mass_kg: 3.5,
+            inertia_s_kgm2: [
+                [0.03610, -0.00002, 0.00004],
+                [-0.00002, 0.03715, -0.00008],
+                [0.00004, -0.00008, 0.00610],
+            ],
+            com_s_m: [0.002, -0.001, -0.015],
+            drag_area_m2: 0.03,
+            drag_coefficient: 2.2,
+            srp_coefficient: 1.5,
+            wheels: vec![
+                wheel([1.0, 0.0, 0.0]),
+                wheel([0.0, 1.0, 0.0]),
+                wheel([0.0, 0.0, 1.0]),
+            ],
+            magnetorquers: vec![
+                mtq([1.0, 0.0, 0.0], 0.2),
+                mtq([0.0, 1.0, 0.0], 0.2),
+                mtq([0.0, 0.0, 1.0], 0.1),
+            ],
+        }
+    }
+}
+
+impl SpacecraftConfig {
+    /// Inertia in S as a matrix.
+    pub fn inertia_s(&self) -> Matrix3<f64> {
+        Matrix3::from_fn(|i, j| self.inertia_s_kgm2[i][j])
+    }
+
+    pub fn validate(&self) -> Result<(), Issues> {
+        let mut v = Issues::new();
+        check(
+            &mut v,
+            self.mass_kg.is_finite() && self.mass_kg > 0.0,
+            "mass_kg",
+            || format!("mass must be positive, got {} kg", self.mass_kg),
+        );
+        if let Err(m) = check_inertia(&self.inertia_s()) {
+            v.push(("inertia_s_kgm2".into(), m));
+        }
+        check(
+            &mut v,
+            self.com_s_m.iter().all(|x| x.is_finite() && x.abs() < 1.0),
+            "com_s_m",
+            || {
+                format!(
+                    "must be finite and within 1 m of the geometric centre, got {:?}",
+                    self.com_s_m
+                )
+            },
+        );
+        check(
+            &mut v,
+            self.drag_area_m2.is_finite() && self.drag_area_m2 >= 0.0,
+            "drag_area_m2",
+            || "must be ≥ 0".into(),
+        );
+        check(
+            &mut v,
+            self.drag_coefficient.is_finite() && self.drag_coefficient >= 0.0,
+            "drag_coefficient",
+            || "must be ≥ 0".into(),
+        );
+        check(
+            &mut v,
+            self.srp_coefficient.is_finite() && (0.0..=2.0).contains(&self.srp_coefficient),
+            "srp_coefficient",
+            || "must be in [0, 2]".into(),
+        );
+        check(&mut v, self.wheels.len() <= MAX_WHEELS, "wheels", || {
+            format!("at most {MAX_WHEELS} wheels, got {}", self.wheels.len())
+        });
+        for (i, w) in self.wheels.iter().enumerate() {
+            let n = Vector3::from(w.axis_s).norm();
+            check(
+                &mut v,
+                n.is_finite() && n > 1e-6,
+                &format!("wheels[{i}].axis_s"),
+                || "spin axis must be a non-zero vector".into(),
+            );
+            check(
+                &mut v,
+                w.max_torque_nm.is_finite() && w.max_torque_nm > 0.0,
+                &format!("wheels[{i}].max_torque_nm"),
+                || "must be > 0".into(),
+            );
+            check(
+                &mut v,
+                w.max_momentum_nms.is_finite() && w.max_momentum_nms > 0.0,
+                &format!("wheels[{i}].max_momentum_nms"),
+                || "must be > 0".into(),
+            );
+        }
+        for (i, m) in self.magnetorquers.iter().enumerate() {
+            let n = Vector3::from(m.axis_s).norm();
+            check(
+                &mut v,
+                n.is_finite() && n > 1e-6,
+                &format!("magnetorquers[{i}].axis_s"),
+                || "dipole axis must be a non-zero vector".into(),
+            );
+            check(
+                &mut v,
+                m.max_dipole_am2.is_finite() && m.max_dipole_am2 > 0.0,
+                &format!("magnetorquers[{i}].max_dipole_am2"),
+                || "must be > 0".into(),
+            );
+        }
+        done(v)
+    }
+}
+
+/// Symmetric, positive definite, and principal moments obeying the triangle inequality (a
+/// physical rigid body). Returns a message naming what fails.
+pub fn check_inertia(i: &Matrix3<f64>) -> Result<(), String> {
+    if !i.iter().all(|x| x.is_finite()) {
+        return Err("inertia must be finite".into());
+    }
+    let scale = i.abs().max().max(f64::MIN_POSITIVE);
+    if (i - i.transpose()).abs().max() > 1e-9 * scale {
+        return Err("inertia matrix must be symmetric".into());
+    }
+    let eig = i.symmetric_eigenvalues();
+    let mut l = [eig[0], eig[1], eig[2]];
+    l.sort_by(f64::total_cmp);
+    if l[0] <= 0.0 {
+        return Err(format!(
+            "inertia matrix is not positive definite (principal moments {:.6e}, {:.6e}, {:.6e} kg·m²)",
+            l[0], l[1], l[2]
+        ));
+    }
+    if l[0] + l[1] < l[2] * (1.0 - 1e-9) {
+        return Err(format!(
+            "principal moments {:.6e}, {:.6e}, {:.6e} kg·m² violate the triangle inequality (no rigid body has them)",
+            l[0], l[1], l[2]
+        ));
+    }
+    Ok(())
+}
+
+/// `[attitude]`: initial attitude state.
+#[derive(Debug, Clone, PartialEq, Deserialize)]
+#[serde(deny_unknown_fields, default)]
+pub struct AttitudeConfig {
+    /// ECI→A quaternion, scalar first `[q0, q1, q2, q3]` (paper eq. A6); normalised on use.
+    pub q_a_i: [f64; 4],
+    /// Tip-off rate magnitude (paper §6: 1.78 deg/s after QuadPack deployment), deg/s.
+    pub tipoff_rate_degps: f64,
+    /// Direction of the tip-off rate in A (normalised on use).
+    pub tipoff_axis_a: [f64; 3],
+    /// Initial wheel momenta, one per `spacecraft.wheels` entry, N·m·s.
+    pub wheel_momentum_nms: Vec<f64>,
+}
+
+impl Default for AttitudeConfig {
+    fn default() -> Self {
+        Self {
+            q_a_i: [1.0, 0.0, 0.0, 0.0],
+            tipoff_rate_degps: 1.78,
+            tipoff_axis_a: [0.6, -0.48, 0.64],
+            wheel_momentum_nms: vec![0.0, 0.0, 0.0],
+        }
+    }
+}
+
+impl AttitudeConfig {
+    pub fn validate(&self) -> Result<(), Issues> {
+        let mut v = Issues::new();
+        let qn = self.q_a_i.iter().map(|x| x * x).sum::<f64>().sqrt();
+        check(&mut v, qn.is_finite() && qn > 1e-6, "q_a_i", || {
+            "quaternion must be non-zero and finite".into()
+        });
+        check(
+            &mut v,
+            self.tipoff_rate_degps.is_finite()
+                && self.tipoff_rate_degps >= 0.0
+                && self.tipoff_rate_degps < 3600.0,
+            "tipoff_rate_degps",
+            || format!("must be in [0, 3600) deg/s, got {}", self.tipoff_rate_degps),
+        );
+        let an = Vector3::from(self.tipoff_axis_a).norm();
+        check(
+            &mut v,
+            an.is_finite() && (an > 1e-9 || self.tipoff_rate_degps == 0.0),
+            "tipoff_axis_a",
+            || "must be a non-zero vector".into(),
+        );
+        for (i, h) in self.wheel_momentum_nms.iter().enumerate() {
+            check(
+                &mut v,
+                h.is_finite(),
+                &format!("wheel_momentum_nms[{i}]"),
+                || "must be finite".into(),
+            );
+        }
+        done(v)
+    }
+}
+
+/// `[output]`
+#[derive(Debug, Clone, PartialEq, Deserialize)]
+#[serde(deny_unknown_fields, default)]
+pub struct OutputConfig {
+    /// Truth CSV row interval, s (a multiple of the attitude step).
+    pub truth_step_s: f64,
+}
+
+impl Default for OutputConfig {
+    fn default() -> Self {
+        Self { truth_step_s: 1.0 }
+    }
+}
+
+impl OutputConfig {
+    pub fn validate(&self) -> Result<(), Issues> {
+        let mut v = Issues::new();
+        check(
+            &mut v,
+            self.truth_step_s.is_finite() && self.truth_step_s > 0.0,
+            "truth_step_s",
+            || "must be > 0".into(),
+        );
+        done(v)
+    }
+}
+
+// ---------------------------------------------------------------------------------------------
+// Loading: TOML → Config, with every error mapped to file, line and key.
+
+/// A loaded configuration with the file it came from.
+#[derive(Debug, Clone)]
+pub struct LoadedConfig {
+    pub config: Config,
+    /// Directory of the file (relative paths in the config are relative to it).
+    pub base_dir: std::path::PathBuf,
+    pub file: String,
+}
+
+/// Reads, parses and validates a config file.
+pub fn load(path: &Path) -> Result<LoadedConfig, ConfigError> {
+    let file = path.display().to_string();
+    let text = std::fs::read_to_string(path).map_err(|e| ConfigError::Io {
+        file: file.clone(),
+        message: e.to_string(),
+    })?;
+    let config = from_str(&text, &file)?;
+    Ok(LoadedConfig {
+        config,
+        base_dir: path.parent().map(Path::to_path_buf).unwrap_or_default(),
+        file,
+    })
+}
+
+/// Parses and validates config text; `file` is used in messages.
+pub fn from_str(text: &str, file: &str) -> Result<Config, ConfigError> {
+    let config: Config = match toml::from_str(text) {
+        Ok(c) => c,
+        Err(e) => {
+            return Err(ConfigError::Invalid {
+                issues: vec![deser_issue(text, file, &e)],
+            })
+        }
+    };
+    if let Err(issues) = config.validate() {
+        let issues = issues
+            .into_iter()
+            .map(|(key, message)| {
+                let span = locate(text, &key).unwrap_or(0..0);
+                let (line, column) = line_col(text, span.start);
+                ConfigIssue {
+                    file: file.to_string(),
+                    line,
+                    column,
+                    key,
+                    message,
+                }
+            })
+            .collect();
+        return Err(ConfigError::Invalid { issues });
+    }
+    Ok(config)
+}
+
+/// 1-based line and column of a byte offset.
+pub fn line_col(text: &str, offset: usize) -> (usize, usize) {
+    let offset = offset.min(text.len());
+    let before = &text[..offset];
+    let line = before.matches('\n').count() + 1;
+    let col = before.rfind('\n').map_or(offset, |p| offset - p - 1) + 1;
+    (line, col)
+}
+
+/// Splits `a.b[2].c` into segments `a`, `b`, `[2]`, `c`.
+fn key_segments(key: &str) -> Vec<Result<&str, usize>> {
+    let mut out = Vec::new();
+    for part in key.split('.') {
+        let (name, mut rest) = match part.find('[') {
+            Some(p) => (&part[..p], &part[p..]),
+            None => (part, ""),
+        };
+        if !name.is_empty() {
+            out.push(Ok(name));
+        }
+        while let Some(end) = rest.find(']') {
+            if let Ok(i) = rest[1..end].parse::<usize>() {
+                out.push(Err(i));
+            }
+            rest = &rest[end + 1..];
+        }
+    }
+    out
+}
+
+/// The span of the key at a dotted path (`spacecraft.wheels[1].axis_s`) in the TOML text: the
+/// key itself if present, else the closest enclosing key or table. `None` if the text does not
+/// parse or nothing of the path is present.
+pub fn locate(text: &str, key: &str) -> Option<Range<usize>> {
+    use toml::de::{DeTable, DeValue};
+    let doc = DeTable::parse(text).ok()?;
+    let mut table: &DeTable = doc.get_ref();
+    let mut value: Option<&DeValue> = None;
+    let mut best: Option<Range<usize>> = None;
+    for seg in key_segments(key) {
+        match seg {
+            Ok(name) => {
+                let t = match value {
+                    None => table,
+                    Some(DeValue::Table(t)) => t,
+                    _ => return best,
+                };
+                let Some((k, v)) = t.iter().find(|(k, _)| k.get_ref().as_ref() == name) else {
+                    return best;
+                };
+                best = Some(k.span());
+                table = t;
+                value = Some(v.get_ref());
+            }
+            Err(i) => match value {
+                Some(DeValue::Array(a)) => {
+                    let Some(el) = a.get(i) else { return best };
+                    // for an array of tables the element span is its header/body
+                    best = Some(el.span());
+                    value = Some(el.get_ref());
+                }
+                _ => return best,
+            },
+        }
+    }
+    best
+}
+
+/// The dotted path of the innermost key whose span contains `offset` (for serde errors, which
+/// carry only a span).
+fn path_at(text: &str, span: &Range<usize>) -> Option<String> {
+    use toml::de::{DeTable, DeValue};
+    fn walk(t: &DeTable, prefix: &str, span: &Range<usize>, best: &mut Option<String>) {
+        for (k, v) in t.iter() {
+            let path = if prefix.is_empty() {
+                k.get_ref().to_string()
+            } else {
+                format!("{prefix}.{}", k.get_ref())
+            };
+            let ks = k.span();
+            let vs = v.span();
+            if (ks.start <= span.start && span.start < ks.end.max(ks.start + 1))
+                || (vs.start <= span.start && span.end <= vs.end)
+            {
+                *best = Some(path.clone());
+            }
+            match v.get_ref() {
+                DeValue::Table(sub) => walk(sub, &path, span, best),
+                DeValue::Array(a) => {
+                    for (i, el) in a.iter().enumerate() {
+                        let p = format!("{path}[{i}]");
+                        let es = el.span();
+                        if es.start <= span.start && span.end <= es.end {
+                            *best = Some(p.clone());
+                        }
+                        if let DeValue::Table(sub) = el.get_ref() {
+                            walk(sub, &p, span, best);
+                        }
+                    }
+                }
+                _ => {}
+            }
+        }
+    }
+    let doc = DeTable::parse(text).ok()?;
+    let mut best = None;
+    walk(doc.get_ref(), "", span, &mut best);
+    best
+}
+
+/// Levenshtein distance (small strings only).
+fn edit_distance(a: &str, b: &str) -> usize {
+    let b: Vec<char> = b.chars().collect();
+    let mut prev: Vec<usize> = (0..=b.len()).collect();
+    for (i, ca) in a.chars().enumerate() {
+        let mut cur = vec![i + 1];
+        for (j, cb) in b.iter().enumerate() {
+            cur.push(
+                (prev[j] + usize::from(ca != *cb))
+                    .min(prev[j + 1] + 1)
+                    .min(cur[j] + 1),
+            );
+        }
+        prev = cur;
+    }
+    prev[b.len()]
+}
+
+/// The known key meant by an unknown one: first a key that is the unknown one plus a unit
+/// suffix (`mass` → `mass_kg`), else the nearest by edit distance (≤ 3).
+pub fn suggest<'a>(unknown: &str, expected: &[&'a str]) -> Option<&'a str> {
+    if let Some(k) = expected
+        .iter()
+        .find(|k| k.starts_with(unknown) && k[unknown.len()..].starts_with('_'))
+    {
+        return Some(k);
+    }
+    expected
+        .iter()
+        .map(|k| (edit_distance(unknown, k), *k))
+        .filter(|(d, _)| *d <= 3)
+        .min()
+        .map(|(_, k)| k)
+}
+
+/// Turns a TOML parse/deserialise error into an issue with file, line and key.
+fn deser_issue(text: &str, file: &str, e: &toml::de::Error) -> ConfigIssue {
+    let span = e.span().unwrap_or(0..0);
+    let (line, column) = line_col(text, span.start);
+    let raw = e.message().trim().to_string();
+    let mut key = path_at(text, &span).unwrap_or_default();
+    let mut message = raw.clone();
+    if let Some(rest) = raw.strip_prefix("unknown field `") {
+        // serde: "unknown field `x`, expected one of `a`, `b`" (or "expected `a`", "there are no fields")
+        let ticks: Vec<&str> = raw.split('`').skip(1).step_by(2).collect();
+        let unknown = rest.split('`').next().unwrap_or("");
+        let expected: Vec<&str> = ticks.iter().skip(1).copied().collect();
+        // key: the parent path plus the unknown name (path_at finds the unknown key itself)
+        if !key.ends_with(unknown) {
+            key = if key.is_empty() {
+                unknown.to_string()
+            } else {
+                format!("{key}.{unknown}")
+            };
+        }
+        message = match suggest(unknown, &expected) {
+            Some(s) if s.starts_with(unknown) => format!(
+                "unknown key `{unknown}`: every value carries its unit in its key; did you mean `{s}`?"
+            ),
+            Some(s) => format!("unknown key `{unknown}`; did you mean `{s}`?"),
+            None if expected.is_empty() => format!("unknown key `{unknown}`: this table takes no keys"),
+            None => format!("unknown key `{unknown}`; known keys here: {}", expected.join(", ")),
+        };
+    } else if key.is_empty() {
+        key = "(document)".into();
+    }
+    ConfigIssue {
+        file: file.to_string(),
+        line,
+        column,
+        key,
+        message,
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn defaults_validate() {
+        Config::default().validate().unwrap();
+    }
+
+    #[test]
+    fn epoch_is_utc() {
+        assert_eq!(
+            ScenarioConfig::default().epoch().unwrap(),
+            hifitime::Epoch::from_gregorian_utc_hms(2018, 1, 22, 0, 0, 0)
+        );
+    }
+
+    #[test]
+    fn suggestions() {
+        assert_eq!(
+            suggest("mass", &["inertia_s_kgm2", "mass_kg"]),
+            Some("mass_kg")
+        );
+        assert_eq!(
+            suggest("mas_kg", &["inertia_s_kgm2", "mass_kg"]),
+            Some("mass_kg")
+        );
+        assert_eq!(suggest("colour", &["inertia_s_kgm2", "mass_kg"]), None);
+    }
+
+    #[test]
+    fn locate_finds_nested_keys() {
+        let t = "[spacecraft]\nmass_kg = 1\n\n[[spacecraft.wheels]]\naxis_s = [1,0,0]\n[[spacecraft.wheels]]\naxis_s = [0,1,0]\n";
+        let s = locate(t, "spacecraft.wheels[1].axis_s").unwrap();
+        assert_eq!(line_col(t, s.start).0, 7);
+        let s = locate(t, "spacecraft.mass_kg").unwrap();
+        assert_eq!(line_col(t, s.start), (2, 1));
+        // absent key: the closest enclosing one
+        let s = locate(t, "spacecraft.com_s_m").unwrap_or(0..0);
+        assert_eq!(line_col(t, s.start).0, 1);
+    }
+}

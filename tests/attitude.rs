@@ -6,12 +6,16 @@ use adcs_hil::dynamics::attitude::{AttitudeInputs, AttitudeState, RigidBody, MAX
 use nalgebra::{Matrix3, UnitQuaternion, Vector3};
 
 /// One orbit of the 505 km PicSat orbit (2π √(a³/μ)).
-const ORBIT_S: f64 = 5677.0;
+const ORBIT_S: f64 = 5683.0;
 const DT: f64 = 0.1;
 
 /// PicSat principal inertia (hil-config/picsat.toml estimate, A frame: X smallest, Z largest).
 fn body(axes: &[Vector3<f64>]) -> RigidBody {
-    RigidBody::new(Matrix3::from_diagonal(&Vector3::new(0.00607, 0.03612, 0.03716)), axes).unwrap()
+    RigidBody::new(
+        Matrix3::from_diagonal(&Vector3::new(0.00607, 0.03612, 0.03716)),
+        axes,
+    )
+    .unwrap()
 }
 
 fn rel(a: f64, b: f64) -> f64 {
@@ -64,7 +68,9 @@ fn spinning_wheels_keep_total_eci_momentum() {
         de = de.max(rel(b.kinetic_energy_j(&s), e0));
         dhv = dhv.max((b.angular_momentum_i_nms(&s) - h0).norm() / h0.norm());
     }
-    println!("wheels spinning, torque-free: max rel. error H_eci vector {dhv:.3e}, body energy {de:.3e}");
+    println!(
+        "wheels spinning, torque-free: max rel. error H_eci vector {dhv:.3e}, body energy {de:.3e}"
+    );
     assert!(dhv < 1e-9 && de < 1e-9);
     assert_eq!(s.h_wheels_nms, [1.0e-3, -0.6e-3, 0.8e-3, 0.0]);
 }
@@ -89,10 +95,20 @@ fn wheel_torque_moves_momentum_between_wheels_and_body() {
     let dh = (b.angular_momentum_i_nms(&s) - h0).norm() / h0.norm();
     assert!(dh < 1e-9, "{dh}");
     assert!((s.h_wheels_nms[0] - 1e-4).abs() < 1e-15 && s.h_wheels_nms[3] == 0.0);
-    assert!(s.omega_a_radps.x < 0.01 - 1e-3, "the body felt the reaction");
+    assert!(
+        s.omega_a_radps.x < 0.01 - 1e-3,
+        "the body felt the reaction"
+    );
     // An external torque about inertial x changes H_eci by T·t.
-    let mut s2 = AttitudeState { q_a_i: UnitQuaternion::identity(), omega_a_radps: Vector3::zeros(), h_wheels_nms: [0.0; MAX_WHEELS] };
-    let t_ext = AttitudeInputs { torque_ext_a_nm: Vector3::new(1e-6, 0.0, 0.0), ..Default::default() };
+    let mut s2 = AttitudeState {
+        q_a_i: UnitQuaternion::identity(),
+        omega_a_radps: Vector3::zeros(),
+        h_wheels_nms: [0.0; MAX_WHEELS],
+    };
+    let t_ext = AttitudeInputs {
+        torque_ext_a_nm: Vector3::new(1e-6, 0.0, 0.0),
+        ..Default::default()
+    };
     for _ in 0..100 {
         b.step(&mut s2, &t_ext, DT);
     }
@@ -105,10 +121,17 @@ fn kinematics_follow_the_contract_convention() {
     // Spin about A's z at 0.1 rad/s for 1 s from q_a_i = identity: A is rotated +0.1 rad about
     // I's z, so an inertial x vector seen in A is rotated by −0.1 rad.
     let b = body(&[]);
-    let mut s = AttitudeState { q_a_i: UnitQuaternion::identity(), omega_a_radps: Vector3::new(0.0, 0.0, 0.1), h_wheels_nms: [0.0; MAX_WHEELS] };
+    let mut s = AttitudeState {
+        q_a_i: UnitQuaternion::identity(),
+        omega_a_radps: Vector3::new(0.0, 0.0, 0.1),
+        h_wheels_nms: [0.0; MAX_WHEELS],
+    };
     for _ in 0..10 {
         b.step(&mut s, &AttitudeInputs::default(), DT);
     }
     let x_a = s.q_a_i * Vector3::x();
-    assert!((x_a - Vector3::new(0.1f64.cos(), -0.1f64.sin(), 0.0)).norm() < 1e-10, "{x_a:?}");
+    assert!(
+        (x_a - Vector3::new(0.1f64.cos(), -0.1f64.sin(), 0.0)).norm() < 1e-10,
+        "{x_a:?}"
+    );
 }

@@ -12,7 +12,14 @@ fn egm() -> GravityCoefficients {
 /// (research/crates.md §2.1; brahe 1.8.1 agrees to 1e-14).
 #[test]
 fn egm2008_70x70_matches_satkit() {
-    let mut g = GravityField::from_coefficients(&egm(), GravityKind::Harmonics { degree: 70, order: 70 }).unwrap();
+    let mut g = GravityField::from_coefficients(
+        &egm(),
+        GravityKind::Harmonics {
+            degree: 70,
+            order: 70,
+        },
+    )
+    .unwrap();
     // crates.md prints the point rounded to mm; this is the exact WGS84 conversion of
     // (45° N, 10° E, 500 km) that it rounds from (a 0.5 mm shift changes a by ~1e-9 m/s²).
     let (a_wgs, f) = (6378137.0f64, 1.0 / 298.257223563);
@@ -24,11 +31,19 @@ fn egm2008_70x70_matches_satkit() {
         (nrad + h) * lat.cos() * lon.sin(),
         (nrad * (1.0 - e2) + h) * lat.sin(),
     );
-    assert!((r - Vector3::new(4797140.643, 845865.326, 4840901.799)).abs().max() < 5e-4);
+    assert!(
+        (r - Vector3::new(4797140.643, 845865.326, 4840901.799))
+            .abs()
+            .max()
+            < 5e-4
+    );
     let a = g.accel_itrf_mps2(&r);
     let want = Vector3::new(-5.891576253679628, -1.0388951264474915, -5.96199332417921);
     let err = (a - want).norm();
-    println!("EGM2008 70x70 vs satkit: |Δa| = {err:.3e} m/s² (|a| = {:.6})", a.norm());
+    println!(
+        "EGM2008 70x70 vs satkit: |Δa| = {err:.3e} m/s² (|a| = {:.6})",
+        a.norm()
+    );
     assert!(err < 1e-12, "a = {a:?}, satkit = {want:?}");
     // The harmonic part is far from zero: point mass alone is ~1e-2 m/s² off.
     let mut pm = GravityField::from_coefficients(&egm(), GravityKind::PointMass).unwrap();
@@ -46,7 +61,11 @@ fn potential(c: &GravityCoefficients, nmax: usize, r: &Vector3<f64>) -> f64 {
     let mut p = vec![vec![0.0f64; nmax + 1]; nmax + 1];
     p[0][0] = 1.0;
     for m in 1..=nmax {
-        let k = if m == 1 { 3f64.sqrt() } else { ((2 * m + 1) as f64 / (2 * m) as f64).sqrt() };
+        let k = if m == 1 {
+            3f64.sqrt()
+        } else {
+            ((2 * m + 1) as f64 / (2 * m) as f64).sqrt()
+        };
         p[m][m] = k * cphi * p[m - 1][m - 1];
     }
     for m in 0..=nmax {
@@ -54,7 +73,9 @@ fn potential(c: &GravityCoefficients, nmax: usize, r: &Vector3<f64>) -> f64 {
             let (nf, mf) = (n as f64, m as f64);
             let a = ((2.0 * nf - 1.0) * (2.0 * nf + 1.0) / ((nf - mf) * (nf + mf))).sqrt();
             let b = if n >= m + 2 {
-                ((2.0 * nf + 1.0) * (nf + mf - 1.0) * (nf - mf - 1.0) / ((2.0 * nf - 3.0) * (nf + mf) * (nf - mf))).sqrt()
+                ((2.0 * nf + 1.0) * (nf + mf - 1.0) * (nf - mf - 1.0)
+                    / ((2.0 * nf - 3.0) * (nf + mf) * (nf - mf)))
+                    .sqrt()
             } else {
                 0.0
             };
@@ -76,7 +97,14 @@ fn potential(c: &GravityCoefficients, nmax: usize, r: &Vector3<f64>) -> f64 {
 fn acceleration_is_gradient_of_potential() {
     let c = egm();
     let n = 20;
-    let mut g = GravityField::from_coefficients(&c, GravityKind::Harmonics { degree: n, order: n }).unwrap();
+    let mut g = GravityField::from_coefficients(
+        &c,
+        GravityKind::Harmonics {
+            degree: n,
+            order: n,
+        },
+    )
+    .unwrap();
     let mut pm = GravityField::point_mass(c.gm_m3s2);
     for r in [
         Vector3::new(-1195244.2, 6778566.7, 10.0),
@@ -100,7 +128,14 @@ fn acceleration_is_gradient_of_potential() {
 
 #[test]
 fn pole_is_not_singular() {
-    let mut g = GravityField::from_coefficients(&egm(), GravityKind::Harmonics { degree: 70, order: 70 }).unwrap();
+    let mut g = GravityField::from_coefficients(
+        &egm(),
+        GravityKind::Harmonics {
+            degree: 70,
+            order: 70,
+        },
+    )
+    .unwrap();
     let a = g.accel_itrf_mps2(&Vector3::new(0.0, 0.0, 6.9e6));
     assert!(a.iter().all(|x| x.is_finite()));
     assert!((a.norm() - 3.986004415e14 / 6.9e6f64.powi(2)).abs() < 0.1);
@@ -108,18 +143,47 @@ fn pole_is_not_singular() {
 
 #[test]
 fn degree_beyond_file_is_an_error() {
-    let e = GravityField::from_coefficients(&egm(), GravityKind::Harmonics { degree: 71, order: 71 }).unwrap_err();
-    assert!(matches!(e, GravityError::BeyondFile { file_degree: 70, .. }), "{e}");
+    let e = GravityField::from_coefficients(
+        &egm(),
+        GravityKind::Harmonics {
+            degree: 71,
+            order: 71,
+        },
+    )
+    .unwrap_err();
+    assert!(
+        matches!(
+            e,
+            GravityError::BeyondFile {
+                file_degree: 70,
+                ..
+            }
+        ),
+        "{e}"
+    );
     assert!(e.to_string().contains("only goes to degree 70"), "{e}");
-    let e = GravityField::from_coefficients(&egm(), GravityKind::Harmonics { degree: 10, order: 11 }).unwrap_err();
+    let e = GravityField::from_coefficients(
+        &egm(),
+        GravityKind::Harmonics {
+            degree: 10,
+            order: 11,
+        },
+    )
+    .unwrap_err();
     assert!(matches!(e, GravityError::OrderAboveDegree { .. }), "{e}");
 }
 
 fn embedded_text() -> String {
     use std::io::Read;
-    let gz = std::fs::read(concat!(env!("CARGO_MANIFEST_DIR"), "/data/gravity/EGM2008_70x70.gfc.gz")).unwrap();
+    let gz = std::fs::read(concat!(
+        env!("CARGO_MANIFEST_DIR"),
+        "/data/gravity/EGM2008_70x70.gfc.gz"
+    ))
+    .unwrap();
     let mut s = String::new();
-    flate2::read::GzDecoder::new(&gz[..]).read_to_string(&mut s).unwrap();
+    flate2::read::GzDecoder::new(&gz[..])
+        .read_to_string(&mut s)
+        .unwrap();
     s
 }
 
@@ -127,9 +191,16 @@ fn embedded_text() -> String {
 fn truncated_files_are_clear_errors() {
     let text = embedded_text();
     // A missing row in the middle (a hole): "truncated or incomplete".
-    let holed: String = text.lines().filter(|l| !l.starts_with("gfc    40   17")).map(|l| format!("{l}\n")).collect();
+    let holed: String = text
+        .lines()
+        .filter(|l| !l.starts_with("gfc    40   17"))
+        .map(|l| format!("{l}\n"))
+        .collect();
     let e = GravityCoefficients::from_gfc_str(&holed, "holed.gfc").unwrap_err();
-    assert!(matches!(e, GravityError::Missing { n: 40, m: 17, .. }), "{e}");
+    assert!(
+        matches!(e, GravityError::Missing { n: 40, m: 17, .. }),
+        "{e}"
+    );
     assert!(e.to_string().contains("truncated"), "{e}");
 
     // A file cut mid-row: the broken line is named.
@@ -151,18 +222,38 @@ fn truncated_files_are_clear_errors() {
     assert!(e.to_string().contains("end_of_head"), "{e}");
 
     // A truncated gzip stream.
-    let gz = std::fs::read(concat!(env!("CARGO_MANIFEST_DIR"), "/data/gravity/EGM2008_70x70.gfc.gz")).unwrap();
+    let gz = std::fs::read(concat!(
+        env!("CARGO_MANIFEST_DIR"),
+        "/data/gravity/EGM2008_70x70.gfc.gz"
+    ))
+    .unwrap();
     let e = GravityCoefficients::from_gfc_gz_bytes(&gz[..gz.len() / 2], "half.gfc.gz").unwrap_err();
     assert!(e.to_string().contains("truncated or corrupt"), "{e}");
 
     // A file whose rows stop at degree 30 loads, and asking it for 70 names the file's degree.
     let short: String = text
         .lines()
-        .filter(|l| !l.starts_with("gfc") || l.split_whitespace().nth(1).and_then(|n| n.parse::<usize>().ok()).is_some_and(|n| n <= 30))
+        .filter(|l| {
+            !l.starts_with("gfc")
+                || l.split_whitespace()
+                    .nth(1)
+                    .and_then(|n| n.parse::<usize>().ok())
+                    .is_some_and(|n| n <= 30)
+        })
         .map(|l| format!("{l}\n"))
         .collect();
     let c = GravityCoefficients::from_gfc_str(&short, "deg30.gfc").unwrap();
     assert_eq!(c.max_degree, 30);
-    let e = GravityField::from_coefficients(&c, GravityKind::Harmonics { degree: 70, order: 70 }).unwrap_err();
-    assert!(e.to_string().contains("deg30.gfc") && e.to_string().contains("degree 30"), "{e}");
+    let e = GravityField::from_coefficients(
+        &c,
+        GravityKind::Harmonics {
+            degree: 70,
+            order: 70,
+        },
+    )
+    .unwrap_err();
+    assert!(
+        e.to_string().contains("deg30.gfc") && e.to_string().contains("degree 30"),
+        "{e}"
+    );
 }

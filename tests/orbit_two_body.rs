@@ -10,7 +10,10 @@ use common::*;
 fn propagator(step_s: f64) -> OrbitPropagator<InertialEnvironment> {
     OrbitPropagator::new(
         orekit_epoch(),
-        OrbitState { r_gcrf_m: orekit_r0(), v_gcrf_mps: orekit_v0() },
+        OrbitState {
+            r_gcrf_m: orekit_r0(),
+            v_gcrf_mps: orekit_v0(),
+        },
         step_s,
         vec![Box::new(EarthGravity::new(GravityField::point_mass(MU)))],
         InertialEnvironment::default(),
@@ -57,6 +60,13 @@ fn dop853_converges_at_eighth_order() {
         (p.state().r_gcrf_m - rk).norm()
     };
     let (e1, e2) = (err(240.0), err(120.0));
-    println!("DOP853 two-body 1 day: h=240 s {e1:.3e} m, h=120 s {e2:.3e} m, ratio {:.1}", e1 / e2);
-    assert!(e1 / e2 > 2f64.powf(7.5) && e1 / e2 < 2f64.powf(9.5), "ratio {}", e1 / e2);
+    println!(
+        "DOP853 two-body 1 day: h=240 s {e1:.3e} m, h=120 s {e2:.3e} m, ratio {:.1}",
+        e1 / e2
+    );
+    assert!(
+        e1 / e2 > 2f64.powf(7.5) && e1 / e2 < 2f64.powf(9.5),
+        "ratio {}",
+        e1 / e2
+    );
 }

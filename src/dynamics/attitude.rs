@@ -83,8 +83,13 @@ pub enum RigidBodyError {
 
 impl RigidBody {
     /// `i_a_kgm2`: inertia in A (with the wheels); `wheel_axes_a`: unit spin axes in A.
-    pub fn new(i_a_kgm2: Matrix3<f64>, wheel_axes_a: &[Vector3<f64>]) -> Result<Self, RigidBodyError> {
-        let i_a_inv = i_a_kgm2.try_inverse().ok_or(RigidBodyError::SingularInertia)?;
+    pub fn new(
+        i_a_kgm2: Matrix3<f64>,
+        wheel_axes_a: &[Vector3<f64>],
+    ) -> Result<Self, RigidBodyError> {
+        let i_a_inv = i_a_kgm2
+            .try_inverse()
+            .ok_or(RigidBodyError::SingularInertia)?;
         if wheel_axes_a.len() > MAX_WHEELS {
             return Err(RigidBodyError::TooManyWheels(wheel_axes_a.len()));
         }
@@ -132,7 +137,8 @@ impl RigidBody {
 
     /// Total angular momentum in ECI (GCRF).
     pub fn angular_momentum_i_nms(&self, s: &AttitudeState) -> Vector3<f64> {
-        s.q_a_i.inverse_transform_vector(&self.angular_momentum_a_nms(s))
+        s.q_a_i
+            .inverse_transform_vector(&self.angular_momentum_a_nms(s))
     }
 
     /// Rotational kinetic energy of the body ½ ωᵀ I ω, J (constant for torque-free motion with
@@ -169,12 +175,18 @@ impl RigidBody {
             w: s.omega_a_radps,
             h: s.h_wheels_nms,
         };
-        self.rates(&x, &inputs.torque_ext_a_nm, &inputs.tau_wheels_nm).w
+        self.rates(&x, &inputs.torque_ext_a_nm, &inputs.tau_wheels_nm)
+            .w
     }
 
     /// One RK4 step of `dt_s` with inputs held constant, then quaternion renormalisation.
     pub fn step(&self, s: &mut AttitudeState, inputs: &AttitudeInputs, dt_s: f64) {
-        self.step_with(s, dt_s, |_, _| inputs.torque_ext_a_nm, &inputs.tau_wheels_nm);
+        self.step_with(
+            s,
+            dt_s,
+            |_, _| inputs.torque_ext_a_nm,
+            &inputs.tau_wheels_nm,
+        );
     }
 
     /// One RK4 step where the external torque is re-evaluated in every stage by

@@ -46,12 +46,20 @@ pub fn elements_from_state(r: &Vector3<f64>, v: &Vector3<f64>, mu_m3s2: f64) -> 
         0.0
     };
     let (argp, nu) = if e > 1e-11 {
-        let nn = if n.norm() > 1e-12 * h.norm() { n.normalize() } else { Vector3::x() };
+        let nn = if n.norm() > 1e-12 * h.norm() {
+            n.normalize()
+        } else {
+            Vector3::x()
+        };
         let argp = angle_in_plane(&nn, &e_vec, &h);
         let nu = angle_in_plane(&e_vec, r, &h);
         (argp, nu)
     } else {
-        let nn = if n.norm() > 1e-12 * h.norm() { n.normalize() } else { Vector3::x() };
+        let nn = if n.norm() > 1e-12 * h.norm() {
+            n.normalize()
+        } else {
+            Vector3::x()
+        };
         (0.0, angle_in_plane(&nn, r, &h))
     };
     KeplerElements {
@@ -80,7 +88,10 @@ fn stumpff(z: f64) -> (f64, f64) {
         let sz = (-z).sqrt();
         ((sz.cosh() - 1.0) / (-z), (sz.sinh() - sz) / (sz * -z))
     } else {
-        (0.5 - z / 24.0 + z * z / 720.0, 1.0 / 6.0 - z / 120.0 + z * z / 5040.0)
+        (
+            0.5 - z / 24.0 + z * z / 720.0,
+            1.0 / 6.0 - z / 120.0 + z * z / 5040.0,
+        )
     }
 }
 
@@ -105,8 +116,9 @@ pub fn propagate_two_body(
     for _ in 0..100 {
         let z = alpha * chi * chi;
         let (c, s) = stumpff(z);
-        let f = r0n * vr0 / sqmu * chi * chi * c + (1.0 - alpha * r0n) * chi.powi(3) * s + r0n * chi
-            - sqmu * dt;
+        let f =
+            r0n * vr0 / sqmu * chi * chi * c + (1.0 - alpha * r0n) * chi.powi(3) * s + r0n * chi
+                - sqmu * dt;
         let fp = r0n * vr0 / sqmu * chi * (1.0 - z * s) + (1.0 - alpha * r0n) * chi * chi * c + r0n;
         let d = f / fp;
         chi -= d;

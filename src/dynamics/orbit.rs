@@ -87,7 +87,12 @@ pub trait Acceleration: Send {
     fn needs(&self) -> Needs;
     /// Acceleration at `(r, v)` (GCRF, m and m/s), m/s². Called in every integrator stage; must
     /// not allocate.
-    fn accel_gcrf_mps2(&mut self, ctx: &ForceContext, r_gcrf_m: &Vector3<f64>, v_gcrf_mps: &Vector3<f64>) -> Vector3<f64>;
+    fn accel_gcrf_mps2(
+        &mut self,
+        ctx: &ForceContext,
+        r_gcrf_m: &Vector3<f64>,
+        v_gcrf_mps: &Vector3<f64>,
+    ) -> Vector3<f64>;
 }
 
 /// Fills the environment fields of a [`ForceContext`] at `ctx.epoch` (Earth orientation,
@@ -145,12 +150,18 @@ impl Acceleration for EarthGravity {
         }
     }
     #[inline]
-    fn accel_gcrf_mps2(&mut self, ctx: &ForceContext, r: &Vector3<f64>, _v: &Vector3<f64>) -> Vector3<f64> {
+    fn accel_gcrf_mps2(
+        &mut self,
+        ctx: &ForceContext,
+        r: &Vector3<f64>,
+        _v: &Vector3<f64>,
+    ) -> Vector3<f64> {
         if self.field.kind() == GravityKind::PointMass {
             return self.field.accel_itrf_mps2(r);
         }
         let r_itrf = ctx.r_itrf_gcrf * r;
-        ctx.r_itrf_gcrf.inverse_transform_vector(&self.field.accel_itrf_mps2(&r_itrf))
+        ctx.r_itrf_gcrf
+            .inverse_transform_vector(&self.field.accel_itrf_mps2(&r_itrf))
     }
 }
 
@@ -183,7 +194,12 @@ impl Acceleration for ThirdBody {
         }
     }
     #[inline]
-    fn accel_gcrf_mps2(&mut self, ctx: &ForceContext, r: &Vector3<f64>, _v: &Vector3<f64>) -> Vector3<f64> {
+    fn accel_gcrf_mps2(
+        &mut self,
+        ctx: &ForceContext,
+        r: &Vector3<f64>,
+        _v: &Vector3<f64>,
+    ) -> Vector3<f64> {
         let rb = match self.body {
             Body::Sun => ctx.sun_gcrf_m,
             Body::Moon => ctx.moon_gcrf_m,
@@ -259,7 +275,11 @@ impl<E: Environment> OrbitPropagator<E> {
         mass_kg: f64,
     ) -> Result<Self, OrbitError> {
         let step_ns = (step_s * 1e9).round();
-        if !(step_s > 0.0) || !step_ns.is_finite() || (step_ns - step_s * 1e9).abs() > 1e-3 || step_ns > 1e15 {
+        if !(step_s > 0.0)
+            || !step_ns.is_finite()
+            || (step_ns - step_s * 1e9).abs() > 1e-3
+            || step_ns > 1e15
+        {
             return Err(OrbitError::BadStep(step_s));
         }
         let mut needs = Needs::default();
@@ -299,7 +319,16 @@ impl<E: Environment> OrbitPropagator<E> {
             needs,
             ctx: ForceContext::new(epoch0, mass_kg),
         };
-        p.f = rhs(&mut p.accels, &mut p.env, p.needs, &mut p.ctx, epoch0, 0.0, 0.0, &p.y);
+        p.f = rhs(
+            &mut p.accels,
+            &mut p.env,
+            p.needs,
+            &mut p.ctx,
+            epoch0,
+            0.0,
+            0.0,
+            &p.y,
+        );
         Ok(p)
     }
 
@@ -348,7 +377,8 @@ impl<E: Environment> OrbitPropagator<E> {
         let t0_s = self.t_ns as f64 * 1e-9;
         let h = self.step_ns as f64 * 1e-9;
         let epoch_base = self.epoch0 + Duration::from_total_nanoseconds(self.t_ns as i128);
-        let (accels, env, ctx, needs) = (&mut self.accels, &mut self.env, &mut self.ctx, self.needs);
+        let (accels, env, ctx, needs) =
+            (&mut self.accels, &mut self.env, &mut self.ctx, self.needs);
         let (y1, f1) = dop853_step(0.0, &self.y, &self.f, h, |t, y| {
             rhs(accels, env, needs, ctx, epoch_base, t0_s, t, y)
         });

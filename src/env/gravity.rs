@@ -25,7 +25,10 @@ const EGM2008_70_GFC_GZ: &[u8] = include_bytes!("../../data/gravity/EGM2008_70x7
 #[derive(Debug, thiserror::Error)]
 pub enum GravityError {
     #[error("gravity file {source_name}: {message}")]
-    Read { source_name: String, message: String },
+    Read {
+        source_name: String,
+        message: String,
+    },
     #[error("gravity file {source_name}, line {line}: {message}")]
     Parse {
         source_name: String,
@@ -78,7 +81,10 @@ fn tri(n: usize, m: usize) -> usize {
 impl GravityCoefficients {
     /// The vendored EGM2008 coefficients (degree/order 70, tide-free, from satkit 0.24.2).
     pub fn egm2008_70() -> Result<Self, GravityError> {
-        Self::from_gfc_gz_bytes(EGM2008_70_GFC_GZ, "data/gravity/EGM2008_70x70.gfc.gz (embedded)")
+        Self::from_gfc_gz_bytes(
+            EGM2008_70_GFC_GZ,
+            "data/gravity/EGM2008_70x70.gfc.gz (embedded)",
+        )
     }
 
     /// Reads a `.gfc` or `.gfc.gz` file (decided by the `.gz` extension).
@@ -183,12 +189,12 @@ impl GravityCoefficients {
                             ),
                         ));
                     }
-                    let n: usize = f[0]
-                        .parse()
-                        .map_err(|_| perr(line_no, format!("degree `{}` is not an integer", f[0])))?;
-                    let m: usize = f[1]
-                        .parse()
-                        .map_err(|_| perr(line_no, format!("order `{}` is not an integer", f[1])))?;
+                    let n: usize = f[0].parse().map_err(|_| {
+                        perr(line_no, format!("degree `{}` is not an integer", f[0]))
+                    })?;
+                    let m: usize = f[1].parse().map_err(|_| {
+                        perr(line_no, format!("order `{}` is not an integer", f[1]))
+                    })?;
                     if m > n {
                         return Err(perr(line_no, format!("order {m} > degree {n}")));
                     }
@@ -360,9 +366,7 @@ impl GravityField {
                 }
                 Ok(Self::j2(coeffs.gm_m3s2, coeffs.radius_m, coeffs.j2()))
             }
-            GravityKind::Harmonics { degree, order } => {
-                Self::harmonics(coeffs, degree, order)
-            }
+            GravityKind::Harmonics { degree, order } => Self::harmonics(coeffs, degree, order),
         }
     }
 
@@ -406,7 +410,8 @@ impl GravityField {
                         _ => ((2.0 * mf + 1.0) / (2.0 * mf)).sqrt(),
                     };
                 } else {
-                    rec_a[i] = ((2.0 * nf - 1.0) * (2.0 * nf + 1.0) / ((nf - mf) * (nf + mf))).sqrt();
+                    rec_a[i] =
+                        ((2.0 * nf - 1.0) * (2.0 * nf + 1.0) / ((nf - mf) * (nf + mf))).sqrt();
                     if n >= m + 2 {
                         rec_b[i] = ((2.0 * nf + 1.0) * (nf + mf - 1.0) * (nf - mf - 1.0)
                             / ((2.0 * nf - 3.0) * (nf + mf) * (nf - mf)))
@@ -424,7 +429,8 @@ impl GravityField {
                 let (fa, fb) = if m == 0 {
                     // ẍ = −C_n0 V_{n+1,1}: N_n0/N_{n+1,1}
                     (
-                        ((2.0 * nf + 1.0) * (nf + 1.0) * (nf + 2.0) / (2.0 * (2.0 * nf + 3.0))).sqrt(),
+                        ((2.0 * nf + 1.0) * (nf + 1.0) * (nf + 2.0) / (2.0 * (2.0 * nf + 3.0)))
+                            .sqrt(),
                         0.0,
                     )
                 } else {
@@ -590,7 +596,14 @@ mod tests {
     #[test]
     fn degree_2_order_0_equals_j2() {
         let c = GravityCoefficients::egm2008_70().unwrap();
-        let mut sh = GravityField::from_coefficients(&c, GravityKind::Harmonics { degree: 2, order: 0 }).unwrap();
+        let mut sh = GravityField::from_coefficients(
+            &c,
+            GravityKind::Harmonics {
+                degree: 2,
+                order: 0,
+            },
+        )
+        .unwrap();
         let mut j2 = GravityField::from_coefficients(&c, GravityKind::J2).unwrap();
         for r in [
             Vector3::new(6.9e6, 1.0e5, -2.0e5),

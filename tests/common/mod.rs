@@ -5,7 +5,9 @@ use nalgebra::Vector3;
 
 /// Path of a file under `tests/data/`.
 pub fn data_path(rel: &str) -> std::path::PathBuf {
-    std::path::Path::new(env!("CARGO_MANIFEST_DIR")).join("tests/data").join(rel)
+    std::path::Path::new(env!("CARGO_MANIFEST_DIR"))
+        .join("tests/data")
+        .join(rel)
 }
 
 /// One row of an Orekit reference ephemeris: t and the GCRF state.
@@ -21,7 +23,12 @@ pub fn read_orekit(rel: &str) -> Vec<EphRow> {
     let text = std::fs::read_to_string(data_path(rel)).expect("reference file");
     let mut lines = text.lines();
     let header: Vec<&str> = lines.next().expect("header").split(',').collect();
-    let col = |name: &str| header.iter().position(|h| *h == name).unwrap_or_else(|| panic!("no column {name}"));
+    let col = |name: &str| {
+        header
+            .iter()
+            .position(|h| *h == name)
+            .unwrap_or_else(|| panic!("no column {name}"))
+    };
     let idx = [
         col("t_s"),
         col("x_gcrf_m"),

@@ -1,0 +1,188 @@
+//! Config loading: the shipped PicSat file equals the built-in defaults, and bad input (unknown
+//! key, missing unit, negative mass, non-positive-definite inertia …) is rejected with the file,
+//! line and key named.
+
+use adcs_hil::config::{self, Config, ConfigError};
+use std::path::Path;
+
+const PICSAT: &str = concat!(env!("CARGO_MANIFEST_DIR"), "/hil-config/picsat.toml");
+
+fn picsat_text() -> String {
+    std::fs::read_to_string(PICSAT).unwrap()
+}
+
+/// Replaces the first line that starts with `prefix` (after trimming) by `with`.
+fn edit(prefix: &str, with: &str) -> String {
+    let mut done = false;
+    picsat_text()
+        .lines()
+        .map(|l| {
+            if !done && l.trim_start().starts_with(prefix) {
+                done = true;
+                with.to_string()
+            } else {
+                l.to_string()
+            }
+        })
+        .collect::<Vec<_>>()
+        .join("\n")
+}
+
+fn line_of(text: &str, prefix: &str) -> usize {
+    text.lines()
+        .position(|l| l.trim_start().starts_with(prefix))
+        .unwrap()
+        + 1
+}
+
+fn reject(text: &str) -> ConfigError {
+    let e = config::from_str(text, "picsat-edit.toml").unwrap_err();
+    println!("{e}");
+    e
+}
+
+#[test]
+fn shipped_picsat_file_equals_defaults() {
+    let loaded = config::load(Path::new(PICSAT)).unwrap();
+    assert_eq!(loaded.config, Config::default());
+    // an empty file is the PicSat scenario too
+    assert_eq!(
+        config::from_str("", "empty.toml").unwrap(),
+        Config::default()
+    );
+}
+
+#[test]
+fn unknown_key_names_file_line_and_key() {
+    let text = edit("drag_coefficient", "drag_coefficent = 2.2");
+    let e = reject(&text);
+    let msg = e.to_string();
+    let line = line_of(&text, "drag_coefficent");
+    assert!(msg.contains("picsat-edit.toml"), "{msg}");
+    assert!(msg.contains(&format!(":{line}:")), "{msg}");
+    assert!(msg.contains("spacecraft.drag_coefficent"), "{msg}");
+    assert!(msg.contains("did you mean `drag_coefficient`"), "{msg}");
+    assert_eq!(e.issues()[0].line, line);
+
+    // unknown section
+    let text = format!("{}\n[sensors]\ngyro = 1\n", picsat_text());
+    let e = reject(&text);
+    assert_eq!(e.issues()[0].line, line_of(&text, "[sensors]"));
+    assert!(e.to_string().contains("sensors"), "{e}");
+}
+
+#[test]
+fn missing_unit_names_the_unit_suffixed_key() {
+    let text = edit("mass_kg", "mass = 3.5");
+    let e = reject(&text);
+    let issue = &e.issues()[0];
+    assert_eq!(issue.line, line_of(&text, "mass = 3.5"));
+    assert_eq!(issue.key, "spacecraft.mass");
+    assert!(
+        issue.message.contains("unit") && issue.message.contains("`mass_kg`"),
+        "{e}"
+    );
+    assert!(e.to_string().starts_with("picsat-edit.toml:"), "{e}");
+
+    // in an array of tables
+    let text = edit("max_torque_nm", "max_torque = 1.0e-4");
+    let e = reject(&text);
+    assert_eq!(e.issues()[0].line, line_of(&text, "max_torque = "));
+    assert!(e.issues()[0].key.starts_with("spacecraft.wheels"), "{e}");
+    assert!(e.to_string().contains("`max_torque_nm`"), "{e}");
+
+    let text = edit("altitude_m", "altitude = 505000.0");
+    let e = reject(&text);
+    assert!(
+        e.to_string().contains("orbit.keplerian.altitude")
+            && e.to_string().contains("`altitude_m`"),
+        "{e}"
+    );
+}
+
+#[test]
+fn negative_mass_names_file_line_and_key() {
+    let text = edit("mass_kg", "mass_kg = -3.5");
+    let e = reject(&text);
+    let issue = &e.issues()[0];
+    assert_eq!(issue.file, "picsat-edit.toml");
+    assert_eq!(issue.line, line_of(&text, "mass_kg = -3.5"));
+    assert_eq!(issue.key, "spacecraft.mass_kg");
+    assert!(issue.message.contains("positive"), "{e}");
+}
+
+#[test]
+fn non_positive_definite_inertia_names_file_line_and_key() {
+    // symmetric but with a negative principal moment
+    let text = edit(
+        "[ 0.00004, -0.00008,  0.00610]",
+        "  [ 0.00004, -0.00008, -0.00610],",
+    );
+    let e = reject(&text);
+    let issue = &e.issues()[0];
+    assert_eq!(issue.key, "spacecraft.inertia_s_kgm2");
+    assert_eq!(issue.line, line_of(&text, "inertia_s_kgm2"));
+    assert!(issue.message.contains("positive definite"), "{e}");
+    // not symmetric
+    let text = edit(
+        "[-0.00002,  0.03715, -0.00008]",
+        "  [-0.00009,  0.03715, -0.00008],",
+    );
+    assert!(reject(&text).to_string().contains("symmetric"));
+    // positive definite but not a rigid body (triangle inequality)
+    let text = edit(
+        "[ 0.00004, -0.00008,  0.00610]",
+        "  [ 0.00004, -0.00008,  0.09000],",
+    );
+    assert!(reject(&text).to_string().contains("triangle"));
+}
+
+#[test]
+fn other_bad_values_are_located() {
+    // a bad value inside an array of tables: the second wheel
+    let text = picsat_text().replacen("axis_s = [0.0, 1.0, 0.0]", "axis_s = [0.0, 0.0, 0.0]", 1);
+    let e = reject(&text);
+    assert_eq!(e.issues()[0].key, "spacecraft.wheels[1].axis_s");
+    assert_eq!(
+        e.issues()[0].line,
+        line_of(&text, "axis_s = [0.0, 0.0, 0.0]")
+    );
+    // a wrong type
+    let text = edit("orbit_step_s", "orbit_step_s = \"ten\"");
+    let e = reject(&text);
+    assert_eq!(e.issues()[0].line, line_of(&text, "orbit_step_s"));
+    assert!(e.issues()[0].key.contains("orbit_step_s"), "{e}");
+    // steps that do not nest
+    let text = edit("attitude_step_s", "attitude_step_s = 0.3");
+    assert!(reject(&text)
+        .to_string()
+        .contains("integration.orbit_step_s"));
+    // drag is not available yet
+    let text = edit("drag = false", "drag = true");
+    let e = reject(&text);
+    assert!(
+        e.to_string().contains("forces.drag") && e.to_string().contains("not available yet"),
+        "{e}"
+    );
+    assert_eq!(e.issues()[0].line, line_of(&text, "drag = true"));
+    // two orbit definitions
+    let text = format!(
+        "{}\n[orbit.state]\nr_gcrf_m = [7e6, 0, 0]\nv_gcrf_mps = [0, 7.5e3, 0]\n",
+        picsat_text()
+    );
+    assert!(reject(&text).to_string().contains("exactly one"));
+    // a bad epoch
+    let text = edit("epoch_utc", "epoch_utc = \"2018-13-22T00:00:00Z\"");
+    let e = reject(&text);
+    assert_eq!(e.issues()[0].key, "scenario.epoch_utc");
+    assert_eq!(e.issues()[0].line, line_of(&text, "epoch_utc"));
+    // TOML syntax error
+    let e = reject("[spacecraft\nmass_kg = 1\n");
+    assert_eq!(e.issues()[0].line, 1);
+}
+
+#[test]
+fn a_missing_file_is_an_io_error() {
+    let e = config::load(Path::new("/nonexistent/x.toml")).unwrap_err();
+    assert!(matches!(e, ConfigError::Io { .. }) && e.to_string().contains("/nonexistent/x.toml"));
+}
