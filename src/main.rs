@@ -1,4 +1,7 @@
-fn main() {
-    eprintln!("adcs-hil: the command-line interface lands with the plant-core issue");
-    std::process::exit(2);
+//! `adcs-hil` command-line interface (see `adcs-hil --help`).
+
+mod cli;
+
+fn main() -> std::process::ExitCode {
+    cli::run()
 }

@@ -1,0 +1,45 @@
+//! `adcs-hil check-config FILE`
+
+use anyhow::Result;
+use std::path::PathBuf;
+
+#[derive(Debug, clap::Args)]
+pub struct Args {
+    /// Scenario TOML file.
+    pub file: PathBuf,
+}
+
+pub fn run(a: Args) -> Result<()> {
+    let loaded = adcs_hil::config::load(&a.file)?;
+    let c = &loaded.config;
+    println!("{}: ok", loaded.file);
+    println!("  scenario     {} from {} for {} s", c.scenario.name, c.scenario.epoch_utc, c.scenario.duration_s);
+    let orbit = if let Some(k) = &c.orbit.keplerian {
+        format!(
+            "keplerian: altitude {} m, e {}, i {}°, RAAN {}°",
+            k.altitude_m, k.eccentricity, k.inclination_deg, k.raan_deg
+        )
+    } else if c.orbit.state.is_some() {
+        "state vector (GCRF)".to_string()
+    } else {
+        "TLE".to_string()
+    };
+    println!("  orbit        {orbit}");
+    let f = &c.forces;
+    println!(
+        "  forces       gravity {:?} {}x{}, sun {}, moon {}, drag {}, srp {}",
+        f.gravity, f.gravity_degree, f.gravity_order, f.sun, f.moon, f.drag, f.srp
+    );
+    println!(
+        "  integration  orbit {} s (DOP853), attitude {} s (RK4)",
+        c.integration.orbit_step_s, c.integration.attitude_step_s
+    );
+    println!(
+        "  spacecraft   {} kg, {} wheels, {} magnetorquers, tip-off {} deg/s",
+        c.spacecraft.mass_kg,
+        c.spacecraft.wheels.len(),
+        c.spacecraft.magnetorquers.len(),
+        c.attitude.tipoff_rate_degps
+    );
+    Ok(())
+}

@@ -1,0 +1,52 @@
+//! Subcommands, one file each. Errors are `anyhow` here only; the library uses `thiserror`.
+
+mod check_config;
+mod propagate;
+mod simulate;
+
+use clap::{Parser, Subcommand};
+use std::process::ExitCode;
+
+/// Real-time HIL/OILS simulator for CubeSat ADCS (Hyperion iADCS-100 emulation).
+#[derive(Debug, Parser)]
+#[command(name = "adcs-hil", version, about, long_about = None)]
+struct Cli {
+    #[command(subcommand)]
+    command: Command,
+}
+
+#[derive(Debug, Subcommand)]
+enum Command {
+    /// Propagate an orbit (state vector, TLE or config) and write a GCRF ephemeris CSV.
+    Propagate(propagate::Args),
+    /// Load and validate a scenario file; print a summary or every problem with file:line:key.
+    CheckConfig(check_config::Args),
+    /// Batch-simulate a scenario (orbit + attitude, no hardware) and write a truth CSV.
+    Simulate(simulate::Args),
+}
+
+fn init_tracing() {
+    use tracing_subscriber::{fmt, EnvFilter};
+    let filter = EnvFilter::try_from_default_env().unwrap_or_else(|_| EnvFilter::new("info"));
+    // try_init: a second init (tests calling run twice) is not an error.
+    let _ = fmt().with_env_filter(filter).with_writer(std::io::stderr).with_target(false).try_init();
+}
+
+/// Parses the command line and runs the subcommand; exit code 0 on success, 1 on a runtime
+/// error, 2 on a usage error (clap's convention).
+pub fn run() -> ExitCode {
+    let cli = Cli::parse();
+    init_tracing();
+    let result = match cli.command {
+        Command::Propagate(a) => propagate::run(a),
+        Command::CheckConfig(a) => check_config::run(a),
+        Command::Simulate(a) => simulate::run(a),
+    };
+    match result {
+        Ok(()) => ExitCode::SUCCESS,
+        Err(e) => {
+            eprintln!("error: {e:#}");
+            ExitCode::from(1)
+        }
+    }
+}

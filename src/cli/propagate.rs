@@ -1,0 +1,287 @@
+//! `adcs-hil propagate`: orbit propagation without the daemon (mission analysis, validation).
+//!
+//! ```text
+//! adcs-hil propagate --epoch 2018-01-22T00:00:00Z --r-gcrf X,Y,Z --v-gcrf VX,VY,VZ \
+//!     --duration 86400 --output-step 60 --forces grav:70x70,sun,moon --out eph.csv
+//! ```
+//! The source is a state vector (`--r-gcrf/--v-gcrf` with `--epoch`), a TLE (`--tle1/--tle2`,
+//! SGP4 → GCRF at `--epoch` or the TLE epoch), or a scenario (`--config`, its orbit, epoch,
+//! forces and orbit step). Output: CSV `t_s,x_m,y_m,z_m,vx_mps,vy_mps,vz_mps` in GCRF.
+
+use adcs_hil::config::{ForcesConfig, GravityModelConfig};
+use adcs_hil::scenario;
+use anyhow::{anyhow, bail, Context, Result};
+use std::io::Write;
+use std::path::PathBuf;
+
+#[derive(Debug, clap::Args)]
+#[command(group(clap::ArgGroup::new("source").required(true).args(["r_gcrf", "tle1", "config"])))]
+pub struct Args {
+    /// Start epoch, ISO 8601 UTC (required with --r-gcrf; optional with a TLE).
+    #[arg(long)]
+    pub epoch: Option<String>,
+    /// Initial GCRF position X,Y,Z in m.
+    #[arg(long, value_parser = parse_vec3, allow_hyphen_values = true, requires = "v_gcrf", conflicts_with_all = ["tle1", "config"])]
+    pub r_gcrf: Option<[f64; 3]>,
+    /// Initial GCRF velocity VX,VY,VZ in m/s.
+    #[arg(long, value_parser = parse_vec3, allow_hyphen_values = true, requires = "r_gcrf")]
+    pub v_gcrf: Option<[f64; 3]>,
+    /// TLE line 1.
+    #[arg(long, requires = "tle2", conflicts_with = "config")]
+    pub tle1: Option<String>,
+    /// TLE line 2.
+    #[arg(long, requires = "tle1")]
+    pub tle2: Option<String>,
+    /// Scenario file: its orbit, epoch, forces and orbit step (flags given here override them).
+    #[arg(long, conflicts_with = "epoch")]
+    pub config: Option<PathBuf>,
+    /// Length of the propagation, s.
+    #[arg(long, default_value_t = 86400.0)]
+    pub duration: f64,
+    /// Output interval, s.
+    #[arg(long, default_value_t = 60.0)]
+    pub output_step: f64,
+    /// Fixed DOP853 step, s (default 10, or the config's).
+    #[arg(long)]
+    pub step: Option<f64>,
+    /// Force model: `two-body`, or a comma list of `grav:NxM` | `grav:j2` | `grav:point-mass`,
+    /// `sun`, `moon`, `drag`, `srp` (default grav:70x70,sun,moon, or the config's).
+    #[arg(long)]
+    pub forces: Option<String>,
+    /// Spacecraft mass for drag/SRP, kg.
+    #[arg(long)]
+    pub mass: Option<f64>,
+    /// Drag/SRP cross-section, m².
+    #[arg(long)]
+    pub area: Option<f64>,
+    /// Drag coefficient.
+    #[arg(long)]
+    pub cd: Option<f64>,
+    /// SRP reflectivity coefficient.
+    #[arg(long)]
+    pub cr: Option<f64>,
+    /// F10.7 of the previous day, sfu (NRLMSISE-00).
+    #[arg(long)]
+    pub f107: Option<f64>,
+    /// 81-day mean F10.7, sfu.
+    #[arg(long)]
+    pub f107a: Option<f64>,
+    /// Daily Ap.
+    #[arg(long)]
+    pub ap: Option<f64>,
+    /// Output CSV (default: standard output).
+    #[arg(long)]
+    pub out: Option<PathBuf>,
+}
+
+fn parse_vec3(s: &str) -> Result<[f64; 3], String> {
+    let parts: Vec<&str> = s.split(',').map(str::trim).collect();
+    if parts.len() != 3 {
+        return Err(format!("expected three comma-separated numbers X,Y,Z, got `{s}`"));
+    }
+    let mut v = [0.0; 3];
+    for (i, p) in parts.iter().enumerate() {
+        v[i] = p.parse::<f64>().map_err(|_| format!("`{p}` is not a number"))?;
+        if !v[i].is_finite() {
+            return Err(format!("`{p}` is not finite"));
+        }
+    }
+    Ok(v)
+}
+
+/// Parses `--forces` into a forces section (the same one the config uses).
+pub fn parse_forces(s: &str) -> Result<ForcesConfig, String> {
+    let mut f = ForcesConfig {
+        sun: false,
+        moon: false,
+        ..ForcesConfig::default()
+    };
+    let mut gravity_given = false;
+    let mut seen: Vec<&str> = Vec::new();
+    let tokens: Vec<&str> = s.split(',').map(str::trim).collect();
+    if tokens.iter().any(|t| t.is_empty()) {
+        return Err(format!("empty entry in `{s}`"));
+    }
+    for t in &tokens {
+        let key = t.split(':').next().unwrap_or(t);
+        if seen.contains(&key) {
+            return Err(format!("`{key}` given twice in `{s}`"));
+        }
+        seen.push(key);
+        match *t {
+            "two-body" => {
+                if tokens.len() > 1 {
+                    return Err("`two-body` is the point-mass Earth alone; it cannot be combined with other forces".into());
+                }
+                f.gravity = GravityModelConfig::PointMass;
+                gravity_given = true;
+            }
+            "sun" => f.sun = true,
+            "moon" => f.moon = true,
+            "drag" => f.drag = true,
+            "srp" => f.srp = true,
+            "grav:j2" => {
+                f.gravity = GravityModelConfig::J2;
+                gravity_given = true;
+            }
+            "grav:point-mass" => {
+                f.gravity = GravityModelConfig::PointMass;
+                gravity_given = true;
+            }
+            _ if t.starts_with("grav:") => {
+                let spec = &t[5..];
+                let (n, m) = spec
+                    .split_once('x')
+                    .ok_or_else(|| format!("`{t}`: expected grav:NxM (e.g. grav:70x70), grav:j2 or grav:point-mass"))?;
+                let n: usize = n.parse().map_err(|_| format!("`{t}`: degree `{n}` is not an integer"))?;
+                let m: usize = m.parse().map_err(|_| format!("`{t}`: order `{m}` is not an integer"))?;
+                if n < 2 || m > n {
+                    return Err(format!("`{t}`: need degree ≥ 2 and order ≤ degree"));
+                }
+                f.gravity = GravityModelConfig::Harmonics;
+                f.gravity_degree = n;
+                f.gravity_order = m;
+                gravity_given = true;
+            }
+            other => {
+                return Err(format!(
+                    "unknown force `{other}` (known: two-body, grav:NxM, grav:j2, grav:point-mass, sun, moon, drag, srp)"
+                ))
+            }
+        }
+    }
+    if !gravity_given {
+        return Err(format!("`{s}` has no Earth gravity: add grav:NxM, grav:j2, grav:point-mass, or use two-body"));
+    }
+    Ok(f)
+}
+
+fn positive(name: &str, v: Option<f64>, allow_zero: bool) -> Result<()> {
+    if let Some(x) = v {
+        if !x.is_finite() || x < 0.0 || (!allow_zero && x == 0.0) {
+            bail!("--{name} must be {} and finite, got {x}", if allow_zero { "≥ 0" } else { "> 0" });
+        }
+    }
+    Ok(())
+}
+
+pub fn run(a: Args) -> Result<()> {
+    if !(a.duration.is_finite() && a.duration > 0.0) {
+        bail!("--duration must be > 0 s, got {}", a.duration);
+    }
+    if !(a.output_step.is_finite() && a.output_step > 0.0) {
+        bail!("--output-step must be > 0 s, got {}", a.output_step);
+    }
+    for (n, v, z) in [
+        ("mass", a.mass, false),
+        ("area", a.area, false),
+        ("cd", a.cd, true),
+        ("cr", a.cr, true),
+        ("f107", a.f107, false),
+        ("f107a", a.f107a, false),
+        ("ap", a.ap, true),
+    ] {
+        positive(n, v, z)?;
+    }
+    let loaded = match &a.config {
+        Some(p) => Some(adcs_hil::config::load(p)?),
+        None => None,
+    };
+    let mut forces = match (&a.forces, &loaded) {
+        (Some(s), _) => parse_forces(s).map_err(|e| anyhow!("--forces: {e}"))?,
+        (None, Some(l)) => l.config.forces.clone(),
+        (None, None) => ForcesConfig::default(),
+    };
+    if let Some(l) = &loaded {
+        if a.forces.is_some() {
+            forces.gravity_file = l.config.forces.gravity_file.clone();
+        }
+    }
+    if forces.drag {
+        bail!("--forces drag: atmospheric drag is not available yet (it needs the NRLMSISE-00 atmosphere model of a later issue)");
+    }
+    if forces.srp {
+        bail!("--forces srp: solar radiation pressure is not available yet (it needs the SRP/eclipse model of a later issue)");
+    }
+    if [a.area, a.cd, a.cr, a.f107, a.f107a, a.ap].iter().any(Option::is_some) {
+        tracing::warn!("--area/--cd/--cr/--f107/--f107a/--ap only affect drag and SRP, which are not selected");
+    }
+    let step = a
+        .step
+        .or(loaded.as_ref().map(|l| l.config.integration.orbit_step_s))
+        .unwrap_or(10.0);
+    if !(step.is_finite() && step > 0.0 && step <= 600.0) {
+        bail!("--step must be in (0, 600] s, got {step}");
+    }
+    let base_dir = loaded.as_ref().map(|l| l.base_dir.clone()).unwrap_or_default();
+
+    let frames = scenario::earth_orientation(loaded.as_ref().map(|l| &l.config.frames))?;
+    let (epoch, state) = if let (Some(r), Some(v)) = (a.r_gcrf, a.v_gcrf) {
+        let e = a.epoch.as_deref().ok_or_else(|| anyhow!("--r-gcrf/--v-gcrf need --epoch"))?;
+        (scenario::parse_epoch(e)?, scenario::state_from_vectors(r, v))
+    } else if let (Some(l1), Some(l2)) = (&a.tle1, &a.tle2) {
+        scenario::state_from_tle(l1, l2, a.epoch.as_deref(), &frames)?
+    } else if let Some(l) = &loaded {
+        let e = l.config.scenario.epoch().map_err(|m| anyhow!("{}: scenario.epoch_utc: {m}", l.file))?;
+        (e, scenario::initial_orbit(&l.config, e, &frames)?)
+    } else {
+        bail!("give --r-gcrf/--v-gcrf, --tle1/--tle2 or --config");
+    };
+    let mass = a.mass.or(loaded.as_ref().map(|l| l.config.spacecraft.mass_kg)).unwrap_or(3.5);
+    let accels = scenario::accelerations(&forces, &base_dir)?;
+    let mut prop = scenario::propagator(epoch, state, step, accels, frames, mass)?;
+    tracing::info!(
+        "propagating {} s at {step} s steps ({}), output every {} s",
+        a.duration,
+        a.forces.as_deref().unwrap_or("config/default forces"),
+        a.output_step
+    );
+
+    let sink: Box<dyn Write> = match &a.out {
+        Some(p) => Box::new(std::fs::File::create(p).with_context(|| format!("cannot create {}", p.display()))?),
+        None => Box::new(std::io::stdout().lock()),
+    };
+    let mut w = std::io::BufWriter::new(sink);
+    writeln!(w, "t_s,x_m,y_m,z_m,vx_mps,vy_mps,vz_mps")?;
+    let row = |w: &mut dyn Write, t: f64, r: &nalgebra::Vector3<f64>, v: &nalgebra::Vector3<f64>| {
+        writeln!(w, "{t},{},{},{},{},{},{}", r.x, r.y, r.z, v.x, v.y, v.z)
+    };
+    let s0 = prop.state();
+    row(&mut w, 0.0, &s0.r_gcrf_m, &s0.v_gcrf_mps)?;
+    let n_out = (a.duration / a.output_step + 1e-9).floor() as u64;
+    let mut k = 1u64;
+    while k <= n_out {
+        let seg = prop.step();
+        let t_end = seg.t0_s + seg.h_s;
+        while k <= n_out {
+            let t = k as f64 * a.output_step;
+            if t > t_end + 1e-9 {
+                break;
+            }
+            let (r, v) = if (t - t_end).abs() <= 1e-9 { (seg.r1, seg.v1) } else { seg.sample(t) };
+            row(&mut w, t, &r, &v)?;
+            k += 1;
+        }
+    }
+    w.flush()?;
+    if let Some(p) = &a.out {
+        tracing::info!("wrote {} rows to {}", n_out + 1, p.display());
+    }
+    Ok(())
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn forces_parse() {
+        let f = parse_forces("grav:70x70,sun,moon").unwrap();
+        assert_eq!((f.gravity, f.gravity_degree, f.gravity_order, f.sun, f.moon), (GravityModelConfig::Harmonics, 70, 70, true, true));
+        assert_eq!(parse_forces("two-body").unwrap().gravity, GravityModelConfig::PointMass);
+        assert!(parse_forces("grav:70x70,drag,srp").unwrap().drag);
+        for bad in ["", "grav:70", "grav:ax3", "grav:10x20", "two-body,sun", "sun,moon", "grav:4x4,sun,sun", "grav:4x4,jupiter", "grav:4x4,"] {
+            assert!(parse_forces(bad).is_err(), "{bad}");
+        }
+    }
+}

@@ -1,0 +1,186 @@
+//! The multi-rate plant: orbit (DOP853 at its own step, 1-10 s) and attitude (RK4 at 1-100 ms),
+//! with the orbit state interpolated (quintic Hermite from r, v, a at the orbit step ends) at
+//! every attitude sub-step and every RK4 stage.
+//!
+//! Ordering: the orbit segment `[t_n, t_n+1]` is computed first (with the attitude at `t_n` held
+//! for attitude-dependent forces), then the attitude steps through it. The orbit step must be a
+//! whole multiple of the attitude step. [`Plant::step`] allocates nothing.
+
+use super::attitude::{AttitudeInputs, AttitudeState, RigidBody, MAX_WHEELS};
+use super::integrator::HermiteSegment;
+use super::orbit::{Environment, OrbitPropagator};
+use hifitime::{Duration, Epoch};
+use nalgebra::{UnitQuaternion, Vector3};
+
+/// Errors building a plant.
+#[derive(Debug, thiserror::Error, PartialEq)]
+pub enum PlantError {
+    #[error("orbit step {orbit_ns} ns is not a whole multiple of the attitude step {attitude_ns} ns")]
+    StepsDoNotNest { orbit_ns: i64, attitude_ns: i64 },
+    #[error("attitude step must be positive, got {0} s")]
+    BadAttitudeStep(f64),
+}
+
+/// Orbit state where the attitude is being integrated.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct OrbitSample {
+    /// Seconds since the scenario epoch.
+    pub t_s: f64,
+    pub r_gcrf_m: Vector3<f64>,
+    pub v_gcrf_mps: Vector3<f64>,
+}
+
+/// Everything the plant knows at one instant.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct Truth {
+    /// Nanoseconds since the scenario epoch.
+    pub t_ns: i64,
+    pub r_gcrf_m: Vector3<f64>,
+    pub v_gcrf_mps: Vector3<f64>,
+    pub q_a_i: UnitQuaternion<f64>,
+    pub omega_a_radps: Vector3<f64>,
+    pub h_wheels_nms: [f64; MAX_WHEELS],
+}
+
+/// Orbit + attitude, stepped at the attitude rate.
+pub struct Plant<E: Environment> {
+    orbit: OrbitPropagator<E>,
+    seg: HermiteSegment,
+    seg_end_ns: i64,
+    body: RigidBody,
+    att: AttitudeState,
+    t_ns: i64,
+    att_step_ns: i64,
+    mass_kg: f64,
+}
+
+impl<E: Environment> Plant<E> {
+    /// Builds the plant at the propagator's current time (which must be 0) and takes the first
+    /// orbit step.
+    pub fn new(
+        mut orbit: OrbitPropagator<E>,
+        body: RigidBody,
+        attitude: AttitudeState,
+        attitude_step_s: f64,
+        mass_kg: f64,
+    ) -> Result<Self, PlantError> {
+        let att_step_ns = (attitude_step_s * 1e9).round() as i64;
+        if !(attitude_step_s > 0.0) || att_step_ns <= 0 {
+            return Err(PlantError::BadAttitudeStep(attitude_step_s));
+        }
+        if orbit.step_ns() % att_step_ns != 0 {
+            return Err(PlantError::StepsDoNotNest {
+                orbit_ns: orbit.step_ns(),
+                attitude_ns: att_step_ns,
+            });
+        }
+        let t_ns = orbit.time_ns();
+        orbit.set_attitude(attitude.q_a_i, mass_kg);
+        let seg = orbit.step();
+        let seg_end_ns = orbit.time_ns();
+        Ok(Self {
+            orbit,
+            seg,
+            seg_end_ns,
+            body,
+            att: attitude,
+            t_ns,
+            att_step_ns,
+            mass_kg,
+        })
+    }
+
+    /// Advances the orbit segment if the next attitude step leaves the current one.
+    #[inline]
+    fn ensure_segment(&mut self) {
+        if self.t_ns >= self.seg_end_ns {
+            self.orbit.set_attitude(self.att.q_a_i, self.mass_kg);
+            self.seg = self.orbit.step();
+            self.seg_end_ns = self.orbit.time_ns();
+        }
+    }
+
+    /// One attitude step with the inputs held over it.
+    pub fn step(&mut self, inputs: &AttitudeInputs) {
+        self.ensure_segment();
+        self.body.step(&mut self.att, inputs, self.att_step_ns as f64 * 1e-9);
+        self.t_ns += self.att_step_ns;
+    }
+
+    /// One attitude step where the external torque (in A) is evaluated in every RK4 stage from
+    /// the interpolated orbit sample and the stage attitude (attitude-dependent disturbances);
+    /// wheel torques are held.
+    pub fn step_with_torque<T: FnMut(&OrbitSample, &AttitudeState) -> Vector3<f64>>(
+        &mut self,
+        tau_wheels_nm: &[f64; MAX_WHEELS],
+        mut torque_a_nm: T,
+    ) {
+        self.ensure_segment();
+        let t0 = self.t_ns as f64 * 1e-9;
+        let seg = self.seg;
+        self.body.step_with(
+            &mut self.att,
+            self.att_step_ns as f64 * 1e-9,
+            |dt, s| {
+                let t_s = t0 + dt;
+                let (r, v) = seg.sample(t_s);
+                torque_a_nm(&OrbitSample { t_s, r_gcrf_m: r, v_gcrf_mps: v }, s)
+            },
+            tau_wheels_nm,
+        );
+        self.t_ns += self.att_step_ns;
+    }
+
+    /// Orbit at the current time (interpolated inside the current segment).
+    pub fn orbit_sample(&self) -> OrbitSample {
+        let t_s = self.t_ns as f64 * 1e-9;
+        if self.t_ns == self.seg_end_ns {
+            return OrbitSample { t_s, r_gcrf_m: self.seg.r1, v_gcrf_mps: self.seg.v1 };
+        }
+        let (r, v) = self.seg.sample(t_s);
+        OrbitSample { t_s, r_gcrf_m: r, v_gcrf_mps: v }
+    }
+
+    /// The full truth state now.
+    pub fn truth(&self) -> Truth {
+        let o = self.orbit_sample();
+        Truth {
+            t_ns: self.t_ns,
+            r_gcrf_m: o.r_gcrf_m,
+            v_gcrf_mps: o.v_gcrf_mps,
+            q_a_i: self.att.q_a_i,
+            omega_a_radps: self.att.omega_a_radps,
+            h_wheels_nms: self.att.h_wheels_nms,
+        }
+    }
+
+    /// Nanoseconds since the scenario epoch.
+    pub fn time_ns(&self) -> i64 {
+        self.t_ns
+    }
+
+    /// Absolute epoch now.
+    pub fn epoch(&self) -> Epoch {
+        self.orbit.epoch0() + Duration::from_total_nanoseconds(self.t_ns as i128)
+    }
+
+    /// Attitude step, ns.
+    pub fn attitude_step_ns(&self) -> i64 {
+        self.att_step_ns
+    }
+
+    /// Attitude state.
+    pub fn attitude(&self) -> &AttitudeState {
+        &self.att
+    }
+
+    /// The rigid body model.
+    pub fn body(&self) -> &RigidBody {
+        &self.body
+    }
+
+    /// The orbit propagator (one orbit step ahead of the attitude).
+    pub fn orbit(&self) -> &OrbitPropagator<E> {
+        &self.orbit
+    }
+}
