@@ -702,31 +702,11 @@ impl SpacecraftConfig {
 }
 
 /// Symmetric, positive definite, and principal moments obeying the triangle inequality (a
-/// physical rigid body). Returns a message naming what fails.
+/// physical rigid body): the checks of `frames::principal_axes` (eq. A5). Returns the message.
 pub fn check_inertia(i: &Matrix3<f64>) -> Result<(), String> {
-    if !i.iter().all(|x| x.is_finite()) {
-        return Err("inertia must be finite".into());
-    }
-    let scale = i.abs().max().max(f64::MIN_POSITIVE);
-    if (i - i.transpose()).abs().max() > 1e-9 * scale {
-        return Err("inertia matrix must be symmetric".into());
-    }
-    let eig = i.symmetric_eigenvalues();
-    let mut l = [eig[0], eig[1], eig[2]];
-    l.sort_by(f64::total_cmp);
-    if l[0] <= 0.0 {
-        return Err(format!(
-            "inertia matrix is not positive definite (principal moments {:.6e}, {:.6e}, {:.6e} kg·m²)",
-            l[0], l[1], l[2]
-        ));
-    }
-    if l[0] + l[1] < l[2] * (1.0 - 1e-9) {
-        return Err(format!(
-            "principal moments {:.6e}, {:.6e}, {:.6e} kg·m² violate the triangle inequality (no rigid body has them)",
-            l[0], l[1], l[2]
-        ));
-    }
-    Ok(())
+    crate::frames::principal_axes(i)
+        .map(|_| ())
+        .map_err(|e| e.to_string())
 }
 
 /// `[attitude]`: initial attitude state.

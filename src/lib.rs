@@ -10,4 +10,5 @@ pub mod devices;
 pub mod dynamics;
 pub mod env;
 pub mod frames;
+pub mod scenario;
 pub mod time;

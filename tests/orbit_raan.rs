@@ -24,10 +24,15 @@ fn raan_rate(el: KeplerElements, days: f64) -> (f64, f64, f64, f64, GravityField
     // Zonal field: ITRF may be taken as GCRF (the pole's precession-nutation over days is ~0.1").
     let mut p = OrbitPropagator::new(
         orekit_epoch(),
-        OrbitState { r_gcrf_m: r0, v_gcrf_mps: v0 },
+        OrbitState {
+            r_gcrf_m: r0,
+            v_gcrf_mps: v0,
+        },
         10.0,
         vec![Box::new(EarthGravity::new(field.clone()))],
-        InertialEnvironment { assume_itrf_is_gcrf: true },
+        InertialEnvironment {
+            assume_itrf_is_gcrf: true,
+        },
         3.5,
     )
     .unwrap();

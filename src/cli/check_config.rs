@@ -13,7 +13,10 @@ pub fn run(a: Args) -> Result<()> {
     let loaded = adcs_hil::config::load(&a.file)?;
     let c = &loaded.config;
     println!("{}: ok", loaded.file);
-    println!("  scenario     {} from {} for {} s", c.scenario.name, c.scenario.epoch_utc, c.scenario.duration_s);
+    println!(
+        "  scenario     {} from {} for {} s",
+        c.scenario.name, c.scenario.epoch_utc, c.scenario.duration_s
+    );
     let orbit = if let Some(k) = &c.orbit.keplerian {
         format!(
             "keplerian: altitude {} m, e {}, i {}°, RAAN {}°",

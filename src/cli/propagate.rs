@@ -77,11 +77,15 @@ pub struct Args {
 fn parse_vec3(s: &str) -> Result<[f64; 3], String> {
     let parts: Vec<&str> = s.split(',').map(str::trim).collect();
     if parts.len() != 3 {
-        return Err(format!("expected three comma-separated numbers X,Y,Z, got `{s}`"));
+        return Err(format!(
+            "expected three comma-separated numbers X,Y,Z, got `{s}`"
+        ));
     }
     let mut v = [0.0; 3];
     for (i, p) in parts.iter().enumerate() {
-        v[i] = p.parse::<f64>().map_err(|_| format!("`{p}` is not a number"))?;
+        v[i] = p
+            .parse::<f64>()
+            .map_err(|_| format!("`{p}` is not a number"))?;
         if !v[i].is_finite() {
             return Err(format!("`{p}` is not finite"));
         }
@@ -151,7 +155,9 @@ pub fn parse_forces(s: &str) -> Result<ForcesConfig, String> {
         }
     }
     if !gravity_given {
-        return Err(format!("`{s}` has no Earth gravity: add grav:NxM, grav:j2, grav:point-mass, or use two-body"));
+        return Err(format!(
+            "`{s}` has no Earth gravity: add grav:NxM, grav:j2, grav:point-mass, or use two-body"
+        ));
     }
     Ok(f)
 }
@@ -159,7 +165,10 @@ pub fn parse_forces(s: &str) -> Result<ForcesConfig, String> {
 fn positive(name: &str, v: Option<f64>, allow_zero: bool) -> Result<()> {
     if let Some(x) = v {
         if !x.is_finite() || x < 0.0 || (!allow_zero && x == 0.0) {
-            bail!("--{name} must be {} and finite, got {x}", if allow_zero { "≥ 0" } else { "> 0" });
+            bail!(
+                "--{name} must be {} and finite, got {x}",
+                if allow_zero { "≥ 0" } else { "> 0" }
+            );
         }
     }
     Ok(())
@@ -203,8 +212,13 @@ pub fn run(a: Args) -> Result<()> {
     if forces.srp {
         bail!("--forces srp: solar radiation pressure is not available yet (it needs the SRP/eclipse model of a later issue)");
     }
-    if [a.area, a.cd, a.cr, a.f107, a.f107a, a.ap].iter().any(Option::is_some) {
-        tracing::warn!("--area/--cd/--cr/--f107/--f107a/--ap only affect drag and SRP, which are not selected");
+    if [a.area, a.cd, a.cr, a.f107, a.f107a, a.ap]
+        .iter()
+        .any(Option::is_some)
+    {
+        tracing::warn!(
+            "--area/--cd/--cr/--f107/--f107a/--ap only affect drag and SRP, which are not selected"
+        );
     }
     let step = a
         .step
@@ -213,21 +227,37 @@ pub fn run(a: Args) -> Result<()> {
     if !(step.is_finite() && step > 0.0 && step <= 600.0) {
         bail!("--step must be in (0, 600] s, got {step}");
     }
-    let base_dir = loaded.as_ref().map(|l| l.base_dir.clone()).unwrap_or_default();
+    let base_dir = loaded
+        .as_ref()
+        .map(|l| l.base_dir.clone())
+        .unwrap_or_default();
 
     let frames = scenario::earth_orientation(loaded.as_ref().map(|l| &l.config.frames))?;
     let (epoch, state) = if let (Some(r), Some(v)) = (a.r_gcrf, a.v_gcrf) {
-        let e = a.epoch.as_deref().ok_or_else(|| anyhow!("--r-gcrf/--v-gcrf need --epoch"))?;
-        (scenario::parse_epoch(e)?, scenario::state_from_vectors(r, v))
+        let e = a
+            .epoch
+            .as_deref()
+            .ok_or_else(|| anyhow!("--r-gcrf/--v-gcrf need --epoch"))?;
+        (
+            scenario::parse_epoch(e)?,
+            scenario::state_from_vectors(r, v),
+        )
     } else if let (Some(l1), Some(l2)) = (&a.tle1, &a.tle2) {
         scenario::state_from_tle(l1, l2, a.epoch.as_deref(), &frames)?
     } else if let Some(l) = &loaded {
-        let e = l.config.scenario.epoch().map_err(|m| anyhow!("{}: scenario.epoch_utc: {m}", l.file))?;
+        let e = l
+            .config
+            .scenario
+            .epoch()
+            .map_err(|m| anyhow!("{}: scenario.epoch_utc: {m}", l.file))?;
         (e, scenario::initial_orbit(&l.config, e, &frames)?)
     } else {
         bail!("give --r-gcrf/--v-gcrf, --tle1/--tle2 or --config");
     };
-    let mass = a.mass.or(loaded.as_ref().map(|l| l.config.spacecraft.mass_kg)).unwrap_or(3.5);
+    let mass = a
+        .mass
+        .or(loaded.as_ref().map(|l| l.config.spacecraft.mass_kg))
+        .unwrap_or(3.5);
     let accels = scenario::accelerations(&forces, &base_dir)?;
     let mut prop = scenario::propagator(epoch, state, step, accels, frames, mass)?;
     tracing::info!(
@@ -238,14 +268,17 @@ pub fn run(a: Args) -> Result<()> {
     );
 
     let sink: Box<dyn Write> = match &a.out {
-        Some(p) => Box::new(std::fs::File::create(p).with_context(|| format!("cannot create {}", p.display()))?),
+        Some(p) => Box::new(
+            std::fs::File::create(p).with_context(|| format!("cannot create {}", p.display()))?,
+        ),
         None => Box::new(std::io::stdout().lock()),
     };
     let mut w = std::io::BufWriter::new(sink);
     writeln!(w, "t_s,x_m,y_m,z_m,vx_mps,vy_mps,vz_mps")?;
-    let row = |w: &mut dyn Write, t: f64, r: &nalgebra::Vector3<f64>, v: &nalgebra::Vector3<f64>| {
-        writeln!(w, "{t},{},{},{},{},{},{}", r.x, r.y, r.z, v.x, v.y, v.z)
-    };
+    let row =
+        |w: &mut dyn Write, t: f64, r: &nalgebra::Vector3<f64>, v: &nalgebra::Vector3<f64>| {
+            writeln!(w, "{t},{},{},{},{},{},{}", r.x, r.y, r.z, v.x, v.y, v.z)
+        };
     let s0 = prop.state();
     row(&mut w, 0.0, &s0.r_gcrf_m, &s0.v_gcrf_mps)?;
     let n_out = (a.duration / a.output_step + 1e-9).floor() as u64;
@@ -258,7 +291,11 @@ pub fn run(a: Args) -> Result<()> {
             if t > t_end + 1e-9 {
                 break;
             }
-            let (r, v) = if (t - t_end).abs() <= 1e-9 { (seg.r1, seg.v1) } else { seg.sample(t) };
+            let (r, v) = if (t - t_end).abs() <= 1e-9 {
+                (seg.r1, seg.v1)
+            } else {
+                seg.sample(t)
+            };
             row(&mut w, t, &r, &v)?;
             k += 1;
         }
@@ -277,10 +314,26 @@ mod tests {
     #[test]
     fn forces_parse() {
         let f = parse_forces("grav:70x70,sun,moon").unwrap();
-        assert_eq!((f.gravity, f.gravity_degree, f.gravity_order, f.sun, f.moon), (GravityModelConfig::Harmonics, 70, 70, true, true));
-        assert_eq!(parse_forces("two-body").unwrap().gravity, GravityModelConfig::PointMass);
+        assert_eq!(
+            (f.gravity, f.gravity_degree, f.gravity_order, f.sun, f.moon),
+            (GravityModelConfig::Harmonics, 70, 70, true, true)
+        );
+        assert_eq!(
+            parse_forces("two-body").unwrap().gravity,
+            GravityModelConfig::PointMass
+        );
         assert!(parse_forces("grav:70x70,drag,srp").unwrap().drag);
-        for bad in ["", "grav:70", "grav:ax3", "grav:10x20", "two-body,sun", "sun,moon", "grav:4x4,sun,sun", "grav:4x4,jupiter", "grav:4x4,"] {
+        for bad in [
+            "",
+            "grav:70",
+            "grav:ax3",
+            "grav:10x20",
+            "two-body,sun",
+            "sun,moon",
+            "grav:4x4,sun,sun",
+            "grav:4x4,jupiter",
+            "grav:4x4,",
+        ] {
             assert!(parse_forces(bad).is_err(), "{bad}");
         }
     }

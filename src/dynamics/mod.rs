@@ -5,4 +5,5 @@ pub mod disturbances;
 pub mod integrator;
 pub mod kepler;
 pub mod orbit;
+pub mod plant;
 pub mod spacecraft;

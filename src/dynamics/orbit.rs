@@ -12,7 +12,9 @@
 //! [`OrbitPropagator::step`] allocates nothing (accelerations and environment are built once).
 
 use super::integrator::{dop853_step, HermiteSegment};
+use crate::env::ephemeris::Ephemeris;
 use crate::env::gravity::{GravityField, GravityKind};
+use crate::frames::EarthOrientation;
 use hifitime::{Duration, Epoch};
 use nalgebra::{Rotation3, UnitQuaternion, Vector3, Vector6};
 
@@ -122,6 +124,47 @@ impl Environment for InertialEnvironment {
     }
     fn fill(&mut self, _needs: Needs, ctx: &mut ForceContext) {
         ctx.r_itrf_gcrf = Rotation3::identity();
+    }
+}
+
+/// The standard environment: Earth orientation (`frames::EarthOrientation`, interpolated
+/// precession-nutation, exact ERA per stage) and the interpolating Sun/Moon cache
+/// (`env::ephemeris::Ephemeris`). Both are allocation-free and deterministic.
+#[derive(Debug, Clone)]
+pub struct EarthEnvironment {
+    pub earth: EarthOrientation,
+    pub ephemeris: Ephemeris,
+}
+
+impl EarthEnvironment {
+    pub fn new(earth: EarthOrientation) -> Self {
+        Self {
+            earth,
+            ephemeris: Ephemeris::new(),
+        }
+    }
+}
+
+impl Environment for EarthEnvironment {
+    fn provides(&self) -> Needs {
+        Needs {
+            earth_rotation: true,
+            sun: true,
+            moon: true,
+        }
+    }
+    #[inline]
+    fn fill(&mut self, needs: Needs, ctx: &mut ForceContext) {
+        if needs.earth_rotation {
+            let f = self.earth.frame(ctx.epoch);
+            ctx.r_itrf_gcrf = f.r_itrf_gcrf;
+            ctx.omega_earth_itrf_radps = f.omega_itrf_radps;
+        }
+        if needs.sun || needs.moon {
+            let (sun, moon) = self.ephemeris.sun_moon_gcrf_m(ctx.epoch);
+            ctx.sun_gcrf_m = sun;
+            ctx.moon_gcrf_m = moon;
+        }
     }
 }
 

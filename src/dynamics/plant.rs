@@ -15,7 +15,9 @@ use nalgebra::{UnitQuaternion, Vector3};
 /// Errors building a plant.
 #[derive(Debug, thiserror::Error, PartialEq)]
 pub enum PlantError {
-    #[error("orbit step {orbit_ns} ns is not a whole multiple of the attitude step {attitude_ns} ns")]
+    #[error(
+        "orbit step {orbit_ns} ns is not a whole multiple of the attitude step {attitude_ns} ns"
+    )]
     StepsDoNotNest { orbit_ns: i64, attitude_ns: i64 },
     #[error("attitude step must be positive, got {0} s")]
     BadAttitudeStep(f64),
@@ -103,7 +105,8 @@ impl<E: Environment> Plant<E> {
     /// One attitude step with the inputs held over it.
     pub fn step(&mut self, inputs: &AttitudeInputs) {
         self.ensure_segment();
-        self.body.step(&mut self.att, inputs, self.att_step_ns as f64 * 1e-9);
+        self.body
+            .step(&mut self.att, inputs, self.att_step_ns as f64 * 1e-9);
         self.t_ns += self.att_step_ns;
     }
 
@@ -124,7 +127,14 @@ impl<E: Environment> Plant<E> {
             |dt, s| {
                 let t_s = t0 + dt;
                 let (r, v) = seg.sample(t_s);
-                torque_a_nm(&OrbitSample { t_s, r_gcrf_m: r, v_gcrf_mps: v }, s)
+                torque_a_nm(
+                    &OrbitSample {
+                        t_s,
+                        r_gcrf_m: r,
+                        v_gcrf_mps: v,
+                    },
+                    s,
+                )
             },
             tau_wheels_nm,
         );
@@ -135,10 +145,18 @@ impl<E: Environment> Plant<E> {
     pub fn orbit_sample(&self) -> OrbitSample {
         let t_s = self.t_ns as f64 * 1e-9;
         if self.t_ns == self.seg_end_ns {
-            return OrbitSample { t_s, r_gcrf_m: self.seg.r1, v_gcrf_mps: self.seg.v1 };
+            return OrbitSample {
+                t_s,
+                r_gcrf_m: self.seg.r1,
+                v_gcrf_mps: self.seg.v1,
+            };
         }
         let (r, v) = self.seg.sample(t_s);
-        OrbitSample { t_s, r_gcrf_m: r, v_gcrf_mps: v }
+        OrbitSample {
+            t_s,
+            r_gcrf_m: r,
+            v_gcrf_mps: v,
+        }
     }
 
     /// The full truth state now.
