@@ -53,6 +53,7 @@ fn egm2008_70x70_matches_satkit() {
 /// Brute-force potential U = GM/r Σ (R/r)^n P̄_nm(sin φ)(C̄ cos mλ + S̄ sin mλ) with the fully
 /// normalised Legendre functions by the standard column recursion; its central-difference gradient
 /// must equal the Cunningham acceleration (an independent formulation).
+#[allow(clippy::needless_range_loop)] // triangular (n, m) indexing reads best as indices
 fn potential(c: &GravityCoefficients, nmax: usize, r: &Vector3<f64>) -> f64 {
     let rn = r.norm();
     let sphi = r.z / rn;

@@ -18,7 +18,7 @@ struct Cli {
 #[derive(Debug, Subcommand)]
 enum Command {
     /// Propagate an orbit (state vector, TLE or config) and write a GCRF ephemeris CSV.
-    Propagate(propagate::Args),
+    Propagate(Box<propagate::Args>),
     /// Load and validate a scenario file; print a summary or every problem with file:line:key.
     CheckConfig(check_config::Args),
     /// Batch-simulate a scenario (orbit + attitude, no hardware) and write a truth CSV.
@@ -42,7 +42,7 @@ pub fn run() -> ExitCode {
     let cli = Cli::parse();
     init_tracing();
     let result = match cli.command {
-        Command::Propagate(a) => propagate::run(a),
+        Command::Propagate(a) => propagate::run(*a),
         Command::CheckConfig(a) => check_config::run(a),
         Command::Simulate(a) => simulate::run(a),
     };

@@ -15,6 +15,7 @@ use std::io::Write;
 use std::path::PathBuf;
 
 #[derive(Debug, clap::Args)]
+#[command(allow_negative_numbers = true)]
 #[command(group(clap::ArgGroup::new("source").required(true).args(["r_gcrf", "tle1", "config"])))]
 pub struct Args {
     /// Start epoch, ISO 8601 UTC (required with --r-gcrf; optional with a TLE).

@@ -290,8 +290,7 @@ fn rhs<E: Environment>(
     env: &mut E,
     needs: Needs,
     ctx: &mut ForceContext,
-    epoch_base: Epoch,
-    t_base_s: f64,
+    (epoch_base, t_base_s): (Epoch, f64),
     t_off_s: f64,
     y: &Vector6<f64>,
 ) -> Vector6<f64> {
@@ -318,7 +317,8 @@ impl<E: Environment> OrbitPropagator<E> {
         mass_kg: f64,
     ) -> Result<Self, OrbitError> {
         let step_ns = (step_s * 1e9).round();
-        if !(step_s > 0.0)
+        if step_s.is_nan()
+            || step_s <= 0.0
             || !step_ns.is_finite()
             || (step_ns - step_s * 1e9).abs() > 1e-3
             || step_ns > 1e15
@@ -367,8 +367,7 @@ impl<E: Environment> OrbitPropagator<E> {
             &mut p.env,
             p.needs,
             &mut p.ctx,
-            epoch0,
-            0.0,
+            (epoch0, 0.0),
             0.0,
             &p.y,
         );
@@ -423,7 +422,7 @@ impl<E: Environment> OrbitPropagator<E> {
         let (accels, env, ctx, needs) =
             (&mut self.accels, &mut self.env, &mut self.ctx, self.needs);
         let (y1, f1) = dop853_step(0.0, &self.y, &self.f, h, |t, y| {
-            rhs(accels, env, needs, ctx, epoch_base, t0_s, t, y)
+            rhs(accels, env, needs, ctx, (epoch_base, t0_s), t, y)
         });
         let seg = HermiteSegment {
             t0_s,

@@ -67,7 +67,7 @@ impl<E: Environment> Plant<E> {
         mass_kg: f64,
     ) -> Result<Self, PlantError> {
         let att_step_ns = (attitude_step_s * 1e9).round() as i64;
-        if !(attitude_step_s > 0.0) || att_step_ns <= 0 {
+        if attitude_step_s.is_nan() || attitude_step_s <= 0.0 || att_step_ns <= 0 {
             return Err(PlantError::BadAttitudeStep(attitude_step_s));
         }
         if orbit.step_ns() % att_step_ns != 0 {

@@ -398,9 +398,9 @@ impl GravityField {
         let size = off;
         let mut rec_a = vec![0.0; size];
         let mut rec_b = vec![0.0; size];
-        for m in 0..=mmax {
+        for (m, &col) in col_off.iter().enumerate().take(mmax + 1) {
             for n in m..=nmax {
-                let i = col_off[m] + (n - m);
+                let i = col + (n - m);
                 let (nf, mf) = (n as f64, m as f64);
                 if n == m {
                     // sectoral factor (2m−1)·N_mm/N_{m−1,m−1}
@@ -516,8 +516,7 @@ impl GravityField {
         // V̄00 = R/r, W̄00 = 0
         let mut vmm = rr / r2.sqrt();
         let mut wmm = 0.0;
-        for m in 0..=mmax {
-            let off = self.col_off[m];
+        for (m, &off) in self.col_off.iter().enumerate().take(mmax + 1) {
             if m > 0 {
                 let s = ra[off];
                 let (vp, wp) = (vmm, wmm);

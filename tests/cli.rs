@@ -1,0 +1,277 @@
+//! The command line: `propagate` (good runs and bad arguments), `check-config`, `simulate`.
+
+mod common;
+use adcs_hil::dynamics::kepler::propagate_two_body;
+use common::*;
+use nalgebra::Vector3;
+use std::process::{Command, Output};
+
+const EXE: &str = env!("CARGO_BIN_EXE_adcs-hil");
+const PICSAT: &str = concat!(env!("CARGO_MANIFEST_DIR"), "/hil-config/picsat.toml");
+
+fn run(args: &[&str]) -> Output {
+    Command::new(EXE)
+        .args(args)
+        .env("RUST_LOG", "warn")
+        .output()
+        .expect("run adcs-hil")
+}
+
+fn stderr(o: &Output) -> String {
+    String::from_utf8_lossy(&o.stderr).into_owned()
+}
+
+const R0: &str = "-1195244.1966818217,6778566.6826451905,0.0";
+const V0: &str = "971.7092081185328,171.3385507941543,7545.603390701487";
+
+fn tmp(name: &str) -> std::path::PathBuf {
+    let d = std::env::temp_dir().join(format!("adcs-hil-cli-{}-{name}", std::process::id()));
+    std::fs::create_dir_all(&d).unwrap();
+    d
+}
+
+#[test]
+fn propagate_two_body_state_vector_writes_gcrf_csv() {
+    let out = tmp("tb").join("eph.csv");
+    let o = run(&[
+        "propagate",
+        "--epoch",
+        "2018-01-22T00:00:00Z",
+        "--r-gcrf",
+        R0,
+        "--v-gcrf",
+        V0,
+        "--duration",
+        "3600",
+        "--output-step",
+        "45",
+        "--forces",
+        "two-body",
+        "--out",
+        out.to_str().unwrap(),
+    ]);
+    assert!(o.status.success(), "{}", stderr(&o));
+    let text = std::fs::read_to_string(&out).unwrap();
+    let mut lines = text.lines();
+    assert_eq!(lines.next(), Some("t_s,x_m,y_m,z_m,vx_mps,vy_mps,vz_mps"));
+    let rows: Vec<Vec<f64>> = lines
+        .map(|l| l.split(',').map(|x| x.parse().unwrap()).collect())
+        .collect();
+    assert_eq!(rows.len(), 81); // 0, 45, …, 3600 (45 s is not a multiple of the 10 s step: interpolated)
+    for r in &rows {
+        let (rk, vk) = propagate_two_body(&orekit_r0(), &orekit_v0(), r[0], MU);
+        assert!(
+            (Vector3::new(r[1], r[2], r[3]) - rk).norm() < 1e-3,
+            "t = {}",
+            r[0]
+        );
+        assert!(
+            (Vector3::new(r[4], r[5], r[6]) - vk).norm() < 1e-6,
+            "t = {}",
+            r[0]
+        );
+    }
+}
+
+#[test]
+fn propagate_from_config_to_stdout() {
+    let o = run(&[
+        "propagate",
+        "--config",
+        PICSAT,
+        "--duration",
+        "120",
+        "--output-step",
+        "60",
+        "--forces",
+        "grav:8x8,sun,moon",
+    ]);
+    assert!(o.status.success(), "{}", stderr(&o));
+    let text = String::from_utf8(o.stdout).unwrap();
+    let rows: Vec<&str> = text.lines().collect();
+    assert_eq!(rows.len(), 4);
+    assert!(rows[1].starts_with("0,-1195244.1966818"), "{}", rows[1]);
+}
+
+fn bad(args: &[&str], expect: &str) {
+    let o = run(args);
+    assert!(!o.status.success(), "{args:?} succeeded");
+    let e = stderr(&o);
+    assert!(e.contains(expect), "{args:?}: expected `{expect}` in:\n{e}");
+}
+
+#[test]
+fn propagate_rejects_bad_arguments() {
+    let sv = [
+        "propagate",
+        "--epoch",
+        "2018-01-22T00:00:00Z",
+        "--r-gcrf",
+        R0,
+        "--v-gcrf",
+        V0,
+    ];
+    let with = |extra: &[&'static str]| -> Vec<&str> {
+        sv.iter().copied().chain(extra.iter().copied()).collect()
+    };
+    bad(
+        &with(&["--forces", "grav:70x70,sun,moon,drag"]),
+        "not available yet",
+    );
+    bad(&with(&["--forces", "grav:70x70,srp"]), "not available yet");
+    bad(
+        &with(&[
+            "--forces",
+            "grav:70x70,drag",
+            "--mass",
+            "3.5",
+            "--area",
+            "0.03",
+            "--cd",
+            "2.2",
+            "--cr",
+            "1.5",
+            "--f107",
+            "70",
+            "--f107a",
+            "70",
+            "--ap",
+            "4",
+        ]),
+        "drag",
+    );
+    bad(
+        &with(&["--forces", "grav:70x70,jupiter"]),
+        "unknown force `jupiter`",
+    );
+    bad(&with(&["--forces", "grav:71x71"]), "only goes to degree 70");
+    bad(&with(&["--forces", "grav:10x12"]), "order ≤ degree");
+    bad(&with(&["--forces", "two-body,sun"]), "cannot be combined");
+    bad(&with(&["--forces", "sun,moon"]), "no Earth gravity");
+    bad(&with(&["--duration", "-5"]), "--duration");
+    bad(&with(&["--output-step", "0"]), "--output-step");
+    bad(&with(&["--mass", "-1"]), "--mass");
+    bad(&with(&["--mass", "abc"]), "invalid value 'abc'");
+    bad(
+        &["propagate", "--r-gcrf", R0, "--v-gcrf", V0],
+        "need --epoch",
+    );
+    bad(
+        &[
+            "propagate",
+            "--epoch",
+            "2018-02-30T00:00:00Z",
+            "--r-gcrf",
+            R0,
+            "--v-gcrf",
+            V0,
+        ],
+        "epoch",
+    );
+    bad(
+        &[
+            "propagate",
+            "--epoch",
+            "2018-01-22T00:00:00Z",
+            "--r-gcrf",
+            "1,2",
+            "--v-gcrf",
+            V0,
+        ],
+        "three comma-separated numbers",
+    );
+    bad(
+        &[
+            "propagate",
+            "--epoch",
+            "2018-01-22T00:00:00Z",
+            "--r-gcrf",
+            "1,x,3",
+            "--v-gcrf",
+            V0,
+        ],
+        "`x` is not a number",
+    );
+    bad(
+        &[
+            "propagate",
+            "--epoch",
+            "2018-01-22T00:00:00Z",
+            "--r-gcrf",
+            R0,
+        ],
+        "--v-gcrf",
+    );
+    bad(&["propagate", "--duration", "60"], "required");
+    bad(
+        &[
+            "propagate",
+            "--config",
+            PICSAT,
+            "--r-gcrf",
+            R0,
+            "--v-gcrf",
+            V0,
+        ],
+        "cannot be used with",
+    );
+    bad(
+        &["propagate", "--config", "/nonexistent.toml"],
+        "/nonexistent.toml",
+    );
+}
+
+#[test]
+fn check_config_reports_file_line_key() {
+    let o = run(&["check-config", PICSAT]);
+    assert!(o.status.success(), "{}", stderr(&o));
+    assert!(String::from_utf8_lossy(&o.stdout).contains("ok"));
+    let dir = tmp("cc");
+    let bad_file = dir.join("bad.toml");
+    std::fs::write(&bad_file, "[spacecraft]\nmass = 3.5\n").unwrap();
+    let o = run(&["check-config", bad_file.to_str().unwrap()]);
+    assert_eq!(o.status.code(), Some(1));
+    let e = stderr(&o);
+    assert!(
+        e.contains("bad.toml:2:1") && e.contains("spacecraft.mass") && e.contains("mass_kg"),
+        "{e}"
+    );
+}
+
+#[test]
+fn simulate_writes_truth_and_summary() {
+    let dir = tmp("sim");
+    let o = run(&[
+        "simulate",
+        PICSAT,
+        "--out",
+        dir.to_str().unwrap(),
+        "--duration",
+        "30",
+    ]);
+    assert!(o.status.success(), "{}", stderr(&o));
+    let summary = String::from_utf8_lossy(&o.stdout);
+    assert!(
+        summary.contains("conservation") && summary.contains("truth"),
+        "{summary}"
+    );
+    let text = std::fs::read_to_string(dir.join("truth.csv")).unwrap();
+    let mut lines = text.lines();
+    assert_eq!(
+        lines.next(),
+        Some("t_s,x_m,y_m,z_m,vx_mps,vy_mps,vz_mps,q0,q1,q2,q3,wx_radps,wy_radps,wz_radps,h1_nms,h2_nms,h3_nms")
+    );
+    let rows: Vec<Vec<f64>> = lines
+        .map(|l| l.split(',').map(|x| x.parse().unwrap()).collect())
+        .collect();
+    assert_eq!(rows.len(), 31);
+    // tip-off 1.78 deg/s and unit quaternions
+    let w0 = Vector3::new(rows[0][11], rows[0][12], rows[0][13])
+        .norm()
+        .to_degrees();
+    assert!((w0 - 1.78).abs() < 1e-12, "{w0}");
+    for r in &rows {
+        let qn = (r[7] * r[7] + r[8] * r[8] + r[9] * r[9] + r[10] * r[10]).sqrt();
+        assert!((qn - 1.0).abs() < 1e-12);
+    }
+}

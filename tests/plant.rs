@@ -1,0 +1,114 @@
+//! The multi-rate plant: the interpolated orbit seen by the attitude sub-steps matches a
+//! propagation that stops there; steps that do not nest are refused; and stepping allocates
+//! nothing after construction (counting global allocator).
+
+use adcs_hil::config::Config;
+use adcs_hil::dynamics::attitude::AttitudeInputs;
+use adcs_hil::dynamics::orbit::OrbitState;
+use adcs_hil::dynamics::plant::{Plant, PlantError};
+use adcs_hil::scenario;
+use std::alloc::{GlobalAlloc, Layout, System};
+use std::path::Path;
+use std::sync::atomic::{AtomicBool, AtomicUsize, Ordering};
+
+struct Counting;
+static COUNT: AtomicUsize = AtomicUsize::new(0);
+static ARMED: AtomicBool = AtomicBool::new(false);
+thread_local! {
+    static MINE: std::cell::Cell<bool> = const { std::cell::Cell::new(false) };
+}
+
+unsafe impl GlobalAlloc for Counting {
+    unsafe fn alloc(&self, l: Layout) -> *mut u8 {
+        if ARMED.load(Ordering::Relaxed) && MINE.with(|m| m.get()) {
+            COUNT.fetch_add(1, Ordering::Relaxed);
+        }
+        unsafe { System.alloc(l) }
+    }
+    unsafe fn dealloc(&self, p: *mut u8, l: Layout) {
+        unsafe { System.dealloc(p, l) }
+    }
+    unsafe fn realloc(&self, p: *mut u8, l: Layout, n: usize) -> *mut u8 {
+        if ARMED.load(Ordering::Relaxed) && MINE.with(|m| m.get()) {
+            COUNT.fetch_add(1, Ordering::Relaxed);
+        }
+        unsafe { System.realloc(p, l, n) }
+    }
+}
+
+#[global_allocator]
+static GLOBAL: Counting = Counting;
+
+#[test]
+fn plant_step_does_not_allocate() {
+    let c = Config::default();
+    let (_, mut plant) = scenario::build_plant(&c, Path::new(".")).unwrap();
+    let inputs = AttitudeInputs::default();
+    // warm-up: the first steps fill the frames/ephemeris knot caches (fixed arrays)
+    for _ in 0..10 {
+        plant.step(&inputs);
+    }
+    MINE.with(|m| m.set(true));
+    ARMED.store(true, Ordering::SeqCst);
+    for _ in 0..20_000 {
+        // 2000 s: 200 orbit steps, crossing several ephemeris knots
+        plant.step(&inputs);
+    }
+    let mut tau = [0.0; 4];
+    tau[0] = 1e-5;
+    for _ in 0..100 {
+        plant.step_with_torque(&tau, |o, _s| o.r_gcrf_m.normalize() * 1e-9);
+    }
+    ARMED.store(false, Ordering::SeqCst);
+    MINE.with(|m| m.set(false));
+    assert_eq!(COUNT.load(Ordering::SeqCst), 0, "allocations in the step");
+}
+
+#[test]
+fn interpolated_orbit_matches_a_direct_propagation() {
+    let c = Config::default();
+    let (_, mut plant) = scenario::build_plant(&c, Path::new(".")).unwrap();
+    let epoch = c.scenario.epoch().unwrap();
+    let earth = scenario::earth_orientation(None).unwrap();
+    let state = scenario::initial_orbit(&c, epoch, &earth).unwrap();
+    // Reference: the same forces stepped at the attitude rate itself (0.1 s), so it stops at
+    // every sub-step the plant interpolates.
+    let accels = scenario::accelerations(&c.forces, Path::new(".")).unwrap();
+    let mut fine = scenario::propagator(epoch, state, 0.1, accels, earth, 3.5).unwrap();
+    let inputs = AttitudeInputs::default();
+    let (mut max_r, mut max_v) = (0.0f64, 0.0f64);
+    for _ in 0..3000 {
+        plant.step(&inputs);
+        fine.step();
+        assert_eq!(plant.time_ns(), fine.time_ns());
+        let t = plant.truth();
+        let s: OrbitState = fine.state();
+        max_r = max_r.max((t.r_gcrf_m - s.r_gcrf_m).norm());
+        max_v = max_v.max((t.v_gcrf_mps - s.v_gcrf_mps).norm());
+    }
+    println!("Hermite orbit at 0.1 s sub-steps of 10 s DOP853 vs 0.1 s DOP853: max |Δr| {max_r:.2e} m, |Δv| {max_v:.2e} m/s");
+    assert!(max_r < 1e-3 && max_v < 1e-6);
+}
+
+#[test]
+fn steps_must_nest() {
+    let c = Config::default();
+    let epoch = c.scenario.epoch().unwrap();
+    let earth = scenario::earth_orientation(None).unwrap();
+    let state = scenario::initial_orbit(&c, epoch, &earth).unwrap();
+    let accels = scenario::accelerations(&c.forces, Path::new(".")).unwrap();
+    let orbit = scenario::propagator(epoch, state, 10.0, accels, earth, 3.5).unwrap();
+    let (sc, _) = scenario::build_plant(&c, Path::new(".")).unwrap();
+    let e = Plant::new(
+        orbit,
+        sc.rigid_body().unwrap(),
+        scenario::initial_attitude(&c),
+        0.3,
+        3.5,
+    )
+    .err();
+    assert!(
+        matches!(e, Some(PlantError::StepsDoNotNest { .. })),
+        "{e:?}"
+    );
+}
