@@ -29,13 +29,15 @@
 //! * `W = R3(−s′) R2(x_p) R1(y_p)` with s′ = −47 µas·t (TN36 eq. 5.3, 5.13).
 //!
 //! The X, Y, s series cost tens of µs, so [`EarthOrientation`] evaluates them on a uniform
-//! TT grid of knots (default every [`DEFAULT_CIP_KNOT_STEP_S`] = 6 h) and interpolates with a
-//! cubic Lagrange polynomial through the four surrounding knots. The nutation terms with the
-//! shortest periods that matter are 13.66 d (≈ 0.2″) and 9.1–5.6 d (≲ 0.03″); the cubic's error
-//! bound `(3/128)(ωΔ)⁴·A` at Δ = 6 h is ≈ 4e-12 rad for the 13.66 d term, and the measured
-//! maximum over a year (test `cip_interpolation_error`) is below 1e-11 rad — 0.07 mm at the
-//! Earth's surface. At 1 h the error is ~1e-14 rad; at 24 h it grows to ~1e-9 rad. The rest
-//! (ERA from UT1, polar motion, EOP interpolation) is evaluated per call.
+//! TT grid of knots (default every [`DEFAULT_CIP_KNOT_STEP_S`] = 1 h) and interpolates with a
+//! cubic Lagrange polynomial through the four surrounding knots. The shortest-period nutation
+//! terms that matter are 13.66 d (≈ 0.2″) and 9.1–5.6 d (≲ 0.03″); the cubic's error bound
+//! `(3/128)(ωΔ)⁴·A` is ≈ 4e-12 rad at Δ = 6 h for the 13.66 d term. Measured maximum over 2018
+//! (test `tests/frames_interpolation.rs`): 1.6e-12 rad at 1 h (limited by the day-to-day kinks
+//! of the interpolated dX, dY), 1.8e-11 rad at 6 h, 1.0e-9 rad at 24 h. 1 h costs one knot
+//! (~50 µs) per simulated hour and keeps the interpolation 2000× below the 3e-9 rad that
+//! separates us from Orekit. ERA from UT1, polar motion and the EOP interpolation are
+//! evaluated on every call.
 //!
 //! The cache makes the interpolating methods take `&mut self`. Knots sit at fixed grid
 //! times and depend only on their index, so results are identical whatever the query order
@@ -65,7 +67,7 @@ use thiserror::Error;
 use crate::time::{self, Eop, KnotCache, KnotGrid};
 
 /// Default spacing of the precession-nutation knots (s); see the module docs for the error.
-pub const DEFAULT_CIP_KNOT_STEP_S: f64 = 21_600.0;
+pub const DEFAULT_CIP_KNOT_STEP_S: f64 = 3_600.0;
 
 /// WGS84 semi-major axis (m).
 pub const WGS84_A_M: f64 = 6_378_137.0;

@@ -11,3 +11,4 @@ pub mod dynamics;
 pub mod env;
 pub mod frames;
 pub mod time;
+pub mod tle;
