@@ -12,3 +12,4 @@ pub mod env;
 pub mod frames;
 pub mod scenario;
 pub mod time;
+pub mod tle;
