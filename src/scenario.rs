@@ -15,6 +15,7 @@ use crate::env::ephemeris::{GM_MOON_M3S2, GM_SUN_M3S2};
 use crate::env::gravity::{GravityCoefficients, GravityError, GravityField, GravityKind};
 use crate::frames::{EarthOrientation, EarthRotationModel};
 use crate::time::Eop;
+use crate::tle::Tle;
 use hifitime::Epoch;
 use nalgebra::{Quaternion, UnitQuaternion, Vector3};
 use std::path::Path;
@@ -81,14 +82,25 @@ pub fn state_from_vectors(r_gcrf_m: [f64; 3], v_gcrf_mps: [f64; 3]) -> OrbitStat
 
 /// SGP4 state of a TLE at `epoch` (default: the TLE epoch), in GCRF.
 pub fn state_from_tle(
-    _line1: &str,
-    _line2: &str,
-    _epoch: Option<&str>,
-    _earth: &EarthOrientation,
+    line1: &str,
+    line2: &str,
+    epoch: Option<&str>,
+    earth: &EarthOrientation,
 ) -> Result<(Epoch, OrbitState), ScenarioError> {
-    Err(ScenarioError::NotAvailable(
-        "TLE input",
-        "the `tle` module (SGP4 → TEME → GCRF) has not been merged into this build",
+    let tle = Tle::parse(line1, line2).map_err(|e| ScenarioError::Tle(e.to_string()))?;
+    let epoch = match epoch {
+        Some(e) => parse_epoch(e)?,
+        None => tle.epoch(),
+    };
+    let (r, v) = tle
+        .state_gcrf(epoch, earth)
+        .map_err(|e| ScenarioError::Tle(e.to_string()))?;
+    Ok((
+        epoch,
+        OrbitState {
+            r_gcrf_m: r,
+            v_gcrf_mps: v,
+        },
     ))
 }
 
@@ -117,8 +129,14 @@ pub fn initial_orbit(
         return Ok(state_from_vectors(s.r_gcrf_m, s.v_gcrf_mps));
     }
     if let Some(t) = &c.orbit.tle {
-        let (_, s) = state_from_tle(&t.line1, &t.line2, Some(&epoch.to_isoformat()), earth)?;
-        return Ok(s);
+        let tle = Tle::parse(&t.line1, &t.line2).map_err(|e| ScenarioError::Tle(e.to_string()))?;
+        let (r, v) = tle
+            .state_gcrf(epoch, earth)
+            .map_err(|e| ScenarioError::Tle(e.to_string()))?;
+        return Ok(OrbitState {
+            r_gcrf_m: r,
+            v_gcrf_mps: v,
+        });
     }
     Err(ScenarioError::Invalid("orbit: no initial orbit".into()))
 }

@@ -221,6 +221,55 @@ fn propagate_rejects_bad_arguments() {
     );
 }
 
+const TLE1: &str = "1 43132U 18004X   18084.90518637  .00001736  00000-0  78164-4 0  9993";
+const TLE2: &str = "2 43132 097.5436 147.3314 0010912 038.1742 322.0265 15.22402283011045";
+
+#[test]
+fn propagate_from_a_tle_starts_at_the_sgp4_state() {
+    let o = run(&[
+        "propagate",
+        "--tle1",
+        TLE1,
+        "--tle2",
+        TLE2,
+        "--duration",
+        "60",
+        "--output-step",
+        "60",
+        "--forces",
+        "grav:8x8",
+    ]);
+    assert!(o.status.success(), "{}", stderr(&o));
+    let text = String::from_utf8(o.stdout).unwrap();
+    let row0: Vec<f64> = text
+        .lines()
+        .nth(1)
+        .unwrap()
+        .split(',')
+        .map(|x| x.parse().unwrap())
+        .collect();
+    // python-sgp4 + astropy TEME→GCRS at the TLE epoch (tests/data/sgp4/sgp4_picsat_43132.csv)
+    let want = Vector3::new(-5771.320377689225, 3733.951932142421, 10.197196014719843) * 1e3;
+    let d = (Vector3::new(row0[1], row0[2], row0[3]) - want).norm();
+    assert!(d < 1.0, "{d} m");
+    // a bad checksum names line and column
+    let mut bad1 = TLE1.to_string();
+    bad1.replace_range(68..69, "4");
+    bad(
+        &[
+            "propagate",
+            "--tle1",
+            &bad1,
+            "--tle2",
+            TLE2,
+            "--forces",
+            "two-body",
+        ],
+        "line 1, column 69",
+    );
+    bad(&["propagate", "--tle1", TLE1], "--tle2");
+}
+
 #[test]
 fn check_config_reports_file_line_key() {
     let o = run(&["check-config", PICSAT]);
