@@ -60,7 +60,7 @@
 
 use std::f64::consts::PI;
 
-use hifitime::{Duration, Epoch};
+use hifitime::Epoch;
 use nalgebra::{Matrix3, Rotation3, SymmetricEigen, UnitQuaternion, Vector3};
 use thiserror::Error;
 
@@ -261,9 +261,6 @@ struct Cip {
     y_dot: f64,
 }
 
-/// J2000.0 in TT nanoseconds since hifitime's 1900-01-01 reference.
-const J2000_TT_NS_SINCE_J1900: i128 = (36_524 * 86_400 + 43_200) * 1_000_000_000;
-
 /// GCRF ↔ ITRF transformation provider (see the module docs for the model and the cache).
 ///
 /// Methods without suffix interpolate the precession-nutation between cached knots and take
@@ -322,9 +319,9 @@ impl EarthOrientation {
     pub fn frame(&mut self, epoch: Epoch) -> EarthFrame {
         match self.model {
             EarthRotationModel::Iau2006Cio => {
-                let t_ns = epoch.to_tt_since_j2k().total_nanoseconds();
-                let cip = self.cip_interpolated(t_ns);
-                self.assemble(epoch, t_ns, cip)
+                let tai_ns = time::tai_ns_since_j2000(epoch);
+                let cip = self.cip_interpolated(time::tt_ns_from_tai_ns(tai_ns));
+                self.assemble(tai_ns, cip)
             }
             _ => self.simple_frame(epoch),
         }
@@ -334,9 +331,9 @@ impl EarthOrientation {
     pub fn frame_direct(&self, epoch: Epoch) -> EarthFrame {
         match self.model {
             EarthRotationModel::Iau2006Cio => {
-                let t_ns = epoch.to_tt_since_j2k().total_nanoseconds();
-                let cip = self.cip_direct_with_rate(t_ns);
-                self.assemble(epoch, t_ns, cip)
+                let tai_ns = time::tai_ns_since_j2000(epoch);
+                let cip = self.cip_direct_with_rate(time::tt_ns_from_tai_ns(tai_ns));
+                self.assemble(tai_ns, cip)
             }
             _ => self.simple_frame(epoch),
         }
@@ -351,8 +348,8 @@ impl EarthOrientation {
     pub fn r_itrf_gcrf_direct(&self, epoch: Epoch) -> Rotation3<f64> {
         match self.model {
             EarthRotationModel::Iau2006Cio => {
-                let t_ns = epoch.to_tt_since_j2k().total_nanoseconds();
-                let k = self.cip_knot_direct(t_ns);
+                let tai_ns = time::tai_ns_since_j2000(epoch);
+                let k = self.cip_knot_direct(time::tt_ns_from_tai_ns(tai_ns));
                 let cip = Cip {
                     x: k.x,
                     y: k.y,
@@ -360,7 +357,7 @@ impl EarthOrientation {
                     x_dot: 0.0,
                     y_dot: 0.0,
                 };
-                self.assemble(epoch, t_ns, cip).r_itrf_gcrf
+                self.assemble(tai_ns, cip).r_itrf_gcrf
             }
             _ => self.simple_frame(epoch).r_itrf_gcrf,
         }
@@ -402,8 +399,9 @@ impl EarthOrientation {
     }
 
     fn simple_frame(&self, epoch: Epoch) -> EarthFrame {
-        let e = self.eop.sample(epoch);
-        let (a, b) = time::jd_ut1_tai(epoch, e.ut1_minus_tai_s);
+        let tai_ns = time::tai_ns_since_j2000(epoch);
+        let e = self.eop.sample_tai(tai_ns);
+        let (a, b) = time::jd_ut1_from_tai_ns(tai_ns, e.ut1_minus_tai_s);
         // d(UT1)/dt = 1 + d(UT1 − TAI)/dt, i.e. 1 − LOD/86400.
         let lod_equiv_s = -e.ut1_minus_tai_rate * time::SECONDS_PER_DAY;
         let (theta, rate) = match self.model {
@@ -423,18 +421,18 @@ impl EarthOrientation {
         }
     }
 
-    /// Full chain from CIP values at TT `t_ns` (ns since J2000 TT).
-    fn assemble(&self, epoch: Epoch, t_ns: i128, cip: Cip) -> EarthFrame {
-        let e = self.eop.sample(epoch);
-        let values = e.values;
-        let (a, b) = time::jd_ut1_tai(epoch, e.ut1_minus_tai_s);
+    /// Full chain from CIP values, at TAI `tai_ns` (ns since J2000.0 of the TAI count).
+    fn assemble(&self, tai_ns: i128, cip: Cip) -> EarthFrame {
+        let e = self.eop.sample_tai(tai_ns);
+        let t_ns = time::tt_ns_from_tai_ns(tai_ns);
+        let (a, b) = time::jd_ut1_from_tai_ns(tai_ns, e.ut1_minus_tai_s);
         let theta = time::era_from_jd_ut1(a, b);
         let theta_dot = time::era_rate_radps(-e.ut1_minus_tai_rate * time::SECONDS_PER_DAY);
         let t_cent = t_ns as f64 * 1e-9 / (36_525.0 * time::SECONDS_PER_DAY);
         let sp = tio_locator(t_cent);
         let (st, ct) = theta.sin_cos();
         let r_era = r3_sc(st, ct);
-        let w_t = polar_motion_t(values.xp_rad, values.yp_rad, sp);
+        let w_t = polar_motion_t(e.xp_rad, e.yp_rad, sp);
         let m = w_t * r_era * c2i_from_xys(cip.x, cip.y, cip.s);
         // ω of TIRS w.r.t. GCRS in TIRS: R3(θ)·ω_CIRS + θ̇ ẑ, with ω_CIRS ≈ (−Ẏ, Ẋ, 0) (the
         // CIO is a non-rotating origin); then to ITRS with Wᵀ.
@@ -475,31 +473,19 @@ impl EarthOrientation {
         let k1 = self.knot(k);
         let k2 = self.knot(k + 1);
         let k3 = self.knot(k + 2);
-        // Cubic Lagrange through nodes at −1, 0, 1, 2 (in steps), evaluated at u ∈ [0, 1).
-        let w = [
-            -u * (u - 1.0) * (u - 2.0) / 6.0,
-            (u + 1.0) * (u - 1.0) * (u - 2.0) / 2.0,
-            -(u + 1.0) * u * (u - 2.0) / 2.0,
-            (u + 1.0) * u * (u - 1.0) / 6.0,
-        ];
-        // d/du of the weights.
-        let dw = [
-            -(3.0 * u * u - 6.0 * u + 2.0) / 6.0,
-            (3.0 * u * u - 4.0 * u - 1.0) / 2.0,
-            -(3.0 * u * u - 2.0 * u - 2.0) / 2.0,
-            (3.0 * u * u - 1.0) / 6.0,
-        ];
+        // Cubic Lagrange through nodes at −1, 0, 1, 2 (in steps), evaluated at u ∈ [0, 1),
+        // and its time derivative.
+        let (w, dw) = time::uniform_cubic_weights(u, self.grid.step_s());
         let ks = [k0, k1, k2, k3];
         let dot = |w: &[f64; 4], f: fn(&CipKnot) -> f64| {
             w[0] * f(&ks[0]) + w[1] * f(&ks[1]) + w[2] * f(&ks[2]) + w[3] * f(&ks[3])
         };
-        let step_s = self.grid.step_s();
         Cip {
             x: dot(&w, |k| k.x),
             y: dot(&w, |k| k.y),
             s: dot(&w, |k| k.s),
-            x_dot: dot(&dw, |k| k.x) / step_s,
-            y_dot: dot(&dw, |k| k.y) / step_s,
+            x_dot: dot(&dw, |k| k.x),
+            y_dot: dot(&dw, |k| k.y),
         }
     }
 
@@ -515,10 +501,8 @@ fn cip_knot_at(eop: &Eop, t_ns: i128) -> CipKnot {
     let days = t_ns.div_euclid(86_400_000_000_000);
     let frac = t_ns.rem_euclid(86_400_000_000_000) as f64 / 86_400e9;
     let (x, y, s) = sofars::pnp::xys06a(time::JD_J2000 + days as f64, frac);
-    let epoch = Epoch::from_tt_duration(Duration::from_total_nanoseconds(
-        t_ns + J2000_TT_NS_SINCE_J1900,
-    ));
-    let v = eop.at(epoch);
+    // dX, dY from the EOP at the knot (TAI = TT − 32.184 s).
+    let v = eop.sample_tai(t_ns - 32_184_000_000);
     CipKnot {
         x: x + v.dx_rad,
         y: y + v.dy_rad,
@@ -691,6 +675,7 @@ pub fn angle_diff_rad(a: f64, b: f64) -> f64 {
 #[cfg(test)]
 mod tests {
     use super::*;
+    use hifitime::Duration;
 
     fn utc(y: i32, mo: u8, d: u8, h: u8) -> Epoch {
         Epoch::from_gregorian_utc(y, mo, d, h, 0, 0, 0)

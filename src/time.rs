@@ -370,35 +370,45 @@ impl Eop {
 
     /// Parameters at `epoch` (interpolated; held at the end values outside the table).
     pub fn at(&self, epoch: Epoch) -> EopValues {
-        self.sample(epoch).values
+        if let EopSource::Constant(v) = &self.source {
+            return *v;
+        }
+        let e = self.sample_tai(tai_ns_since_j2000(epoch));
+        EopValues {
+            dut1_s: e.ut1_minus_tai_s + tai_minus_utc_s(epoch),
+            lod_s: e.lod_s,
+            xp_rad: e.xp_rad,
+            yp_rad: e.yp_rad,
+            dx_rad: e.dx_rad,
+            dy_rad: e.dy_rad,
+        }
     }
 
-    /// Parameters at `epoch`, with UT1 − TAI and its rate, which the rotation code needs.
-    pub(crate) fn sample(&self, epoch: Epoch) -> EopSample {
+    /// Parameters at TAI `tai_ns` (ns since J2000.0 of the TAI count), with UT1 − TAI and the
+    /// rates the rotation code needs. No leap-second lookup for tables (the hot path).
+    pub(crate) fn sample_tai(&self, tai_ns: i128) -> EopSample {
         match &self.source {
             EopSource::Constant(v) => EopSample {
-                values: *v,
-                ut1_minus_tai_s: v.dut1_s - tai_minus_utc_s(epoch),
+                ut1_minus_tai_s: v.dut1_s - tai_minus_utc_s(epoch_from_tai_ns(tai_ns)),
                 ut1_minus_tai_rate: -v.lod_s / SECONDS_PER_DAY,
+                lod_s: v.lod_s,
+                xp_rad: v.xp_rad,
+                yp_rad: v.yp_rad,
+                dx_rad: v.dx_rad,
+                dy_rad: v.dy_rad,
                 xp_rate: 0.0,
                 yp_rate: 0.0,
             },
             EopSource::Table(t) => {
-                let tai = epoch.to_tai_duration();
-                let t_s = tai_seconds_since_j2000(tai);
-                let (r, rate) = t.interpolate(t_s);
-                let (rate, xp_rate, yp_rate) = rate;
+                let (r, (rate, xp_rate, yp_rate)) = t.interpolate(ns_to_seconds(tai_ns));
                 EopSample {
-                    values: EopValues {
-                        dut1_s: r.ut1_minus_tai_s + tai_minus_utc_s(epoch),
-                        lod_s: r.lod_s,
-                        xp_rad: r.xp_rad,
-                        yp_rad: r.yp_rad,
-                        dx_rad: r.dx_rad,
-                        dy_rad: r.dy_rad,
-                    },
                     ut1_minus_tai_s: r.ut1_minus_tai_s,
                     ut1_minus_tai_rate: rate,
+                    lod_s: r.lod_s,
+                    xp_rad: r.xp_rad,
+                    yp_rad: r.yp_rad,
+                    dx_rad: r.dx_rad,
+                    dy_rad: r.dy_rad,
                     xp_rate,
                     yp_rate,
                 }
@@ -408,7 +418,8 @@ impl Eop {
 
     /// Two-part UT1 Julian date at `epoch` from these parameters.
     pub fn jd_ut1(&self, epoch: Epoch) -> (f64, f64) {
-        jd_ut1_from_tai(epoch, self.sample(epoch).ut1_minus_tai_s)
+        let tai_ns = tai_ns_since_j2000(epoch);
+        jd_ut1_from_tai_ns(tai_ns, self.sample_tai(tai_ns).ut1_minus_tai_s)
     }
 
     /// Earth rotation angle at `epoch` (rad, [0, 2π)).
@@ -418,24 +429,53 @@ impl Eop {
     }
 }
 
-/// EOP at one instant plus what the rotation code needs.
+/// EOP at one instant, with UT1 − TAI and the rates the rotation code needs.
 #[derive(Clone, Copy, Debug)]
 pub(crate) struct EopSample {
-    pub values: EopValues,
     /// UT1 − TAI (s).
     pub ut1_minus_tai_s: f64,
     /// d(UT1 − TAI)/dt (s/s): −LOD/86400 for constant EOP, else the derivative of the
     /// interpolating polynomial (so that the Earth rotation rate is the derivative of the
     /// rotation angle actually used).
     pub ut1_minus_tai_rate: f64,
+    pub lod_s: f64,
+    pub xp_rad: f64,
+    pub yp_rad: f64,
+    pub dx_rad: f64,
+    pub dy_rad: f64,
     /// d(x_p)/dt, d(y_p)/dt (rad/s), from the interpolating polynomial.
     pub xp_rate: f64,
     pub yp_rate: f64,
 }
 
-/// Two-part UT1 Julian date for a given UT1 − TAI (s).
-pub(crate) fn jd_ut1_tai(epoch: Epoch, ut1_minus_tai_s: f64) -> (f64, f64) {
-    jd_ut1_from_tai(epoch, ut1_minus_tai_s)
+/// TAI nanoseconds since J2000.0 of the TAI count (2000-01-01T12:00:00 TAI): the one
+/// hifitime conversion per call on the hot paths; TT and UT1 follow from it exactly.
+pub(crate) fn tai_ns_since_j2000(epoch: Epoch) -> i128 {
+    epoch.to_tai_duration().total_nanoseconds() - J1900_TO_J2000_DAYS * NS_PER_DAY - NS_PER_DAY / 2
+}
+
+/// TT nanoseconds since J2000.0 TT from TAI nanoseconds since J2000.0 TAI.
+pub(crate) const fn tt_ns_from_tai_ns(tai_ns: i128) -> i128 {
+    tai_ns + 32_184_000_000
+}
+
+/// The epoch of TAI `tai_ns` since J2000.0 (TAI count).
+pub(crate) fn epoch_from_tai_ns(tai_ns: i128) -> Epoch {
+    Epoch::from_tai_duration(Duration::from_total_nanoseconds(
+        tai_ns + J1900_TO_J2000_DAYS * NS_PER_DAY + NS_PER_DAY / 2,
+    ))
+}
+
+/// Two-part UT1 Julian date from TAI ns since J2000.0 and UT1 − TAI (s).
+pub(crate) fn jd_ut1_from_tai_ns(tai_ns: i128, ut1_minus_tai_s: f64) -> (f64, f64) {
+    let (a, b) = two_part_jd_from_j2000_ns(tai_ns);
+    renormalise(a, b + ut1_minus_tai_s / SECONDS_PER_DAY)
+}
+
+fn ns_to_seconds(ns: i128) -> f64 {
+    let s = ns.div_euclid(1_000_000_000);
+    let frac = ns.rem_euclid(1_000_000_000);
+    s as f64 + frac as f64 * 1e-9
 }
 
 /// TAI seconds since J2000.0 of the TAI count.
@@ -458,8 +498,16 @@ impl EopTable {
         if t_s >= rows[n - 1].t_tai_s {
             return (rows[n - 1], (0.0, 0.0, 0.0));
         }
-        // rows[i].t <= t < rows[i+1].t
-        let i = rows.partition_point(|r| r.t_tai_s <= t_s) - 1;
+        // rows[i].t <= t < rows[i+1].t. Rows are daily (86400 s, 86401 s across a leap
+        // second): guess the index from the day count, then step to the right one.
+        let guess = ((t_s - rows[0].t_tai_s) / SECONDS_PER_DAY) as usize;
+        let mut i = guess.min(n - 2);
+        while i > 0 && rows[i].t_tai_s > t_s {
+            i -= 1;
+        }
+        while i + 2 < n && rows[i + 1].t_tai_s <= t_s {
+            i += 1;
+        }
         if n < 4 {
             let (a, b) = (&rows[i], &rows[i + 1]);
             let dt = b.t_tai_s - a.t_tai_s;
@@ -474,8 +522,16 @@ impl EopTable {
         let k = i.saturating_sub(1).min(n - 4);
         let s = &rows[k..k + 4];
         let x = [s[0].t_tai_s, s[1].t_tai_s, s[2].t_tai_s, s[3].t_tai_s];
-        let w = lagrange4_weights(x, t_s);
-        let dw = lagrange4_derivative_weights(x, t_s);
+        let h = x[1] - x[0];
+        let (w, dw) = if x[2] - x[1] == h && x[3] - x[2] == h {
+            // Equally spaced rows (no leap second in the stencil): closed-form weights.
+            uniform_cubic_weights((t_s - x[1]) / h, h)
+        } else {
+            (
+                lagrange4_weights(x, t_s),
+                lagrange4_derivative_weights(x, t_s),
+            )
+        };
         let f = |g: fn(&EopRow) -> f64| {
             w[0] * g(&s[0]) + w[1] * g(&s[1]) + w[2] * g(&s[2]) + w[3] * g(&s[3])
         };
@@ -509,6 +565,25 @@ fn lerp_row(a: &EopRow, b: &EopRow, w: f64) -> EopRow {
         dx_rad: l(a.dx_rad, b.dx_rad),
         dy_rad: l(a.dy_rad, b.dy_rad),
     }
+}
+
+/// Cubic Lagrange weights and their time derivatives for nodes at −1, 0, 1, 2 steps of `h`,
+/// evaluated at `u` steps past node 0.
+pub(crate) fn uniform_cubic_weights(u: f64, h: f64) -> ([f64; 4], [f64; 4]) {
+    let w = [
+        -u * (u - 1.0) * (u - 2.0) / 6.0,
+        (u + 1.0) * (u - 1.0) * (u - 2.0) / 2.0,
+        -(u + 1.0) * u * (u - 2.0) / 2.0,
+        (u + 1.0) * u * (u - 1.0) / 6.0,
+    ];
+    let inv_h = 1.0 / h;
+    let dw = [
+        -(3.0 * u * u - 6.0 * u + 2.0) / 6.0 * inv_h,
+        (3.0 * u * u - 4.0 * u - 1.0) / 2.0 * inv_h,
+        -(3.0 * u * u - 2.0 * u - 2.0) / 2.0 * inv_h,
+        (3.0 * u * u - 1.0) / 6.0 * inv_h,
+    ];
+    (w, dw)
 }
 
 /// Weights of the cubic Lagrange polynomial through abscissae `x` evaluated at `t`.

@@ -29,7 +29,7 @@ use hifitime::Epoch;
 use nalgebra::Vector3;
 use thiserror::Error;
 
-use crate::time::{KnotCache, KnotGrid, JD_J2000, SECONDS_PER_DAY};
+use crate::time::{self, KnotCache, KnotGrid, JD_J2000, SECONDS_PER_DAY};
 
 /// GM of the Sun (m³/s², DE-440 value used by the Orekit reference).
 pub const GM_SUN_M3S2: f64 = 1.327_124_400_412_794_6e20;
@@ -55,8 +55,15 @@ fn jd_parts(t_tdb_ns: i128) -> (f64, f64) {
     (JD_J2000 + days as f64, frac)
 }
 
+/// TDB nanoseconds since J2000 TDB: TT + 1.658 ms·sin(g + 0.0167 sin g) (the leading
+/// Fairhead–Bretagnon term, the same expression hifitime uses; ~30 µs, i.e. < 3 cm of lunar
+/// motion), computed from one TAI conversion (cheaper than hifitime's TDB conversion).
 fn tdb_ns(epoch: Epoch) -> i128 {
-    epoch.to_tdb_duration().total_nanoseconds()
+    let tt_ns = time::tt_ns_from_tai_ns(time::tai_ns_since_j2000(epoch));
+    let t_s = tt_ns as f64 * 1e-9;
+    let g = (357.528_f64).to_radians() + 1.990_910_018_065_731e-7 * t_s;
+    let dt_s = 1.658e-3 * (g + 1.67e-2 * g.sin()).sin();
+    tt_ns + (dt_s * 1e9).round() as i128
 }
 
 fn from_au(p: [f64; 3], sign: f64) -> Vector3<f64> {
@@ -183,12 +190,7 @@ impl Ephemeris {
         let mut knot = |i: i64| self.knots.get(i, |i| knot_at(i128::from(i) * step));
         let ks = [knot(k - 1), knot(k), knot(k + 1), knot(k + 2)];
         // Cubic Lagrange through nodes at −1, 0, 1, 2 steps, evaluated at u ∈ [0, 1).
-        let w = [
-            -u * (u - 1.0) * (u - 2.0) / 6.0,
-            (u + 1.0) * (u - 1.0) * (u - 2.0) / 2.0,
-            -(u + 1.0) * u * (u - 2.0) / 2.0,
-            (u + 1.0) * u * (u - 1.0) / 6.0,
-        ];
+        let (w, _) = time::uniform_cubic_weights(u, 1.0);
         let sun = ks[0].sun * w[0] + ks[1].sun * w[1] + ks[2].sun * w[2] + ks[3].sun * w[3];
         let moon = ks[0].moon * w[0] + ks[1].moon * w[1] + ks[2].moon * w[2] + ks[3].moon * w[3];
         (sun, moon)
