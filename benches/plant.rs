@@ -37,7 +37,7 @@ fn orbit_step(c: &mut Criterion) {
     c.bench_function("orbit DOP853 step, EGM2008 70x70 (12 evaluations)", |b| {
         b.iter(|| black_box(p.step()))
     });
-    let mut g = scenario::gravity_field(&ForcesConfig::default(), Path::new(".")).unwrap();
+    let g = scenario::gravity_field(&ForcesConfig::default(), Path::new(".")).unwrap();
     let r = nalgebra::Vector3::new(4797140.643, 845865.326, 4840901.799);
     c.bench_function("EGM2008 70x70 acceleration (one evaluation)", |b| {
         b.iter(|| black_box(g.accel_itrf_mps2(black_box(&r))))

@@ -12,7 +12,7 @@ fn egm() -> GravityCoefficients {
 /// (research/crates.md §2.1; brahe 1.8.1 agrees to 1e-14).
 #[test]
 fn egm2008_70x70_matches_satkit() {
-    let mut g = GravityField::from_coefficients(
+    let g = GravityField::from_coefficients(
         &egm(),
         GravityKind::Harmonics {
             degree: 70,
@@ -46,7 +46,7 @@ fn egm2008_70x70_matches_satkit() {
     );
     assert!(err < 1e-12, "a = {a:?}, satkit = {want:?}");
     // The harmonic part is far from zero: point mass alone is ~1e-2 m/s² off.
-    let mut pm = GravityField::from_coefficients(&egm(), GravityKind::PointMass).unwrap();
+    let pm = GravityField::from_coefficients(&egm(), GravityKind::PointMass).unwrap();
     assert!((pm.accel_itrf_mps2(&r) - want).norm() > 1e-3);
 }
 
@@ -98,7 +98,7 @@ fn potential(c: &GravityCoefficients, nmax: usize, r: &Vector3<f64>) -> f64 {
 fn acceleration_is_gradient_of_potential() {
     let c = egm();
     let n = 20;
-    let mut g = GravityField::from_coefficients(
+    let g = GravityField::from_coefficients(
         &c,
         GravityKind::Harmonics {
             degree: n,
@@ -106,7 +106,7 @@ fn acceleration_is_gradient_of_potential() {
         },
     )
     .unwrap();
-    let mut pm = GravityField::point_mass(c.gm_m3s2);
+    let pm = GravityField::point_mass(c.gm_m3s2);
     for r in [
         Vector3::new(-1195244.2, 6778566.7, 10.0),
         Vector3::new(3.0e6, -2.0e6, 5.9e6),
@@ -129,7 +129,7 @@ fn acceleration_is_gradient_of_potential() {
 
 #[test]
 fn pole_is_not_singular() {
-    let mut g = GravityField::from_coefficients(
+    let g = GravityField::from_coefficients(
         &egm(),
         GravityKind::Harmonics {
             degree: 70,

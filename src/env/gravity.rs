@@ -11,8 +11,9 @@
 //! far beyond degree 70), and being Cartesian it has no singularity at the poles. The coefficient
 //! file is an ICGEM `.gfc` (fully normalised, 4π geodetic, no Condon-Shortley phase).
 //!
-//! [`GravityField`] evaluation is allocation-free: its V/W scratch and factor tables are sized once
-//! at construction.
+//! [`GravityField`] evaluation is allocation-free and takes `&self`: the recursion factors and
+//! the weights are tabulated once at construction, and the harmonics are consumed as they are
+//! generated (nothing is stored per call).
 
 use nalgebra::Vector3;
 use std::io::Read;
@@ -306,18 +307,14 @@ pub struct GravityField {
     radius: f64,
     j2: f64,
     degree: usize,
-    order: usize,
-    /// Column offsets into the column-major V/W scratch (columns m = 0..=order+1, rows n = m..=degree+1).
+    /// Column offsets (columns k = 0..=order+1, rows N = k..=degree+1) into the tables below.
     col_off: Vec<usize>,
-    v: Vec<f64>,
-    w: Vec<f64>,
-    /// Recursion factors per (n, m) in the V/W layout: a_nm, b_nm (n ≥ m+2), sectoral s_m at (m, m).
-    rec_a: Vec<f64>,
-    rec_b: Vec<f64>,
-    /// Per coefficient (n ≥ 2, m ≤ min(n, order)), m outer: C̄ and S̄ times the factors of the
-    /// V̄_{n+1,m+1}, V̄_{n+1,m−1} and V̄_{n+1,m} terms of M&G eq. 3.33 in normalised form
-    /// `[fa·C̄, fa·S̄, fb·C̄, fb·S̄, fz·C̄, fz·S̄]`.
-    cs: Vec<[f64; 6]>,
+    /// Recursion factors per (N, k): a_Nk, b_Nk (N ≥ k+2), sectoral factor at (k, k).
+    rec: Vec<[f64; 2]>,
+    /// Per solid harmonic V̄_Nk, W̄_Nk: the constant weights with which it enters (ẍ, ÿ, z̈) of
+    /// M&G eq. 3.33, gathered over the (n, m) = (N−1, k∓1), (N−1, k) terms that use it:
+    /// `[x·V̄, x·W̄, y·V̄, y·W̄, z·V̄, z·W̄]` (zero for N < 3).
+    weights: Vec<[f64; 6]>,
 }
 
 impl GravityField {
@@ -338,13 +335,9 @@ impl GravityField {
             radius,
             j2,
             degree: 0,
-            order: 0,
             col_off: Vec::new(),
-            v: Vec::new(),
-            w: Vec::new(),
-            rec_a: Vec::new(),
-            rec_b: Vec::new(),
-            cs: Vec::new(),
+            rec: Vec::new(),
+            weights: Vec::new(),
         }
     }
 
@@ -390,59 +383,73 @@ impl GravityField {
         let mmax = (order + 1).min(nmax);
         let mut col_off = Vec::with_capacity(mmax + 2);
         let mut off = 0;
-        for m in 0..=mmax {
+        for k in 0..=mmax {
             col_off.push(off);
-            off += nmax + 1 - m;
+            off += nmax + 1 - k;
         }
         col_off.push(off);
         let size = off;
-        let mut rec_a = vec![0.0; size];
-        let mut rec_b = vec![0.0; size];
-        for (m, &col) in col_off.iter().enumerate().take(mmax + 1) {
-            for n in m..=nmax {
-                let i = col + (n - m);
-                let (nf, mf) = (n as f64, m as f64);
-                if n == m {
+        let mut rec = vec![[0.0; 2]; size];
+        for (k, &col) in col_off.iter().enumerate().take(mmax + 1) {
+            for n in k..=nmax {
+                let i = col + (n - k);
+                let (nf, mf) = (n as f64, k as f64);
+                if n == k {
                     // sectoral factor (2m−1)·N_mm/N_{m−1,m−1}
-                    rec_a[i] = match m {
+                    rec[i][0] = match k {
                         0 => 1.0,
                         1 => 3f64.sqrt(),
                         _ => ((2.0 * mf + 1.0) / (2.0 * mf)).sqrt(),
                     };
                 } else {
-                    rec_a[i] =
+                    rec[i][0] =
                         ((2.0 * nf - 1.0) * (2.0 * nf + 1.0) / ((nf - mf) * (nf + mf))).sqrt();
-                    if n >= m + 2 {
-                        rec_b[i] = ((2.0 * nf + 1.0) * (nf + mf - 1.0) * (nf - mf - 1.0)
+                    if n >= k + 2 {
+                        rec[i][1] = ((2.0 * nf + 1.0) * (nf + mf - 1.0) * (nf - mf - 1.0)
                             / ((2.0 * nf - 3.0) * (nf + mf) * (nf - mf)))
                             .sqrt();
                     }
                 }
             }
         }
-        // Column-major (m outer, n inner) to match the accumulation loop.
-        let mut cs = Vec::new();
-        for m in 0..=order {
-            for n in m.max(2)..=degree {
+        // Gather the weights of M&G eq. 3.33 (normalised) onto the harmonics they multiply.
+        let mut weights = vec![[0.0; 6]; size];
+        let at = |big_n: usize, k: usize| col_off[k] + (big_n - k);
+        for n in 2..=degree {
+            for m in 0..=n.min(order) {
                 let (nf, mf) = (n as f64, m as f64);
-                let q = (2.0 * nf + 1.0) / (2.0 * nf + 3.0);
-                let (fa, fb) = if m == 0 {
-                    // ẍ = −C_n0 V_{n+1,1}: N_n0/N_{n+1,1}
-                    (
-                        ((2.0 * nf + 1.0) * (nf + 1.0) * (nf + 2.0) / (2.0 * (2.0 * nf + 3.0)))
-                            .sqrt(),
-                        0.0,
-                    )
-                } else {
-                    let k = if m == 1 { 2.0 } else { 1.0 };
-                    (
-                        (q * (nf + mf + 1.0) * (nf + mf + 2.0)).sqrt(),
-                        (k * q * (nf - mf + 1.0) * (nf - mf + 2.0)).sqrt(),
-                    )
-                };
-                let fz = (q * (nf + mf + 1.0) * (nf - mf + 1.0)).sqrt();
                 let (c, sn) = (coeffs.c(n, m), coeffs.s(n, m));
-                cs.push([fa * c, fa * sn, fb * c, fb * sn, fz * c, fz * sn]);
+                let q = (2.0 * nf + 1.0) / (2.0 * nf + 3.0);
+                if m == 0 {
+                    // ẍ = −C_n0 V_{n+1,1}, ÿ = −C_n0 W_{n+1,1}: factor N_n0/N_{n+1,1}
+                    let fa = ((2.0 * nf + 1.0) * (nf + 1.0) * (nf + 2.0)
+                        / (2.0 * (2.0 * nf + 3.0)))
+                        .sqrt();
+                    let w = &mut weights[at(n + 1, 1)];
+                    w[0] -= fa * c;
+                    w[3] -= fa * c;
+                } else {
+                    let k2 = if m == 1 { 2.0 } else { 1.0 };
+                    let fa = 0.5 * (q * (nf + mf + 1.0) * (nf + mf + 2.0)).sqrt();
+                    let fb = 0.5 * (k2 * q * (nf - mf + 1.0) * (nf - mf + 2.0)).sqrt();
+                    // ½[−(C V + S W) + …] on V̄_{n+1,m+1}; ½[−(C W − S V) + …] for ÿ
+                    let w = &mut weights[at(n + 1, m + 1)];
+                    w[0] -= fa * c;
+                    w[1] -= fa * sn;
+                    w[2] += fa * sn;
+                    w[3] -= fa * c;
+                    // ½ (n−m+2)!/(n−m)! (C V + S W) on V̄_{n+1,m−1}; ½(…)(−C W + S V) for ÿ
+                    let w = &mut weights[at(n + 1, m - 1)];
+                    w[0] += fb * c;
+                    w[1] += fb * sn;
+                    w[2] += fb * sn;
+                    w[3] -= fb * c;
+                }
+                // z̈ = (n−m+1)(−C V_{n+1,m} − S W_{n+1,m})
+                let fz = (q * (nf + mf + 1.0) * (nf - mf + 1.0)).sqrt();
+                let w = &mut weights[at(n + 1, m)];
+                w[4] -= fz * c;
+                w[5] -= fz * sn;
             }
         }
         Ok(Self {
@@ -451,13 +458,9 @@ impl GravityField {
             radius: coeffs.radius_m,
             j2: coeffs.j2(),
             degree,
-            order,
             col_off,
-            v: vec![0.0; size],
-            w: vec![0.0; size],
-            rec_a,
-            rec_b,
-            cs,
+            rec,
+            weights,
         })
     }
 
@@ -477,7 +480,7 @@ impl GravityField {
     }
 
     /// Gravitational acceleration (central term included) at `r_itrf_m`, in ITRF, m/s².
-    pub fn accel_itrf_mps2(&mut self, r_itrf_m: &Vector3<f64>) -> Vector3<f64> {
+    pub fn accel_itrf_mps2(&self, r_itrf_m: &Vector3<f64>) -> Vector3<f64> {
         let r2 = r_itrf_m.norm_squared();
         let r = r2.sqrt();
         // Central term (eq. 3 of the paper; M&G eq. 3.33 with n = m = 0), added separately so the
@@ -502,76 +505,59 @@ impl GravityField {
         )
     }
 
-    /// Σ_{n≥2} of M&G eq. 3.33 in normalised form (Cunningham V/W recursion, eq. 3.29-3.31).
-    fn harmonic_sum(&mut self, p: &Vector3<f64>, r2: f64) -> Vector3<f64> {
+    /// Σ_{n≥2} of M&G eq. 3.33 in normalised form, in one pass: each column k of the
+    /// Cunningham recursion (eq. 3.29-3.31) is generated down in degree and every harmonic is
+    /// multiplied by its gathered weights as soon as it exists (nothing is stored).
+    fn harmonic_sum(&self, p: &Vector3<f64>, r2: f64) -> Vector3<f64> {
         let rr = self.radius;
         let rho = rr / r2;
         let (x0, y0, z0) = (p.x * rho, p.y * rho, p.z * rho);
         let rho2 = rr * rho; // R²/r²
         let nmax = self.degree + 1;
         let mmax = self.col_off.len() - 2;
-        let v = &mut self.v;
-        let w = &mut self.w;
-        let (ra, rb) = (&self.rec_a, &self.rec_b);
         // V̄00 = R/r, W̄00 = 0
         let mut vmm = rr / r2.sqrt();
         let mut wmm = 0.0;
-        for (m, &off) in self.col_off.iter().enumerate().take(mmax + 1) {
-            if m > 0 {
-                let s = ra[off];
+        let (mut ax, mut ay, mut az) = (0.0, 0.0, 0.0);
+        for (k, &off) in self.col_off.iter().enumerate().take(mmax + 1) {
+            let len = nmax + 1 - k;
+            let rec = &self.rec[off..off + len];
+            let wt = &self.weights[off..off + len];
+            if k > 0 {
+                let s = rec[0][0];
                 let (vp, wp) = (vmm, wmm);
                 vmm = s * (x0 * vp - y0 * wp);
                 wmm = s * (x0 * wp + y0 * vp);
             }
-            v[off] = vmm;
-            w[off] = wmm;
-            if m < nmax {
-                // n = m+1
-                let a = ra[off + 1];
-                v[off + 1] = a * z0 * vmm;
-                w[off + 1] = a * z0 * wmm;
-                for k in 2..=(nmax - m) {
-                    let i = off + k;
-                    let (a, b) = (ra[i], rb[i]);
-                    v[i] = a * z0 * v[i - 1] - b * rho2 * v[i - 2];
-                    w[i] = a * z0 * w[i - 1] - b * rho2 * w[i - 2];
-                }
+            // Rows N = k, k+1, …; V̄ and W̄ share the recursion, so they are carried as lanes
+            // [V̄, W̄] (row N−1 in `p1`, N−2 in `p2`) with lane-wise sums, which the compiler
+            // can pack into SIMD registers.
+            let mut sx = [0.0f64; 2];
+            let mut sy = [0.0f64; 2];
+            let mut sz = [0.0f64; 2];
+            let mut p2 = [0.0f64; 2];
+            let mut p1 = [vmm, wmm];
+            let t = &wt[0];
+            for l in 0..2 {
+                sx[l] += t[l] * p1[l];
+                sy[l] += t[2 + l] * p1[l];
+                sz[l] += t[4 + l] * p1[l];
             }
-        }
-        // Accumulate M&G eq. 3.33 column by column: degree n uses row n+1 of columns m−1, m, m+1.
-        let (mut ax, mut ay, mut az) = (0.0, 0.0, 0.0);
-        let mut cs = self.cs.as_slice();
-        for m in 0..=self.order {
-            let n0 = m.max(2);
-            let count = self.degree + 1 - n0;
-            let (here, rest) = cs.split_at(count);
-            cs = rest;
-            // Column slices starting at row n0+1.
-            let c0 = self.col_off[m] + (n0 + 1 - m);
-            let cp = self.col_off[m + 1] + (n0 - m);
-            let v0 = &v[c0..c0 + count];
-            let w0 = &w[c0..c0 + count];
-            let vp = &v[cp..cp + count];
-            let wp = &w[cp..cp + count];
-            if m == 0 {
-                for (k, &[fac, _, _, _, fzc, _]) in here.iter().enumerate() {
-                    az -= fzc * v0[k];
-                    ax -= fac * vp[k];
-                    ay -= fac * wp[k];
+            for (r, t) in rec[1..].iter().zip(&wt[1..]) {
+                let (az, brho) = (r[0] * z0, r[1] * rho2);
+                let mut p = [0.0f64; 2];
+                for l in 0..2 {
+                    p[l] = az * p1[l] - brho * p2[l];
+                    sx[l] += t[l] * p[l];
+                    sy[l] += t[2 + l] * p[l];
+                    sz[l] += t[4 + l] * p[l];
                 }
-            } else {
-                let cm = self.col_off[m - 1] + (n0 + 2 - m);
-                let vm = &v[cm..cm + count];
-                let wm = &w[cm..cm + count];
-                let (mut sx, mut sy) = (0.0, 0.0);
-                for (k, &[fac, fas, fbc, fbs, fzc, fzs]) in here.iter().enumerate() {
-                    az -= fzc * v0[k] + fzs * w0[k];
-                    sx += fbc * vm[k] + fbs * wm[k] - (fac * vp[k] + fas * wp[k]);
-                    sy += fbs * vm[k] - fbc * wm[k] - (fac * wp[k] - fas * vp[k]);
-                }
-                ax += 0.5 * sx;
-                ay += 0.5 * sy;
+                p2 = p1;
+                p1 = p;
             }
+            ax += sx[0] + sx[1];
+            ay += sy[0] + sy[1];
+            az += sz[0] + sz[1];
         }
         let k = self.gm / (rr * rr);
         Vector3::new(k * ax, k * ay, k * az)
@@ -595,7 +581,7 @@ mod tests {
     #[test]
     fn degree_2_order_0_equals_j2() {
         let c = GravityCoefficients::egm2008_70().unwrap();
-        let mut sh = GravityField::from_coefficients(
+        let sh = GravityField::from_coefficients(
             &c,
             GravityKind::Harmonics {
                 degree: 2,
@@ -603,7 +589,7 @@ mod tests {
             },
         )
         .unwrap();
-        let mut j2 = GravityField::from_coefficients(&c, GravityKind::J2).unwrap();
+        let j2 = GravityField::from_coefficients(&c, GravityKind::J2).unwrap();
         for r in [
             Vector3::new(6.9e6, 1.0e5, -2.0e5),
             Vector3::new(1.0e6, -3.0e6, 6.0e6),
