@@ -112,3 +112,26 @@ fn steps_must_nest() {
         "{e:?}"
     );
 }
+
+#[test]
+fn non_finite_inputs_never_reach_the_state() {
+    let c = Config::default();
+    let (_, mut plant) = scenario::build_plant(&c, Path::new(".")).unwrap();
+    let mut bad = AttitudeInputs::default();
+    bad.torque_ext_a_nm.x = f64::NAN;
+    plant.step(&bad);
+    bad = AttitudeInputs::default();
+    bad.tau_wheels_nm[1] = f64::INFINITY;
+    plant.step(&bad);
+    plant.step_with_torque(&[0.0; 4], |_, _| nalgebra::Vector3::new(f64::NAN, 0.0, 0.0));
+    assert_eq!(plant.rejected_steps(), 3);
+    let t = plant.truth();
+    assert!(t
+        .omega_a_radps
+        .iter()
+        .chain(t.q_a_i.coords.iter())
+        .all(|x| x.is_finite()));
+    assert!(t.h_wheels_nms.iter().all(|x| x.is_finite()));
+    // and they were taken torque-free: |ω| still the 1.78 deg/s tip-off (to RK4 accuracy)
+    assert!((t.omega_a_radps.norm().to_degrees() - 1.78).abs() < 0.01);
+}

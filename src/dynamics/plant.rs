@@ -54,6 +54,13 @@ pub struct Plant<E: Environment> {
     t_ns: i64,
     att_step_ns: i64,
     mass_kg: f64,
+    rejected_steps: u64,
+}
+
+fn finite(s: &AttitudeState) -> bool {
+    s.q_a_i.coords.iter().all(|x| x.is_finite())
+        && s.omega_a_radps.iter().all(|x| x.is_finite())
+        && s.h_wheels_nms.iter().all(|x| x.is_finite())
 }
 
 impl<E: Environment> Plant<E> {
@@ -89,6 +96,7 @@ impl<E: Environment> Plant<E> {
             t_ns,
             att_step_ns,
             mass_kg,
+            rejected_steps: 0,
         })
     }
 
@@ -102,12 +110,30 @@ impl<E: Environment> Plant<E> {
         }
     }
 
-    /// One attitude step with the inputs held over it.
+    /// One attitude step with the inputs held over it. Non-finite inputs (or a non-finite
+    /// result) never reach the state: the step is then taken with zero torques and counted in
+    /// [`Plant::rejected_steps`].
     pub fn step(&mut self, inputs: &AttitudeInputs) {
         self.ensure_segment();
-        self.body
-            .step(&mut self.att, inputs, self.att_step_ns as f64 * 1e-9);
+        let dt = self.att_step_ns as f64 * 1e-9;
+        let ok = inputs.torque_ext_a_nm.iter().all(|x| x.is_finite())
+            && inputs.tau_wheels_nm.iter().all(|x| x.is_finite());
+        let before = self.att;
+        if ok {
+            self.body.step(&mut self.att, inputs, dt);
+        }
+        if !ok || !finite(&self.att) {
+            self.rejected_steps += 1;
+            self.att = before;
+            self.body
+                .step(&mut self.att, &AttitudeInputs::default(), dt);
+        }
         self.t_ns += self.att_step_ns;
+    }
+
+    /// Attitude steps whose inputs (or result) were rejected as non-finite.
+    pub fn rejected_steps(&self) -> u64 {
+        self.rejected_steps
     }
 
     /// One attitude step where the external torque (in A) is evaluated in every RK4 stage from
@@ -121,6 +147,7 @@ impl<E: Environment> Plant<E> {
         self.ensure_segment();
         let t0 = self.t_ns as f64 * 1e-9;
         let seg = self.seg;
+        let before = self.att;
         self.body.step_with(
             &mut self.att,
             self.att_step_ns as f64 * 1e-9,
@@ -138,6 +165,15 @@ impl<E: Environment> Plant<E> {
             },
             tau_wheels_nm,
         );
+        if !finite(&self.att) {
+            self.rejected_steps += 1;
+            self.att = before;
+            self.body.step(
+                &mut self.att,
+                &AttitudeInputs::default(),
+                self.att_step_ns as f64 * 1e-9,
+            );
+        }
         self.t_ns += self.att_step_ns;
     }
 
