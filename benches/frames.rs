@@ -5,14 +5,23 @@ use std::hint::black_box;
 
 use adcs_hil::env::ephemeris::{self, Ephemeris};
 use adcs_hil::frames::{EarthOrientation, EarthRotationModel};
-use adcs_hil::time::{Duration, Eop, Epoch};
+use adcs_hil::time::{Duration, Eop, Epoch, TimeScale};
 use criterion::{criterion_group, criterion_main, Criterion};
 
+/// 600 instants 0.1 s apart inside one knot interval (the steady state of an integrator),
+/// as TAI-scale epochs (what the plant should pass: no leap-second lookup per call).
 fn epochs() -> Vec<Epoch> {
-    // 600 instants 0.1 s apart inside one knot interval (the steady state of an integrator).
-    let e0 = Epoch::from_gregorian_utc(2018, 1, 22, 0, 10, 0, 0);
+    let e0 = Epoch::from_gregorian_utc(2018, 1, 22, 0, 10, 0, 0).to_time_scale(TimeScale::TAI);
     (0..600)
         .map(|i| e0 + Duration::from_seconds(i as f64 * 0.1))
+        .collect()
+}
+
+/// The same instants as UTC-scale epochs (hifitime looks up leap seconds on each conversion).
+fn epochs_utc() -> Vec<Epoch> {
+    epochs()
+        .iter()
+        .map(|e| e.to_time_scale(TimeScale::UTC))
         .collect()
 }
 
@@ -24,6 +33,13 @@ fn bench_frames(c: &mut Criterion) {
         b.iter(|| {
             i = (i + 1) % es.len();
             black_box(eo.r_itrf_gcrf(black_box(es[i])))
+        })
+    });
+    let es_utc = epochs_utc();
+    c.bench_function("r_itrf_gcrf (interpolated, UTC-scale epoch)", |b| {
+        b.iter(|| {
+            i = (i + 1) % es_utc.len();
+            black_box(eo.r_itrf_gcrf(black_box(es_utc[i])))
         })
     });
     c.bench_function("frame (rotation + omega, interpolated)", |b| {

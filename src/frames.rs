@@ -498,8 +498,8 @@ impl EarthOrientation {
 
 /// Free-standing knot evaluation (used by the cache without borrowing the provider).
 fn cip_knot_at(eop: &Eop, t_ns: i128) -> CipKnot {
-    let days = t_ns.div_euclid(86_400_000_000_000);
-    let frac = t_ns.rem_euclid(86_400_000_000_000) as f64 / 86_400e9;
+    let (days, rem) = time::div_rem_ns(t_ns, 86_400_000_000_000);
+    let frac = rem as f64 / 86_400e9;
     let (x, y, s) = sofars::pnp::xys06a(time::JD_J2000 + days as f64, frac);
     // dX, dY from the EOP at the knot (TAI = TT − 32.184 s).
     let v = eop.sample_tai(t_ns - 32_184_000_000);

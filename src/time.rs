@@ -119,6 +119,21 @@ impl SimTime {
 // Two-part Julian dates
 // ------------------------------------------------------------------------------------------
 
+/// Euclidean division of a nanosecond count by a positive divisor, with an i64 fast path
+/// (i128 division is several times slower and this sits on every hot call; ±292 years
+/// around J2000 fit in i64).
+#[inline]
+pub(crate) fn div_rem_ns(ns: i128, d: i64) -> (i128, i64) {
+    match i64::try_from(ns) {
+        Ok(n) => (i128::from(n.div_euclid(d)), n.rem_euclid(d)),
+        Err(_) => {
+            let d128 = i128::from(d);
+            // The remainder is < d, so it fits in i64.
+            (ns.div_euclid(d128), ns.rem_euclid(d128) as i64)
+        }
+    }
+}
+
 /// Split a duration since hifitime's 1900-01-01T00:00 reference into a two-part Julian date
 /// `(JD_J2000 + whole days, fraction of day)` measured from J2000.0 of the same scale.
 /// The split keeps nanosecond resolution in the second part (SOFA's "J2000 method").
@@ -129,8 +144,7 @@ fn two_part_jd_from_j1900(d: Duration) -> (f64, f64) {
 }
 
 fn two_part_jd_from_j2000_ns(ns: i128) -> (f64, f64) {
-    let days = ns.div_euclid(NS_PER_DAY);
-    let rem = ns.rem_euclid(NS_PER_DAY);
+    let (days, rem) = div_rem_ns(ns, NS_PER_DAY as i64);
     (JD_J2000 + days as f64, rem as f64 / NS_PER_DAY as f64)
 }
 
@@ -473,8 +487,7 @@ pub(crate) fn jd_ut1_from_tai_ns(tai_ns: i128, ut1_minus_tai_s: f64) -> (f64, f6
 }
 
 fn ns_to_seconds(ns: i128) -> f64 {
-    let s = ns.div_euclid(1_000_000_000);
-    let frac = ns.rem_euclid(1_000_000_000);
+    let (s, frac) = div_rem_ns(ns, 1_000_000_000);
     s as f64 + frac as f64 * 1e-9
 }
 

@@ -50,8 +50,8 @@ pub enum EphemerisError {
 /// Two-part TDB Julian date from TDB nanoseconds since J2000.
 fn jd_parts(t_tdb_ns: i128) -> (f64, f64) {
     const NS_PER_DAY: i128 = 86_400_000_000_000;
-    let days = t_tdb_ns.div_euclid(NS_PER_DAY);
-    let frac = t_tdb_ns.rem_euclid(NS_PER_DAY) as f64 / NS_PER_DAY as f64;
+    let (days, rem) = time::div_rem_ns(t_tdb_ns, NS_PER_DAY as i64);
+    let frac = rem as f64 / NS_PER_DAY as f64;
     (JD_J2000 + days as f64, frac)
 }
 
