@@ -44,6 +44,11 @@
 //! (deterministic); the cache is a fixed array (no allocation after construction) and works
 //! for runs of any length. The `_direct` methods (`&self`) evaluate the full series.
 //!
+//! Against Orekit 13.1.9 (IERS 2010 with the diurnal/sub-diurnal tidal and libration EOP
+//! corrections, which we do not apply; test `tests/frames_orekit.rs`): 1.6–3.1e-9 rad at the
+//! four check epochs of 2018-01-22/23 and ≤ 2.8e-9 rad (19 mm at 6900 km) over 1441 points of a
+//! day. The remainder is those tidal terms: UT1 −25…+9 µs and x_p ±0.5 mas here.
+//!
 //! The simple options are [`EarthRotationModel::EraOnly`] (`R3(θ)`: ignores precession,
 //! nutation and polar motion; ~0.25° off by 2018) and [`EarthRotationModel::GmstA3A4`]
 //! (paper eq. A1 with θG from eq. A3–A4; the paper calls that matrix ᴵQ_E but, as written,
@@ -327,7 +332,8 @@ impl EarthOrientation {
         }
     }
 
-    /// Rotation and angular velocity at `epoch` from the full series (no cache).
+    /// Rotation and angular velocity at `epoch` from the full series (no cache; the CIP rates
+    /// come from a ±1 h central difference, so this costs three series evaluations).
     pub fn frame_direct(&self, epoch: Epoch) -> EarthFrame {
         match self.model {
             EarthRotationModel::Iau2006Cio => {

@@ -624,6 +624,15 @@ mod tests {
     }
 
     #[test]
+    fn explicit_plus_signs_accepted() {
+        // The TLE as published had '+' signs (they count 0 in the checksum, like blanks).
+        let l1 = "1 43132U 18004X   18084.90518637 +.00001736 +00000-0 +78164-4 0  9993";
+        let a = Tle::parse(l1, L2).expect("valid TLE");
+        let b = Tle::parse(L1, L2).expect("valid TLE");
+        assert_eq!(a.elements(), b.elements());
+    }
+
+    #[test]
     fn trailing_whitespace_and_crlf_accepted() {
         let l1 = format!("{L1}  \r\n");
         assert!(Tle::parse(&l1, L2).is_ok());

@@ -12,8 +12,10 @@
 //!   dynamical-time theory and the ≤ 1.7 ms TT−TDB difference (≤ 2 m of lunar motion) is far
 //!   below its error, so it is given TDB like the Sun.
 //!
-//! Measured against JPL DE-440 (the Orekit reference, test `tests/ephemeris_orekit.rs`) at
-//! 2018-01-22: see the issue note / report for the figures.
+//! Measured against JPL DE-440 (the Orekit reference, test `tests/ephemeris_orekit.rs`) on
+//! 2018-01-22/23: Sun 0.22–0.26 km (1.6e-9 rad), Moon 3.2–4.1 km (6.4–7.4e-6 rad, range
+//! −2 to −3 km). For a 505 km orbit that is ≤ 1.9e-11 m/s² of third-body acceleration and
+//! 2 mm of position after one day (two-body + Sun + Moon, integrated with both).
 //!
 //! [`Ephemeris`] is the interpolating cache for integrators: positions of both bodies at
 //! knots of a uniform TDB grid (default every [`DEFAULT_EPHEMERIS_KNOT_STEP_S`] = 1 h) and a
