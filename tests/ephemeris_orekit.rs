@@ -2,12 +2,12 @@
 //! `orekit_egm2008_summary.json`, and what the differences imply for the third-body
 //! acceleration on the PicSat-like 505 km orbit over one day.
 
-mod common;
+mod time_frames_support;
 
 use adcs_hil::env::ephemeris::{self, Ephemeris, GM_MOON_M3S2, GM_SUN_M3S2};
 use adcs_hil::time::{Duration, Epoch};
-use common::*;
 use nalgebra::Vector3;
+use time_frames_support::*;
 
 type V3 = Vector3<f64>;
 

@@ -2,11 +2,11 @@
 //! interpolated GCRF→ITRF rotation against the full series, sampled over a year, for several
 //! knot steps. The default (1 h) must stay far below the 1e-8 rad budget.
 
-mod common;
+mod time_frames_support;
 
 use adcs_hil::frames::{EarthOrientation, EarthRotationModel, DEFAULT_CIP_KNOT_STEP_S};
 use adcs_hil::time::{Duration, Eop, Epoch};
-use common::angle_between;
+use time_frames_support::angle_between;
 
 fn max_error(step_s: f64) -> f64 {
     let mut eo =

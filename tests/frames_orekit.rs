@@ -2,12 +2,12 @@
 //! the four check matrices of `orekit_egm2008_summary.json` and the 1441 GCRF/ITRF position
 //! pairs of `orekit_c_egm2008_70_sun_moon.csv`. Data: tests/data/orekit/ (see README there).
 
-mod common;
+mod time_frames_support;
 
 use adcs_hil::frames::{EarthOrientation, EarthRotationModel};
 use adcs_hil::time::{Duration, Eop};
-use common::*;
 use nalgebra::Vector3;
+use time_frames_support::*;
 
 /// Target of the issue: ≲ 1e-8 rad. What remains is Orekit's IERS-2010 diurnal tidal and
 /// libration corrections to UT1 and the pole (≲ 30 µs, ≲ 0.5 mas), which we do not apply.

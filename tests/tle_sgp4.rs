@@ -2,13 +2,13 @@
 //! astropy 8.0.3 (GMST82 + polar motion, then IAU 2006/2000A) and Orekit (FK5/IAU-1980 TEME).
 //! PicSat (NORAD 43132), 16 orbits every 60 s. Data: tests/data/sgp4/.
 
-mod common;
+mod time_frames_support;
 
 use adcs_hil::frames::{EarthOrientation, EarthRotationModel};
 use adcs_hil::time::{Duration, Eop};
 use adcs_hil::tle::Tle;
-use common::*;
 use nalgebra::Vector3;
+use time_frames_support::*;
 
 fn picsat() -> Tle {
     let s = json("sgp4/sgp4_summary.json");
