@@ -1,9 +1,9 @@
 //! The command line: `propagate` (good runs and bad arguments), `check-config`, `simulate`.
 
-mod common;
+mod plant_support;
 use adcs_hil::dynamics::kepler::propagate_two_body;
-use common::*;
 use nalgebra::Vector3;
+use plant_support::*;
 use std::process::{Command, Output};
 
 const EXE: &str = env!("CARGO_BIN_EXE_adcs-hil");

@@ -2,11 +2,11 @@
 //! (oracle README §4: same epoch, initial GCRF state, μ, R, gravity file; DE-440 Sun/Moon; full
 //! IERS 2010 frames with EOP). Target: ≤ 5 m after one day.
 
-mod common;
+mod plant_support;
 use adcs_hil::config::ForcesConfig;
 use adcs_hil::dynamics::orbit::OrbitState;
 use adcs_hil::scenario;
-use common::*;
+use plant_support::*;
 use std::path::Path;
 
 fn max_error(file: &str, sun_moon: bool, step_s: f64) -> (f64, f64, f64) {

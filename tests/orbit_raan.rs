@@ -1,11 +1,11 @@
 //! J2-only nodal regression against the analytic secular rate (Vallado 4th ed. eq. 9-41):
 //! Ω̇ = −3/2 n J2 (R/p)² cos i, within 1 %.
 
-mod common;
+mod plant_support;
 use adcs_hil::dynamics::kepler::{elements_from_state, state_from_elements, KeplerElements};
 use adcs_hil::dynamics::orbit::{EarthGravity, InertialEnvironment, OrbitPropagator, OrbitState};
 use adcs_hil::env::gravity::{GravityCoefficients, GravityField, GravityKind};
-use common::*;
+use plant_support::*;
 
 /// Least-squares slope of y(t).
 fn slope(t: &[f64], y: &[f64]) -> f64 {

@@ -1,11 +1,11 @@
 //! Two-body Cowell propagation: ≤ 1 cm after one day against the exact Kepler solution and
 //! against Orekit 13.1.9 (whose own error is ≤ 2.6 mm), plus the 8th-order convergence of DOP853.
 
-mod common;
+mod plant_support;
 use adcs_hil::dynamics::kepler::propagate_two_body;
 use adcs_hil::dynamics::orbit::{EarthGravity, InertialEnvironment, OrbitPropagator, OrbitState};
 use adcs_hil::env::gravity::GravityField;
-use common::*;
+use plant_support::*;
 
 fn propagator(step_s: f64) -> OrbitPropagator<InertialEnvironment> {
     OrbitPropagator::new(
