@@ -3,7 +3,9 @@
 pub mod attitude;
 pub mod disturbances;
 pub mod integrator;
+pub mod kepler;
 pub mod orbit;
+pub mod plant;
 pub mod spacecraft;
 pub mod surface_forces;
 pub mod surfaces;
