@@ -25,7 +25,7 @@
 //! # Beyond the table
 //! Before the first row and after the last one, every value is **held** at that row's value
 //! (no extrapolation). The vendored table runs from 2015-01-01 to 2027-12-03 (observed values
-//! to its issue date 2026-12, predictions after that; nutation predictions end 2027-02-15).
+//! to 2026-11-26, predictions after that; nutation predictions end 2027-02-15).
 //! Holding UT1−UTC makes UT1 drift from the truth by roughly the accumulated LOD
 //! (≈ 0.1–0.3 s per year, i.e. up to ~2e-5 rad of Earth rotation after a year);
 //! [`Eop::covers`] tells a caller whether an epoch is inside the table, so scenarios that run
