@@ -1,0 +1,96 @@
+//! The one error type of the crate: every malformed input maps to a typed variant.
+
+use crate::id::CommandId;
+
+/// Result alias for this crate.
+pub type Result<T> = core::result::Result<T, Error>;
+
+/// Everything that can be wrong with bytes from the wire, or with a request to emit them.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, thiserror::Error)]
+#[non_exhaustive]
+pub enum Error {
+    /// Fewer bytes than the frame header or the declared length needs.
+    #[error("truncated: need {needed} bytes, have {got}")]
+    Truncated {
+        /// Bytes needed.
+        needed: usize,
+        /// Bytes present.
+        got: usize,
+    },
+    /// The frame's CRC does not match its contents.
+    #[error("bad CRC: computed {computed:#x}, received {received:#x}")]
+    BadCrc {
+        /// CRC computed over the received bytes.
+        computed: u32,
+        /// CRC carried in the frame.
+        received: u32,
+    },
+    /// The command ID is not part of this message set (or not valid for this message kind).
+    #[error("unknown command id {0}")]
+    UnknownId(CommandId),
+    /// The payload length differs from the fixed length of this message.
+    #[error("bad payload length for {id}: expected {expected}, got {got}")]
+    BadLength {
+        /// The message's command ID.
+        id: CommandId,
+        /// Its fixed payload length.
+        expected: usize,
+        /// The length received.
+        got: usize,
+    },
+    /// A field holds a value outside its domain (unknown enum value, non-finite float).
+    #[error("field value out of range")]
+    OutOfRange,
+    /// A frame or message is longer than this implementation accepts.
+    #[error("oversize: {len} bytes > {max}")]
+    Oversize {
+        /// Length seen or declared.
+        len: usize,
+        /// Largest accepted.
+        max: usize,
+    },
+    /// Unsupported frame version.
+    #[error("unsupported frame version {0}")]
+    BadVersion(u8),
+    /// Reserved flag bits set, or a flag combination that is not allowed here.
+    #[error("bad flags {0:#04x}")]
+    BadFlags(u8),
+    /// The frame's byte stuffing (COBS) is invalid, or the frame is empty.
+    #[error("framing (COBS) error")]
+    Framing,
+    /// An ISO-TP consecutive frame arrived with the wrong sequence number.
+    #[error("ISO-TP out of order: expected SN {expected}, got {got}")]
+    OutOfOrder {
+        /// Sequence number expected.
+        expected: u8,
+        /// Sequence number received.
+        got: u8,
+    },
+    /// An ISO-TP frame that the current state does not expect (e.g. a CF while idle).
+    #[error("unexpected ISO-TP frame (PCI {0:#04x})")]
+    UnexpectedFrame(u8),
+    /// An ISO-TP frame whose protocol control information is invalid.
+    #[error("invalid ISO-TP PCI {0:#04x}")]
+    BadPci(u8),
+    /// An ISO-TP timer (N_Bs waiting for flow control, N_Cr waiting for a CF) expired.
+    #[error("ISO-TP timeout")]
+    Timeout,
+    /// The ISO-TP peer answered with flow status OVERFLOW.
+    #[error("ISO-TP peer reported overflow")]
+    PeerOverflow,
+    /// The ISO-TP peer sent more WAIT flow-control frames than allowed (WFTmax).
+    #[error("ISO-TP wait-frame limit exceeded")]
+    WaitLimit,
+    /// An ISO-TP transmission is already in progress.
+    #[error("ISO-TP sender busy")]
+    Busy,
+    /// The output buffer cannot hold the encoded frame.
+    #[error("output buffer too small: need {needed}")]
+    BufferTooSmall {
+        /// Bytes needed.
+        needed: usize,
+    },
+    /// A CAN frame that is not valid as such (length, id range, FD length code).
+    #[error("invalid CAN frame: {0}")]
+    BadCanFrame(&'static str),
+}

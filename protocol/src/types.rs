@@ -1,0 +1,53 @@
+//! Types shared by both message sets: the error reply.
+
+wire_enum! {
+    /// Why a command failed (first byte of every error reply).
+    pub enum ErrorCode {
+        /// The command ID is not part of the set.
+        UnknownCommand = 1,
+        /// The payload length differs from the command's fixed length.
+        BadLength = 2,
+        /// A parameter is outside its allowed range (`detail`: byte offset of the field).
+        OutOfRange = 3,
+        /// The command is not allowed in the current operation mode (`detail`: that mode).
+        NotAllowedInMode = 4,
+        /// The unit cannot take the command now (e.g. a transfer or a reset in progress).
+        Busy = 5,
+        /// Internal failure of the addressed device (`detail`: device bit as in the HIL mask).
+        DeviceFailure = 6,
+    }
+}
+
+wire_struct! {
+    /// Error reply: the payload of every `Error` message. Its command ID is that of the failed
+    /// command (for `UnknownCommand`, the unknown ID as received).
+    pub struct ErrorReply {
+        /// Why the command failed.
+        code: ErrorCode = "",
+        /// Code-specific detail: expected length (BadLength), field byte offset (OutOfRange), current mode (NotAllowedInMode), else 0.
+        detail: u16 = "",
+    }
+}
+
+impl ErrorReply {
+    /// An error reply.
+    pub const fn new(code: ErrorCode, detail: u16) -> Self {
+        Self { code, detail }
+    }
+
+    /// The reply a unit sends for a request it could not decode: `UnknownCommand` for
+    /// [`crate::Error::UnknownId`], `BadLength` (detail = expected length) for
+    /// [`crate::Error::BadLength`], `OutOfRange` for undefined enum values and non-finite
+    /// floats. Frame-level errors (CRC, COBS, ISO-TP) get no reply: the sender is not known.
+    pub fn for_decode_error(e: &crate::Error) -> Option<Self> {
+        match e {
+            crate::Error::UnknownId(_) => Some(Self::new(ErrorCode::UnknownCommand, 0)),
+            crate::Error::BadLength { expected, .. } => Some(Self::new(
+                ErrorCode::BadLength,
+                u16::try_from(*expected).unwrap_or(u16::MAX),
+            )),
+            crate::Error::OutOfRange => Some(Self::new(ErrorCode::OutOfRange, 0)),
+            _ => None,
+        }
+    }
+}
