@@ -50,7 +50,7 @@ impl fmt::Display for CommandId {
 }
 
 impl crate::layout::Wire for CommandId {
-    const TY: crate::layout::Ty = crate::layout::Ty::structure(CommandId::FIELDS);
+    const TY: crate::layout::Ty = crate::layout::Ty::structure("CommandId", CommandId::FIELDS);
 }
 
 impl CommandId {

@@ -75,6 +75,8 @@ pub struct Ty {
     pub shape: Shape,
     /// Number of elements.
     pub count: usize,
+    /// Name of the element type (`SensorTm`, `OperationMode`, `f32` …).
+    pub name: &'static str,
 }
 
 impl Ty {
@@ -83,13 +85,15 @@ impl Ty {
         Ty {
             shape: Shape::Prim(p),
             count: 1,
+            name: p.name(),
         }
     }
     /// One nested struct.
-    pub const fn structure(fields: &'static [Field]) -> Ty {
+    pub const fn structure(name: &'static str, fields: &'static [Field]) -> Ty {
         Ty {
             shape: Shape::Struct(fields),
             count: 1,
+            name,
         }
     }
     /// `n` of this type.
@@ -97,6 +101,7 @@ impl Ty {
         Ty {
             shape: self.shape,
             count: self.count * n,
+            name: self.name,
         }
     }
     /// Size of one element in bytes.
@@ -171,6 +176,7 @@ impl Wire for () {
     const TY: Ty = Ty {
         shape: Shape::Prim(Prim::U8),
         count: 0,
+        name: "()",
     };
 }
 
@@ -228,4 +234,93 @@ fn sample_inner(ty: &Ty, seed: u32, k: &mut u32, out: &mut [u8]) -> usize {
         }
     }
     off
+}
+
+/// One step of a leaf's path: a field name and, for array fields, the element index.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub struct Seg {
+    /// Field name.
+    pub name: &'static str,
+    /// Element index if the field is an array.
+    pub index: Option<usize>,
+}
+
+/// A primitive (or enum) element of a payload, with where it sits.
+#[derive(Debug, Clone, Copy)]
+pub struct Leaf<'a> {
+    /// Path from the payload root, e.g. `wheels[1].speed_rpm`.
+    pub path: &'a [Seg],
+    /// Byte offset in the payload.
+    pub offset: usize,
+    /// Wire type (enums are `U8`).
+    pub prim: Prim,
+    /// Defined values if this is an enum.
+    pub values: Option<&'static [(u8, &'static str)]>,
+    /// The field this element belongs to (unit, doc).
+    pub field: &'a Field,
+}
+
+const MAX_DEPTH: usize = 8;
+
+/// Call `f` for every primitive element of `ty`, in wire order. A top-level struct's own
+/// name is not part of the paths.
+pub fn for_each_leaf(ty: &Ty, f: &mut dyn FnMut(&Leaf<'_>)) {
+    let mut path = [Seg {
+        name: "",
+        index: None,
+    }; MAX_DEPTH];
+    let mut off = 0;
+    if let (Shape::Struct(fields), 1) = (ty.shape, ty.count) {
+        for fl in fields {
+            walk(fl, &mut path, 0, &mut off, f);
+        }
+        return;
+    }
+    let root = Field::new("", *ty, "", "");
+    walk(&root, &mut path, 0, &mut off, f);
+}
+
+fn walk(
+    field: &Field,
+    path: &mut [Seg; MAX_DEPTH],
+    depth: usize,
+    off: &mut usize,
+    f: &mut dyn FnMut(&Leaf<'_>),
+) {
+    if depth >= MAX_DEPTH {
+        return;
+    }
+    for i in 0..field.ty.count {
+        path[depth] = Seg {
+            name: field.name,
+            index: if field.ty.count > 1 { Some(i) } else { None },
+        };
+        match field.ty.shape {
+            Shape::Struct(fields) => {
+                for fl in fields {
+                    walk(fl, path, depth + 1, off, f);
+                }
+            }
+            Shape::Enum(values) => {
+                f(&Leaf {
+                    path: &path[..=depth],
+                    offset: *off,
+                    prim: Prim::U8,
+                    values: Some(values),
+                    field,
+                });
+                *off += 1;
+            }
+            Shape::Prim(p) => {
+                f(&Leaf {
+                    path: &path[..=depth],
+                    offset: *off,
+                    prim: p,
+                    values: None,
+                    field,
+                });
+                *off += p.size();
+            }
+        }
+    }
 }

@@ -26,7 +26,7 @@ macro_rules! wire_struct {
             ];
         }
         impl $crate::layout::Wire for $name {
-            const TY: $crate::layout::Ty = $crate::layout::Ty::structure($name::FIELDS);
+            const TY: $crate::layout::Ty = $crate::layout::Ty::structure(stringify!($name), $name::FIELDS);
         }
     };
 }
@@ -89,6 +89,7 @@ macro_rules! wire_enum {
             const TY: $crate::layout::Ty = $crate::layout::Ty {
                 shape: $crate::layout::Shape::Enum($name::VALUES),
                 count: 1,
+                name: stringify!($name),
             };
         }
     };

@@ -99,7 +99,7 @@ wire_enum! {
 }
 
 wire_struct! {
-    /// Simulation status (31 bytes).
+    /// Simulation status (32 bytes).
     pub struct SimStatus {
         /// Run state.
         state: RunState = "",
