@@ -1,0 +1,449 @@
+//! Malformed input of every kind returns its typed error (the variant is asserted).
+mod common;
+
+use common::golden::UNKNOWN;
+use common::hex;
+use iadcs_protocol::can::{self, CanFrame, CanId, Endpoint, Role};
+use iadcs_protocol::isotp::{self, FlowStatus, Receiver, RxEvent, Sender};
+use iadcs_protocol::unit::{Command, DateTime, Message, Op, Response};
+use iadcs_protocol::{sim, uart, udp, CommandId, Error, Kind};
+
+fn set_date() -> Message {
+    Message::Request(Command::SetDateTime(DateTime {
+        seconds: 7,
+        millis: 8,
+    }))
+}
+
+fn udp_frame(m: &Message) -> Vec<u8> {
+    let mut b = [0u8; udp::MAX_FRAME];
+    let n = udp::encode(m, 1, 2, &mut b).unwrap();
+    b[..n].to_vec()
+}
+
+fn recrc_udp(f: &mut [u8]) {
+    let n = f.len() - 4;
+    let c = iadcs_protocol::crc::crc32c(&f[..n]);
+    f[n..].copy_from_slice(&c.to_be_bytes());
+}
+
+fn uart_frames(bytes: &[u8]) -> Vec<Result<Message, Error>> {
+    let mut d: uart::Deframer = uart::Deframer::new();
+    bytes
+        .iter()
+        .filter_map(|&b| d.push(b).map(|r| r.and_then(|f| f.message())))
+        .collect()
+}
+
+fn uart_raw(raw_body: &[u8]) -> Vec<u8> {
+    // flags|group|cmd|payload + CRC, stuffed
+    let mut raw = raw_body.to_vec();
+    raw.extend(iadcs_protocol::crc::crc16(raw_body).to_be_bytes());
+    let mut out = vec![0u8; raw.len() + 8];
+    let n = cobs_encode(&raw, &mut out);
+    out.truncate(n);
+    out
+}
+
+fn cobs_encode(src: &[u8], out: &mut [u8]) -> usize {
+    // our own tiny COBS (test-only) so the test does not lean on the crate under test
+    out[0] = 0;
+    let mut code_at = 1;
+    let mut o = 2;
+    let mut code = 1u8;
+    for &b in src {
+        if b == 0 {
+            out[code_at] = code;
+            code_at = o;
+            o += 1;
+            code = 1;
+        } else {
+            out[o] = b;
+            o += 1;
+            code += 1;
+            if code == 0xFF {
+                out[code_at] = code;
+                code_at = o;
+                o += 1;
+                code = 1;
+            }
+        }
+    }
+    out[code_at] = code;
+    out[o] = 0;
+    o + 1
+}
+
+#[test]
+fn truncated() {
+    let f = udp_frame(&set_date());
+    assert!(matches!(
+        udp::decode::<Message>(&f[..10]),
+        Err(Error::Truncated {
+            needed: 20,
+            got: 10
+        })
+    ));
+    assert!(matches!(
+        udp::decode::<Message>(&f[..f.len() - 1]),
+        Err(Error::Truncated { .. })
+    ));
+    // UART frame shorter than flags+id+CRC
+    assert!(matches!(
+        uart_frames(&[0, 3, 1, 2, 0])[..],
+        [Err(Error::Truncated { needed: 5, got: 2 })]
+    ));
+    // unit too short; ISO-TP FC shorter than 3 bytes; FF shorter than a whole frame
+    assert!(matches!(
+        Message::decode_unit(&[0, 0xAA]),
+        Err(Error::Truncated { .. })
+    ));
+    assert!(matches!(
+        isotp::parse(&[0x30, 0]),
+        Err(Error::Truncated { needed: 3, got: 2 })
+    ));
+    assert!(matches!(
+        isotp::parse(&[0x10, 0x20, 1, 2]),
+        Err(Error::Truncated { .. })
+    ));
+    // a middle CF shorter than the link-layer length
+    let mut rx: Receiver<300> = Receiver::new(isotp::Config::CLASSIC);
+    rx.on_frame(&[0x10, 20, 1, 2, 3, 4, 5, 6], 0).unwrap();
+    assert!(matches!(
+        rx.on_frame(&[0x21, 1, 2, 3], 0),
+        Err(Error::Truncated { needed: 8, got: 4 })
+    ));
+}
+
+#[test]
+fn bad_crc() {
+    let mut f = udp_frame(&set_date());
+    f[17] ^= 0x01;
+    assert!(matches!(
+        udp::decode::<Message>(&f),
+        Err(Error::BadCrc { .. })
+    ));
+    let mut b = [0u8; uart::MAX_WIRE];
+    let n = uart::encode(&set_date(), &mut b).unwrap();
+    b[4] ^= 0x10;
+    assert!(matches!(
+        uart_frames(&b[..n])[..],
+        [Err(Error::BadCrc { .. })]
+    ));
+}
+
+#[test]
+fn unknown_id() {
+    assert_eq!(
+        Message::decode(Kind::Request, UNKNOWN, &[]),
+        Err(Error::UnknownId(UNKNOWN))
+    );
+    // simulator control is not part of the unit's set, and vice versa
+    let pause = sim::Op::Pause.id();
+    assert_eq!(
+        Message::decode(Kind::Request, pause, &[]),
+        Err(Error::UnknownId(pause))
+    );
+    let ident = Op::Identify.id();
+    assert_eq!(
+        sim::Message::decode(Kind::Request, ident, &[]),
+        Err(Error::UnknownId(ident))
+    );
+    // telemetry of a command without data does not exist
+    let reset = Op::SoftwareReset.id();
+    assert_eq!(
+        Message::decode(Kind::Telemetry, reset, &[]),
+        Err(Error::UnknownId(reset))
+    );
+    // via UDP with a valid CRC, via UART, and on CAN
+    let mut f = udp_frame(&Message::Request(Command::Identify));
+    f[12] = UNKNOWN.group;
+    f[13] = UNKNOWN.cmd;
+    recrc_udp(&mut f);
+    assert_eq!(
+        udp::decode::<Message>(&f).map(|x| x.1),
+        Err(Error::UnknownId(UNKNOWN))
+    );
+    assert!(
+        matches!(uart_frames(&uart_raw(&[0, 0xAA, 0xFE]))[..], [Err(Error::UnknownId(id))] if id == UNKNOWN)
+    );
+    let mut unit = Endpoint::new(Role::Unit, can::Config::CLASSIC);
+    let id = CanId::new(Kind::Request, UNKNOWN, can::UNIT_ADDRESS).to_raw();
+    let frame = CanFrame::new(id, true, &[]).unwrap();
+    assert_eq!(unit.receive(&frame, 0), Err(Error::UnknownId(UNKNOWN)));
+    assert_eq!(unit.stats().bad, 1);
+}
+
+#[test]
+fn bad_length() {
+    let id = Op::SetDateTime.id();
+    assert_eq!(
+        Message::decode(Kind::Request, id, &[0; 5]),
+        Err(Error::BadLength {
+            id,
+            expected: 6,
+            got: 5
+        })
+    );
+    assert_eq!(
+        Message::decode(Kind::Request, Op::Identify.id(), &[0]),
+        Err(Error::BadLength {
+            id: Op::Identify.id(),
+            expected: 0,
+            got: 1
+        })
+    );
+    // UDP datagram longer than its header says
+    let mut f = udp_frame(&set_date());
+    f.push(0);
+    assert!(matches!(
+        udp::decode::<Message>(&f),
+        Err(Error::BadLength { .. })
+    ));
+    // CAN single frame with the wrong DLC
+    let cid = CanId::new(Kind::Request, id, can::UNIT_ADDRESS).to_raw();
+    let frame = CanFrame::new(cid, true, &[0; 7]).unwrap();
+    assert_eq!(
+        can::decode_single(&frame).map(|x| x.1),
+        Err(Error::BadLength {
+            id,
+            expected: 6,
+            got: 7
+        })
+    );
+    // the unit's error reply for it
+    let e = Error::BadLength {
+        id,
+        expected: 6,
+        got: 7,
+    };
+    let r = iadcs_protocol::ErrorReply::for_decode_error(&e).unwrap();
+    assert_eq!(r.code, iadcs_protocol::ErrorCode::BadLength);
+    assert_eq!(r.detail, 6);
+}
+
+#[test]
+fn out_of_range() {
+    // undefined enum value (operation-mode start flag 2), NaN and infinity
+    let id = Op::ModeDetumbling.id();
+    let mut p = hex("01 00000000000003E8 000000000000EE48");
+    p[0] = 2;
+    assert_eq!(
+        Message::decode(Kind::Request, id, &p),
+        Err(Error::OutOfRange)
+    );
+    let g = Op::HilSetGyro1Rate.id();
+    assert_eq!(
+        Message::decode(Kind::Request, g, &hex("7FC00000 00000000 00000000")),
+        Err(Error::OutOfRange)
+    );
+    assert_eq!(
+        Message::decode(Kind::Request, g, &hex("00000000 FF800000 00000000")),
+        Err(Error::OutOfRange)
+    );
+    assert_eq!(
+        Message::decode(Kind::Error, g, &hex("00 0000")),
+        Err(Error::OutOfRange)
+    );
+    assert_eq!(
+        Message::decode_unit(&[4, 0xAA, 0x01]),
+        Err(Error::BadFlags(4)),
+        "kind byte above 3"
+    );
+}
+
+#[test]
+fn oversize() {
+    let mut f = udp_frame(&set_date());
+    f[14] = 0x01;
+    f[15] = 0x01; // declared 257 bytes
+    assert!(matches!(
+        udp::decode::<Message>(&f),
+        Err(Error::Oversize { len: 257, max: 256 })
+    ));
+    assert!(matches!(
+        udp::decode::<Message>(&[0u8; 400]),
+        Err(Error::Oversize { .. })
+    ));
+    // UART: more bytes than the receive buffer before a delimiter
+    let mut d: uart::Deframer<64> = uart::Deframer::new();
+    let mut out = Vec::new();
+    for b in std::iter::repeat(0x11u8).take(100).chain([0]) {
+        if let Some(r) = d.push(b) {
+            out.push(r.map(|_| ()));
+        }
+    }
+    assert_eq!(out, vec![Err(Error::Oversize { len: 65, max: 64 })]);
+    // ISO-TP: a first frame announcing more than the buffer answers FC overflow
+    let mut rx: Receiver<64> = Receiver::new(isotp::Config::CLASSIC);
+    assert_eq!(
+        rx.on_frame(&[0x10, 0x80, 1, 2, 3, 4, 5, 6], 0),
+        Err(Error::Oversize { len: 128, max: 64 })
+    );
+    let fc = rx.poll(0).unwrap().unwrap();
+    assert_eq!(
+        isotp::parse(fc.data()).unwrap(),
+        isotp::Pci::FlowControl {
+            status: FlowStatus::Overflow,
+            block_size: 0,
+            st_min: 0
+        }
+    );
+    let mut tx: Sender<64> = Sender::new(isotp::Config::CLASSIC);
+    assert_eq!(
+        tx.start(&[0; 65], 0),
+        Err(Error::Oversize { len: 65, max: 64 })
+    );
+    // a message that does not fit one frame cannot be sent as a single frame
+    let big = Message::Response(Response::GetSensorTm(Default::default()));
+    assert!(matches!(
+        can::encode_single(&big, 0x30, false, false),
+        Err(Error::Oversize { len: 74, max: 8 })
+    ));
+}
+
+#[test]
+fn out_of_order_isotp() {
+    let mut rx: Receiver<300> = Receiver::new(isotp::Config::CLASSIC);
+    assert_eq!(
+        rx.on_frame(&[0x10, 20, 1, 2, 3, 4, 5, 6], 0),
+        Ok(RxEvent::InProgress)
+    );
+    assert_eq!(
+        rx.on_frame(&[0x21, 7, 8, 9, 10, 11, 12, 13], 1),
+        Ok(RxEvent::InProgress)
+    );
+    assert_eq!(
+        rx.on_frame(&[0x23, 14, 15, 16, 17, 18, 19, 20], 2),
+        Err(Error::OutOfOrder {
+            expected: 2,
+            got: 3
+        })
+    );
+    // the transfer is dropped: the next CF is unexpected
+    assert_eq!(
+        rx.on_frame(&[0x22, 14, 15, 16, 17, 18, 19, 20], 3),
+        Err(Error::UnexpectedFrame(0x22))
+    );
+}
+
+#[test]
+fn isotp_protocol_errors() {
+    let cfg = isotp::Config::CLASSIC;
+    // CF while idle, FC given to the receiver, invalid PCI types and SF lengths
+    let mut rx: Receiver<300> = Receiver::new(cfg);
+    assert_eq!(
+        rx.on_frame(&[0x21, 1, 2], 0),
+        Err(Error::UnexpectedFrame(0x21))
+    );
+    assert_eq!(
+        rx.on_frame(&[0x30, 0, 0], 0),
+        Err(Error::UnexpectedFrame(0x30))
+    );
+    assert_eq!(isotp::parse(&[0x40, 0]), Err(Error::BadPci(0x40)));
+    assert_eq!(isotp::parse(&[0x00, 1, 2]), Err(Error::BadPci(0x00)));
+    assert_eq!(isotp::parse(&[0x05, 1, 2]), Err(Error::BadPci(0x05)));
+    assert_eq!(isotp::parse(&[0x33, 0, 0]), Err(Error::BadPci(0x33)));
+    assert_eq!(
+        isotp::parse(&[0x10, 6, 1, 2, 3, 4, 5, 6, 7]),
+        Err(Error::Truncated { needed: 8, got: 9 })
+    );
+    // receiver N_Cr timeout
+    rx.on_frame(&[0x10, 20, 1, 2, 3, 4, 5, 6], 0).unwrap();
+    assert!(rx.poll(10).unwrap().is_some(), "FC owed");
+    assert_eq!(rx.poll(cfg.n_cr_us), Err(Error::Timeout));
+    // sender: N_Bs timeout, overflow, wait limit, busy
+    let mut tx: Sender<300> = Sender::new(cfg);
+    tx.start(&[7; 20], 0).unwrap();
+    assert_eq!(tx.start(&[7; 20], 0), Err(Error::Busy));
+    assert!(tx.poll(0).unwrap().is_some());
+    assert_eq!(tx.poll(cfg.n_bs_us), Err(Error::Timeout));
+    tx.start(&[7; 20], 0).unwrap();
+    tx.poll(0).unwrap();
+    assert_eq!(
+        tx.on_flow_control(FlowStatus::Overflow, 0, 0, 1),
+        Err(Error::PeerOverflow)
+    );
+    tx.start(&[7; 20], 0).unwrap();
+    tx.poll(0).unwrap();
+    for _ in 0..cfg.wft_max {
+        tx.on_flow_control(FlowStatus::Wait, 0, 0, 1).unwrap();
+    }
+    assert_eq!(
+        tx.on_flow_control(FlowStatus::Wait, 0, 0, 1),
+        Err(Error::WaitLimit)
+    );
+    assert!(!tx.is_busy());
+    // a FC nobody waits for
+    assert!(matches!(
+        tx.on_flow_control(FlowStatus::ClearToSend, 0, 0, 1),
+        Err(Error::UnexpectedFrame(_))
+    ));
+}
+
+#[test]
+fn framing_version_flags() {
+    // invalid COBS: a code byte pointing past the end of the frame
+    assert!(matches!(
+        uart_frames(&[0, 9, 1, 2, 0])[..],
+        [Err(Error::Framing)]
+    ));
+    let mut f = udp_frame(&set_date());
+    f[0] = 2;
+    recrc_udp(&mut f);
+    assert_eq!(
+        udp::decode::<Message>(&f).map(|x| x.1),
+        Err(Error::BadVersion(2))
+    );
+    let mut f = udp_frame(&set_date());
+    f[1] |= 0x80;
+    recrc_udp(&mut f);
+    assert_eq!(
+        udp::decode::<Message>(&f).map(|x| x.1),
+        Err(Error::BadFlags(0x80))
+    );
+    // the unit's port rejects simulator-control frames and vice versa
+    let f = udp_frame(&set_date());
+    assert_eq!(
+        udp::decode::<sim::Message>(&f).map(|x| x.1),
+        Err(Error::BadFlags(0))
+    );
+    let mut b = [0u8; 64];
+    let n = udp::encode(&sim::Message::Request(sim::Command::Pause), 0, 0, &mut b).unwrap();
+    assert_eq!(
+        udp::decode::<Message>(&b[..n]).map(|x| x.1),
+        Err(Error::BadFlags(udp::FLAG_SIM))
+    );
+    assert!(matches!(
+        uart_frames(&uart_raw(&[0x40, 0xAA, 0x01]))[..],
+        [Err(Error::BadFlags(0x40))]
+    ));
+}
+
+#[test]
+fn can_frame_errors() {
+    assert!(matches!(
+        CanFrame::new(0x800, false, &[]),
+        Err(Error::BadCanFrame(_))
+    ));
+    assert!(matches!(
+        CanFrame::new(1, true, &[0; 9]),
+        Err(Error::BadCanFrame(_))
+    ));
+    assert!(matches!(
+        CanFrame::new_fd(1, true, false, &[0; 13]),
+        Err(Error::BadCanFrame(_))
+    ));
+    assert!(matches!(
+        CanFrame::from_candump("(1.0) vcan0 18DA30F1#123"),
+        Err(Error::BadCanFrame(_))
+    ));
+    // a request sent to the OBC's endpoint is not for it: ignored, not an error
+    let mut obc = Endpoint::new(Role::Obc, can::Config::CLASSIC);
+    let f = can::encode_single(&set_date(), can::UNIT_ADDRESS, false, false).unwrap();
+    assert_eq!(obc.receive(&f, 0), Ok(None));
+    assert_eq!(obc.stats().ignored, 1);
+    // the ISO-TP groups are not single-frame ids
+    assert_eq!(CanId::from_raw(can::isotp_id(0x30, 0xF1)), None);
+    let _ = CommandId::new(0, 0);
+}
