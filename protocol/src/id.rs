@@ -50,7 +50,11 @@ impl fmt::Display for CommandId {
 }
 
 impl crate::layout::Wire for CommandId {
-    const TY: crate::layout::Ty = crate::layout::Ty::structure("CommandId", CommandId::FIELDS);
+    const TY: crate::layout::Ty = crate::layout::Ty::structure(
+        "CommandId",
+        " A two-byte command ID (group, command).",
+        CommandId::FIELDS,
+    );
 }
 
 impl CommandId {

@@ -77,6 +77,8 @@ pub struct Ty {
     pub count: usize,
     /// Name of the element type (`SensorTm`, `OperationMode`, `f32` …).
     pub name: &'static str,
+    /// One-line description of the element type (empty for primitives).
+    pub doc: &'static str,
 }
 
 impl Ty {
@@ -86,14 +88,16 @@ impl Ty {
             shape: Shape::Prim(p),
             count: 1,
             name: p.name(),
+            doc: "",
         }
     }
     /// One nested struct.
-    pub const fn structure(name: &'static str, fields: &'static [Field]) -> Ty {
+    pub const fn structure(name: &'static str, doc: &'static str, fields: &'static [Field]) -> Ty {
         Ty {
             shape: Shape::Struct(fields),
             count: 1,
             name,
+            doc,
         }
     }
     /// `n` of this type.
@@ -102,6 +106,7 @@ impl Ty {
             shape: self.shape,
             count: self.count * n,
             name: self.name,
+            doc: self.doc,
         }
     }
     /// Size of one element in bytes.
@@ -177,6 +182,7 @@ impl Wire for () {
         shape: Shape::Prim(Prim::U8),
         count: 0,
         name: "()",
+        doc: "",
     };
 }
 

@@ -26,7 +26,8 @@ macro_rules! wire_struct {
             ];
         }
         impl $crate::layout::Wire for $name {
-            const TY: $crate::layout::Ty = $crate::layout::Ty::structure(stringify!($name), $name::FIELDS);
+            const TY: $crate::layout::Ty =
+                $crate::layout::Ty::structure(stringify!($name), concat!($($doc),*), $name::FIELDS);
         }
     };
 }
@@ -90,6 +91,7 @@ macro_rules! wire_enum {
                 shape: $crate::layout::Shape::Enum($name::VALUES),
                 count: 1,
                 name: stringify!($name),
+                doc: concat!($($doc),*),
             };
         }
     };
@@ -325,8 +327,12 @@ macro_rules! message_set {
                     Message::Error(_, e) => $crate::codec::encode(e, out),
                 }
             }
-            /// Decode a message from its kind, ID and payload.
+            /// Decode a message from its kind, ID and payload. Errors may carry any ID (the
+            /// unit answers an unknown command with `UnknownCommand` under that command's ID).
             pub fn decode(kind: Kind, id: CommandId, payload: &[u8]) -> Result<Message> {
+                if kind == Kind::Error {
+                    return Ok(Message::Error(id, $crate::codec::decode(id, payload)?));
+                }
                 let op = Op::from_id(id).ok_or(Error::UnknownId(id))?;
                 Ok(match kind {
                     Kind::Request => Message::Request(Command::decode(id, payload)?),
@@ -340,8 +346,12 @@ macro_rules! message_set {
                     }
                 })
             }
-            /// Fixed payload size of a message of `kind` and `id` in this set.
+            /// Fixed payload size of a message of `kind` and `id` in this set (an Error's is
+            /// that of [`ErrorReply`] whatever its ID).
             pub fn payload_size(kind: Kind, id: CommandId) -> Result<usize> {
+                if kind == Kind::Error {
+                    return Ok(<ErrorReply as $crate::layout::Wire>::SIZE);
+                }
                 Op::from_id(id)
                     .and_then(|op| op.payload_size(kind))
                     .ok_or(Error::UnknownId(id))

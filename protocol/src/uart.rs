@@ -9,7 +9,7 @@
 //! off by its leading delimiter: the receiver loses at most the damaged frame and is in sync
 //! again at the next one. Two delimiters in a row (an empty frame) are ignored.
 //! At 115200 baud, 8N1 (10 bit times per byte), one byte takes 86.8 µs; a frame of payload n
-//! takes `(n + 7 + ceil((n + 5) / 254)) × 86.8 µs` at most, e.g. the 74-byte sensor telemetry
+//! takes `(n + 8 + floor((n + 5) / 254)) × 86.8 µs` at most, e.g. the 74-byte sensor telemetry
 //! response 82 bytes = 7.12 ms.
 
 use crate::crc::crc16;
@@ -23,16 +23,17 @@ pub const OVERHEAD: usize = 5;
 /// Largest unstuffed frame.
 pub const MAX_RAW: usize = MAX_PAYLOAD + OVERHEAD;
 /// Largest frame on the wire (COBS overhead and both delimiters included).
-pub const MAX_WIRE: usize = MAX_RAW + MAX_RAW.div_ceil(254) + 2;
+pub const MAX_WIRE: usize = wire_len(MAX_PAYLOAD);
 /// Default receive buffer size of [`Deframer`].
 pub const DEFAULT_BUF: usize = MAX_WIRE;
 
 const FLAGS_RESERVED: u8 = !0x03;
 
-/// Bytes on the wire of a frame with an `n`-byte payload (at most; exact for n < 249).
+/// Bytes on the wire of a frame with an `n`-byte payload, at most (COBS adds one code byte
+/// per started 254-byte block; exact unless the frame has a zero byte right at a block end).
 pub const fn wire_len(n: usize) -> usize {
     let raw = n + OVERHEAD;
-    raw + raw.div_ceil(254) + 2
+    raw + raw / 254 + 1 + 2
 }
 
 /// Encode a message as a UART frame (both delimiters included); returns the bytes written.

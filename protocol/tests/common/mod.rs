@@ -1,6 +1,7 @@
 //! Shared test support: hand-written golden payloads (from SPEC.md) and helpers.
 #![allow(dead_code)]
 
+pub mod gen;
 pub mod golden;
 
 use iadcs_protocol::layout::{for_each_leaf, Leaf, Prim, Ty};
@@ -66,11 +67,11 @@ pub fn read_leaf(p: Prim, b: &[u8]) -> f64 {
     }
 }
 
-/// The leaf as an exact integer or float text (what the C harness prints).
+/// The leaf as exact text (what the C harness prints): integers in decimal, floats as their bits.
 pub fn leaf_text(p: Prim, b: &[u8]) -> String {
     match p {
         Prim::U64 => u64::from_be_bytes(b[..8].try_into().unwrap()).to_string(),
-        Prim::F32 => format!("{:.9e}", f32::from_be_bytes(b[..4].try_into().unwrap())),
+        Prim::F32 => format!("0x{:08X}", u32::from_be_bytes(b[..4].try_into().unwrap())),
         _ => format!("{}", read_leaf(p, b) as i64),
     }
 }
@@ -86,4 +87,54 @@ pub fn require_tool(cmd: &str, args: &[&str], hint: &str) {
         ok,
         "required tool `{cmd}` is not available ({hint}); run scripts/setup"
     );
+}
+
+/// Compare a generated file with the committed one; with `IADCS_BLESS=1` write it instead.
+pub fn check_generated(rel: &str, content: &str) {
+    let path = std::path::Path::new(env!("CARGO_MANIFEST_DIR")).join(rel);
+    if std::env::var_os("IADCS_BLESS").is_some() {
+        std::fs::write(&path, content).unwrap();
+        return;
+    }
+    let have = std::fs::read_to_string(&path).unwrap_or_default();
+    assert!(
+        have == content,
+        "{rel} is out of date with the crate's layouts; regenerate with `IADCS_BLESS=1 cargo test -p iadcs-protocol`"
+    );
+}
+
+/// Compare the region between `<!-- BEGIN name -->` and `<!-- END name -->` of a committed
+/// file with `content`; with `IADCS_BLESS=1` rewrite that region.
+pub fn check_region(rel: &str, name: &str, content: &str) {
+    let path = std::path::Path::new(env!("CARGO_MANIFEST_DIR")).join(rel);
+    let text = std::fs::read_to_string(&path).unwrap();
+    let begin = format!("<!-- BEGIN {name} -->\n");
+    let end = format!("<!-- END {name} -->");
+    let a = text
+        .find(&begin)
+        .unwrap_or_else(|| panic!("{rel}: no `{}` marker", begin.trim()))
+        + begin.len();
+    let b = text[a..]
+        .find(&end)
+        .unwrap_or_else(|| panic!("{rel}: no `{end}` marker"))
+        + a;
+    if std::env::var_os("IADCS_BLESS").is_some() {
+        let new = format!("{}{}{}", &text[..a], content, &text[b..]);
+        std::fs::write(&path, new).unwrap();
+        return;
+    }
+    assert!(
+        text[a..b] == *content,
+        "{rel}: region `{name}` is out of date; regenerate with `IADCS_BLESS=1 cargo test -p iadcs-protocol`"
+    );
+}
+
+/// Call `f(path, offset, prim, enum values, unit)` for every leaf of `ty`.
+pub fn leaves_full(
+    ty: &Ty,
+    f: &mut dyn FnMut(&str, usize, Prim, Option<&'static [(u8, &'static str)]>, &'static str),
+) {
+    for_each_leaf(ty, &mut |l| {
+        f(&leaf_path(l), l.offset, l.prim, l.values, l.field.unit)
+    });
 }
