@@ -348,3 +348,404 @@ pub fn leaf_list(
     });
     v
 }
+
+// ------------------------------------------------------------------------------------- C
+
+/// `SensorTm` → `sensor_tm`, `ExtSensorTm` → `ext_sensor_tm`.
+pub fn snake(name: &str) -> String {
+    let mut s = String::new();
+    for (i, c) in name.chars().enumerate() {
+        if c.is_ascii_uppercase() {
+            let prev_lower = name[..i]
+                .chars()
+                .last()
+                .is_some_and(|p| p.is_ascii_lowercase() || p.is_ascii_digit());
+            if i > 0 && prev_lower {
+                s.push('_');
+            }
+            s.push(c.to_ascii_lowercase());
+        } else {
+            s.push(c);
+        }
+    }
+    s
+}
+
+fn c_prim(p: Prim) -> &'static str {
+    match p {
+        Prim::U8 => "uint8_t",
+        Prim::I8 => "int8_t",
+        Prim::U16 => "uint16_t",
+        Prim::I16 => "int16_t",
+        Prim::U32 => "uint32_t",
+        Prim::I32 => "int32_t",
+        Prim::U64 => "uint64_t",
+        Prim::F32 => "float",
+    }
+}
+
+fn c_type(t: &Ty) -> String {
+    match t.shape {
+        Shape::Prim(p) => c_prim(p).into(),
+        Shape::Enum(_) => "uint8_t".into(),
+        Shape::Struct(_) => format!("iadcs_{}_t", snake(t.name)),
+    }
+}
+
+fn c_comment(s: &str) -> String {
+    s.trim().replace("*/", "* /")
+}
+
+const C_BANNER: &str = "/* GENERATED from the iadcs-protocol crate's layout tables by protocol/tests/common/gen.rs.\n * Do not edit: run `IADCS_BLESS=1 cargo test -p iadcs-protocol` to regenerate. Byte layouts:\n * protocol/SPEC.md. */\n";
+
+/// Unit-set payload structs (the ones OBC firmware needs), in dependency order.
+fn c_types() -> Vec<Ty> {
+    let sim_only: BTreeSet<&str> = {
+        let unit_names: BTreeSet<&str> = {
+            let mut v = BTreeSet::new();
+            for t in all_types_of(false) {
+                v.insert(t.name);
+            }
+            v
+        };
+        all_types()
+            .iter()
+            .map(|t| t.name)
+            .filter(|n| !unit_names.contains(n))
+            .collect()
+    };
+    let mut v: Vec<Ty> = all_types()
+        .into_iter()
+        .filter(|t| !sim_only.contains(t.name))
+        .collect();
+    // nested types first: sort by depth (a type after everything it contains)
+    fn depth(t: &Ty) -> usize {
+        match t.shape {
+            Shape::Struct(fields) => 1 + fields.iter().map(|f| depth(&f.ty)).max().unwrap_or(0),
+            _ => 0,
+        }
+    }
+    v.sort_by_key(depth);
+    v
+}
+
+fn all_types_of(sim_set: bool) -> Vec<Ty> {
+    let mut v = Vec::new();
+    let mut add = |t: Ty| {
+        fn visit(t: &Ty, out: &mut Vec<Ty>) {
+            if t.count == 0 || matches!(t.shape, Shape::Prim(_)) {
+                return;
+            }
+            out.push(Ty { count: 1, ..*t });
+            if let Shape::Struct(fields) = t.shape {
+                for f in fields {
+                    visit(&f.ty, out);
+                }
+            }
+        }
+        visit(&t, &mut v);
+    };
+    if sim_set {
+        for op in sim::Op::ALL {
+            add(op.request());
+            add(op.response());
+        }
+    } else {
+        for op in unit::Op::ALL {
+            add(op.request());
+            add(op.response());
+        }
+        add(ErrorReply::TY);
+        add(unit::OperationMode::TY);
+    }
+    v
+}
+
+/// `protocol/c/iadcs_msgs.h`.
+pub fn c_msgs_h() -> String {
+    let mut s = format!("{C_BANNER}#ifndef IADCS_MSGS_H\n#define IADCS_MSGS_H\n\n#include <stddef.h>\n#include <stdint.h>\n\n");
+    s.push_str("/* ---- command IDs (group << 8 | cmd) ---- */\n");
+    for op in unit::Op::ALL {
+        writeln!(
+            s,
+            "#define IADCS_CMD_{} 0x{:04X}u /* {} */",
+            snake(op.name()).to_uppercase(),
+            op.id().to_u16(),
+            c_comment(op.doc())
+        )
+        .unwrap();
+    }
+    s.push_str("\n/* ---- enumerations (one byte on the wire) ---- */\n");
+    for t in c_types() {
+        if let Shape::Enum(values) = t.shape {
+            writeln!(s, "/* {}: {} */", t.name, c_comment(t.doc)).unwrap();
+            for (v, n) in values {
+                writeln!(
+                    s,
+                    "#define IADCS_{}_{} 0x{v:02X}u",
+                    snake(t.name).to_uppercase(),
+                    snake(n).to_uppercase()
+                )
+                .unwrap();
+            }
+            writeln!(s, "int iadcs_{}_valid(uint8_t v);\n", snake(t.name)).unwrap();
+        }
+    }
+    s.push_str("/* ---- payload structs ---- */\n");
+    for t in c_types() {
+        let Shape::Struct(fields) = t.shape else {
+            continue;
+        };
+        let n = snake(t.name);
+        writeln!(
+            s,
+            "/* {} */\n#define IADCS_{}_SIZE {}u\ntypedef struct {{",
+            c_comment(t.doc),
+            n.to_uppercase(),
+            t.size()
+        )
+        .unwrap();
+        for f in fields {
+            let arr = if f.ty.count > 1 {
+                format!("[{}]", f.ty.count)
+            } else {
+                String::new()
+            };
+            let unit = if f.unit.is_empty() {
+                String::new()
+            } else {
+                format!(" [{}]", f.unit)
+            };
+            writeln!(
+                s,
+                "    {} {}{arr}; /* {}{unit} */",
+                c_type(&f.ty),
+                f.name,
+                c_comment(f.doc)
+            )
+            .unwrap();
+        }
+        writeln!(s, "}} iadcs_{n}_t;").unwrap();
+        writeln!(
+            s,
+            "/* Writes IADCS_{}_SIZE bytes; returns that size. */",
+            n.to_uppercase()
+        )
+        .unwrap();
+        writeln!(
+            s,
+            "size_t iadcs_pack_{n}(const iadcs_{n}_t *v, uint8_t *out);"
+        )
+        .unwrap();
+        writeln!(
+            s,
+            "/* IADCS_OK, IADCS_E_LENGTH (len != size) or IADCS_E_RANGE (enum value, NaN/inf). */"
+        )
+        .unwrap();
+        writeln!(
+            s,
+            "int iadcs_unpack_{n}(const uint8_t *in, size_t len, iadcs_{n}_t *v);\n"
+        )
+        .unwrap();
+    }
+    s.push_str(
+        "/* ---- the command table ---- */\ntypedef struct {\n    uint16_t id;\n    const char *name;\n    uint16_t request_size;  /* payload of a Request */\n    uint16_t response_size; /* payload of a Response or Telemetry (0 = acknowledgement) */\n} iadcs_op_t;\n\nextern const iadcs_op_t iadcs_ops[];\nextern const size_t iadcs_ops_count;\n/* The entry of a command ID, or NULL. */\nconst iadcs_op_t *iadcs_find_op(uint16_t id);\n/* Fixed payload size of a message (kind, id): >= 0, or IADCS_E_UNKNOWN. Errors may carry any\n * ID; telemetry exists only for commands with return data. */\nint iadcs_payload_size(uint8_t kind, uint16_t id);\n\n#endif /* IADCS_MSGS_H */\n",
+    );
+    s
+}
+
+fn put_fn(p: Prim) -> &'static str {
+    match p {
+        Prim::U8 => "iadcs_put_u8",
+        Prim::I8 => "iadcs_put_i8",
+        Prim::U16 => "iadcs_put_u16",
+        Prim::I16 => "iadcs_put_i16",
+        Prim::U32 => "iadcs_put_u32",
+        Prim::I32 => "iadcs_put_i32",
+        Prim::U64 => "iadcs_put_u64",
+        Prim::F32 => "iadcs_put_f32",
+    }
+}
+
+/// `protocol/c/iadcs_msgs.c`.
+pub fn c_msgs_c() -> String {
+    let mut s = format!("{C_BANNER}#include \"iadcs.h\"\n\n");
+    for t in c_types() {
+        if let Shape::Enum(values) = t.shape {
+            writeln!(
+                s,
+                "int iadcs_{}_valid(uint8_t v) {{\n    switch (v) {{",
+                snake(t.name)
+            )
+            .unwrap();
+            for (v, _) in values {
+                writeln!(s, "    case 0x{v:02X}u:").unwrap();
+            }
+            s.push_str("        return 1;\n    default:\n        return 0;\n    }\n}\n\n");
+        }
+    }
+    for t in c_types() {
+        let Shape::Struct(_) = t.shape else { continue };
+        let n = snake(t.name);
+        writeln!(
+            s,
+            "size_t iadcs_pack_{n}(const iadcs_{n}_t *v, uint8_t *out) {{"
+        )
+        .unwrap();
+        for (path, off, prim, _, _) in leaf_list(&t) {
+            writeln!(s, "    {}(out + {off}, v->{path});", put_fn(prim)).unwrap();
+        }
+        writeln!(s, "    return IADCS_{}_SIZE;\n}}\n", n.to_uppercase()).unwrap();
+        writeln!(
+            s,
+            "int iadcs_unpack_{n}(const uint8_t *in, size_t len, iadcs_{n}_t *v) {{"
+        )
+        .unwrap();
+        writeln!(
+            s,
+            "    if (len != IADCS_{}_SIZE) return IADCS_E_LENGTH;",
+            n.to_uppercase()
+        )
+        .unwrap();
+        for (path, off, prim, values, _) in leaf_list(&t) {
+            let get = put_fn(prim).replace("put", "get");
+            writeln!(s, "    v->{path} = {get}(in + {off});").unwrap();
+            if prim == Prim::F32 {
+                writeln!(
+                    s,
+                    "    if (!iadcs_f32_finite(in + {off})) return IADCS_E_RANGE;"
+                )
+                .unwrap();
+            }
+            if values.is_some() {
+                // find the enum type of this leaf by its value list
+                let et = c_types()
+                    .into_iter()
+                    .find(|e| matches!(e.shape, Shape::Enum(v) if v == values.unwrap()))
+                    .map(|e| snake(e.name))
+                    .unwrap_or_else(|| panic!("enum type of {path}"));
+                writeln!(
+                    s,
+                    "    if (!iadcs_{et}_valid(v->{path})) return IADCS_E_RANGE;"
+                )
+                .unwrap();
+            }
+        }
+        s.push_str("    return IADCS_OK;\n}\n\n");
+    }
+    s.push_str("const iadcs_op_t iadcs_ops[] = {\n");
+    for op in unit::Op::ALL {
+        writeln!(
+            s,
+            "    {{0x{:04X}u, \"{}\", {}u, {}u}},",
+            op.id().to_u16(),
+            op.name(),
+            op.request().size(),
+            op.response().size()
+        )
+        .unwrap();
+    }
+    writeln!(
+        s,
+        "}};\nconst size_t iadcs_ops_count = {};\n",
+        unit::Op::ALL.len()
+    )
+    .unwrap();
+    s.push_str(
+        "const iadcs_op_t *iadcs_find_op(uint16_t id) {\n    size_t i;\n    for (i = 0; i < iadcs_ops_count; i++) {\n        if (iadcs_ops[i].id == id) return &iadcs_ops[i];\n    }\n    return NULL;\n}\n\nint iadcs_payload_size(uint8_t kind, uint16_t id) {\n    const iadcs_op_t *op;\n    if (kind == IADCS_KIND_ERROR) return (int)IADCS_ERROR_REPLY_SIZE;\n    op = iadcs_find_op(id);\n    if (!op) return IADCS_E_UNKNOWN;\n    switch (kind) {\n    case IADCS_KIND_REQUEST:\n        return op->request_size;\n    case IADCS_KIND_RESPONSE:\n        return op->response_size;\n    default:\n        return op->response_size ? (int)op->response_size : IADCS_E_UNKNOWN;\n    }\n}\n",
+    );
+    s
+}
+
+/// `protocol/c/test/harness_gen.c`: per-type round trip, sample and print for the test harness.
+pub fn c_harness_gen() -> String {
+    let mut s = format!("{C_BANNER}#include <inttypes.h>\n#include <stdio.h>\n\n#include \"../iadcs.h\"\n#include \"harness.h\"\n\n");
+    let types: Vec<Ty> = c_types()
+        .into_iter()
+        .filter(|t| matches!(t.shape, Shape::Struct(_)))
+        .collect();
+    // payload type of (kind, id): index into `types`, -1 = empty payload
+    s.push_str("int payload_type(uint8_t kind, uint16_t id) {\n");
+    s.push_str("    if (kind == IADCS_KIND_ERROR) return ");
+    let idx = |name: &str| types.iter().position(|t| t.name == name).unwrap();
+    writeln!(s, "{};", idx("ErrorReply")).unwrap();
+    s.push_str("    switch (id) {\n");
+    for op in unit::Op::ALL {
+        let r = |t: Ty| {
+            if t.size() == 0 {
+                -1
+            } else {
+                idx(t.name) as i64
+            }
+        };
+        writeln!(
+            s,
+            "    case 0x{:04X}u: return kind == IADCS_KIND_REQUEST ? {} : {};",
+            op.id().to_u16(),
+            r(op.request()),
+            r(op.response())
+        )
+        .unwrap();
+    }
+    s.push_str("    default: return -2;\n    }\n}\n\n");
+    for t in &types {
+        let n = snake(t.name);
+        writeln!(s, "static void print_{n}(const iadcs_{n}_t *v, FILE *o) {{").unwrap();
+        for (path, _, prim, _, _) in leaf_list(t) {
+            match prim {
+                Prim::F32 => writeln!(s, "    {{ uint32_t u; memcpy(&u, &v->{path}, 4); fprintf(o, \" 0x%08\" PRIX32, u); }}").unwrap(),
+                Prim::U64 => writeln!(s, "    fprintf(o, \" %\" PRIu64, v->{path});").unwrap(),
+                p if p.signed() => writeln!(s, "    fprintf(o, \" %ld\", (long)v->{path});").unwrap(),
+                _ => writeln!(s, "    fprintf(o, \" %lu\", (unsigned long)v->{path});").unwrap(),
+            }
+        }
+        s.push_str("}\n\n");
+        writeln!(s, "static void sample_{n}(iadcs_{n}_t *v, uint32_t seed, uint32_t *k) {{\n    uint32_t h;").unwrap();
+        for (path, _, prim, values, _) in leaf_list(t) {
+            s.push_str("    h = mix(seed, *k); (*k)++;\n");
+            if let Some(values) = values {
+                let list: Vec<String> = values.iter().map(|(v, _)| format!("0x{v:02X}u")).collect();
+                writeln!(
+                    s,
+                    "    {{ static const uint8_t vals[] = {{{}}}; v->{path} = vals[h % {}u]; }}",
+                    list.join(", "),
+                    values.len()
+                )
+                .unwrap();
+                continue;
+            }
+            match prim {
+                Prim::F32 => writeln!(
+                    s,
+                    "    v->{path} = ((float)(h % 20001u) - 10000.0f) / 8.0f;"
+                )
+                .unwrap(),
+                Prim::U64 => writeln!(
+                    s,
+                    "    v->{path} = ((uint64_t)h << 32) | mix(seed ^ 0x5555u, *k);"
+                )
+                .unwrap(),
+                Prim::U8 | Prim::U16 | Prim::U32 => {
+                    writeln!(s, "    v->{path} = ({})h;", c_prim(prim)).unwrap()
+                }
+                Prim::I8 => writeln!(s, "    v->{path} = (int8_t)(uint8_t)h;").unwrap(),
+                Prim::I16 => writeln!(s, "    v->{path} = (int16_t)(uint16_t)h;").unwrap(),
+                Prim::I32 => writeln!(s, "    v->{path} = (int32_t)h;").unwrap(),
+            }
+        }
+        s.push_str("}\n\n");
+    }
+    s.push_str("int roundtrip(int type, const uint8_t *in, size_t len, uint8_t *out, FILE *o) {\n    int r;\n    switch (type) {\n");
+    for (i, t) in types.iter().enumerate() {
+        let n = snake(t.name);
+        writeln!(s, "    case {i}: {{ iadcs_{n}_t v; r = iadcs_unpack_{n}(in, len, &v); if (r) return r; print_{n}(&v, o); return (int)iadcs_pack_{n}(&v, out); }}").unwrap();
+    }
+    s.push_str("    default: return IADCS_E_UNKNOWN;\n    }\n}\n\n");
+    s.push_str("int sample(int type, uint32_t seed, uint8_t *out, FILE *o) {\n    uint32_t k = 0;\n    switch (type) {\n");
+    for (i, t) in types.iter().enumerate() {
+        let n = snake(t.name);
+        writeln!(s, "    case {i}: {{ iadcs_{n}_t v; sample_{n}(&v, seed, &k); print_{n}(&v, o); return (int)iadcs_pack_{n}(&v, out); }}").unwrap();
+    }
+    s.push_str("    default: return IADCS_E_UNKNOWN;\n    }\n}\n");
+    s
+}
