@@ -268,7 +268,7 @@ fn oversize() {
     // UART: more bytes than the receive buffer before a delimiter
     let mut d: uart::Deframer<64> = uart::Deframer::new();
     let mut out = Vec::new();
-    for b in std::iter::repeat(0x11u8).take(100).chain([0]) {
+    for b in std::iter::repeat_n(0x11u8, 100).chain([0]) {
         if let Some(r) = d.push(b) {
             out.push(r.map(|_| ()));
         }

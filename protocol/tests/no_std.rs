@@ -7,7 +7,14 @@ use std::process::Command;
 fn a_no_std_no_main_binary_using_the_crate_checks() {
     let root = env!("CARGO_MANIFEST_DIR");
     let out = Command::new(env!("CARGO"))
-        .args(["check", "--quiet", "--locked", "--target", "x86_64-unknown-linux-gnu", "--manifest-path"])
+        .args([
+            "check",
+            "--quiet",
+            "--locked",
+            "--target",
+            "x86_64-unknown-linux-gnu",
+            "--manifest-path",
+        ])
         .arg(format!("{root}/nostd-check/Cargo.toml"))
         // the check's own target dir; nothing from this test's build may leak into it
         .env("CARGO_TARGET_DIR", format!("{root}/nostd-check/target"))

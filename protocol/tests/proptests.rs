@@ -166,12 +166,15 @@ proptest! {
     fn udp_corruption_is_detected(m in arb_unit_message(), bit in any::<usize>(), extra in proptest::collection::vec((any::<usize>(), 1u8..), 0..4)) {
         let mut d = [0u8; udp::MAX_FRAME];
         let n = udp::encode(&m, 1, 2, &mut d).unwrap();
+        let original = d[..n].to_vec();
         let f = &mut d[..n];
         let i = bit % (n * 8);
         f[i / 8] ^= 1 << (i % 8);
         for (pos, x) in extra {
             f[pos % n] ^= x;
         }
+        // the extra changes may cancel the flipped bit: only a changed frame must be rejected
+        prop_assume!(f[..] != original[..]);
         prop_assert!(udp::decode::<unit::Message>(f).is_err());
     }
 

@@ -123,6 +123,13 @@ fn every_message_example_is_the_encoders_output_and_every_message_appears() {
             op.name()
         );
     }
+    for k in sim::FaultKind::VALUES {
+        assert!(
+            text.contains(&format!("| `{}` |", k.1)),
+            "fault kind {} missing from the fault table",
+            k.1
+        );
+    }
     for t in common::gen::all_types() {
         assert!(
             text.contains(&format!("#### `{}`", t.name)),

@@ -332,16 +332,11 @@ pub fn field_unit(f: &Field) -> &'static str {
     f.unit
 }
 
-// Re-exported for the C generator.
-pub fn leaf_list(
-    ty: &Ty,
-) -> Vec<(
-    String,
-    usize,
-    Prim,
-    Option<&'static [(u8, &'static str)]>,
-    &'static str,
-)> {
+/// (path, offset, type, enum values, unit) of a leaf.
+pub type Leaf = (String, usize, Prim, super::EnumValues, &'static str);
+
+/// Every leaf of `ty`, for the C generator.
+pub fn leaf_list(ty: &Ty) -> Vec<Leaf> {
     let mut v = Vec::new();
     iadcs_protocol::layout::for_each_leaf(ty, &mut |l| {
         v.push((leaf_path(l), l.offset, l.prim, l.values, l.field.unit))
@@ -354,19 +349,17 @@ pub fn leaf_list(
 /// `SensorTm` → `sensor_tm`, `ExtSensorTm` → `ext_sensor_tm`.
 pub fn snake(name: &str) -> String {
     let mut s = String::new();
-    for (i, c) in name.chars().enumerate() {
+    let mut prev: Option<char> = None;
+    for c in name.chars() {
         if c.is_ascii_uppercase() {
-            let prev_lower = name[..i]
-                .chars()
-                .last()
-                .is_some_and(|p| p.is_ascii_lowercase() || p.is_ascii_digit());
-            if i > 0 && prev_lower {
+            if prev.is_some_and(|p| p.is_ascii_lowercase() || p.is_ascii_digit()) {
                 s.push('_');
             }
             s.push(c.to_ascii_lowercase());
         } else {
             s.push(c);
         }
+        prev = Some(c);
     }
     s
 }

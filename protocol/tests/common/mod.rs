@@ -129,11 +129,11 @@ pub fn check_region(rel: &str, name: &str, content: &str) {
     );
 }
 
+/// Defined values of an enum leaf.
+pub type EnumValues = Option<&'static [(u8, &'static str)]>;
+
 /// Call `f(path, offset, prim, enum values, unit)` for every leaf of `ty`.
-pub fn leaves_full(
-    ty: &Ty,
-    f: &mut dyn FnMut(&str, usize, Prim, Option<&'static [(u8, &'static str)]>, &'static str),
-) {
+pub fn leaves_full(ty: &Ty, f: &mut dyn FnMut(&str, usize, Prim, EnumValues, &'static str)) {
     for_each_leaf(ty, &mut |l| {
         f(&leaf_path(l), l.offset, l.prim, l.values, l.field.unit)
     });
