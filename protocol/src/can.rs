@@ -287,6 +287,18 @@ pub fn decode_single(frame: &CanFrame) -> Result<(CanId, Message)> {
     Ok((cid, Message::decode(cid.kind, cid.id, payload)?))
 }
 
+/// Every (kind, command) of the unit's set that travels as one frame: payload ≤ 8 bytes
+/// (classic) or ≤ 64 (FD). These are the messages of `iadcs.dbc` (classic).
+pub fn single_frame_messages(fd: bool) -> impl Iterator<Item = (Kind, CommandId)> {
+    let max = if fd { 64 } else { 8 };
+    crate::unit::Op::ALL.iter().flat_map(move |op| {
+        Kind::ALL
+            .into_iter()
+            .filter(move |&k| op.payload_size(k).is_some_and(|n| n <= max))
+            .map(move |k| (k, op.id()))
+    })
+}
+
 /// Which end of the link an [`Endpoint`] is.
 #[derive(Debug, Clone, Copy, PartialEq, Eq)]
 pub enum Role {

@@ -356,6 +356,20 @@ macro_rules! message_set {
                     .and_then(|op| op.payload_size(kind))
                     .ok_or(Error::UnknownId(id))
             }
+            /// A valid example message of `kind` and `id` whose field values come from `seed`
+            /// ([`crate::layout::sample`]): for tests, fuzz seeds and bus checks.
+            pub fn sample(kind: Kind, id: CommandId, seed: u32) -> Result<Message> {
+                let size = Message::payload_size(kind, id)?;
+                let ty = match (kind, Op::from_id(id)) {
+                    (Kind::Error, _) => <ErrorReply as $crate::layout::Wire>::TY,
+                    (Kind::Request, Some(op)) => op.request(),
+                    (_, Some(op)) => op.response(),
+                    (_, None) => return Err(Error::UnknownId(id)),
+                };
+                let mut buf = [0u8; $crate::MAX_PAYLOAD];
+                let n = $crate::layout::sample(&ty, seed, &mut buf);
+                Message::decode(kind, id, &buf[..n.min(size)])
+            }
             /// Encode as a transport-independent unit `[kind][group][cmd][payload…]` (the
             /// ISO-TP SDU); returns its length.
             pub fn encode_unit(&self, out: &mut [u8]) -> Result<usize> {

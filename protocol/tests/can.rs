@@ -201,3 +201,34 @@ fn flood_of_foreign_frames_is_counted_and_valid_frames_still_decode() {
     assert_eq!(s.ignored + s.bad + s.messages, 20_200);
     assert_eq!(s.messages, 200);
 }
+
+#[test]
+fn every_single_frame_message_goes_through_the_endpoints() {
+    for fd in [false, true] {
+        let cfg = if fd {
+            can::Config::FD
+        } else {
+            can::Config::CLASSIC
+        };
+        let mut n = 0;
+        for (i, (kind, id)) in can::single_frame_messages(fd).enumerate() {
+            let m = Message::sample(kind, id, i as u32).unwrap();
+            let (mut from, mut to) = (
+                Endpoint::new(Role::Obc, cfg),
+                Endpoint::new(Role::Unit, cfg),
+            );
+            if kind != Kind::Request {
+                std::mem::swap(&mut from, &mut to);
+            }
+            from.send(&m, 0).unwrap();
+            let f = from.poll(0).unwrap().unwrap();
+            assert!(from.poll(0).unwrap().is_none(), "one frame");
+            assert_ne!(f.id() >> 16 & 0xFF, 0xDA, "not ISO-TP");
+            assert_eq!(to.receive(&f, 0), Ok(Some(m)));
+            n += 1;
+        }
+        if !fd {
+            assert_eq!(n, common::gen::dbc_messages().len(), "the DBC's messages");
+        }
+    }
+}
