@@ -23,8 +23,16 @@ fuzz_target!(|data: &[u8]| {
             let _ = rx.message(k);
         }
         let _ = rx.poll(now);
-        let id = if flags & 1 != 0 { rx_id } else { u32::from_be_bytes([0, 0, frame.first().copied().unwrap_or(0), 0x30]) | 0x0300_0000 };
-        let f = if flags & 2 != 0 { CanFrame::new_fd(id, true, false, frame) } else { CanFrame::new(id, true, frame) };
+        let id = if flags & 1 != 0 {
+            rx_id
+        } else {
+            u32::from_be_bytes([0, 0, frame.first().copied().unwrap_or(0), 0x30]) | 0x0300_0000
+        };
+        let f = if flags & 2 != 0 {
+            CanFrame::new_fd(id, true, false, frame)
+        } else {
+            CanFrame::new(id, true, frame)
+        };
         if let Ok(f) = f {
             let _ = ep.receive(&f, now);
             let _ = ep_fd.receive(&f, now);

@@ -18,7 +18,11 @@ fuzz_target!(|data: &[u8]| {
             let mut got = None;
             for &x in &out[..n] {
                 if let Some(r) = d2.push(x) {
-                    got = Some(r.expect("re-encoded frame is valid").message().expect("decodes"));
+                    got = Some(
+                        r.expect("re-encoded frame is valid")
+                            .message()
+                            .expect("decodes"),
+                    );
                 }
             }
             assert_eq!(got, Some(m));

@@ -16,7 +16,10 @@ fn panic(_: &PanicInfo) -> ! {
 /// Entry point (never linked on the host: this crate is only `cargo check`ed).
 #[no_mangle]
 pub extern "C" fn _start() -> ! {
-    let msg = Message::Request(Command::SetDateTime(DateTime { seconds: 1, millis: 2 }));
+    let msg = Message::Request(Command::SetDateTime(DateTime {
+        seconds: 1,
+        millis: 2,
+    }));
     let mut buf = [0u8; uart::MAX_WIRE];
     let mut ok = 0usize;
     if let Ok(n) = uart::encode(&msg, &mut buf) {
