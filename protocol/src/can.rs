@@ -187,7 +187,7 @@ impl CanFrame {
             }
             None => (false, false, rest),
         };
-        if hex.len() % 2 != 0 || hex.len() > 128 {
+        if !hex.is_ascii() || hex.len() % 2 != 0 || hex.len() > 128 {
             return Err(bad);
         }
         let mut d = [0u8; 64];

@@ -213,9 +213,10 @@ pub fn parse(data: &[u8]) -> Result<Pci<'_>> {
             } else {
                 (u32::from_be_bytes([data[2], data[3], data[4], data[5]]), 6)
             };
-            // The FF must carry less than the whole message (else it should have been an SF).
-            let off = if data.len() > 8 { 1 } else { 0 };
-            if (total as usize) + off + start < data.len() {
+            // The FF must carry less than the whole message (else it should have been an SF;
+            // ISO 15765-2: FF_DL > the largest SF). Linux checks a weaker bound; it never
+            // sends such an FF.
+            if (total as usize) <= data.len() - start {
                 return Err(Error::BadPci(first));
             }
             Ok(Pci::First {
@@ -291,8 +292,13 @@ pub struct Sender<const N: usize> {
 }
 
 impl<const N: usize> Sender<N> {
-    /// An idle sender.
-    pub fn new(cfg: Config) -> Self {
+    /// An idle sender. A `tx_dl` that is not a CAN FD length is rounded up to one.
+    pub fn new(mut cfg: Config) -> Self {
+        cfg.tx_dl = if cfg.tx_dl <= 8 {
+            8
+        } else {
+            fd_padlen(cfg.tx_dl as usize) as u8
+        };
         Sender {
             cfg,
             buf: [0; N],
@@ -584,8 +590,10 @@ impl<const N: usize> Receiver<N> {
                     self.reply = Some(flow_control(FlowStatus::Overflow, 0, 0, &self.cfg));
                     return Err(Error::Oversize { len: total, max: N });
                 }
-                self.buf[..first.len()].copy_from_slice(first);
-                self.idx = first.len();
+                // (an FF may announce less than it carries: the excess is padding)
+                let n = first.len().min(total);
+                self.buf[..n].copy_from_slice(&first[..n]);
+                self.idx = n;
                 self.state = RxState::Receiving {
                     total,
                     next_sn: 1,

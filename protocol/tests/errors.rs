@@ -344,6 +344,17 @@ fn isotp_protocol_errors() {
     assert_eq!(isotp::parse(&[0x00, 1, 2]), Err(Error::BadPci(0x00)));
     assert_eq!(isotp::parse(&[0x05, 1, 2]), Err(Error::BadPci(0x05)));
     assert_eq!(isotp::parse(&[0x33, 0, 0]), Err(Error::BadPci(0x33)));
+    // an FF that announces no more than it carries (6 bytes classic, 62 FD)
+    assert_eq!(
+        isotp::parse(&[0x10, 6, 1, 2, 3, 4, 5, 6]),
+        Err(Error::BadPci(0x10))
+    );
+    let mut ff = [0u8; 64];
+    ff[0] = 0x10;
+    ff[1] = 62;
+    assert_eq!(isotp::parse(&ff), Err(Error::BadPci(0x10)));
+    ff[1] = 63;
+    assert!(isotp::parse(&ff).is_ok());
     assert_eq!(
         isotp::parse(&[0x10, 6, 1, 2, 3, 4, 5, 6, 7]),
         Err(Error::Truncated { needed: 8, got: 9 })

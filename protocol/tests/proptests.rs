@@ -214,6 +214,26 @@ proptest! {
     }
 
     #[test]
+    fn candump_parser_never_panics(line in ".{0,80}", id in any::<u32>(), data in proptest::collection::vec(any::<u8>(), 0..=8)) {
+        let _ = can::CanFrame::from_candump(&line);
+        if let Ok(f) = can::CanFrame::new(id & can::EFF_MASK, true, &data) {
+            let text = f.candump("vcan0", u64::from(id)).to_string();
+            prop_assert_eq!(can::CanFrame::from_candump(&text).unwrap(), f);
+        }
+    }
+
+    #[test]
+    fn small_receivers_never_panic(frames in proptest::collection::vec(proptest::collection::vec(any::<u8>(), 0..=64), 0..20)) {
+        let mut rx: Receiver<16> = Receiver::new(isotp::Config::FD);
+        for (i, f) in frames.iter().enumerate() {
+            if let Ok(RxEvent::Complete(n)) = rx.on_frame(f, i as u64) {
+                prop_assert!(n <= 16);
+            }
+            let _ = rx.poll(i as u64);
+        }
+    }
+
+    #[test]
     fn garbage_never_panics(bytes in proptest::collection::vec(any::<u8>(), 0..400)) {
         let _ = udp::decode::<unit::Message>(&bytes);
         let _ = udp::decode::<sim::Message>(&bytes);
