@@ -13,6 +13,12 @@
 //! in another module gets file/line/key errors without further code.
 
 use crate::dynamics::attitude::MAX_WHEELS;
+use crate::dynamics::disturbances::DisturbancesConfig;
+use crate::dynamics::surface_forces::{SurfaceForceGeometry, SurfaceForcesConfig};
+use crate::dynamics::surfaces::{SolarPressure, SurfacesConfig, PICSAT_COM_S_M};
+use crate::env::atmosphere::AtmosphereConfig;
+use crate::env::eclipse::EclipseConfig;
+use crate::env::magnetic::MagneticFieldConfig;
 use nalgebra::{Matrix3, Vector3};
 use serde::Deserialize;
 use std::fmt;
@@ -129,6 +135,44 @@ sections! {
     attitude: AttitudeConfig,
     /// Recorder options.
     output: OutputConfig,
+    /// Neutral atmosphere (NRLMSISE-00) and space weather: drag density.
+    atmosphere: AtmosphereConfig,
+    /// Geomagnetic field, eclipse and solar pressure.
+    environment: EnvironmentConfig,
+    /// The outer surface as flat panels (drag and SRP torques and forces).
+    surfaces: SurfacesConfig,
+    /// Geometry of the orbital drag/SRP accelerations (panels or cannonball).
+    surface_forces: SurfaceForcesConfig,
+    /// Disturbance torques of eq. 2 / 13 (switches, residual dipole, K_dst).
+    disturbances: DisturbancesConfig,
+}
+
+/// `[environment]`: `[environment.magnetic]`, `[environment.eclipse]`,
+/// `[environment.solar_pressure]`.
+#[derive(Debug, Clone, Default, PartialEq, Deserialize)]
+#[serde(deny_unknown_fields, default)]
+pub struct EnvironmentConfig {
+    /// IGRF degree and coefficient file.
+    pub magnetic: MagneticFieldConfig,
+    /// Occulting Earth shape.
+    pub eclipse: EclipseConfig,
+    /// Solar radiation pressure at the reference distance.
+    pub solar_pressure: SolarPressure,
+}
+
+impl EnvironmentConfig {
+    pub fn validate(&self) -> Result<(), Issues> {
+        let mut v = Issues::new();
+        let sub = |v: &mut Issues, name: &str, r: Result<(), Issues>| {
+            if let Err(e) = r {
+                v.extend(e.into_iter().map(|(k, m)| (join_key(name, &k), m)));
+            }
+        };
+        sub(&mut v, "magnetic", self.magnetic.validate());
+        sub(&mut v, "eclipse", self.eclipse.validate());
+        sub(&mut v, "solar_pressure", self.solar_pressure.validate());
+        done(v)
+    }
 }
 
 impl Config {
@@ -162,10 +206,13 @@ impl Config {
                 ));
             }
         }
-        if self.forces.drag && self.spacecraft.drag_area_m2 <= 0.0 {
+        if self.forces.drag
+            && self.surface_forces.geometry == SurfaceForceGeometry::Cannonball
+            && self.surface_forces.cannonball_drag_area_m2 <= 0.0
+        {
             v.push((
-                "spacecraft.drag_area_m2".into(),
-                "must be > 0 when forces.drag is on".into(),
+                "surface_forces.cannonball_drag_area_m2".into(),
+                "must be > 0 when forces.drag is on with the cannonball geometry".into(),
             ));
         }
         v
@@ -384,9 +431,9 @@ pub struct ForcesConfig {
     pub gravity_file: String,
     pub sun: bool,
     pub moon: bool,
-    /// Atmospheric drag (eq. A24): needs the atmosphere model of a later issue.
+    /// Atmospheric drag (eq. A24): `[atmosphere]` density on the `[surface_forces]` geometry.
     pub drag: bool,
-    /// Solar radiation pressure (eq. A25): needs the SRP model of a later issue.
+    /// Solar radiation pressure with eclipse (eq. A25), same geometry.
     pub srp: bool,
 }
 
@@ -399,8 +446,8 @@ impl Default for ForcesConfig {
             gravity_file: String::new(),
             sun: true,
             moon: true,
-            drag: false,
-            srp: false,
+            drag: true,
+            srp: true,
         }
     }
 }
@@ -432,12 +479,6 @@ impl ForcesConfig {
                 });
             }
         }
-        check(&mut v, !self.drag, "drag", || {
-            "atmospheric drag is not available yet (it needs the NRLMSISE-00 atmosphere of a later issue)".into()
-        });
-        check(&mut v, !self.srp, "srp", || {
-            "solar radiation pressure is not available yet (it needs the SRP/eclipse model of a later issue)".into()
-        });
         done(v)
     }
 }
@@ -547,12 +588,9 @@ pub struct SpacecraftConfig {
     pub mass_kg: f64,
     /// Inertia about the CoM, in S (symmetric, positive definite), kg·m².
     pub inertia_s_kgm2: [[f64; 3]; 3],
-    /// Centre of mass w.r.t. the geometric centre, in S, m.
+    /// Centre of mass w.r.t. the geometric centre, in S, m (the lever arms of the panel
+    /// torques are taken about it).
     pub com_s_m: [f64; 3],
-    /// Cannonball drag and SRP area (orbit only), m².
-    pub drag_area_m2: f64,
-    pub drag_coefficient: f64,
-    pub srp_coefficient: f64,
     pub wheels: Vec<WheelConfig>,
     pub magnetorquers: Vec<MagnetorquerConfig>,
 }
@@ -594,10 +632,7 @@ impl Default for SpacecraftConfig {
                 [-0.00002, 0.03715, -0.00008],
                 [0.00004, -0.00008, 0.00610],
             ],
-            com_s_m: [0.002, -0.001, -0.015],
-            drag_area_m2: 0.03,
-            drag_coefficient: 2.2,
-            srp_coefficient: 1.5,
+            com_s_m: PICSAT_COM_S_M,
             wheels: vec![
                 wheel([1.0, 0.0, 0.0]),
                 wheel([0.0, 1.0, 0.0]),
@@ -639,24 +674,6 @@ impl SpacecraftConfig {
                     self.com_s_m
                 )
             },
-        );
-        check(
-            &mut v,
-            self.drag_area_m2.is_finite() && self.drag_area_m2 >= 0.0,
-            "drag_area_m2",
-            || "must be ≥ 0".into(),
-        );
-        check(
-            &mut v,
-            self.drag_coefficient.is_finite() && self.drag_coefficient >= 0.0,
-            "drag_coefficient",
-            || "must be ≥ 0".into(),
-        );
-        check(
-            &mut v,
-            self.srp_coefficient.is_finite() && (0.0..=2.0).contains(&self.srp_coefficient),
-            "srp_coefficient",
-            || "must be in [0, 2]".into(),
         );
         check(&mut v, self.wheels.len() <= MAX_WHEELS, "wheels", || {
             format!("at most {MAX_WHEELS} wheels, got {}", self.wheels.len())
@@ -805,6 +822,27 @@ pub struct LoadedConfig {
     /// Directory of the file (relative paths in the config are relative to it).
     pub base_dir: std::path::PathBuf,
     pub file: String,
+}
+
+impl LoadedConfig {
+    /// An issue about `key` found after loading (e.g. while building the scenario from the
+    /// files it names), located in the file by re-reading it (line 0 if that fails).
+    pub fn issue(&self, key: &str, message: &str) -> ConfigIssue {
+        let (line, column) = std::fs::read_to_string(&self.file)
+            .ok()
+            .map(|text| {
+                let span = locate(&text, key).unwrap_or(0..0);
+                line_col(&text, span.start)
+            })
+            .unwrap_or((0, 0));
+        ConfigIssue {
+            file: self.file.clone(),
+            line,
+            column,
+            key: key.to_string(),
+            message: message.to_string(),
+        }
+    }
 }
 
 /// Reads, parses and validates a config file.

@@ -1,9 +1,20 @@
 //! From a validated [`Config`] to running models: the Earth orientation, the initial orbit, the
-//! list of accelerations, the orbit propagator and the multi-rate [`Plant`]. Shared by the
-//! `propagate` and `simulate` commands (and, later, the daemon).
+//! list of accelerations (gravity, third bodies, drag and SRP), the environment models
+//! (atmosphere with space weather, IGRF, eclipse, disturbance torques), the orbit propagator and
+//! the multi-rate [`Plant`]. Shared by the `propagate` and `simulate` commands (and, later, the
+//! daemon).
+//!
+//! Files named by the config (space weather, IGRF coefficients, gravity field) are read and
+//! checked here, at build time: a space-weather file that does not cover the scenario span, a
+//! truncated coefficient file or a degree the file does not provide is a [`ScenarioError`]
+//! naming the config key (with file and line through [`build_loaded`]).
 
-use crate::config::{Config, ForcesConfig, FramesConfig, GravityModelConfig, WGS84_A_M};
+use crate::config::{
+    Config, ConfigIssue, ForcesConfig, FramesConfig, GravityModelConfig, LoadedConfig, WGS84_A_M,
+};
 use crate::dynamics::attitude::{AttitudeState, MAX_WHEELS};
+use crate::dynamics::disturbances::DisturbanceModel;
+use crate::dynamics::environment::SpacecraftEnvironment;
 use crate::dynamics::kepler::{state_from_elements, KeplerElements};
 use crate::dynamics::orbit::{
     Acceleration, Body, EarthEnvironment, EarthGravity, OrbitError, OrbitPropagator, OrbitState,
@@ -11,8 +22,12 @@ use crate::dynamics::orbit::{
 };
 use crate::dynamics::plant::{Plant, PlantError};
 use crate::dynamics::spacecraft::{Spacecraft, SpacecraftError};
+use crate::dynamics::surface_forces::{SurfaceForceAcceleration, SurfaceForces};
+use crate::dynamics::surfaces::SurfaceModel;
+use crate::env::atmosphere::{Atmosphere, AtmosphereConfig, AtmosphereError};
 use crate::env::ephemeris::{GM_MOON_M3S2, GM_SUN_M3S2};
 use crate::env::gravity::{GravityCoefficients, GravityError, GravityField, GravityKind};
+use crate::env::magnetic::{Igrf, MagneticFieldConfig};
 use crate::frames::{EarthOrientation, EarthRotationModel};
 use crate::time::Eop;
 use crate::tle::Tle;
@@ -36,12 +51,39 @@ pub enum ScenarioError {
     Plant(#[from] PlantError),
     #[error(transparent)]
     Spacecraft(#[from] SpacecraftError),
-    #[error("{0} is not available yet: {1}")]
-    NotAvailable(&'static str, &'static str),
     #[error("TLE: {0}")]
     Tle(String),
     #[error("{0}")]
     Invalid(String),
+    /// A problem with the value of a config key found while building (a file it names, or a
+    /// value that only the file can refute).
+    #[error("{key}: {message}")]
+    Key { key: String, message: String },
+    /// The same, located in the config file.
+    #[error("{0}")]
+    Located(ConfigIssue),
+}
+
+impl ScenarioError {
+    fn key(key: impl Into<String>, message: impl std::fmt::Display) -> Self {
+        ScenarioError::Key {
+            key: key.into(),
+            message: message.to_string(),
+        }
+    }
+
+    fn keys(prefix: &str, issues: Vec<(String, String)>) -> Self {
+        let (k, m) = issues
+            .into_iter()
+            .next()
+            .unwrap_or_else(|| (String::new(), "invalid".into()));
+        let key = if k.is_empty() {
+            prefix.to_string()
+        } else {
+            format!("{prefix}.{k}")
+        };
+        ScenarioError::Key { key, message: m }
+    }
 }
 
 /// ISO 8601 UTC epoch.
@@ -159,24 +201,13 @@ pub fn gravity_field(f: &ForcesConfig, base_dir: &Path) -> Result<GravityField, 
     Ok(GravityField::from_coefficients(&coeffs, kind)?)
 }
 
-/// The accelerations of a `[forces]` section (eq. 3-4): Earth gravity, then Sun and Moon
-/// (eq. A26). Drag and SRP are refused until their models exist.
+/// The gravitational accelerations of a `[forces]` section (eq. 3-4): Earth gravity, then Sun
+/// and Moon (eq. A26). `drag` and `srp` are not read here: they need the spacecraft and the
+/// atmosphere ([`surface_acceleration`], [`orbit_model`]).
 pub fn accelerations(
     f: &ForcesConfig,
     base_dir: &Path,
 ) -> Result<Vec<Box<dyn Acceleration>>, ScenarioError> {
-    if f.drag {
-        return Err(ScenarioError::NotAvailable(
-            "atmospheric drag",
-            "it needs the NRLMSISE-00 atmosphere model of a later issue",
-        ));
-    }
-    if f.srp {
-        return Err(ScenarioError::NotAvailable(
-            "solar radiation pressure",
-            "it needs the SRP/eclipse model of a later issue",
-        ));
-    }
     let mut v: Vec<Box<dyn Acceleration>> =
         vec![Box::new(EarthGravity::new(gravity_field(f, base_dir)?))];
     if f.sun {
@@ -236,10 +267,162 @@ pub fn initial_attitude(c: &Config) -> AttitudeState {
     }
 }
 
-/// The spacecraft and the plant of a validated config.
+/// The atmosphere of an `[atmosphere]` section (reads a space-weather file relative to
+/// `base_dir`).
+pub fn atmosphere(a: &AtmosphereConfig, base_dir: &Path) -> Result<Atmosphere, ScenarioError> {
+    Atmosphere::from_config(a, base_dir).map_err(|e| match e {
+        AtmosphereError::SpaceWeather(e) => {
+            let key = if a.space_weather.file.is_some() {
+                "atmosphere.space_weather.file"
+            } else {
+                "atmosphere.space_weather"
+            };
+            ScenarioError::key(key, e)
+        }
+        e => ScenarioError::key("atmosphere", e),
+    })
+}
+
+/// Refuses a space-weather file that does not cover `[epoch, epoch + duration_s]` (a gap, or
+/// days before or after the file), naming the first missing day.
+pub fn check_space_weather(
+    atm: &Atmosphere,
+    epoch: Epoch,
+    duration_s: f64,
+) -> Result<(), ScenarioError> {
+    let end = epoch + hifitime::Duration::from_seconds(duration_s.max(0.0));
+    atm.space_weather().check_span(epoch, end).map_err(|e| {
+        ScenarioError::key(
+            "atmosphere.space_weather.file",
+            format!("does not cover the scenario ({epoch} + {duration_s} s): {e}"),
+        )
+    })
+}
+
+/// The IGRF model of an `[environment.magnetic]` section (a coefficient file relative to
+/// `base_dir`; a truncated file, or a degree the file does not provide, is an error naming the
+/// key).
+pub fn magnetic_field(m: &MagneticFieldConfig, base_dir: &Path) -> Result<Igrf, ScenarioError> {
+    let model = match &m.coefficients_file {
+        Some(p) => Igrf::from_shc_file(&base_dir.join(p))
+            .map_err(|e| ScenarioError::key("environment.magnetic.coefficients_file", e))?,
+        None => Igrf::igrf14(),
+    };
+    model
+        .with_degree(m.degree)
+        .map_err(|e| ScenarioError::key("environment.magnetic.degree", e))
+}
+
+/// The panel model of a config: `[surfaces]` about `spacecraft.com_s_m`.
+pub fn surface_model(c: &Config) -> Result<SurfaceModel, ScenarioError> {
+    SurfaceModel::from_config(&c.surfaces, Vector3::from(c.spacecraft.com_s_m))
+        .map_err(|e| ScenarioError::keys("surfaces", e))
+}
+
+/// The drag/SRP acceleration of a config (`forces.drag`, `forces.srp` on the `[surface_forces]`
+/// geometry), or `None` if both are off.
+pub fn surface_acceleration(
+    c: &Config,
+    sc: &Spacecraft,
+) -> Result<Option<SurfaceForceAcceleration>, ScenarioError> {
+    if !(c.forces.drag || c.forces.srp) {
+        return Ok(None);
+    }
+    let forces = SurfaceForces::new(
+        &c.surface_forces,
+        surface_model(c)?,
+        c.environment.solar_pressure,
+    )
+    .map_err(|e| ScenarioError::keys("surface_forces", e))?
+    .with_terms(c.forces.drag, c.forces.srp);
+    Ok(Some(SurfaceForceAcceleration::new(forces, sc.q_a_s)))
+}
+
+/// The orbit's accelerations (eq. 4: gravity, third bodies, drag, SRP) and the environment
+/// that feeds them (with the atmosphere when drag is on, the configured eclipse shape).
+pub fn orbit_model(
+    c: &Config,
+    base_dir: &Path,
+    sc: &Spacecraft,
+    earth: crate::frames::EarthOrientation,
+    atm: &Atmosphere,
+) -> Result<(Vec<Box<dyn Acceleration>>, EarthEnvironment), ScenarioError> {
+    let mut accels = accelerations(&c.forces, base_dir)?;
+    let mut env = EarthEnvironment::new(earth).with_earth_shape(c.environment.eclipse.earth_shape);
+    if let Some(a) = surface_acceleration(c, sc)? {
+        accels.push(Box::new(a));
+    }
+    if c.forces.drag {
+        env = env.with_atmosphere(atm.clone());
+    }
+    Ok((accels, env))
+}
+
+/// The environment and disturbance models of the attitude step.
+pub fn spacecraft_environment(
+    c: &Config,
+    base_dir: &Path,
+    sc: &Spacecraft,
+    earth: crate::frames::EarthOrientation,
+    atm: Atmosphere,
+) -> Result<SpacecraftEnvironment, ScenarioError> {
+    let igrf = magnetic_field(&c.environment.magnetic, base_dir)?;
+    let dist = DisturbanceModel::new(
+        &c.disturbances,
+        surface_model(c)?,
+        c.environment.solar_pressure,
+        sc.inertia_a_kgm2,
+        sc.q_a_s,
+    )
+    .map_err(|e| ScenarioError::keys("disturbances", e))?;
+    Ok(SpacecraftEnvironment::new(
+        earth,
+        igrf,
+        c.environment.eclipse.clone(),
+        atm,
+        dist,
+        sc.q_a_s,
+    ))
+}
+
+/// [`build_plant_for`] over the config's own `scenario.duration_s`.
 pub fn build_plant(
     c: &Config,
     base_dir: &Path,
+) -> Result<(Spacecraft, Plant<EarthEnvironment>), ScenarioError> {
+    build_plant_for(c, base_dir, c.scenario.duration_s)
+}
+
+/// [`build_plant_for`] for a loaded file, with errors about a key located in it
+/// ([`ScenarioError::Located`]: file, line and key).
+pub fn build_loaded(
+    l: &LoadedConfig,
+    duration_s: f64,
+) -> Result<(Spacecraft, Plant<EarthEnvironment>), ScenarioError> {
+    build_plant_for(&l.config, &l.base_dir, duration_s).map_err(|e| l.locate_error(e))
+}
+
+impl LoadedConfig {
+    /// A [`ScenarioError::Key`] turned into [`ScenarioError::Located`] (re-reads the file to
+    /// find the key's line); other errors unchanged.
+    pub fn locate_error(&self, e: ScenarioError) -> ScenarioError {
+        match e {
+            ScenarioError::Key { key, message } => {
+                ScenarioError::Located(self.issue(&key, &message))
+            }
+            e => e,
+        }
+    }
+}
+
+/// The spacecraft and the plant of a validated config, with the full environment: the orbit
+/// with drag/SRP as configured, and the attitude with the environment sample and the
+/// disturbance torques (eq. 13). Files are read and the space weather is checked to cover
+/// `duration_s` from the epoch.
+pub fn build_plant_for(
+    c: &Config,
+    base_dir: &Path,
+    duration_s: f64,
 ) -> Result<(Spacecraft, Plant<EarthEnvironment>), ScenarioError> {
     let epoch = c
         .scenario
@@ -248,22 +431,26 @@ pub fn build_plant(
     let earth = earth_orientation(Some(&c.frames))?;
     let state = initial_orbit(c, epoch, &earth)?;
     let sc = Spacecraft::from_config(&c.spacecraft)?;
-    let accels = accelerations(&c.forces, base_dir)?;
-    let orbit = propagator(
+    let atm = atmosphere(&c.atmosphere, base_dir)?;
+    check_space_weather(&atm, epoch, duration_s)?;
+    let (accels, env) = orbit_model(c, base_dir, &sc, earth.clone(), &atm)?;
+    let orbit = OrbitPropagator::new(
         epoch,
         state,
         c.integration.orbit_step_s,
         accels,
-        earth,
+        env,
         sc.mass_kg,
     )?;
     let body = sc.rigid_body().map_err(SpacecraftError::from)?;
+    let sc_env = spacecraft_environment(c, base_dir, &sc, earth, atm)?;
     let plant = Plant::new(
         orbit,
         body,
         initial_attitude(c),
         c.integration.attitude_step_s,
         sc.mass_kg,
-    )?;
+    )?
+    .with_environment(sc_env)?;
     Ok((sc, plant))
 }

@@ -12,15 +12,17 @@ use adcs_hil::env::space_weather::{SpaceWeatherSource, SpaceWeatherTable};
 use hifitime::Epoch;
 use serde::Deserialize;
 
+/// The `[atmosphere]` section of a file (other sections ignored; tests/config.rs checks the
+/// whole file).
 #[derive(Deserialize)]
-#[serde(deny_unknown_fields)]
 struct Root {
+    #[serde(default)]
     atmosphere: AtmosphereConfig,
 }
 
 #[test]
 fn picsat_toml_section_is_the_default() {
-    let text = include_str!("../hil-config/picsat.atmosphere.toml");
+    let text = include_str!("../hil-config/picsat.toml");
     let root: Root = toml::from_str(text).expect("parses");
     assert_eq!(root.atmosphere, AtmosphereConfig::default());
     assert!(root.atmosphere.validate().is_ok());
@@ -41,7 +43,8 @@ fn unknown_keys_and_bad_values_are_refused() {
     assert_eq!(root.atmosphere.ap_mode, ApMode::Storm);
     let errs = root.atmosphere.validate().unwrap_err();
     assert_eq!(errs.len(), 1);
-    assert_eq!(errs[0].0, "atmosphere.space_weather.ap_daily");
+    // relative to the section (the config loader prefixes `atmosphere.`)
+    assert_eq!(errs[0].0, "space_weather.ap_daily");
     assert!(Atmosphere::from_config(&root.atmosphere, Path::new(".")).is_err());
 }
 
@@ -52,6 +55,7 @@ fn point(epoch: Epoch, h_km: f64) -> AtmospherePoint {
         lon_rad: (-123.0_f64).to_radians(),
         h_m: h_km * 1000.0,
         lon_sun_rad: 40.0_f64.to_radians(),
+        ut1_minus_utc_s: 0.0,
     }
 }
 

@@ -78,6 +78,7 @@ fn density_evaluation_does_not_allocate() {
             lon_rad: 1.0,
             h_m: 505e3,
             lon_sun_rad: 2.0,
+            ut1_minus_utc_s: 0.0,
         };
         let rho = atm.density_kgm3(&p).unwrap();
         cache.push(i64::from(k) * 10_000_000_000, rho).unwrap();

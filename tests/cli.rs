@@ -115,30 +115,16 @@ fn propagate_rejects_bad_arguments() {
         sv.iter().copied().chain(extra.iter().copied()).collect()
     };
     bad(
-        &with(&["--forces", "grav:70x70,sun,moon,drag"]),
-        "not available yet",
+        &with(&["--forces", "grav:8x8,drag", "--f107", "-70"]),
+        "--f107",
     );
-    bad(&with(&["--forces", "grav:70x70,srp"]), "not available yet");
     bad(
-        &with(&[
-            "--forces",
-            "grav:70x70,drag",
-            "--mass",
-            "3.5",
-            "--area",
-            "0.03",
-            "--cd",
-            "2.2",
-            "--cr",
-            "1.5",
-            "--f107",
-            "70",
-            "--f107a",
-            "70",
-            "--ap",
-            "4",
-        ]),
-        "drag",
+        &with(&["--forces", "grav:8x8,drag", "--ap", "900"]),
+        "atmosphere.space_weather.ap_daily",
+    );
+    bad(
+        &with(&["--forces", "grav:8x8,drag", "--area", "0"]),
+        "--area",
     );
     bad(
         &with(&["--forces", "grav:70x70,jupiter"]),

@@ -54,14 +54,14 @@ fn shipped_picsat_file_equals_defaults() {
 
 #[test]
 fn unknown_key_names_file_line_and_key() {
-    let text = edit("drag_coefficient", "drag_coefficent = 2.2");
+    let text = edit("tipoff_rate_degps", "tipof_rate_degps = 1.78");
     let e = reject(&text);
     let msg = e.to_string();
-    let line = line_of(&text, "drag_coefficent");
+    let line = line_of(&text, "tipof_rate_degps");
     assert!(msg.contains("picsat-edit.toml"), "{msg}");
     assert!(msg.contains(&format!(":{line}:")), "{msg}");
-    assert!(msg.contains("spacecraft.drag_coefficent"), "{msg}");
-    assert!(msg.contains("did you mean `drag_coefficient`"), "{msg}");
+    assert!(msg.contains("attitude.tipof_rate_degps"), "{msg}");
+    assert!(msg.contains("did you mean `tipoff_rate_degps`"), "{msg}");
     assert_eq!(e.issues()[0].line, line);
 
     // unknown section
@@ -157,14 +157,18 @@ fn other_bad_values_are_located() {
     assert!(reject(&text)
         .to_string()
         .contains("integration.orbit_step_s"));
-    // drag is not available yet
-    let text = edit("drag = false", "drag = true");
-    let e = reject(&text);
-    assert!(
-        e.to_string().contains("forces.drag") && e.to_string().contains("not available yet"),
-        "{e}"
+    // cannonball drag with no area
+    let text = edit("geometry = \"panels\"", "geometry = \"cannonball\"").replacen(
+        "cannonball_drag_area_m2 = 0.03",
+        "cannonball_drag_area_m2 = 0.0",
+        1,
     );
-    assert_eq!(e.issues()[0].line, line_of(&text, "drag = true"));
+    let e = reject(&text);
+    assert_eq!(e.issues()[0].key, "surface_forces.cannonball_drag_area_m2");
+    assert_eq!(
+        e.issues()[0].line,
+        line_of(&text, "cannonball_drag_area_m2 = 0.0")
+    );
     // two orbit definitions
     let text = format!(
         "{}\n[orbit.state]\nr_gcrf_m = [7e6, 0, 0]\nv_gcrf_mps = [0, 7.5e3, 0]\n",
@@ -185,4 +189,42 @@ fn other_bad_values_are_located() {
 fn a_missing_file_is_an_io_error() {
     let e = config::load(Path::new("/nonexistent/x.toml")).unwrap_err();
     assert!(matches!(e, ConfigError::Io { .. }) && e.to_string().contains("/nonexistent/x.toml"));
+}
+
+/// The environment and disturbance sections get file/line/key errors from the same mechanism.
+#[test]
+fn environment_sections_are_located() {
+    // a negative gain
+    let text = edit("k_dst", "k_dst = [1.08, -0.95, 1.06]");
+    let e = reject(&text);
+    assert_eq!(e.issues()[0].key, "disturbances.k_dst[1]");
+    assert_eq!(e.issues()[0].line, line_of(&text, "k_dst = [1.08, -0.95"));
+    // space weather out of range, in a nested table
+    let text = edit("ap_daily", "ap_daily = 900.0");
+    let e = reject(&text);
+    assert_eq!(e.issues()[0].key, "atmosphere.space_weather.ap_daily");
+    assert_eq!(e.issues()[0].line, line_of(&text, "ap_daily = 900.0"));
+    // IGRF degree above 13
+    let text = edit("degree = 13", "degree = 14");
+    let e = reject(&text);
+    assert_eq!(e.issues()[0].key, "environment.magnetic.degree");
+    assert_eq!(e.issues()[0].line, line_of(&text, "degree = 14"));
+    // a panel coefficient, in an array of tables
+    let text = picsat_text().replacen("c_specular = 0.10", "c_specular = 1.10", 1);
+    let e = reject(&text);
+    assert_eq!(e.issues()[0].key, "surfaces.panels[4].c_specular");
+    assert_eq!(e.issues()[0].line, line_of(&text, "c_specular = 1.10"));
+    // an unknown key in a new section, with a suggestion
+    let text = edit("earth_shape", "earth_shap = \"sphere\"");
+    let e = reject(&text);
+    assert_eq!(e.issues()[0].line, line_of(&text, "earth_shap ="));
+    assert!(
+        e.to_string().contains("environment.eclipse.earth_shap"),
+        "{e}"
+    );
+    assert!(e.to_string().contains("`earth_shape`"), "{e}");
+    // a bad enum value
+    let text = edit("local_solar_time", "local_solar_time = \"sidereal\"");
+    let e = reject(&text);
+    assert_eq!(e.issues()[0].line, line_of(&text, "local_solar_time"));
 }

@@ -30,17 +30,15 @@ fn directions(n: usize) -> Vec<Vector3<f64>> {
 /// A box with the same coefficients on every face, centre of mass at `com`.
 fn uniform_box(com: [f64; 3], optics: (f64, f64, f64)) -> SurfaceModel {
     let mut cfg = SurfacesConfig::picsat();
-    cfg.com_offset_s_m = com;
     for p in &mut cfg.panels {
         p.cd = 2.2;
         (p.c_absorbed, p.c_specular, p.c_diffuse) = optics;
     }
-    SurfaceModel::from_config(&cfg).expect("valid box")
+    SurfaceModel::from_config(&cfg, Vector3::from(com)).expect("valid box")
 }
 
 fn plate(optics: (f64, f64, f64)) -> SurfaceModel {
     let cfg = SurfacesConfig {
-        com_offset_s_m: [0.0; 3],
         panels: vec![PanelConfig {
             name: "plate".into(),
             area_m2: 1.0,
@@ -52,7 +50,7 @@ fn plate(optics: (f64, f64, f64)) -> SurfaceModel {
             c_diffuse: optics.2,
         }],
     };
-    SurfaceModel::from_config(&cfg).expect("valid plate")
+    SurfaceModel::from_config(&cfg, Vector3::zeros()).expect("valid plate")
 }
 
 #[test]
@@ -414,13 +412,13 @@ fn surface_forces_model_switches_geometry() {
     .accelerations(&inp);
     assert_ne!(panels.drag_gcrf_mps2, cb.drag_gcrf_mps2);
     assert!(panels.srp_gcrf_mps2.norm() > 0.0);
-    let off = SurfaceForcesConfig {
-        drag: false,
-        srp: false,
-        ..SurfaceForcesConfig::default()
-    };
-    let none = SurfaceForces::new(&off, SurfaceModel::picsat(), solar)
-        .expect("valid")
-        .accelerations(&inp);
+    let none = SurfaceForces::new(
+        &SurfaceForcesConfig::default(),
+        SurfaceModel::picsat(),
+        solar,
+    )
+    .expect("valid")
+    .with_terms(false, false)
+    .accelerations(&inp);
     assert_eq!(none.drag_gcrf_mps2 + none.srp_gcrf_mps2, Vector3::zeros());
 }

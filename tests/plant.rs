@@ -41,8 +41,15 @@ static GLOBAL: Counting = Counting;
 
 #[test]
 fn plant_step_does_not_allocate() {
+    // The full PicSat model: 70x70 + Sun/Moon + panel drag and SRP (NRLMSISE-00 per stage,
+    // eclipse), the environment sample every attitude step (IGRF, eclipse, density cache) and
+    // the four disturbance torques in every RK4 stage.
     let c = Config::default();
+    assert!(c.forces.drag && c.forces.srp);
+    let d = &c.disturbances;
+    assert!(d.drag && d.srp && d.gravity_gradient && d.residual_dipole);
     let (_, mut plant) = scenario::build_plant(&c, Path::new(".")).unwrap();
+    assert!(plant.env().is_some());
     let inputs = AttitudeInputs::default();
     // warm-up: the first steps fill the frames/ephemeris knot caches (fixed arrays)
     for _ in 0..10 {
@@ -62,19 +69,29 @@ fn plant_step_does_not_allocate() {
     ARMED.store(false, Ordering::SeqCst);
     MINE.with(|m| m.set(false));
     assert_eq!(COUNT.load(Ordering::SeqCst), 0, "allocations in the step");
+    assert!(plant.fault().is_none());
+    let e = plant.env().unwrap();
+    assert!(e.rho_kgm3 > 0.0 && e.b_a_t.norm() > 1e-5 && e.torques.total_a_nm.norm() > 0.0);
 }
 
 #[test]
 fn interpolated_orbit_matches_a_direct_propagation() {
-    let c = Config::default();
-    let (_, mut plant) = scenario::build_plant(&c, Path::new(".")).unwrap();
+    // The full orbit model (70x70, Sun, Moon, drag, SRP) with the cannonball geometry, whose
+    // forces do not depend on the attitude held over the orbit step.
+    let mut c = Config::default();
+    c.surface_forces.geometry =
+        adcs_hil::dynamics::surface_forces::SurfaceForceGeometry::Cannonball;
+    let (sc, mut plant) = scenario::build_plant(&c, Path::new(".")).unwrap();
     let epoch = c.scenario.epoch().unwrap();
     let earth = scenario::earth_orientation(None).unwrap();
     let state = scenario::initial_orbit(&c, epoch, &earth).unwrap();
     // Reference: the same forces stepped at the attitude rate itself (0.1 s), so it stops at
     // every sub-step the plant interpolates.
-    let accels = scenario::accelerations(&c.forces, Path::new(".")).unwrap();
-    let mut fine = scenario::propagator(epoch, state, 0.1, accels, earth, 3.5).unwrap();
+    let atm = scenario::atmosphere(&c.atmosphere, Path::new(".")).unwrap();
+    let (accels, env) = scenario::orbit_model(&c, Path::new("."), &sc, earth, &atm).unwrap();
+    let mut fine =
+        adcs_hil::dynamics::orbit::OrbitPropagator::new(epoch, state, 0.1, accels, env, 3.5)
+            .unwrap();
     let inputs = AttitudeInputs::default();
     let (mut max_r, mut max_v) = (0.0f64, 0.0f64);
     for _ in 0..3000 {

@@ -1,5 +1,6 @@
-//! Configuration of the surface model, disturbances and environment sections: the shipped TOML
-//! equals the PicSat defaults, unknown keys are refused, and validation names the bad key.
+//! Configuration of the surface model, disturbances and environment sections: the shipped
+//! `hil-config/picsat.toml` equals the PicSat defaults, unknown keys are refused, and validation
+//! names the bad key.
 
 use adcs_hil::dynamics::disturbances::{DisturbanceModel, DisturbancesConfig};
 use adcs_hil::dynamics::surface_forces::SurfaceForcesConfig;
@@ -9,15 +10,16 @@ use adcs_hil::env::magnetic::MagneticFieldConfig;
 use nalgebra::{UnitQuaternion, Vector3};
 use serde::Deserialize;
 
-const TOML_TEXT: &str = include_str!("../hil-config/picsat.surfaces.toml");
+const TOML_TEXT: &str = include_str!("../hil-config/picsat.toml");
 
+/// The sections of picsat.toml this file is about (the rest is ignored here; tests/config.rs
+/// checks the whole file).
 #[derive(Deserialize)]
-#[serde(deny_unknown_fields)]
 struct File {
     environment: Environment,
     disturbances: DisturbancesConfig,
-    orbit: Orbit,
-    spacecraft: Spacecraft,
+    surface_forces: SurfaceForcesConfig,
+    surfaces: SurfacesConfig,
 }
 #[derive(Deserialize)]
 #[serde(deny_unknown_fields)]
@@ -26,27 +28,17 @@ struct Environment {
     eclipse: EclipseConfig,
     solar_pressure: SolarPressure,
 }
-#[derive(Deserialize)]
-#[serde(deny_unknown_fields)]
-struct Orbit {
-    surface_forces: SurfaceForcesConfig,
-}
-#[derive(Deserialize)]
-#[serde(deny_unknown_fields)]
-struct Spacecraft {
-    surfaces: SurfacesConfig,
-}
 
 #[test]
 fn shipped_toml_equals_the_defaults() {
-    let f: File = toml::from_str(TOML_TEXT).expect("picsat.surfaces.toml parses");
+    let f: File = toml::from_str(TOML_TEXT).expect("picsat.toml parses");
     assert_eq!(f.environment.magnetic, MagneticFieldConfig::default());
     assert_eq!(f.environment.eclipse, EclipseConfig::default());
     assert_eq!(f.environment.solar_pressure, SolarPressure::default());
     assert_eq!(f.disturbances, DisturbancesConfig::default());
-    assert_eq!(f.orbit.surface_forces, SurfaceForcesConfig::default());
-    assert_eq!(f.spacecraft.surfaces, SurfacesConfig::default());
-    assert!(f.spacecraft.surfaces.validate().is_ok());
+    assert_eq!(f.surface_forces, SurfaceForcesConfig::default());
+    assert_eq!(f.surfaces, SurfacesConfig::default());
+    assert!(f.surfaces.validate().is_ok());
 }
 
 #[test]
@@ -129,15 +121,16 @@ fn other_invalid_panel_values_name_the_key() {
 
     let mut cfg = SurfacesConfig::picsat();
     cfg.panels.push(panel()); // duplicate "+X"
-    cfg.com_offset_s_m = [0.0, f64::NAN, 0.0];
-    assert_eq!(keys(&cfg), ["com_offset_s_m", "panels[6].name"]);
+    assert_eq!(keys(&cfg), ["panels[6].name"]);
+    // a non-finite centre of mass is refused by the model
+    let err =
+        SurfaceModel::from_config(&SurfacesConfig::picsat(), Vector3::new(0.0, f64::NAN, 0.0))
+            .expect_err("NaN CoM");
+    assert_eq!(err[0].0, "com_s_m");
 
-    let cfg = SurfacesConfig {
-        panels: vec![],
-        ..SurfacesConfig::picsat()
-    };
+    let cfg = SurfacesConfig { panels: vec![] };
     assert_eq!(keys(&cfg), ["panels"]);
-    assert!(SurfaceModel::from_config(&cfg).is_err());
+    assert!(SurfaceModel::from_config(&cfg, Vector3::zeros()).is_err());
 }
 
 #[test]
@@ -184,7 +177,7 @@ fn other_sections_validate() {
 fn normals_are_normalised_on_load() {
     let mut cfg = SurfacesConfig::picsat();
     cfg.panels[0].normal_s = [2.0, 0.0, 0.0];
-    let m = SurfaceModel::from_config(&cfg).expect("valid");
+    let m = SurfaceModel::from_config(&cfg, Vector3::new(0.0, 0.0, 0.02)).expect("valid");
     assert_eq!(m.panels()[0].normal_s, Vector3::x());
     // Lever arms are about the centre of mass.
     assert_eq!(m.panels()[4].arm_s_m, Vector3::new(0.0, 0.0, 0.17 - 0.02));

@@ -7,10 +7,30 @@
 //! The source is a state vector (`--r-gcrf/--v-gcrf` with `--epoch`), a TLE (`--tle1/--tle2`,
 //! SGP4 → GCRF at `--epoch` or the TLE epoch), or a scenario (`--config`, its orbit, epoch,
 //! forces and orbit step). Output: CSV `t_s,x_m,y_m,z_m,vx_mps,vy_mps,vz_mps` in GCRF.
+//!
+//! `drag` and `srp` act on a cannonball (there is no attitude here): `--mass --area --cd --cr`
+//! override the config's `spacecraft.mass_kg` and `[surface_forces]` cannonball values (the
+//! PicSat defaults without a config); the NRLMSISE-00 space weather is constant from
+//! `--f107 --f107a --ap` (each missing one from the config's constant values), else the
+//! config's `[atmosphere]` (constant or a CelesTrak file, checked to cover the span). The
+//! eclipse shape and solar pressure come from the config's `[environment]`.
+//!
+//! ```text
+//! adcs-hil propagate --epoch 2018-01-22T00:00:00Z --r-gcrf X,Y,Z --v-gcrf VX,VY,VZ \
+//!     --forces grav:70x70,sun,moon,drag,srp --mass 3.5 --area 0.03 --cd 2.2 --cr 1.5 \
+//!     --f107 70 --f107a 70 --ap 4 --out eph.csv
+//! ```
 
-use adcs_hil::config::{ForcesConfig, GravityModelConfig};
+use adcs_hil::config::{Config, ForcesConfig, GravityModelConfig};
+use adcs_hil::dynamics::orbit::{EarthEnvironment, OrbitPropagator};
+use adcs_hil::dynamics::surface_forces::{
+    SurfaceForceAcceleration, SurfaceForceGeometry, SurfaceForces,
+};
+use adcs_hil::dynamics::surfaces::SurfaceModel;
+use adcs_hil::env::space_weather::SpaceWeatherSource;
 use adcs_hil::scenario;
 use anyhow::{anyhow, bail, Context, Result};
+use nalgebra::UnitQuaternion;
 use std::io::Write;
 use std::path::PathBuf;
 
@@ -99,6 +119,8 @@ pub fn parse_forces(s: &str) -> Result<ForcesConfig, String> {
     let mut f = ForcesConfig {
         sun: false,
         moon: false,
+        drag: false,
+        srp: false,
         ..ForcesConfig::default()
     };
     let mut gravity_given = false;
@@ -207,15 +229,10 @@ pub fn run(a: Args) -> Result<()> {
             forces.gravity_file = l.config.forces.gravity_file.clone();
         }
     }
-    if forces.drag {
-        bail!("--forces drag: atmospheric drag is not available yet (it needs the NRLMSISE-00 atmosphere model of a later issue)");
-    }
-    if forces.srp {
-        bail!("--forces srp: solar radiation pressure is not available yet (it needs the SRP/eclipse model of a later issue)");
-    }
-    if [a.area, a.cd, a.cr, a.f107, a.f107a, a.ap]
-        .iter()
-        .any(Option::is_some)
+    if !(forces.drag || forces.srp)
+        && [a.area, a.cd, a.cr, a.f107, a.f107a, a.ap]
+            .iter()
+            .any(Option::is_some)
     {
         tracing::warn!(
             "--area/--cd/--cr/--f107/--f107a/--ap only affect drag and SRP, which are not selected"
@@ -259,8 +276,65 @@ pub fn run(a: Args) -> Result<()> {
         .mass
         .or(loaded.as_ref().map(|l| l.config.spacecraft.mass_kg))
         .unwrap_or(3.5);
-    let accels = scenario::accelerations(&forces, &base_dir)?;
-    let mut prop = scenario::propagator(epoch, state, step, accels, frames, mass)?;
+    // The scenario's surface-force and atmosphere settings, with the command-line overrides.
+    let mut c = loaded
+        .as_ref()
+        .map(|l| l.config.clone())
+        .unwrap_or_else(Config::default);
+    let sf = &mut c.surface_forces;
+    sf.geometry = SurfaceForceGeometry::Cannonball;
+    if let Some(x) = a.area {
+        sf.cannonball_drag_area_m2 = x;
+        sf.cannonball_srp_area_m2 = x;
+    }
+    if let Some(x) = a.cd {
+        sf.cannonball_cd = x;
+    }
+    if let Some(x) = a.cr {
+        sf.cannonball_cr = x;
+    }
+    let sw = &mut c.atmosphere.space_weather;
+    if a.f107.is_some() || a.f107a.is_some() || a.ap.is_some() {
+        sw.source = SpaceWeatherSource::Constant;
+        sw.f107_sfu = a.f107.unwrap_or(sw.f107_sfu);
+        sw.f107a_sfu = a.f107a.unwrap_or(sw.f107a_sfu);
+        sw.ap_daily = a.ap.unwrap_or(sw.ap_daily);
+        sw.ap_history = None;
+    }
+    if let Err(issues) = c.atmosphere.validate() {
+        let (k, m) = &issues[0];
+        bail!("atmosphere.{k}: {m}");
+    }
+    let mut accels = scenario::accelerations(&forces, &base_dir)?;
+    let mut env = EarthEnvironment::new(frames).with_earth_shape(c.environment.eclipse.earth_shape);
+    if forces.drag || forces.srp {
+        if forces.drag && c.surface_forces.cannonball_drag_area_m2 <= 0.0 {
+            bail!("drag needs a cannonball area > 0 (--area or surface_forces.cannonball_drag_area_m2)");
+        }
+        let sfm = SurfaceForces::new(
+            &c.surface_forces,
+            SurfaceModel::picsat(), // unused by the cannonball geometry
+            c.environment.solar_pressure,
+        )
+        .map_err(|e| anyhow!("surface_forces.{}: {}", e[0].0, e[0].1))?
+        .with_terms(forces.drag, forces.srp);
+        accels.push(Box::new(SurfaceForceAcceleration::new(
+            sfm,
+            UnitQuaternion::identity(),
+        )));
+    }
+    if forces.drag {
+        let atm = scenario::atmosphere(&c.atmosphere, &base_dir).map_err(|e| match &loaded {
+            Some(l) => l.locate_error(e),
+            None => e,
+        })?;
+        scenario::check_space_weather(&atm, epoch, a.duration).map_err(|e| match &loaded {
+            Some(l) => l.locate_error(e),
+            None => e,
+        })?;
+        env = env.with_atmosphere(atm);
+    }
+    let mut prop = OrbitPropagator::new(epoch, state, step, accels, env, mass)?;
     tracing::info!(
         "propagating {} s at {step} s steps ({}), output every {} s",
         a.duration,
@@ -285,7 +359,13 @@ pub fn run(a: Args) -> Result<()> {
     let n_out = (a.duration / a.output_step + 1e-9).floor() as u64;
     let mut k = 1u64;
     while k <= n_out {
-        let seg = prop.step();
+        let seg = match prop.try_step() {
+            Ok(seg) => seg,
+            Err(f) => {
+                w.flush()?;
+                bail!("propagation stopped: {f}");
+            }
+        };
         let t_end = seg.t0_s + seg.h_s;
         while k <= n_out {
             let t = k as f64 * a.output_step;
@@ -323,7 +403,10 @@ mod tests {
             parse_forces("two-body").unwrap().gravity,
             GravityModelConfig::PointMass
         );
-        assert!(parse_forces("grav:70x70,drag,srp").unwrap().drag);
+        let f = parse_forces("grav:70x70,drag,srp").unwrap();
+        assert!(f.drag && f.srp);
+        let f = parse_forces("grav:70x70,sun").unwrap();
+        assert!(!f.drag && !f.srp && !f.moon);
         for bad in [
             "",
             "grav:70",

@@ -28,7 +28,7 @@ pub fn run(a: Args) -> Result<()> {
     if !(duration_s.is_finite() && duration_s > 0.0) {
         anyhow::bail!("--duration must be > 0 s, got {duration_s}");
     }
-    let (sc, mut plant) = scenario::build_plant(c, &loaded.base_dir)?;
+    let (sc, mut plant) = scenario::build_loaded(&loaded, duration_s)?;
     let n_wheels = sc.wheel_axes_a.len();
     std::fs::create_dir_all(&a.out)
         .with_context(|| format!("cannot create {}", a.out.display()))?;
@@ -88,6 +88,10 @@ pub fn run(a: Args) -> Result<()> {
         }
         if k < n_steps {
             plant.step(&inputs);
+            if let Some(f) = plant.fault() {
+                w.flush()?;
+                anyhow::bail!("the plant stopped: {f}");
+            }
         }
     }
     w.flush()?;
@@ -122,7 +126,7 @@ pub fn run(a: Args) -> Result<()> {
         s1.omega_a_radps.norm().to_degrees()
     );
     println!(
-        "  conservation     |ΔH_eci|/|H| {:.2e}, ΔE/E {:.2e} (torque-free: no disturbances yet)",
+        "  conservation     |ΔH_eci|/|H| {:.2e}, ΔE/E {:.2e} (changed by the disturbance torques)",
         (body.angular_momentum_i_nms(&s1) - h0).norm() / h0.norm().max(f64::MIN_POSITIVE),
         (body.kinetic_energy_j(&s1) - e0).abs() / e0.max(f64::MIN_POSITIVE)
     );

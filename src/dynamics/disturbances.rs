@@ -178,6 +178,21 @@ impl DisturbanceModel {
         self.k_dst
     }
 
+    /// Whether any of the four terms is switched on.
+    pub fn any_term(&self) -> bool {
+        self.drag || self.srp || self.gravity_gradient || self.residual_dipole
+    }
+
+    /// S → A (eq. A5).
+    pub fn q_a_s(&self) -> UnitQuaternion<f64> {
+        self.q_a_s
+    }
+
+    /// Principal moments (kg m²).
+    pub fn i_a_kgm2(&self) -> Vector3<f64> {
+        self.i_a_kgm2
+    }
+
     /// All torques at one instant (eq. 2 and 13).
     pub fn torques(&self, inp: &TorqueInputs) -> DisturbanceTorques {
         let mut out = DisturbanceTorques::default();

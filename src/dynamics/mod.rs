@@ -1,7 +1,9 @@
-//! Plant dynamics: attitude (paper eq. 1 / A15, A9), orbit (eq. 3), disturbances, integrators.
+//! Plant dynamics: attitude (paper eq. 1 / A15, A9), orbit (eq. 3), the environment at the
+//! spacecraft and its disturbances (eq. 2 / 13, A16-A26), integrators.
 
 pub mod attitude;
 pub mod disturbances;
+pub mod environment;
 pub mod integrator;
 pub mod kepler;
 pub mod orbit;

@@ -3,15 +3,24 @@
 //! every stage.
 //!
 //! Accelerations are pluggable: anything implementing [`Acceleration`] (Earth gravity and third
-//! bodies here; drag and SRP in later modules). Each says what it [`Needs`] from the per-stage
-//! [`ForceContext`] (Earth orientation, Sun, Moon); an [`Environment`] fills those fields once per
-//! stage, so gravity and drag share one GCRF→ITRF rotation. The spacecraft attitude and mass in the
-//! context are set by the caller before a step and held over it (the orbit step is taken before
-//! the attitude sub-steps that use its interpolant).
+//! bodies here; drag and SRP in `surface_forces.rs`). Each says what it [`Needs`] from the
+//! per-stage [`ForceContext`] (Earth orientation, Sun, Moon, density and co-rotating relative
+//! velocity, visible solar fraction); an [`Environment`] fills those fields once per stage from
+//! the stage state, so gravity, drag and SRP share one GCRF→ITRF rotation. The spacecraft
+//! attitude and mass in the context are set by the caller before a step and held over it (the
+//! orbit step is taken before the attitude sub-steps that use its interpolant).
+//!
+//! **Faults** ([`OrbitFault`]): a step whose result is not finite, that ends below the ground
+//! (geodetic altitude < 0: re-entry), or during which the environment failed (e.g. space weather
+//! missing for the epoch) is rejected: the state stays at the last good step, [`OrbitPropagator::
+//! try_step`] returns the fault and every later call returns it again. Nothing non-finite ever
+//! reaches the state.
 //!
 //! [`OrbitPropagator::step`] allocates nothing (accelerations and environment are built once).
 
 use super::integrator::{dop853_step, HermiteSegment};
+use crate::env::atmosphere::{Atmosphere, AtmosphereError, AtmospherePoint};
+use crate::env::eclipse::{sunlit_fraction, EarthShape, EclipseConfig};
 use crate::env::ephemeris::Ephemeris;
 use crate::env::gravity::{GravityField, GravityKind};
 use crate::frames::EarthOrientation;
@@ -27,6 +36,10 @@ pub struct Needs {
     pub sun: bool,
     /// `moon_gcrf_m`.
     pub moon: bool,
+    /// `rho_kgm3` and `v_rel_gcrf_mps` at the stage position (implies the Earth rotation).
+    pub atmosphere: bool,
+    /// `sunlit_fraction` at the stage position (implies the Earth rotation and the Sun).
+    pub eclipse: bool,
 }
 
 impl Needs {
@@ -36,12 +49,18 @@ impl Needs {
             earth_rotation: self.earth_rotation || o.earth_rotation,
             sun: self.sun || o.sun,
             moon: self.moon || o.moon,
+            atmosphere: self.atmosphere || o.atmosphere,
+            eclipse: self.eclipse || o.eclipse,
         }
     }
 
     /// True if every need of `o` is in `self`.
     pub fn covers(self, o: Needs) -> bool {
-        (self.earth_rotation || !o.earth_rotation) && (self.sun || !o.sun) && (self.moon || !o.moon)
+        (self.earth_rotation || !o.earth_rotation)
+            && (self.sun || !o.sun)
+            && (self.moon || !o.moon)
+            && (self.atmosphere || !o.atmosphere)
+            && (self.eclipse || !o.eclipse)
     }
 }
 
@@ -63,6 +82,12 @@ pub struct ForceContext {
     /// Spacecraft attitude (held over the orbit step) and mass.
     pub q_a_i: UnitQuaternion<f64>,
     pub mass_kg: f64,
+    /// Atmospheric mass density at the stage position, kg m⁻³.
+    pub rho_kgm3: f64,
+    /// Stage velocity relative to the atmosphere co-rotating with ITRF, in GCRF, m/s.
+    pub v_rel_gcrf_mps: Vector3<f64>,
+    /// Visible fraction of the solar disk at the stage position, 0…1.
+    pub sunlit_fraction: f64,
 }
 
 impl ForceContext {
@@ -77,6 +102,9 @@ impl ForceContext {
             moon_gcrf_m: Vector3::zeros(),
             q_a_i: UnitQuaternion::identity(),
             mass_kg,
+            rho_kgm3: 0.0,
+            v_rel_gcrf_mps: Vector3::zeros(),
+            sunlit_fraction: 1.0,
         }
     }
 }
@@ -97,13 +125,36 @@ pub trait Acceleration: Send {
     ) -> Vector3<f64>;
 }
 
-/// Fills the environment fields of a [`ForceContext`] at `ctx.epoch` (Earth orientation,
-/// ephemerides). Called once per integrator stage; must not allocate.
+/// Fills the environment fields of a [`ForceContext`] at `ctx.epoch` for the stage state
+/// `(r, v)` (Earth orientation, ephemerides, atmosphere, eclipse). Called once per integrator
+/// stage; must not allocate.
 pub trait Environment: Send {
     /// What this environment can provide.
     fn provides(&self) -> Needs;
     /// Fill the fields in `needs`.
-    fn fill(&mut self, needs: Needs, ctx: &mut ForceContext);
+    fn fill(
+        &mut self,
+        needs: Needs,
+        ctx: &mut ForceContext,
+        r_gcrf_m: &Vector3<f64>,
+        v_gcrf_mps: &Vector3<f64>,
+    );
+    /// A failure since the last call (e.g. the atmosphere could not be evaluated; the stage then
+    /// used a held finite value), taken by the propagator after each step, which rejects the step.
+    fn take_fault(&mut self) -> Option<OrbitFault> {
+        None
+    }
+}
+
+/// Why an orbit step was rejected (the state stays at the last good step).
+#[derive(Debug, Clone, PartialEq, thiserror::Error)]
+pub enum OrbitFault {
+    #[error("at t = {t_s} s the spacecraft is below the ground (geodetic altitude {alt_m:.0} m): it has re-entered")]
+    Reentry { t_s: f64, alt_m: f64 },
+    #[error("at t = {t_s} s the orbit integration produced a non-finite state")]
+    NonFinite { t_s: f64 },
+    #[error("at t = {t_s} s the atmosphere could not be evaluated: {error}")]
+    Atmosphere { t_s: f64, error: AtmosphereError },
 }
 
 /// An environment with no Earth rotation and no ephemerides: enough for point-mass runs, and
@@ -118,30 +169,70 @@ impl Environment for InertialEnvironment {
     fn provides(&self) -> Needs {
         Needs {
             earth_rotation: self.assume_itrf_is_gcrf,
-            sun: false,
-            moon: false,
+            ..Needs::default()
         }
     }
-    fn fill(&mut self, _needs: Needs, ctx: &mut ForceContext) {
+    fn fill(
+        &mut self,
+        _needs: Needs,
+        ctx: &mut ForceContext,
+        _r: &Vector3<f64>,
+        _v: &Vector3<f64>,
+    ) {
         ctx.r_itrf_gcrf = Rotation3::identity();
     }
 }
 
 /// The standard environment: Earth orientation (`frames::EarthOrientation`, interpolated
-/// precession-nutation, exact ERA per stage) and the interpolating Sun/Moon cache
-/// (`env::ephemeris::Ephemeris`). Both are allocation-free and deterministic.
+/// precession-nutation, exact ERA per stage), the interpolating Sun/Moon cache
+/// (`env::ephemeris::Ephemeris`), the eclipse fraction (`env::eclipse`, conical, sphere or WGS84
+/// ellipsoid attached to ITRF) and, when an [`Atmosphere`] is given, the density at the stage
+/// position with the inputs of the Orekit reference run (d): geodetic WGS84 latitude, longitude
+/// and height of the ITRF position, day of year and seconds of day in UT1 (or UTC, per the
+/// atmosphere's configuration), apparent local solar time from the Sun's ITRF longitude (or the
+/// mean one), and the velocity relative to an atmosphere co-rotating with ITRF
+/// (`v − ω_E × r`, ω_E from the full Earth orientation, so including precession-nutation and
+/// polar-motion rates). Allocation-free and deterministic.
+///
+/// Outside the atmosphere model's 0-1000 km the density follows
+/// [`Atmosphere::density_extended_kgm3`] (documented clamps). Any other atmosphere failure
+/// (space weather missing at the epoch) holds the last good density for the stage and is
+/// reported once by [`Environment::take_fault`], which makes the propagator reject the step.
 #[derive(Debug, Clone)]
 pub struct EarthEnvironment {
     pub earth: EarthOrientation,
     pub ephemeris: Ephemeris,
+    /// Density model for drag; `None`: this environment provides no atmosphere.
+    pub atmosphere: Option<Atmosphere>,
+    /// Occulting Earth for the eclipse fraction.
+    pub eclipse: EclipseConfig,
+    last_rho_kgm3: f64,
+    fault: Option<OrbitFault>,
 }
 
 impl EarthEnvironment {
+    /// Earth orientation and ephemerides, WGS84-ellipsoid eclipse, no atmosphere.
     pub fn new(earth: EarthOrientation) -> Self {
         Self {
             earth,
             ephemeris: Ephemeris::new(),
+            atmosphere: None,
+            eclipse: EclipseConfig::default(),
+            last_rho_kgm3: 0.0,
+            fault: None,
         }
+    }
+
+    /// With a density model (for drag).
+    pub fn with_atmosphere(mut self, atmosphere: Atmosphere) -> Self {
+        self.atmosphere = Some(atmosphere);
+        self
+    }
+
+    /// With the Earth shape of the eclipse.
+    pub fn with_earth_shape(mut self, shape: EarthShape) -> Self {
+        self.eclipse = EclipseConfig { earth_shape: shape };
+        self
     }
 }
 
@@ -151,20 +242,71 @@ impl Environment for EarthEnvironment {
             earth_rotation: true,
             sun: true,
             moon: true,
+            atmosphere: self.atmosphere.is_some(),
+            eclipse: true,
         }
     }
     #[inline]
-    fn fill(&mut self, needs: Needs, ctx: &mut ForceContext) {
-        if needs.earth_rotation {
+    fn fill(
+        &mut self,
+        needs: Needs,
+        ctx: &mut ForceContext,
+        r_gcrf_m: &Vector3<f64>,
+        v_gcrf_mps: &Vector3<f64>,
+    ) {
+        if needs.earth_rotation || needs.atmosphere || needs.eclipse {
             let f = self.earth.frame(ctx.epoch);
             ctx.r_itrf_gcrf = f.r_itrf_gcrf;
             ctx.omega_earth_itrf_radps = f.omega_itrf_radps;
         }
-        if needs.sun || needs.moon {
+        if needs.sun || needs.moon || needs.atmosphere || needs.eclipse {
             let (sun, moon) = self.ephemeris.sun_moon_gcrf_m(ctx.epoch);
             ctx.sun_gcrf_m = sun;
             ctx.moon_gcrf_m = moon;
         }
+        if needs.eclipse {
+            // The ellipsoid's symmetry axis is ITRF Z: in GCRF, the third row of r_itrf_gcrf.
+            let pole = ctx.r_itrf_gcrf.matrix().row(2).transpose();
+            ctx.sunlit_fraction =
+                sunlit_fraction(r_gcrf_m, &ctx.sun_gcrf_m, &self.eclipse.occulter(pole));
+        }
+        if needs.atmosphere {
+            let omega_gcrf = ctx
+                .r_itrf_gcrf
+                .inverse_transform_vector(&ctx.omega_earth_itrf_radps);
+            ctx.v_rel_gcrf_mps = v_gcrf_mps - omega_gcrf.cross(r_gcrf_m);
+            if let Some(atm) = &self.atmosphere {
+                let g = crate::frames::geodetic_from_itrf(ctx.r_itrf_gcrf * r_gcrf_m);
+                let sun_itrf = ctx.r_itrf_gcrf * ctx.sun_gcrf_m;
+                let p = AtmospherePoint {
+                    epoch: ctx.epoch,
+                    lat_rad: g.lat_rad,
+                    lon_rad: g.lon_rad,
+                    h_m: g.h_m,
+                    lon_sun_rad: sun_itrf.y.atan2(sun_itrf.x),
+                    ut1_minus_utc_s: self.earth.eop().at(ctx.epoch).dut1_s,
+                };
+                match atm.density_extended_kgm3(&p) {
+                    Ok(rho) => {
+                        ctx.rho_kgm3 = rho;
+                        self.last_rho_kgm3 = rho;
+                    }
+                    Err(error) => {
+                        ctx.rho_kgm3 = self.last_rho_kgm3;
+                        if self.fault.is_none() {
+                            self.fault = Some(OrbitFault::Atmosphere {
+                                t_s: ctx.t_s,
+                                error,
+                            });
+                        }
+                    }
+                }
+            }
+        }
+    }
+
+    fn take_fault(&mut self) -> Option<OrbitFault> {
+        self.fault.take()
     }
 }
 
@@ -263,6 +405,8 @@ pub enum OrbitError {
     MissingEnvironment(&'static str, &'static str),
     #[error("initial state is not finite")]
     NonFinite,
+    #[error("the forces cannot be evaluated at the initial state: {0}")]
+    Initial(OrbitFault),
 }
 
 /// Orbit state in GCRF.
@@ -283,6 +427,7 @@ pub struct OrbitPropagator<E: Environment> {
     env: E,
     needs: Needs,
     ctx: ForceContext,
+    fault: Option<OrbitFault>,
 }
 
 fn rhs<E: Environment>(
@@ -296,9 +441,9 @@ fn rhs<E: Environment>(
 ) -> Vector6<f64> {
     ctx.epoch = epoch_base + Duration::from_seconds(t_off_s);
     ctx.t_s = t_base_s + t_off_s;
-    env.fill(needs, ctx);
     let r = y.fixed_rows::<3>(0).into_owned();
     let v = y.fixed_rows::<3>(3).into_owned();
+    env.fill(needs, ctx, &r, &v);
     let mut a = Vector3::zeros();
     for acc in accels.iter_mut() {
         a += acc.accel_gcrf_mps2(ctx, &r, &v);
@@ -329,12 +474,17 @@ impl<E: Environment> OrbitPropagator<E> {
         for a in &accels {
             let n = a.needs();
             if !env.provides().covers(n) {
-                let what = if n.earth_rotation && !env.provides().earth_rotation {
+                let p = env.provides();
+                let what = if n.earth_rotation && !p.earth_rotation {
                     "Earth orientation"
-                } else if n.sun && !env.provides().sun {
+                } else if n.sun && !p.sun {
                     "the Sun ephemeris"
-                } else {
+                } else if n.moon && !p.moon {
                     "the Moon ephemeris"
+                } else if n.atmosphere && !p.atmosphere {
+                    "an atmosphere model"
+                } else {
+                    "the eclipse model"
                 };
                 return Err(OrbitError::MissingEnvironment(a.name(), what));
             }
@@ -361,6 +511,7 @@ impl<E: Environment> OrbitPropagator<E> {
             env,
             needs,
             ctx: ForceContext::new(epoch0, mass_kg),
+            fault: None,
         };
         p.f = rhs(
             &mut p.accels,
@@ -371,6 +522,12 @@ impl<E: Environment> OrbitPropagator<E> {
             0.0,
             &p.y,
         );
+        if let Some(f) = p.env.take_fault() {
+            return Err(OrbitError::Initial(f));
+        }
+        if !p.f.iter().all(|x| x.is_finite()) {
+            return Err(OrbitError::NonFinite);
+        }
         Ok(p)
     }
 
@@ -414,8 +571,46 @@ impl<E: Environment> OrbitPropagator<E> {
         &self.env
     }
 
-    /// Advances one fixed step; returns the Hermite segment over the step just taken.
+    /// The environment, mutably (e.g. to change a model between runs).
+    pub fn environment_mut(&mut self) -> &mut E {
+        &mut self.env
+    }
+
+    /// The fault that stopped the propagation, if any (see the module docs).
+    pub fn fault(&self) -> Option<&OrbitFault> {
+        self.fault.as_ref()
+    }
+
+    /// Advances one fixed step; returns the Hermite segment over the step just taken. After a
+    /// fault (see [`OrbitPropagator::try_step`]) the state no longer moves and the segment
+    /// returned holds the last good position at rest: check [`OrbitPropagator::fault`].
     pub fn step(&mut self) -> HermiteSegment {
+        match self.try_step() {
+            Ok(seg) => seg,
+            Err(_) => {
+                let t0_s = self.t_ns as f64 * 1e-9;
+                let r = self.y.fixed_rows::<3>(0).into_owned();
+                HermiteSegment {
+                    t0_s,
+                    h_s: self.step_ns as f64 * 1e-9,
+                    r0: r,
+                    v0: Vector3::zeros(),
+                    a0: Vector3::zeros(),
+                    r1: r,
+                    v1: Vector3::zeros(),
+                    a1: Vector3::zeros(),
+                }
+            }
+        }
+    }
+
+    /// Advances one fixed step, or rejects it with the [`OrbitFault`] (non-finite result, below
+    /// the ground at its end, environment failure) and keeps the state; once faulted, every
+    /// later call returns the same fault.
+    pub fn try_step(&mut self) -> Result<HermiteSegment, OrbitFault> {
+        if let Some(f) = &self.fault {
+            return Err(f.clone());
+        }
         let t0_s = self.t_ns as f64 * 1e-9;
         let h = self.step_ns as f64 * 1e-9;
         let epoch_base = self.epoch0 + Duration::from_total_nanoseconds(self.t_ns as i128);
@@ -424,6 +619,33 @@ impl<E: Environment> OrbitPropagator<E> {
         let (y1, f1) = dop853_step(0.0, &self.y, &self.f, h, |t, y| {
             rhs(accels, env, needs, ctx, (epoch_base, t0_s), t, y)
         });
+        let t1_s = t0_s + h;
+        let fault = if let Some(f) = self.env.take_fault() {
+            Some(f)
+        } else if !(y1.iter().all(|x| x.is_finite()) && f1.iter().all(|x| x.is_finite())) {
+            Some(OrbitFault::NonFinite { t_s: t1_s })
+        } else {
+            // The last stage evaluated is f(t1, y1): its rotation is the end's.
+            let r1 = y1.fixed_rows::<3>(0).into_owned();
+            let r_itrf = if self.needs.earth_rotation {
+                self.ctx.r_itrf_gcrf * r1
+            } else {
+                r1
+            };
+            let h_m = crate::frames::geodetic_from_itrf(r_itrf).h_m;
+            if h_m < 0.0 || !h_m.is_finite() {
+                Some(OrbitFault::Reentry {
+                    t_s: t1_s,
+                    alt_m: h_m,
+                })
+            } else {
+                None
+            }
+        };
+        if let Some(f) = fault {
+            self.fault = Some(f.clone());
+            return Err(f);
+        }
         let seg = HermiteSegment {
             t0_s,
             h_s: h,
@@ -437,6 +659,6 @@ impl<E: Environment> OrbitPropagator<E> {
         self.y = y1;
         self.f = f1;
         self.t_ns += self.step_ns;
-        seg
+        Ok(seg)
     }
 }

@@ -5,10 +5,22 @@
 //! Ordering: the orbit segment `[t_n, t_n+1]` is computed first (with the attitude at `t_n` held
 //! for attitude-dependent forces), then the attitude steps through it. The orbit step must be a
 //! whole multiple of the attitude step. [`Plant::step`] allocates nothing.
+//!
+//! **Environment and disturbances.** With a [`SpacecraftEnvironment`]
+//! ([`Plant::with_environment`]) the plant evaluates the environment at the spacecraft after
+//! every attitude step (at the new time; [`Plant::env`] returns it as an [`EnvSample`]), pushes
+//! a density knot at every orbit-step end, and adds the disturbance torque of eq. 13 to the
+//! external torque in every RK4 stage (attitude-dependent terms with the stage attitude,
+//! environment quantities held from the sample at the step start).
+//!
+//! **Faults.** If the orbit step is rejected ([`OrbitFault`]: re-entry, a non-finite result,
+//! the atmosphere failing) the plant stops: [`Plant::fault`] says why, and `step` no longer
+//! changes the state or the time. The state never holds a non-finite number.
 
 use super::attitude::{AttitudeInputs, AttitudeState, RigidBody, MAX_WHEELS};
+use super::environment::{EnvSample, SpacecraftEnvironment};
 use super::integrator::HermiteSegment;
-use super::orbit::{Environment, OrbitPropagator};
+use super::orbit::{Environment, OrbitFault, OrbitPropagator};
 use hifitime::{Duration, Epoch};
 use nalgebra::{UnitQuaternion, Vector3};
 
@@ -21,6 +33,10 @@ pub enum PlantError {
     StepsDoNotNest { orbit_ns: i64, attitude_ns: i64 },
     #[error("attitude step must be positive, got {0} s")]
     BadAttitudeStep(f64),
+    #[error("the first orbit step failed: {0}")]
+    FirstStep(OrbitFault),
+    #[error("the environment cannot be evaluated at the start: {0}")]
+    Environment(OrbitFault),
 }
 
 /// Orbit state where the attitude is being integrated.
@@ -55,6 +71,8 @@ pub struct Plant<E: Environment> {
     att_step_ns: i64,
     mass_kg: f64,
     rejected_steps: u64,
+    env: Option<Box<SpacecraftEnvironment>>,
+    fault: Option<OrbitFault>,
 }
 
 fn finite(s: &AttitudeState) -> bool {
@@ -85,7 +103,7 @@ impl<E: Environment> Plant<E> {
         }
         let t_ns = orbit.time_ns();
         orbit.set_attitude(attitude.q_a_i, mass_kg);
-        let seg = orbit.step();
+        let seg = orbit.try_step().map_err(PlantError::FirstStep)?;
         let seg_end_ns = orbit.time_ns();
         Ok(Self {
             orbit,
@@ -97,30 +115,104 @@ impl<E: Environment> Plant<E> {
             att_step_ns,
             mass_kg,
             rejected_steps: 0,
+            env: None,
+            fault: None,
         })
     }
 
-    /// Advances the orbit segment if the next attitude step leaves the current one.
+    /// Attaches the environment and disturbance models (before the first step): density knots
+    /// at the start and at the end of the first orbit step, and the first sample.
+    pub fn with_environment(mut self, env: SpacecraftEnvironment) -> Result<Self, PlantError> {
+        let mut env = Box::new(env);
+        let e0 = self.epoch();
+        env.push_density_knot(self.t_ns, e0, &self.seg.r0);
+        let e1 = self.orbit.epoch0() + Duration::from_total_nanoseconds(self.seg_end_ns as i128);
+        env.push_density_knot(self.seg_end_ns, e1, &self.seg.r1);
+        let o = self.orbit_sample();
+        env.sample(self.t_ns, e0, &o.r_gcrf_m, &o.v_gcrf_mps, &self.att.q_a_i);
+        if let Some(f) = env.take_fault() {
+            return Err(PlantError::Environment(f));
+        }
+        self.env = Some(env);
+        Ok(self)
+    }
+
+    /// Advances the orbit segment if the next attitude step leaves the current one; false if
+    /// the plant is (or just became) faulted.
     #[inline]
-    fn ensure_segment(&mut self) {
+    fn ensure_segment(&mut self) -> bool {
+        if self.fault.is_some() {
+            return false;
+        }
         if self.t_ns >= self.seg_end_ns {
             self.orbit.set_attitude(self.att.q_a_i, self.mass_kg);
-            self.seg = self.orbit.step();
-            self.seg_end_ns = self.orbit.time_ns();
+            match self.orbit.try_step() {
+                Ok(seg) => {
+                    self.seg = seg;
+                    self.seg_end_ns = self.orbit.time_ns();
+                    if let Some(env) = &mut self.env {
+                        let e = self.orbit.epoch0()
+                            + Duration::from_total_nanoseconds(self.seg_end_ns as i128);
+                        env.push_density_knot(self.seg_end_ns, e, &seg.r1);
+                        if let Some(f) = env.take_fault() {
+                            self.fault = Some(f);
+                            return false;
+                        }
+                    }
+                }
+                Err(f) => {
+                    self.fault = Some(f);
+                    return false;
+                }
+            }
+        }
+        true
+    }
+
+    /// Re-evaluates the environment at the current time and attitude.
+    #[inline]
+    fn update_env(&mut self) {
+        if self.env.is_none() {
+            return;
+        }
+        let o = self.orbit_sample();
+        let epoch = self.epoch();
+        if let Some(env) = &mut self.env {
+            env.sample(
+                self.t_ns,
+                epoch,
+                &o.r_gcrf_m,
+                &o.v_gcrf_mps,
+                &self.att.q_a_i,
+            );
         }
     }
 
-    /// One attitude step with the inputs held over it. Non-finite inputs (or a non-finite
-    /// result) never reach the state: the step is then taken with zero torques and counted in
-    /// [`Plant::rejected_steps`].
+    /// One attitude step with the inputs held over it, plus the disturbance torques (if an
+    /// environment is attached). Non-finite inputs (or a non-finite result) never reach the
+    /// state: the step is then taken with zero torques and counted in [`Plant::rejected_steps`].
+    /// A faulted plant does not move ([`Plant::fault`]).
     pub fn step(&mut self, inputs: &AttitudeInputs) {
-        self.ensure_segment();
+        if !self.ensure_segment() {
+            return;
+        }
         let dt = self.att_step_ns as f64 * 1e-9;
         let ok = inputs.torque_ext_a_nm.iter().all(|x| x.is_finite())
             && inputs.tau_wheels_nm.iter().all(|x| x.is_finite());
         let before = self.att;
         if ok {
-            self.body.step(&mut self.att, inputs, dt);
+            match self.env.as_deref() {
+                Some(env) if env.has_torques() => {
+                    let t_ext = inputs.torque_ext_a_nm;
+                    self.body.step_with(
+                        &mut self.att,
+                        dt,
+                        |_, s| t_ext + env.stage_torque_a(&s.q_a_i),
+                        &inputs.tau_wheels_nm,
+                    );
+                }
+                _ => self.body.step(&mut self.att, inputs, dt),
+            }
         }
         if !ok || !finite(&self.att) {
             self.rejected_steps += 1;
@@ -129,6 +221,23 @@ impl<E: Environment> Plant<E> {
                 .step(&mut self.att, &AttitudeInputs::default(), dt);
         }
         self.t_ns += self.att_step_ns;
+        self.update_env();
+    }
+
+    /// Why the plant stopped, if it did.
+    pub fn fault(&self) -> Option<&OrbitFault> {
+        self.fault.as_ref()
+    }
+
+    /// The environment at the spacecraft now (after the last step), if an environment is
+    /// attached ([`Plant::with_environment`]; `scenario::build_plant` always attaches one).
+    pub fn env(&self) -> Option<&EnvSample> {
+        self.env.as_deref().map(|e| e.latest())
+    }
+
+    /// The attached environment models.
+    pub fn environment_models(&self) -> Option<&SpacecraftEnvironment> {
+        self.env.as_deref()
     }
 
     /// Attitude steps whose inputs (or result) were rejected as non-finite.
@@ -137,31 +246,36 @@ impl<E: Environment> Plant<E> {
     }
 
     /// One attitude step where the external torque (in A) is evaluated in every RK4 stage from
-    /// the interpolated orbit sample and the stage attitude (attitude-dependent disturbances);
-    /// wheel torques are held.
+    /// the interpolated orbit sample and the stage attitude; wheel torques are held. The
+    /// attached environment's disturbance torques are added as in [`Plant::step`].
     pub fn step_with_torque<T: FnMut(&OrbitSample, &AttitudeState) -> Vector3<f64>>(
         &mut self,
         tau_wheels_nm: &[f64; MAX_WHEELS],
         mut torque_a_nm: T,
     ) {
-        self.ensure_segment();
+        if !self.ensure_segment() {
+            return;
+        }
         let t0 = self.t_ns as f64 * 1e-9;
         let seg = self.seg;
         let before = self.att;
+        let env = self.env.as_deref().filter(|e| e.has_torques());
         self.body.step_with(
             &mut self.att,
             self.att_step_ns as f64 * 1e-9,
             |dt, s| {
                 let t_s = t0 + dt;
                 let (r, v) = seg.sample(t_s);
-                torque_a_nm(
-                    &OrbitSample {
-                        t_s,
-                        r_gcrf_m: r,
-                        v_gcrf_mps: v,
-                    },
-                    s,
-                )
+                let t_dst = env.map_or(Vector3::zeros(), |e| e.stage_torque_a(&s.q_a_i));
+                t_dst
+                    + torque_a_nm(
+                        &OrbitSample {
+                            t_s,
+                            r_gcrf_m: r,
+                            v_gcrf_mps: v,
+                        },
+                        s,
+                    )
             },
             tau_wheels_nm,
         );
@@ -175,6 +289,7 @@ impl<E: Environment> Plant<E> {
             );
         }
         self.t_ns += self.att_step_ns;
+        self.update_env();
     }
 
     /// Orbit at the current time (interpolated inside the current segment).

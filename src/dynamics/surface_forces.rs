@@ -9,11 +9,12 @@
 //!
 //! Frames: inputs and outputs in GCRF; the panel forms need `q_s_i`, the rotation from GCRF to S
 //! (`v_s = q_s_i * v_i`; with the plant's `q_a_i` and `q_a_s`, `q_s_i = q_a_s⁻¹ ⊗ q_a_i`).
-//! Allocation-free.
+//! Allocation-free. [`SurfaceForceAcceleration`] plugs them into the orbit integrator.
 
 use nalgebra::{UnitQuaternion, Vector3};
 use serde::{Deserialize, Serialize};
 
+use crate::dynamics::orbit::{Acceleration, ForceContext, Needs};
 use crate::dynamics::surfaces::{SolarPressure, SurfaceModel};
 
 /// Which geometry the orbital surface forces use.
@@ -26,14 +27,11 @@ pub enum SurfaceForceGeometry {
     Cannonball,
 }
 
-/// `[orbit.surface_forces]`.
+/// `[surface_forces]`: the geometry of the orbital drag and SRP accelerations. Whether they
+/// act at all is `forces.drag` / `forces.srp` (the one list of orbit forces, eq. 4).
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
 #[serde(default, deny_unknown_fields)]
 pub struct SurfaceForcesConfig {
-    /// Drag acceleration on/off (A24).
-    pub drag: bool,
-    /// SRP acceleration on/off (A25).
-    pub srp: bool,
     /// "panels" or "cannonball".
     pub geometry: SurfaceForceGeometry,
     /// Cannonball drag coefficient.
@@ -49,8 +47,6 @@ pub struct SurfaceForcesConfig {
 impl Default for SurfaceForcesConfig {
     fn default() -> Self {
         SurfaceForcesConfig {
-            drag: true,
-            srp: true,
             // PicSat: the same panels as the torques (paper A24-A25 use the A16-A20 forces).
             geometry: SurfaceForceGeometry::Panels,
             // Cannonball values of the Orekit reference run (oracles README §4 (d)):
@@ -189,9 +185,12 @@ pub struct SurfaceForces {
     cfg: SurfaceForcesConfig,
     surfaces: SurfaceModel,
     solar: SolarPressure,
+    drag: bool,
+    srp: bool,
 }
 
 impl SurfaceForces {
+    /// Both terms on; see [`SurfaceForces::with_terms`].
     pub fn new(
         cfg: &SurfaceForcesConfig,
         surfaces: SurfaceModel,
@@ -203,7 +202,26 @@ impl SurfaceForces {
             cfg: cfg.clone(),
             surfaces,
             solar,
+            drag: true,
+            srp: true,
         })
+    }
+
+    /// The same model with drag (A24) and SRP (A25) switched on or off.
+    pub fn with_terms(mut self, drag: bool, srp: bool) -> Self {
+        self.drag = drag;
+        self.srp = srp;
+        self
+    }
+
+    /// Whether drag / SRP are on.
+    pub fn terms(&self) -> (bool, bool) {
+        (self.drag, self.srp)
+    }
+
+    /// The geometry in use.
+    pub fn geometry(&self) -> SurfaceForceGeometry {
+        self.cfg.geometry
     }
 
     pub fn accelerations(&self, inp: &SurfaceForceInputs) -> SurfaceAccelerations {
@@ -211,7 +229,7 @@ impl SurfaceForces {
         let c = &self.cfg;
         match c.geometry {
             SurfaceForceGeometry::Panels => {
-                if c.drag {
+                if self.drag {
                     out.drag_gcrf_mps2 = panel_drag_accel(
                         &self.surfaces,
                         inp.rho_kgm3,
@@ -220,7 +238,7 @@ impl SurfaceForces {
                         inp.mass_kg,
                     );
                 }
-                if c.srp {
+                if self.srp {
                     out.srp_gcrf_mps2 = panel_srp_accel(
                         &self.surfaces,
                         &inp.r_sat_gcrf_m,
@@ -233,7 +251,7 @@ impl SurfaceForces {
                 }
             }
             SurfaceForceGeometry::Cannonball => {
-                if c.drag {
+                if self.drag {
                     out.drag_gcrf_mps2 = cannonball_drag_accel(
                         inp.rho_kgm3,
                         c.cannonball_cd,
@@ -242,7 +260,7 @@ impl SurfaceForces {
                         &inp.v_rel_gcrf_mps,
                     );
                 }
-                if c.srp {
+                if self.srp {
                     out.srp_gcrf_mps2 = cannonball_srp_accel(
                         &inp.r_sat_gcrf_m,
                         &inp.r_sun_gcrf_m,
@@ -256,5 +274,65 @@ impl SurfaceForces {
             }
         }
         out
+    }
+}
+
+/// The surface forces as a term of eq. 4 in the orbit integrator: evaluated in every stage with
+/// the stage's density, co-rotating relative velocity, Sun and visible solar fraction from the
+/// [`ForceContext`] (filled by the environment), and the attitude held over the orbit step
+/// (`q_s_i = q_a_s⁻¹ ⊗ q_a_i`) for the panel geometry.
+pub struct SurfaceForceAcceleration {
+    forces: SurfaceForces,
+    /// S → A (`v_a = q_a_s * v_s`, eq. A5).
+    q_a_s: UnitQuaternion<f64>,
+}
+
+impl SurfaceForceAcceleration {
+    pub fn new(forces: SurfaceForces, q_a_s: UnitQuaternion<f64>) -> Self {
+        Self { forces, q_a_s }
+    }
+
+    pub fn forces(&self) -> &SurfaceForces {
+        &self.forces
+    }
+}
+
+impl Acceleration for SurfaceForceAcceleration {
+    fn name(&self) -> &'static str {
+        match self.forces.terms() {
+            (true, true) => "drag+srp",
+            (true, false) => "drag",
+            (false, true) => "srp",
+            (false, false) => "surface-forces(off)",
+        }
+    }
+
+    fn needs(&self) -> Needs {
+        let (drag, srp) = self.forces.terms();
+        Needs {
+            atmosphere: drag,
+            sun: srp,
+            eclipse: srp,
+            ..Needs::default()
+        }
+    }
+
+    #[inline]
+    fn accel_gcrf_mps2(
+        &mut self,
+        ctx: &ForceContext,
+        r_gcrf_m: &Vector3<f64>,
+        _v_gcrf_mps: &Vector3<f64>,
+    ) -> Vector3<f64> {
+        let a = self.forces.accelerations(&SurfaceForceInputs {
+            rho_kgm3: ctx.rho_kgm3,
+            v_rel_gcrf_mps: ctx.v_rel_gcrf_mps,
+            r_sat_gcrf_m: *r_gcrf_m,
+            r_sun_gcrf_m: ctx.sun_gcrf_m,
+            sunlit_fraction: ctx.sunlit_fraction,
+            q_s_i: self.q_a_s.inverse() * ctx.q_a_i,
+            mass_kg: ctx.mass_kg,
+        });
+        a.drag_gcrf_mps2 + a.srp_gcrf_mps2
     }
 }

@@ -15,6 +15,10 @@
 use nalgebra::Vector3;
 use serde::{Deserialize, Serialize};
 
+/// PicSat's centre of mass in S (m), the default of `spacecraft.com_s_m` (config.rs documents
+/// the estimate).
+pub const PICSAT_COM_S_M: [f64; 3] = [0.002, -0.001, -0.015];
+
 /// Solar radiation pressure at the reference distance (N m⁻²): 1367 W m⁻² / c, the Orekit
 /// value (`SolarRadiationPressure`, and the shared Orekit reference, oracles README §4).
 pub const SRP_P_REF_NPM2: f64 = 4.56e-6;
@@ -97,12 +101,12 @@ pub struct PanelConfig {
     pub c_diffuse: f64,
 }
 
-/// `[spacecraft.surfaces]`: the panel list and the centre of mass.
+/// `[surfaces]`: the panel list. The centre of mass the torques are taken about is the
+/// spacecraft's (`spacecraft.com_s_m`, the one CAD-like value of the scenario), passed to
+/// [`SurfaceModel::from_config`].
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
 #[serde(default, deny_unknown_fields)]
 pub struct SurfacesConfig {
-    /// Centre of mass in S (m): its offset from the geometric centre.
-    pub com_offset_s_m: [f64; 3],
     /// The outer surface.
     pub panels: Vec<PanelConfig>,
 }
@@ -128,11 +132,6 @@ const PICSAT_SIDE_OPTICS: (f64, f64, f64) = (0.88, 0.08, 0.04);
 /// End faces: anodised aluminium structure and PCB, matte: absorptance ≈ 0.4 (clear anodise,
 /// Gilmore, *Spacecraft Thermal Control Handbook* vol. 1, App. A), the rest mostly diffuse.
 const PICSAT_END_OPTICS: (f64, f64, f64) = (0.40, 0.10, 0.50);
-/// Centre of mass 2 cm off the geometric centre along Z_S — assumed: the paper's CAD value
-/// (§5, item 1) is not published; the CubeSat Design Specification rev. 14 allows ±2 cm in X, Y
-/// and ±7 cm in Z for a 3U. A non-zero offset is what makes drag and SRP torques appear at all
-/// on a symmetric box (paper Fig. 13 shows both).
-const PICSAT_COM_OFFSET_S_M: [f64; 3] = [0.0, 0.0, 0.02];
 
 impl SurfacesConfig {
     /// The PicSat 3U box: six faces at the envelope's face centres.
@@ -153,7 +152,6 @@ impl SurfacesConfig {
         let side = PICSAT_SIDE_OPTICS;
         let end = PICSAT_END_OPTICS;
         SurfacesConfig {
-            com_offset_s_m: PICSAT_COM_OFFSET_S_M,
             panels: vec![
                 face("+X", [1.0, 0.0, 0.0], hx, sa, side),
                 face("-X", [-1.0, 0.0, 0.0], hx, sa, side),
@@ -170,9 +168,6 @@ impl SurfacesConfig {
     pub fn validate(&self) -> Result<(), Vec<(String, String)>> {
         let mut errs: Vec<(String, String)> = Vec::new();
         let finite3 = |v: &[f64; 3]| v.iter().all(|x| x.is_finite());
-        if !finite3(&self.com_offset_s_m) {
-            errs.push(("com_offset_s_m".into(), "must be finite".into()));
-        }
         if self.panels.is_empty() {
             errs.push((
                 "panels".into(),
@@ -267,10 +262,19 @@ pub struct SurfaceModel {
 }
 
 impl SurfaceModel {
-    /// Validate and build. Errors as [`SurfacesConfig::validate`].
-    pub fn from_config(cfg: &SurfacesConfig) -> Result<Self, Vec<(String, String)>> {
+    /// Validate and build, with the centre of mass `com_s_m` (in S, from the geometric centre:
+    /// `spacecraft.com_s_m`; a non-zero offset is what makes drag and SRP torques appear on a
+    /// symmetric box, paper Fig. 13). Errors as [`SurfacesConfig::validate`], plus
+    /// `com_s_m` if it is not finite.
+    pub fn from_config(
+        cfg: &SurfacesConfig,
+        com_s_m: Vector3<f64>,
+    ) -> Result<Self, Vec<(String, String)>> {
         cfg.validate()?;
-        let com = Vector3::from(cfg.com_offset_s_m);
+        if !com_s_m.iter().all(|x| x.is_finite()) {
+            return Err(vec![("com_s_m".into(), "must be finite".into())]);
+        }
+        let com = com_s_m;
         let panels = cfg
             .panels
             .iter()
@@ -290,9 +294,10 @@ impl SurfaceModel {
         })
     }
 
-    /// The PicSat default.
+    /// The PicSat default panels about the PicSat default centre of mass
+    /// ([`PICSAT_COM_S_M`], = `SpacecraftConfig::default().com_s_m`).
     pub fn picsat() -> Self {
-        match SurfaceModel::from_config(&SurfacesConfig::picsat()) {
+        match SurfaceModel::from_config(&SurfacesConfig::picsat(), Vector3::from(PICSAT_COM_S_M)) {
             Ok(m) => m,
             Err(e) => unreachable!("PicSat default surfaces are invalid: {e:?}"),
         }

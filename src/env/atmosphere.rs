@@ -146,6 +146,17 @@ pub enum ApMode {
     Storm,
 }
 
+/// Time scale of the model's day of year and seconds of day.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize, Deserialize, Default)]
+#[serde(rename_all = "snake_case")]
+pub enum MsisTimeScale {
+    /// UT1 (UTC + UT1−UTC from the EOP), as Orekit's NRLMSISE-00 does.
+    #[default]
+    Ut1,
+    /// UTC, the model documentation's "UT".
+    Utc,
+}
+
 /// `[atmosphere]` configuration.
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
 #[serde(deny_unknown_fields, default)]
@@ -154,6 +165,9 @@ pub struct AtmosphereConfig {
     pub model: AtmosphereModelKind,
     /// `"apparent"` or `"mean"` local solar time for NRLMSISE-00.
     pub local_solar_time: LocalSolarTimeMode,
+    /// `"ut1"` or `"utc"`: the time scale of the day of year and seconds of day fed to
+    /// NRLMSISE-00 (space weather is always looked up by UTC day).
+    pub time_scale: MsisTimeScale,
     /// `"daily"` (switch 9 = 1) or `"storm"` (switch 9 = −1, 7-element ap array).
     pub ap_mode: ApMode,
     /// Space weather for NRLMSISE-00.
@@ -161,12 +175,13 @@ pub struct AtmosphereConfig {
 }
 
 impl Default for AtmosphereConfig {
-    /// NRLMSISE-00 with daily Ap and the apparent local time (as Orekit, our reference
-    /// propagator), PicSat-era space weather (see [`SpaceWeatherConfig::default`]).
+    /// NRLMSISE-00 with daily Ap, the apparent local time and UT1 day/seconds (as Orekit, our
+    /// reference propagator), PicSat-era space weather (see [`SpaceWeatherConfig::default`]).
     fn default() -> Self {
         Self {
             model: AtmosphereModelKind::Nrlmsise00,
             local_solar_time: LocalSolarTimeMode::Apparent,
+            time_scale: MsisTimeScale::Ut1,
             ap_mode: ApMode::Daily,
             space_weather: SpaceWeatherConfig::default(),
         }
@@ -174,11 +189,11 @@ impl Default for AtmosphereConfig {
 }
 
 impl AtmosphereConfig {
-    /// Check the values; errors are (dotted key path, message), section mounted at `atmosphere`.
+    /// Check the values; errors are (dotted key path relative to this section, message), e.g.
+    /// `space_weather.ap_daily` (the config loader prefixes `atmosphere.`).
     pub fn validate(&self) -> Result<(), Vec<(String, String)>> {
         let mut errs = Vec::new();
-        self.space_weather
-            .validate_at("atmosphere.space_weather", &mut errs);
+        self.space_weather.validate_at("space_weather", &mut errs);
         if errs.is_empty() {
             Ok(())
         } else {
@@ -200,6 +215,8 @@ pub struct AtmospherePoint {
     pub h_m: f64,
     /// Sun's Earth-fixed longitude, rad (used only with the apparent local solar time).
     pub lon_sun_rad: f64,
+    /// UT1 − UTC, s (used only with the UT1 time scale; `Eop::at(epoch).dut1_s`).
+    pub ut1_minus_utc_s: f64,
 }
 
 /// The configured atmosphere: model, switches and space weather.
@@ -207,12 +224,13 @@ pub struct AtmospherePoint {
 pub struct Atmosphere {
     model: AtmosphereModelKind,
     lst_mode: LocalSolarTimeMode,
+    time_scale: MsisTimeScale,
     switches: Switches,
     space_weather: SpaceWeather,
 }
 
 impl Atmosphere {
-    /// From its parts.
+    /// From its parts (day of year and seconds of day in UTC; see [`Atmosphere::with_time_scale`]).
     pub fn new(
         model: AtmosphereModelKind,
         lst_mode: LocalSolarTimeMode,
@@ -222,9 +240,26 @@ impl Atmosphere {
         Self {
             model,
             lst_mode,
+            time_scale: MsisTimeScale::Utc,
             switches,
             space_weather,
         }
+    }
+
+    /// The same atmosphere with the day of year and seconds of day taken in `scale`.
+    pub fn with_time_scale(mut self, scale: MsisTimeScale) -> Self {
+        self.time_scale = scale;
+        self
+    }
+
+    /// The space weather in use.
+    pub fn space_weather(&self) -> &SpaceWeather {
+        &self.space_weather
+    }
+
+    /// The density model in use.
+    pub fn model(&self) -> AtmosphereModelKind {
+        self.model
     }
 
     /// From the configuration (reads the space-weather file if one is configured, relative to
@@ -235,14 +270,22 @@ impl Atmosphere {
             ApMode::Storm => Switches::storm(),
         };
         let sw = SpaceWeather::from_config(&cfg.space_weather, base_dir)?;
-        Ok(Self::new(cfg.model, cfg.local_solar_time, switches, sw))
+        Ok(
+            Self::new(cfg.model, cfg.local_solar_time, switches, sw)
+                .with_time_scale(cfg.time_scale),
+        )
     }
 
-    /// The model's inputs at a point (space weather looked up at its epoch). Day of year and
-    /// seconds of day are taken in UTC; Orekit takes them in UT1 (|UT1 − UTC| < 0.9 s, a
-    /// negligible density change: the t0 cross-check in tests/atmosphere_orekit.rs uses UT1).
+    /// The model's inputs at a point (space weather looked up at its UTC epoch). Day of year and
+    /// seconds of day are taken in the configured time scale: UT1 (`p.ut1_minus_utc_s` added,
+    /// as Orekit does; the default) or UTC (|UT1 − UTC| < 0.9 s, a small density change).
     pub fn msis_input(&self, p: &AtmospherePoint) -> Result<MsisInput, AtmosphereError> {
-        let (_, doy, ut_s) = utc_day_doy_seconds(p.epoch);
+        let (_, doy, ut_s) = match self.time_scale {
+            MsisTimeScale::Utc => utc_day_doy_seconds(p.epoch),
+            MsisTimeScale::Ut1 => {
+                utc_day_doy_seconds(p.epoch + hifitime::Duration::from_seconds(p.ut1_minus_utc_s))
+            }
+        };
         let SpaceWeatherIndices {
             f107_sfu,
             f107a_sfu,
@@ -276,6 +319,45 @@ impl Atmosphere {
                 Ok(gtd7d(&input, &self.switches)?.rho_kgm3)
             }
         }
+    }
+}
+
+/// Scale height above 1000 km for [`Atmosphere::density_extended_kgm3`]: the last band of
+/// Vallado 4th ed. Table 8-4 (h ≥ 1000 km), km.
+pub const SCALE_HEIGHT_ABOVE_1000_KM: f64 = 268.0;
+
+impl Atmosphere {
+    /// Density for the plant at any altitude, with **documented clamps** outside the models'
+    /// 0..=1000 km domain (the library calls [`Atmosphere::density_kgm3`] refuse it):
+    /// * above 1000 km: the density at 1000 km (same place and time) continued exponentially
+    ///   with the 268 km scale height of Vallado Table 8-4's last band (ρ < 3e-15 kg m⁻³ there:
+    ///   drag on a CubeSat is then < 1e-10 m s⁻²);
+    /// * below 0 km: the density at 0 km (the spacecraft has re-entered; the plant stops on its
+    ///   altitude check, this only keeps the integrator stage finite).
+    ///
+    /// Errors other than the altitude (space weather unavailable, a model input out of range)
+    /// are returned.
+    pub fn density_extended_kgm3(&self, p: &AtmospherePoint) -> Result<f64, AtmosphereError> {
+        let h_km = p.h_m / 1000.0;
+        if !h_km.is_finite() {
+            return Err(MsisError::AltitudeOutOfRange { alt_km: h_km }.into());
+        }
+        if h_km > MSIS_MAX_ALT_KM {
+            let top = AtmospherePoint {
+                h_m: MSIS_MAX_ALT_KM * 1000.0,
+                ..*p
+            };
+            let rho = self.density_kgm3(&top)?;
+            return Ok(rho * (-(h_km - MSIS_MAX_ALT_KM) / SCALE_HEIGHT_ABOVE_1000_KM).exp());
+        }
+        if h_km < MSIS_MIN_ALT_KM {
+            let ground = AtmospherePoint {
+                h_m: MSIS_MIN_ALT_KM * 1000.0,
+                ..*p
+            };
+            return self.density_kgm3(&ground);
+        }
+        self.density_kgm3(p)
     }
 }
 

@@ -519,6 +519,25 @@ impl SpaceWeather {
             Self::Table(t) => t.indices_at(epoch),
         }
     }
+
+    /// Checks that every epoch of `[start, end]` can be answered (no gap, no day outside the
+    /// file), so that a scenario is refused when it is built rather than failing mid-run. The
+    /// first missing day is the error. Queries every UTC day of the span (each query needs its
+    /// day and the three before), so it costs one lookup per day.
+    pub fn check_span(&self, start: Epoch, end: Epoch) -> Result<(), SpaceWeatherError> {
+        if let Self::Table(t) = self {
+            let day = hifitime::Duration::from_days(1.0);
+            let mut e = start;
+            loop {
+                t.indices_at(e)?;
+                if e >= end {
+                    break;
+                }
+                e = if e + day < end { e + day } else { end };
+            }
+        }
+        Ok(())
+    }
 }
 
 #[cfg(test)]
