@@ -151,8 +151,8 @@ pub trait Environment: Send {
 pub enum OrbitFault {
     #[error("at t = {t_s} s the spacecraft is below the ground (geodetic altitude {alt_m:.0} m): it has re-entered")]
     Reentry { t_s: f64, alt_m: f64 },
-    #[error("at t = {t_s} s the orbit integration produced a non-finite state")]
-    NonFinite { t_s: f64 },
+    #[error("at t = {t_s} s the orbit integration produced a non-finite state (last good geodetic altitude {last_alt_m:.0} m; below ~100 km that is a re-entry into the dense atmosphere, which a fixed step cannot follow)")]
+    NonFinite { t_s: f64, last_alt_m: f64 },
     #[error("at t = {t_s} s the atmosphere could not be evaluated: {error}")]
     Atmosphere { t_s: f64, error: AtmosphereError },
 }
@@ -620,10 +620,16 @@ impl<E: Environment> OrbitPropagator<E> {
             rhs(accels, env, needs, ctx, (epoch_base, t0_s), t, y)
         });
         let t1_s = t0_s + h;
-        let fault = if let Some(f) = self.env.take_fault() {
+        let env_fault = self.env.take_fault();
+        let fault = if !(y1.iter().all(|x| x.is_finite()) && f1.iter().all(|x| x.is_finite())) {
+            // (an environment fault then is a consequence: a non-finite stage position)
+            let r0 = self.y.fixed_rows::<3>(0).into_owned();
+            Some(OrbitFault::NonFinite {
+                t_s: t1_s,
+                last_alt_m: crate::frames::geodetic_from_itrf(self.ctx.r_itrf_gcrf * r0).h_m,
+            })
+        } else if let Some(f) = env_fault {
             Some(f)
-        } else if !(y1.iter().all(|x| x.is_finite()) && f1.iter().all(|x| x.is_finite())) {
-            Some(OrbitFault::NonFinite { t_s: t1_s })
         } else {
             // The last stage evaluated is f(t1, y1): its rotation is the end's.
             let r1 = y1.fixed_rows::<3>(0).into_owned();

@@ -190,7 +190,8 @@ impl<E: Environment> Plant<E> {
 
     /// One attitude step with the inputs held over it, plus the disturbance torques (if an
     /// environment is attached). Non-finite inputs (or a non-finite result) never reach the
-    /// state: the step is then taken with zero torques and counted in [`Plant::rejected_steps`].
+    /// state: the step is then taken with zero torques (or, if even that overflows, the state
+    /// is held) and counted in [`Plant::rejected_steps`].
     /// A faulted plant does not move ([`Plant::fault`]).
     pub fn step(&mut self, inputs: &AttitudeInputs) {
         if !self.ensure_segment() {
@@ -219,6 +220,10 @@ impl<E: Environment> Plant<E> {
             self.att = before;
             self.body
                 .step(&mut self.att, &AttitudeInputs::default(), dt);
+            if !finite(&self.att) {
+                // even torque-free the step overflows (an absurd rate): hold the state
+                self.att = before;
+            }
         }
         self.t_ns += self.att_step_ns;
         self.update_env();
@@ -287,6 +292,9 @@ impl<E: Environment> Plant<E> {
                 &AttitudeInputs::default(),
                 self.att_step_ns as f64 * 1e-9,
             );
+            if !finite(&self.att) {
+                self.att = before;
+            }
         }
         self.t_ns += self.att_step_ns;
         self.update_env();
