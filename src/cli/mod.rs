@@ -1,6 +1,7 @@
 //! Subcommands, one file each. Errors are `anyhow` here only; the library uses `thiserror`.
 
 mod check_config;
+mod env;
 mod propagate;
 mod simulate;
 
@@ -23,6 +24,8 @@ enum Command {
     CheckConfig(check_config::Args),
     /// Batch-simulate a scenario (orbit + attitude, no hardware) and write a truth CSV.
     Simulate(simulate::Args),
+    /// Evaluate an environment model (igrf, msis, sun, moon) on a CSV of inputs.
+    Env(env::Args),
 }
 
 fn init_tracing() {
@@ -45,6 +48,7 @@ pub fn run() -> ExitCode {
         Command::Propagate(a) => propagate::run(*a),
         Command::CheckConfig(a) => check_config::run(a),
         Command::Simulate(a) => simulate::run(a),
+        Command::Env(a) => env::run(a),
     };
     match result {
         Ok(()) => ExitCode::SUCCESS,
