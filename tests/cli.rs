@@ -93,6 +93,59 @@ fn propagate_from_config_to_stdout() {
     assert!(rows[1].starts_with("0,-1195244.1966818"), "{}", rows[1]);
 }
 
+#[test]
+fn propagate_with_cannonball_drag_and_srp_reproduces_orekit_d() {
+    // Orekit run (d) with the command-line flags (oracle README §4): one day, every 60 s.
+    let out = tmp("drag").join("eph.csv");
+    let o = run(&[
+        "propagate",
+        "--epoch",
+        "2018-01-22T00:00:00Z",
+        "--r-gcrf",
+        R0,
+        "--v-gcrf",
+        V0,
+        "--forces",
+        "grav:70x70,sun,moon,drag,srp",
+        "--mass",
+        "3.5",
+        "--area",
+        "0.03",
+        "--cd",
+        "2.2",
+        "--cr",
+        "1.5",
+        "--f107",
+        "70",
+        "--f107a",
+        "70",
+        "--ap",
+        "4",
+        "--out",
+        out.to_str().unwrap(),
+    ]);
+    assert!(o.status.success(), "{}", stderr(&o));
+    let text = std::fs::read_to_string(&out).unwrap();
+    let ours: Vec<Vec<f64>> = text
+        .lines()
+        .skip(1)
+        .map(|l| l.split(',').map(|x| x.parse().unwrap()).collect())
+        .collect();
+    let d = read_orekit("orekit/orekit_d_egm2008_70_sun_moon_drag_srp.csv");
+    let c = read_orekit("orekit/orekit_c_egm2008_70_sun_moon.csv");
+    assert_eq!(ours.len(), d.len());
+    let (mut max_d, mut end_c) = (0.0f64, 0.0);
+    for ((o, rd), rc) in ours.iter().zip(&d).zip(&c) {
+        assert_eq!(o[0], rd.t_s);
+        let r = Vector3::new(o[1], o[2], o[3]);
+        max_d = max_d.max((r - rd.r_gcrf_m).norm());
+        end_c = (r - rc.r_gcrf_m).norm();
+    }
+    println!("propagate drag+srp vs Orekit (d): max {max_d:.2e} m over 1 day; vs (c, no drag/SRP) {end_c:.1} m at the end");
+    assert!(max_d < 0.05, "{max_d} m");
+    assert!(end_c > 100.0, "drag/SRP not applied? {end_c} m from the no-drag reference");
+}
+
 fn bad(args: &[&str], expect: &str) {
     let o = run(args);
     assert!(!o.status.success(), "{args:?} succeeded");
