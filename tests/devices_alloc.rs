@@ -2,6 +2,7 @@
 //! counting global allocator sees no allocation on this thread while every device samples,
 //! steps, takes faults and the schedule runs.
 
+use adcs_hil::time::SimTime;
 use std::alloc::{GlobalAlloc, Layout, System};
 use std::cell::Cell;
 use std::sync::atomic::{AtomicUsize, Ordering};
@@ -75,7 +76,7 @@ fn sampling_stepping_and_faults_do_not_allocate() {
     }
     for k in 0..4000i64 {
         let t = k * dt;
-        d.apply_schedule(t);
+        d.apply_schedule(SimTime::from_ns(t));
         if k == 100 {
             d.inject(
                 DeviceId::StarTracker,
@@ -99,15 +100,15 @@ fn sampling_stepping_and_faults_do_not_allocate() {
         let g = GyroTruth {
             omega_a_radps: omega,
         };
-        d.gyro1.sample(&g, t);
-        d.gyro2.sample(&g, t);
+        d.gyro1.sample(&g, SimTime::from_ns(t));
+        d.gyro2.sample(&g, SimTime::from_ns(t));
         let b = Vector3::new(2e-5, 1e-5, -3e-5);
         let m = d.magnetometer.sample(
             &MagTruth {
                 b_a_t: b,
                 m_mtq_s_am2: d.mtq.dipole_s_am2(),
             },
-            t,
+            SimTime::from_ns(t),
         );
         flipper.apply(&mut wire, m.bit_error_rate);
         d.star_tracker.sample(
@@ -118,7 +119,7 @@ fn sampling_stepping_and_faults_do_not_allocate() {
                 sun_gcrf_m: Vector3::new(0.0, 1.496e11, 0.0),
                 moon_gcrf_m: Vector3::new(0.0, -3.844e8, 0.0),
             },
-            t,
+            SimTime::from_ns(t),
         );
         d.mtq.step(&[0.1, -0.05, 0.02], &b, dt);
         for (i, w) in d.wheels.iter_mut().enumerate() {

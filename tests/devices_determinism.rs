@@ -8,6 +8,7 @@ use adcs_hil::devices::magnetometer::MagTruth;
 use adcs_hil::devices::reaction_wheel::WheelCommand;
 use adcs_hil::devices::star_tracker::StTruth;
 use adcs_hil::devices::{DeviceId, Devices};
+use adcs_hil::time::SimTime;
 use nalgebra::{UnitQuaternion, Vector3};
 
 /// Runs every device for 60 s of a slow tumble with intermittent-dropout and bit-flip faults
@@ -47,7 +48,10 @@ fn trace(seed: u64) -> Vec<u64> {
         let g = GyroTruth {
             omega_a_radps: omega,
         };
-        for o in [d.gyro1.sample(&g, t), d.gyro2.sample(&g, t)] {
+        for o in [
+            d.gyro1.sample(&g, SimTime::from_ns(t)),
+            d.gyro2.sample(&g, SimTime::from_ns(t)),
+        ] {
             bits.extend(o.value.omega_g_radps.iter().map(|x| x.to_bits()));
             bits.push(u64::from(o.fresh));
         }
@@ -56,7 +60,7 @@ fn trace(seed: u64) -> Vec<u64> {
                 b_a_t: b_a,
                 m_mtq_s_am2: d.mtq.dipole_s_am2(),
             },
-            t,
+            SimTime::from_ns(t),
         );
         bits.extend(m.value.b_m_t.iter().map(|x| x.to_bits()));
         let st = d.star_tracker.sample(
@@ -67,7 +71,7 @@ fn trace(seed: u64) -> Vec<u64> {
                 sun_gcrf_m: Vector3::new(0.0, 1.496e11, 0.0),
                 moon_gcrf_m: Vector3::new(0.0, -3.844e8, 0.0),
             },
-            t,
+            SimTime::from_ns(t),
         );
         bits.extend(st.value.q_st_i.coords.iter().map(|x| x.to_bits()));
         bits.push(u64::from(st.value.star_count) | (u64::from(st.valid) << 32));
@@ -122,9 +126,9 @@ fn devices_draw_from_independent_streams() {
     };
     for k in 0..2000i64 {
         let t = k * 10_000_000;
-        let oa = a.gyro1.sample(&g, t);
-        let ob = b.gyro1.sample(&g, t);
-        b.gyro2.sample(&g, t);
+        let oa = a.gyro1.sample(&g, SimTime::from_ns(t));
+        let ob = b.gyro1.sample(&g, SimTime::from_ns(t));
+        b.gyro2.sample(&g, SimTime::from_ns(t));
         assert_eq!(oa, ob);
     }
     // And the two gyros of one unit have different noise.
@@ -132,8 +136,8 @@ fn devices_draw_from_independent_streams() {
     let (mut same, mut n) = (0, 0);
     for k in 0..2000i64 {
         let t = k * 10_000_000;
-        let o1 = c.gyro1.sample(&g, t);
-        let o2 = c.gyro2.sample(&g, t);
+        let o1 = c.gyro1.sample(&g, SimTime::from_ns(t));
+        let o2 = c.gyro2.sample(&g, SimTime::from_ns(t));
         if o1.fresh {
             n += 1;
             if o1.value == o2.value {

@@ -11,6 +11,7 @@ use adcs_hil::devices::magnetometer::{MagOutput, MagTruth};
 use adcs_hil::devices::reaction_wheel::{WheelCommand, WheelMode};
 use adcs_hil::devices::star_tracker::{StMode, StOutput, StTruth};
 use adcs_hil::devices::{ns_from_s, DeviceId, Devices};
+use adcs_hil::time::SimTime;
 use nalgebra::{UnitQuaternion, Vector3};
 
 const SEED: u64 = 42;
@@ -52,7 +53,7 @@ fn gyro_frames(d: &mut Devices, t0: i64, secs: f64) -> (Vec<GyroOutput>, i64) {
     let mut out = Vec::new();
     let mut t = t0;
     while t < t0 + ns_from_s(secs) {
-        let o = d.gyro1.sample(&gyro_truth(t), t);
+        let o = d.gyro1.sample(&gyro_truth(t), SimTime::from_ns(t));
         if o.fresh {
             out.push(o);
         }
@@ -65,7 +66,7 @@ fn mag_frames(d: &mut Devices, t0: i64, secs: f64) -> (Vec<MagOutput>, i64) {
     let mut out = Vec::new();
     let mut t = t0;
     while t < t0 + ns_from_s(secs) {
-        let o = d.magnetometer.sample(&mag_truth(t), t);
+        let o = d.magnetometer.sample(&mag_truth(t), SimTime::from_ns(t));
         if o.fresh {
             out.push(o);
         }
@@ -78,7 +79,7 @@ fn st_frames(d: &mut Devices, t0: i64, secs: f64) -> (Vec<StOutput>, i64) {
     let mut out = Vec::new();
     let mut t = t0;
     while t < t0 + ns_from_s(secs) {
-        let o = d.star_tracker.sample(&st_truth(t), t);
+        let o = d.star_tracker.sample(&st_truth(t), SimTime::from_ns(t));
         if o.fresh {
             out.push(o);
         }
@@ -89,7 +90,9 @@ fn st_frames(d: &mut Devices, t0: i64, secs: f64) -> (Vec<StOutput>, i64) {
 
 /// ST error angle of a frame, rad.
 fn st_error(d: &Devices, o: &StOutput) -> f64 {
-    let q_true = d.star_tracker.true_q_st_i(&st_truth(o.t_meas_ns).q_a_i);
+    let q_true = d
+        .star_tracker
+        .true_q_st_i(&st_truth(o.t_meas.as_ns()).q_a_i);
     (o.value.q_st_i * q_true.inverse()).angle()
 }
 
@@ -105,7 +108,7 @@ fn stuck_output_freezes_values_but_frames_keep_coming() {
         assert_eq!(o.value, last.value, "stuck value");
         assert!(o.faults.contains(FaultTag::Stuck));
         assert_eq!(o.seq, last.seq + 1 + i as u32, "frames keep coming");
-        assert!(o.t_meas_ns > last.t_meas_ns);
+        assert!(o.t_meas.as_ns() > last.t_meas.as_ns());
     }
     d.clear(DeviceId::Gyro1, FaultTag::Stuck);
     let (after, _) = gyro_frames(&mut d, t, 2.0);
@@ -114,7 +117,7 @@ fn stuck_output_freezes_values_but_frames_keep_coming() {
         .all(|o| o.value != last.value && o.faults.is_empty()));
     // Recovered: tracking the true rate again (within bias + noise).
     let o = after.last().unwrap();
-    let truth = gyro_truth(o.t_meas_ns).omega_a_radps;
+    let truth = gyro_truth(o.t_meas.as_ns()).omega_a_radps;
     assert!((o.value.omega_g_radps - truth).norm() < 0.01);
 }
 
@@ -128,15 +131,15 @@ fn frozen_frame_repeats_whole_frame() {
     assert!(during.len() >= 29);
     for o in &during {
         assert_eq!(
-            (o.value, o.seq, o.t_meas_ns),
-            (last.value, last.seq, last.t_meas_ns)
+            (o.value, o.seq, o.t_meas.as_ns()),
+            (last.value, last.seq, last.t_meas.as_ns())
         );
         assert!(o.faults.contains(FaultTag::Frozen));
     }
     d.clear(DeviceId::Magnetometer, FaultTag::Frozen);
     let (after, _) = mag_frames(&mut d, t, 1.0);
     assert_eq!(after[0].seq, last.seq + 1);
-    assert!(after[0].t_meas_ns > last.t_meas_ns && after[0].faults.is_empty());
+    assert!(after[0].t_meas.as_ns() > last.t_meas.as_ns() && after[0].faults.is_empty());
 }
 
 #[test]
@@ -185,7 +188,7 @@ fn noise_scale_multiplies_the_noise() {
     let (fb, _) = mag_frames(&mut b, 0, 300.0);
     let rms = |f: &[MagOutput]| {
         (f.iter()
-            .map(|o| (o.value.b_m_t - mag_truth(o.t_meas_ns).b_a_t).norm_squared())
+            .map(|o| (o.value.b_m_t - mag_truth(o.t_meas.as_ns()).b_a_t).norm_squared())
             .sum::<f64>()
             / f.len() as f64)
             .sqrt()
@@ -206,7 +209,7 @@ fn dropout_stops_frames() {
     d.inject(DeviceId::Gyro1, FaultKind::Dropout).unwrap();
     let mut t2 = t;
     while t2 < t + ns_from_s(3.0) {
-        let o = d.gyro1.sample(&gyro_truth(t2), t2);
+        let o = d.gyro1.sample(&gyro_truth(t2), SimTime::from_ns(t2));
         assert!(!o.fresh && o.faults.contains(FaultTag::Dropout));
         t2 += STEP;
     }
@@ -229,7 +232,7 @@ fn intermittent_dropout_drops_the_given_fraction() {
     let mut t = 0;
     let n_periods = 5000;
     while t < n_periods * ns_from_s(0.1) {
-        let o = d.gyro2.sample(&gyro_truth(t), t);
+        let o = d.gyro2.sample(&gyro_truth(t), SimTime::from_ns(t));
         if o.fresh {
             fresh += 1;
             assert!(o.faults.contains(FaultTag::IntermittentDropout));
@@ -241,7 +244,7 @@ fn intermittent_dropout_drops_the_given_fraction() {
     d.clear(DeviceId::Gyro2, FaultTag::IntermittentDropout);
     let mut kept = 0;
     for _ in 0..1000 {
-        if d.gyro2.sample(&gyro_truth(t), t).fresh {
+        if d.gyro2.sample(&gyro_truth(t), SimTime::from_ns(t)).fresh {
             kept += 1;
         }
         t += STEP;
@@ -290,13 +293,13 @@ fn bit_flips_are_flagged_for_the_link_and_applied_to_bytes() {
 #[test]
 fn extra_latency_delays_frames() {
     let mut d = devices();
-    let latency = |o: &MagOutput, t: i64| t - o.t_meas_ns;
+    let latency = |o: &MagOutput, t: i64| t - o.t_meas.as_ns();
     let mut t = 0;
     let check = |d: &mut Devices, t: &mut i64, secs: f64, want: i64, flag: bool| {
         let mut n = 0;
         let end = *t + ns_from_s(secs);
         while *t < end {
-            let o = d.magnetometer.sample(&mag_truth(*t), *t);
+            let o = d.magnetometer.sample(&mag_truth(*t), SimTime::from_ns(*t));
             if o.fresh && *t > ns_from_s(2.0) {
                 n += 1;
                 assert_eq!(latency(&o, *t), want);
@@ -315,7 +318,7 @@ fn extra_latency_delays_frames() {
     // Skip the 0.5 s gap, then every frame arrives 0.5 s after its measurement.
     let mut skip = 0;
     while skip < 60 {
-        d.magnetometer.sample(&mag_truth(t), t);
+        d.magnetometer.sample(&mag_truth(t), SimTime::from_ns(t));
         t += STEP;
         skip += 1;
     }
@@ -323,7 +326,7 @@ fn extra_latency_delays_frames() {
     d.clear(DeviceId::Magnetometer, FaultTag::ExtraLatency);
     // Frames already delayed drain first; then back to zero latency.
     for _ in 0..60 {
-        d.magnetometer.sample(&mag_truth(t), t);
+        d.magnetometer.sample(&mag_truth(t), SimTime::from_ns(t));
         t += STEP;
     }
     assert!(check(&mut d, &mut t, 2.0, 0, false) >= 19);
@@ -359,7 +362,7 @@ fn gyro_saturation_rails_the_output() {
     d.clear(DeviceId::Gyro1, FaultTag::GyroSaturation);
     let (after, _) = gyro_frames(&mut d, t, 2.0);
     for o in &after[2..] {
-        let truth = gyro_truth(o.t_meas_ns).omega_a_radps;
+        let truth = gyro_truth(o.t_meas.as_ns()).omega_a_radps;
         assert!(
             (o.value.omega_g_radps - truth).norm() < 0.01,
             "{:?}",
@@ -530,7 +533,7 @@ fn st_never_acquires_until_cleared() {
         .iter()
         .find(|o| o.valid)
         .expect("acquires after the clear");
-    let acq = first.t_meas_ns - t;
+    let acq = first.t_meas.as_ns() - t;
     assert!(
         acq >= ns_from_s(10.0) && acq <= ns_from_s(10.4),
         "acquired after {acq} ns"
@@ -556,7 +559,7 @@ fn st_loses_track_and_reacquires() {
     let (after, _) = st_frames(&mut d, t, 15.0);
     let first = after.iter().find(|o| o.valid).expect("re-acquires");
     assert!(
-        first.t_meas_ns - t >= ns_from_s(10.0),
+        first.t_meas.as_ns() - t >= ns_from_s(10.0),
         "must redo lost-in-space"
     );
 }
@@ -593,7 +596,7 @@ fn power_cycle_of_one_device_and_of_the_unit() {
         .unwrap();
     let mut t2 = t;
     while t2 < t + ns_from_s(3.0) {
-        let o = d.star_tracker.sample(&st_truth(t2), t2);
+        let o = d.star_tracker.sample(&st_truth(t2), SimTime::from_ns(t2));
         assert!(!o.fresh && !o.valid && o.faults.contains(FaultTag::PowerCycle));
         t2 += STEP;
     }
@@ -604,7 +607,7 @@ fn power_cycle_of_one_device_and_of_the_unit() {
         .iter()
         .find(|o| o.valid)
         .expect("valid after reboot + acquisition");
-    assert!(first.t_meas_ns - t2 >= ns_from_s(10.0));
+    assert!(first.t_meas.as_ns() - t2 >= ns_from_s(10.0));
 
     // The whole unit: every device off; wheels coast, MTQs decay; all flagged.
     let mut h = 0.0;
@@ -687,13 +690,16 @@ fn scheduled_faults_inject_and_clear_on_time() {
     let mut t = 0;
     let mut saw_bias = (i64::MAX, i64::MIN);
     while t < ns_from_s(8.0) {
-        d.apply_schedule(t);
-        let o = d.gyro1.sample(&gyro_truth(t), t);
+        d.apply_schedule(SimTime::from_ns(t));
+        let o = d.gyro1.sample(&gyro_truth(t), SimTime::from_ns(t));
         if o.fresh && o.faults.contains(FaultTag::BiasStep) {
-            saw_bias = (saw_bias.0.min(o.t_meas_ns), saw_bias.1.max(o.t_meas_ns));
+            saw_bias = (
+                saw_bias.0.min(o.t_meas.as_ns()),
+                saw_bias.1.max(o.t_meas.as_ns()),
+            );
             assert!(o.value.omega_g_radps[0] > 0.08);
         }
-        let s = d.star_tracker.sample(&st_truth(t), t);
+        let s = d.star_tracker.sample(&st_truth(t), SimTime::from_ns(t));
         assert!(!s.valid && s.faults.contains(FaultTag::StNeverAcquires));
         t += STEP;
     }

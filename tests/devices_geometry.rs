@@ -11,6 +11,7 @@ use adcs_hil::devices::star_tracker::{
     blocked, StTruth, StarTracker, EARTH_RADIUS_M, MOON_RADIUS_M,
 };
 use adcs_hil::devices::{ns_from_s, DeviceId};
+use adcs_hil::time::SimTime;
 use nalgebra::{Unit, UnitQuaternion, Vector3};
 
 const R_SC: f64 = 6_878_000.0; // 500 km altitude
@@ -61,8 +62,8 @@ fn run(st: &mut StarTracker, truth: &StTruth, t0: i64, secs: f64) -> (usize, usi
     let mut t = t0;
     let (mut v, mut inv) = (0, 0);
     while t < t0 + ns_from_s(secs) {
-        let o = st.sample(truth, t);
-        if o.fresh && o.t_meas_ns >= t0 {
+        let o = st.sample(truth, SimTime::from_ns(t));
+        if o.fresh && o.t_meas.as_ns() >= t0 {
             if o.valid {
                 v += 1;
             } else {
@@ -155,7 +156,7 @@ fn star_tracker_exclusion_cones_and_rate_limit() {
             v == 0 && inv >= 14,
             "{name} inside: valid {v} invalid {inv}"
         );
-        let o = st.sample(&inside, t2);
+        let o = st.sample(&inside, SimTime::from_ns(t2));
         assert!(
             !o.valid && o.value.blocked & bit != 0 && o.value.star_count == 0,
             "{name}"
@@ -166,9 +167,9 @@ fn star_tracker_exclusion_cones_and_rate_limit() {
         let period = ns_from_s(cfg.sample_period_s);
         let mut t3 = t2 + step;
         let first_valid = loop {
-            let o = st.sample(&outside, t3);
+            let o = st.sample(&outside, SimTime::from_ns(t3));
             if o.fresh && o.valid {
-                break o.t_meas_ns;
+                break o.t_meas.as_ns();
             }
             t3 += step;
             assert!(t3 < t2 + ns_from_s(60.0), "{name}: never re-acquired");
@@ -371,7 +372,7 @@ fn mtq_interference_makes_the_relax_time_matter() {
                 b_a_t: b,
                 m_mtq_s_am2: set.dipole_s_am2(),
             },
-            *t,
+            SimTime::from_ns(*t),
         );
         set.step(&cmd, &b, dt);
         *t += dt;
@@ -433,7 +434,7 @@ fn gyro_mounting_scale_misalignment_range_and_integration() {
     };
     let (mut sum, mut n) = (Vector3::zeros(), 0.0);
     for k in 0..10_000 {
-        let o = g.sample(&truth, k * dt);
+        let o = g.sample(&truth, SimTime::from_ns(k * dt));
         if o.fresh {
             sum += o.value.omega_g_radps;
             n += 1.0;
@@ -450,7 +451,7 @@ fn gyro_mounting_scale_misalignment_range_and_integration() {
     };
     let mut last = None;
     for k in 10_000..10_200 {
-        let o = g.sample(&fast, k * dt);
+        let o = g.sample(&fast, SimTime::from_ns(k * dt));
         if o.fresh {
             last = Some(o);
         }
@@ -477,7 +478,7 @@ fn magnetometer_saturates_and_quantizes() {
             b_a_t: Vector3::new(1e-3, -2e-3, 12.345_678e-6),
             m_mtq_s_am2: Vector3::zeros(),
         },
-        0,
+        SimTime::ZERO,
     );
     assert_eq!(o.value.b_m_t[0], cfg.range_t);
     assert_eq!(o.value.b_m_t[1], -cfg.range_t);

@@ -13,6 +13,7 @@ use adcs_hil::devices::gyro::{gm_allan_variance_shape, Gyro, GyroTruth, GM_ADEV_
 use adcs_hil::devices::magnetometer::{MagTruth, Magnetometer};
 use adcs_hil::devices::star_tracker::{StTruth, StarTracker};
 use adcs_hil::devices::{ns_from_s, DeviceId};
+use adcs_hil::time::SimTime;
 use common::allan::{fit_avar, log_cluster_sizes, overlapping_avar};
 use nalgebra::{UnitQuaternion, Vector3};
 
@@ -30,10 +31,10 @@ fn static_gyro_record(cfg: &GyroConfig, n: usize, seed: u64) -> [Vec<f64>; 3] {
         Vec::with_capacity(n),
         Vec::with_capacity(n),
     ];
-    g.sample(&truth, 0);
+    g.sample(&truth, SimTime::from_ns(0));
     let mut k: i64 = 1;
     while out[0].len() < n {
-        let o = g.sample(&truth, k * period);
+        let o = g.sample(&truth, SimTime::from_ns(k * period));
         assert!(o.fresh && o.valid);
         for i in 0..3 {
             out[i].push(o.value.omega_g_radps[i]);
@@ -153,10 +154,10 @@ fn star_tracker_error_sigmas_match_configuration() {
     while errs[0].len() < 20_000 {
         let t = k * period;
         let truth = truth_at(t as f64 * 1e-9);
-        let o = st.sample(&truth, t);
+        let o = st.sample(&truth, SimTime::from_ns(t));
         if o.fresh && o.valid {
-            assert_eq!(o.t_meas_ns, t - latency);
-            let q_true = st.true_q_st_i(&truth_at(o.t_meas_ns as f64 * 1e-9).q_a_i);
+            assert_eq!(o.t_meas.as_ns(), t - latency);
+            let q_true = st.true_q_st_i(&truth_at(o.t_meas.as_ns() as f64 * 1e-9).q_a_i);
             let d = (o.value.q_st_i * q_true.inverse()).scaled_axis();
             for i in 0..3 {
                 errs[i].push(d[i]);
@@ -201,7 +202,7 @@ fn magnetometer_noise_sigma_matches_configuration() {
     let mut errs = [Vec::new(), Vec::new(), Vec::new()];
     let mut k: i64 = 0;
     while errs[0].len() < 20_000 {
-        let o = mag.sample(&truth, k * period);
+        let o = mag.sample(&truth, SimTime::from_ns(k * period));
         assert!(o.fresh && o.valid);
         for i in 0..3 {
             errs[i].push(o.value.b_m_t[i] - truth.b_a_t[i]);

@@ -17,7 +17,7 @@ use serde::{Deserialize, Serialize};
 use thiserror::Error;
 
 use super::rng::{DeviceRng, Stream};
-use super::{ns_from_s, DeviceId, SimTimeNs};
+use super::{ns_from_s, DeviceId, SimTime};
 
 /// A fault to inject, with its parameters (SI units, named in each key). In TOML an inline
 /// table `{ kind = "<snake_case name>", <parameters> }`; a parameter that the kind does not
@@ -416,7 +416,7 @@ pub struct FaultState {
     pub noise_factor: f64,
     pub drop_probability: f64,
     pub bit_error_rate: f64,
-    pub extra_latency_ns: SimTimeNs,
+    pub extra_latency_ns: i64,
     pub torque_fraction: f64,
     pub friction_factor: f64,
     pub mtq_level: f64,
@@ -543,13 +543,13 @@ pub enum ScheduleAction {
 /// does not allocate). At equal times clears come before injections.
 #[derive(Debug, Clone, Default)]
 pub struct FaultSchedule {
-    events: Vec<(SimTimeNs, ScheduleAction)>,
+    events: Vec<(i64, ScheduleAction)>,
     next: usize,
 }
 
 impl FaultSchedule {
     pub fn new(entries: &[ScheduledFault]) -> Self {
-        let mut keyed: Vec<(SimTimeNs, u8, usize, ScheduleAction)> = Vec::new();
+        let mut keyed: Vec<(i64, u8, usize, ScheduleAction)> = Vec::new();
         for (i, e) in entries.iter().enumerate() {
             let t0 = ns_from_s(e.at_s);
             keyed.push((t0, 1, i, ScheduleAction::Inject(e.device, e.fault)));
@@ -570,9 +570,9 @@ impl FaultSchedule {
     }
 
     /// The next action due at or before `t`, if any (call until `None`).
-    pub fn pop_due(&mut self, t: SimTimeNs) -> Option<ScheduleAction> {
+    pub fn pop_due(&mut self, t: SimTime) -> Option<ScheduleAction> {
         let (te, action) = *self.events.get(self.next)?;
-        if te <= t {
+        if te <= t.as_ns() {
             self.next += 1;
             Some(action)
         } else {
@@ -662,21 +662,21 @@ mod tests {
             e(2.0, None, FaultKind::NoiseScale { factor: 3.0 }),
             e(1.0, Some(1.0), FaultKind::NoiseScale { factor: 2.0 }),
         ]);
-        assert_eq!(s.pop_due(500_000_000), None);
+        assert_eq!(s.pop_due(SimTime::from_ns(500_000_000)), None);
         assert!(matches!(
-            s.pop_due(1_000_000_000),
+            s.pop_due(SimTime::from_ns(1_000_000_000)),
             Some(ScheduleAction::Inject(
                 _,
                 FaultKind::NoiseScale { factor: 2.0 }
             ))
         ));
-        assert_eq!(s.pop_due(1_999_999_999), None);
+        assert_eq!(s.pop_due(SimTime::from_ns(1_999_999_999)), None);
         assert!(matches!(
-            s.pop_due(2_000_000_000),
+            s.pop_due(SimTime::from_ns(2_000_000_000)),
             Some(ScheduleAction::Clear(_, FaultTag::NoiseScale))
         ));
         assert!(matches!(
-            s.pop_due(2_000_000_000),
+            s.pop_due(SimTime::from_ns(2_000_000_000)),
             Some(ScheduleAction::Inject(
                 _,
                 FaultKind::NoiseScale { factor: 3.0 }

@@ -21,7 +21,7 @@ use super::config::GyroConfig;
 use super::faults::{FaultError, FaultFlags, FaultKind, FaultState, FaultTag, SENSOR_FAULTS};
 use super::rng::{DeviceRng, Stream};
 use super::sampling::{SampleClock, SensorFrontEnd, SensorOutput};
-use super::{error_matrix, ns_from_s, r_sensor_a, s_from_ns, DeviceId, SimTimeNs};
+use super::{error_matrix, ns_from_s, r_sensor_a, s_from_ns, DeviceId, SimTime};
 
 /// Faults a gyro accepts.
 pub const SUPPORTED_FAULTS: FaultFlags =
@@ -77,9 +77,9 @@ pub struct Gyro {
     b_gm: Vector3<f64>,
     b_rrw: Vector3<f64>,
     theta_true_g: Vector3<f64>,
-    last_t: Option<SimTimeNs>,
+    last_t: Option<i64>,
     last_omega_g: Vector3<f64>,
-    last_out_t: SimTimeNs,
+    last_out_t: i64,
     angle_res: Vector3<f64>,
     prev_readout_noise: Vector3<f64>,
     powered: bool,
@@ -166,7 +166,8 @@ impl Gyro {
     }
 
     /// Call every simulation step with the truth at `t`; returns the newest available output.
-    pub fn sample(&mut self, truth: &GyroTruth, t: SimTimeNs) -> GyroOutput {
+    pub fn sample(&mut self, truth: &GyroTruth, t: SimTime) -> GyroOutput {
+        let t = t.as_ns();
         let omega_g = self.r_g_a * truth.omega_a_radps;
         if !self.powered {
             self.last_t = Some(t);

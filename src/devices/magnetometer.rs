@@ -13,7 +13,7 @@ use super::config::MagnetometerConfig;
 use super::faults::{FaultError, FaultFlags, FaultKind, FaultState, FaultTag, SENSOR_FAULTS};
 use super::rng::{DeviceRng, Stream};
 use super::sampling::{SampleClock, SensorFrontEnd, SensorOutput};
-use super::{error_matrix, ns_from_s, r_sensor_a, DeviceId, SimTimeNs};
+use super::{error_matrix, ns_from_s, r_sensor_a, DeviceId, SimTime};
 
 /// Faults the magnetometer accepts.
 pub const SUPPORTED_FAULTS: FaultFlags = SENSOR_FAULTS;
@@ -102,7 +102,8 @@ impl Magnetometer {
     }
 
     /// Call every simulation step with the truth at `t`; returns the newest available output.
-    pub fn sample(&mut self, truth: &MagTruth, t: SimTimeNs) -> MagOutput {
+    pub fn sample(&mut self, truth: &MagTruth, t: SimTime) -> MagOutput {
+        let t = t.as_ns();
         if self.powered {
             if self.booting {
                 self.booting = false;

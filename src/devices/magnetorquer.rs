@@ -17,7 +17,7 @@ use nalgebra::{Matrix3, UnitQuaternion, Vector3};
 
 use super::config::MagnetorquerConfig;
 use super::faults::{FaultError, FaultFlags, FaultKind, FaultState, FaultTag};
-use super::{s_from_ns, DeviceId, SimTimeNs};
+use super::{s_from_ns, DeviceId};
 
 /// Faults a magnetorquer accepts.
 pub const SUPPORTED_FAULTS: FaultFlags = FaultFlags::of(&[
@@ -98,7 +98,7 @@ impl Magnetorquer {
     }
 
     /// Advances the rod by `dt_ns` under the command `cmd_am2` (SI).
-    pub fn step(&mut self, cmd_am2: f64, dt_ns: SimTimeNs) -> MtqStep {
+    pub fn step(&mut self, cmd_am2: f64, dt_ns: i64) -> MtqStep {
         let accepted = self.accept(cmd_am2);
         let open = self.faults.active(FaultTag::MtqOpen);
         let target = if open {
@@ -190,12 +190,7 @@ impl MagnetorquerSet {
 
     /// Advances all rods by `dt_ns` under commands `cmd_am2` (X, Y, Z rods, SI) in the field
     /// `b_a_t` (A, T), and returns the dipoles and the torque over the step.
-    pub fn step(
-        &mut self,
-        cmd_am2: &[f64; 3],
-        b_a_t: &Vector3<f64>,
-        dt_ns: SimTimeNs,
-    ) -> MtqSetOutput {
+    pub fn step(&mut self, cmd_am2: &[f64; 3], b_a_t: &Vector3<f64>, dt_ns: i64) -> MtqSetOutput {
         let mut steps = [MtqStep {
             target_am2: 0.0,
             mean_am2: 0.0,

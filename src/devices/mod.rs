@@ -2,8 +2,10 @@
 //! Truth in, what the hardware would report out (and commands in, what actuators would do out).
 //!
 //! # Conventions
-//! - Time: every call takes the simulation time as integer nanoseconds since the scenario epoch
-//!   ([`SimTimeNs`], a local alias until `crate::time::SimTime` lands; the lead reconciles them).
+//! - Time: instants are the project's [`SimTime`] (integer nanoseconds since the scenario
+//!   epoch): `sample(&truth, t)`, [`Devices::apply_schedule`], [`sampling::SensorOutput::t_meas`].
+//!   Durations (steps, periods, latencies) are plain `i64` nanoseconds (`dt_ns`, `period_ns`);
+//!   internally the models do their integer arithmetic on `SimTime::as_ns()`.
 //! - Frames: truth comes in A (principal axes: `omega_a_radps`, `b_a_t`, `q_a_i`), device
 //!   mountings are given in S (`mount_q_sensor_s`, `axis_s`), and each device is built with the
 //!   constant `q_a_s` (`v_a = q_a_s * v_s`, paper eq. A5, from `frames::principal_axes`).
@@ -51,20 +53,18 @@ use magnetorquer::MagnetorquerSet;
 use reaction_wheel::ReactionWheel;
 use star_tracker::StarTracker;
 
-/// Simulation time: integer nanoseconds since the scenario epoch (local alias of the
-/// `time::SimTime` contract; no floating-point accumulation).
-pub type SimTimeNs = i64;
+pub use crate::time::SimTime;
 
 /// Nanoseconds per second.
 pub const NS_PER_S: i64 = 1_000_000_000;
 
 /// Seconds → nanoseconds, rounded to the nearest ns (saturating).
-pub fn ns_from_s(s: f64) -> SimTimeNs {
-    (s * 1e9).round() as SimTimeNs
+pub fn ns_from_s(s: f64) -> i64 {
+    (s * 1e9).round() as i64
 }
 
 /// Nanoseconds → seconds.
-pub fn s_from_ns(ns: SimTimeNs) -> f64 {
+pub fn s_from_ns(ns: i64) -> f64 {
     ns as f64 * 1e-9
 }
 
@@ -305,7 +305,7 @@ impl Devices {
     /// Applies every scheduled injection/clear due at or before `t` (call once per step,
     /// before sampling). Returns how many actions were applied and the first error (a
     /// validated configuration produces none). Allocation-free.
-    pub fn apply_schedule(&mut self, t: SimTimeNs) -> (usize, Option<FaultError>) {
+    pub fn apply_schedule(&mut self, t: SimTime) -> (usize, Option<FaultError>) {
         let mut n = 0;
         let mut first_err = None;
         while let Some(action) = self.schedule.pop_due(t) {

@@ -17,7 +17,7 @@
 
 use super::config::ReactionWheelConfig;
 use super::faults::{FaultError, FaultFlags, FaultKind, FaultState, FaultTag};
-use super::{s_from_ns, DeviceId, SimTimeNs};
+use super::{s_from_ns, DeviceId};
 
 /// Faults a wheel accepts.
 pub const SUPPORTED_FAULTS: FaultFlags = FaultFlags::of(&[
@@ -182,7 +182,7 @@ impl ReactionWheel {
     }
 
     /// Advances the wheel by `dt_ns` given the plant's current wheel momentum `h_nms`.
-    pub fn step(&mut self, h_nms: f64, dt_ns: SimTimeNs) -> WheelOutput {
+    pub fn step(&mut self, h_nms: f64, dt_ns: i64) -> WheelOutput {
         let dt = s_from_ns(dt_ns);
         let h = if h_nms.is_finite() { h_nms } else { 0.0 };
         let w = h / self.j;

@@ -9,18 +9,18 @@
 
 use super::faults::{FaultState, FaultTag};
 use super::rng::DeviceRng;
-use super::{FaultFlags, SimTimeNs};
+use super::{FaultFlags, SimTime};
 
 /// A periodic sample clock on the integer-nanosecond simulation time line.
 #[derive(Debug, Clone)]
 pub struct SampleClock {
-    period_ns: SimTimeNs,
-    next_ns: SimTimeNs,
+    period_ns: i64,
+    next_ns: i64,
 }
 
 impl SampleClock {
     /// First sample at `first_ns`, then every `period_ns` (> 0).
-    pub fn new(period_ns: SimTimeNs, first_ns: SimTimeNs) -> Self {
+    pub fn new(period_ns: i64, first_ns: i64) -> Self {
         Self {
             period_ns: period_ns.max(1),
             next_ns: first_ns,
@@ -29,7 +29,7 @@ impl SampleClock {
 
     /// Whether a sample falls due at a step at time `t`; the sample is then taken at `t` (the
     /// first step at or after the nominal sample time). Missed nominal times are skipped.
-    pub fn due(&mut self, t: SimTimeNs) -> bool {
+    pub fn due(&mut self, t: i64) -> bool {
         if t < self.next_ns {
             return false;
         }
@@ -38,12 +38,12 @@ impl SampleClock {
         true
     }
 
-    pub fn period_ns(&self) -> SimTimeNs {
+    pub fn period_ns(&self) -> i64 {
         self.period_ns
     }
 
     /// Restart the clock: next sample one period after `t`.
-    pub fn restart(&mut self, t: SimTimeNs) {
+    pub fn restart(&mut self, t: i64) {
         self.next_ns = t + self.period_ns;
     }
 }
@@ -51,8 +51,8 @@ impl SampleClock {
 /// The output of a sensor, as returned at every call.
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub struct SensorOutput<T> {
-    /// When the measurement was taken, ns since the scenario epoch (the output timestamp).
-    pub t_meas_ns: SimTimeNs,
+    /// When the measurement was taken (the output timestamp).
+    pub t_meas: SimTime,
     /// Frame sequence number: +1 per produced frame, repeated under a `frozen` fault. 0 before
     /// the first frame.
     pub seq: u32,
@@ -71,7 +71,7 @@ pub struct SensorOutput<T> {
 
 #[derive(Debug, Clone, Copy)]
 struct Frame<T> {
-    t_meas_ns: SimTimeNs,
+    t_meas_ns: i64,
     seq: u32,
     valid: bool,
     value: T,
@@ -80,7 +80,7 @@ struct Frame<T> {
 /// Frames in flight between measurement and availability: a fixed-capacity FIFO.
 #[derive(Debug, Clone)]
 struct DelayLine<T: Copy> {
-    slots: Vec<Option<(SimTimeNs, Frame<T>)>>,
+    slots: Vec<Option<(i64, Frame<T>)>>,
     head: usize,
     len: usize,
 }
@@ -95,7 +95,7 @@ impl<T: Copy> DelayLine<T> {
     }
 
     /// Queues a frame; if full, the oldest frame is discarded (returns true then).
-    fn push(&mut self, avail_ns: SimTimeNs, frame: Frame<T>) -> bool {
+    fn push(&mut self, avail_ns: i64, frame: Frame<T>) -> bool {
         let cap = self.slots.len();
         let mut overflow = false;
         if self.len == cap {
@@ -110,7 +110,7 @@ impl<T: Copy> DelayLine<T> {
     }
 
     /// Removes every frame available at `t` (in FIFO order) and returns the newest of them.
-    fn pop_ready(&mut self, t: SimTimeNs) -> Option<Frame<T>> {
+    fn pop_ready(&mut self, t: i64) -> Option<Frame<T>> {
         let cap = self.slots.len();
         let mut out = None;
         while self.len > 0 {
@@ -140,7 +140,7 @@ impl<T: Copy> DelayLine<T> {
 #[derive(Debug, Clone)]
 pub struct SensorFrontEnd<T: Copy> {
     pub clock: SampleClock,
-    latency_ns: SimTimeNs,
+    latency_ns: i64,
     line: DelayLine<T>,
     last_pushed: Option<Frame<T>>,
     stuck: Option<(T, bool)>,
@@ -157,8 +157,8 @@ impl<T: Copy> SensorFrontEnd<T> {
     /// value loses no frame.
     pub fn new(
         clock: SampleClock,
-        latency_ns: SimTimeNs,
-        max_extra_latency_ns: SimTimeNs,
+        latency_ns: i64,
+        max_extra_latency_ns: i64,
         initial_value: T,
         fault_rng: DeviceRng,
     ) -> Self {
@@ -171,7 +171,7 @@ impl<T: Copy> SensorFrontEnd<T> {
             last_pushed: None,
             stuck: None,
             current: SensorOutput {
-                t_meas_ns: 0,
+                t_meas: SimTime::ZERO,
                 seq: 0,
                 valid: false,
                 fresh: false,
@@ -186,7 +186,7 @@ impl<T: Copy> SensorFrontEnd<T> {
     }
 
     /// Hands over a measurement taken at `t`, applying the frame faults of `faults`.
-    pub fn emit(&mut self, t: SimTimeNs, valid: bool, value: T, faults: &FaultState) {
+    pub fn emit(&mut self, t: i64, valid: bool, value: T, faults: &FaultState) {
         let frame = match self.last_pushed {
             Some(last) if faults.active(FaultTag::Frozen) => last,
             _ => {
@@ -227,9 +227,9 @@ impl<T: Copy> SensorFrontEnd<T> {
     }
 
     /// The output at `t`: the newest frame available by then (`fresh` if it arrived now).
-    pub fn output(&mut self, t: SimTimeNs, faults: &FaultState) -> SensorOutput<T> {
+    pub fn output(&mut self, t: i64, faults: &FaultState) -> SensorOutput<T> {
         if let Some(f) = self.line.pop_ready(t) {
-            self.current.t_meas_ns = f.t_meas_ns;
+            self.current.t_meas = SimTime::from_ns(f.t_meas_ns);
             self.current.seq = f.seq;
             self.current.valid = f.valid;
             self.current.value = f.value;
@@ -251,7 +251,7 @@ impl<T: Copy> SensorFrontEnd<T> {
     }
 
     /// Power on at `t`: the first frame comes one sample period later.
-    pub fn power_on(&mut self, t: SimTimeNs) {
+    pub fn power_on(&mut self, t: i64) {
         self.clock.restart(t);
     }
 }
@@ -281,7 +281,7 @@ mod tests {
             }
             let o = fe.output(t, &faults);
             if o.fresh {
-                seen.push((t, o.t_meas_ns));
+                seen.push((t, o.t_meas.as_ns()));
             }
         }
         assert_eq!(seen[0], (25, 0));

@@ -19,7 +19,7 @@ use super::config::StarTrackerConfig;
 use super::faults::{FaultError, FaultFlags, FaultKind, FaultState, FaultTag, SENSOR_FAULTS};
 use super::rng::{DeviceRng, Stream};
 use super::sampling::{SampleClock, SensorFrontEnd, SensorOutput};
-use super::{ns_from_s, unit_quaternion_wxyz, DeviceId, SimTimeNs};
+use super::{ns_from_s, unit_quaternion_wxyz, DeviceId, SimTime};
 
 /// Faults the star tracker accepts.
 pub const SUPPORTED_FAULTS: FaultFlags = FaultFlags(
@@ -89,12 +89,12 @@ pub struct StarTracker {
     earth_excl: f64,
     moon_excl: f64,
     max_rate: f64,
-    acq_ns: SimTimeNs,
+    acq_ns: i64,
     mean_stars: f64,
     min_stars: u32,
     // state
     mode: StMode,
-    acq_since: Option<SimTimeNs>,
+    acq_since: Option<i64>,
     last_solution: UnitQuaternion<f64>,
     powered: bool,
     booting: bool,
@@ -206,7 +206,8 @@ impl StarTracker {
     }
 
     /// Call every simulation step with the truth at `t`; returns the newest available output.
-    pub fn sample(&mut self, truth: &StTruth, t: SimTimeNs) -> StOutput {
+    pub fn sample(&mut self, truth: &StTruth, t: SimTime) -> StOutput {
+        let t = t.as_ns();
         if self.powered {
             if self.booting {
                 self.booting = false;
@@ -220,7 +221,7 @@ impl StarTracker {
         self.fe.output(t, &self.faults)
     }
 
-    fn measure(&mut self, truth: &StTruth, t: SimTimeNs) -> (bool, StReading) {
+    fn measure(&mut self, truth: &StTruth, t: i64) -> (bool, StReading) {
         let mut blocked_bits = self.blocking(truth);
         let star_count = if blocked_bits == 0 {
             self.rng.poisson(self.mean_stars).min(u32::from(u16::MAX))
