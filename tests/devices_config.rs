@@ -143,13 +143,22 @@ fn every_fault_kind_round_trips_through_toml() {
         FaultKind::MtqStuckOn { level: -1.0 },
         FaultKind::MtqOpen,
         FaultKind::StNeverAcquires,
-        FaultKind::StLosesTrack,
+        FaultKind::StLosesTrack { reacquire_s: None },
         FaultKind::StWrongSolution {
             rotation_rad: [0.0, 0.0, 2.5],
         },
         FaultKind::PowerCycle,
+        FaultKind::StuckAt {
+            value_si: [1e-3, -2e-3, 0.5],
+        },
+        FaultKind::GyroRangeLimit { range_radps: 0.05 },
+        FaultKind::WheelHeld,
+        FaultKind::StLosesTrack {
+            reacquire_s: Some(3.0),
+        },
     ];
-    assert_eq!(kinds.len(), FaultTag::ALL.len());
+    // every tag, plus the optional-parameter form of st_loses_track
+    assert_eq!(kinds.len(), FaultTag::ALL.len() + 1);
     #[derive(Serialize, Deserialize)]
     struct W {
         f: FaultKind,

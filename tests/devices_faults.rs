@@ -545,8 +545,11 @@ fn st_loses_track_and_reacquires() {
     let mut d = devices();
     let (frames, t) = st_frames(&mut d, 0, 15.0);
     assert!(frames.last().unwrap().valid);
-    d.inject(DeviceId::StarTracker, FaultKind::StLosesTrack)
-        .unwrap();
+    d.inject(
+        DeviceId::StarTracker,
+        FaultKind::StLosesTrack { reacquire_s: None },
+    )
+    .unwrap();
     let (during, t) = st_frames(&mut d, t, 5.0);
     // The first frame may still be in the latency line from before the fault.
     assert!(during[1..]
@@ -708,4 +711,142 @@ fn scheduled_faults_inject_and_clear_on_time() {
     assert!(!d
         .active_faults(DeviceId::Gyro1)
         .contains(FaultTag::BiasStep));
+}
+
+#[test]
+fn stuck_at_holds_the_given_value_on_every_sensor() {
+    let mut d = devices();
+    let (_, t) = gyro_frames(&mut d, 0, 1.0);
+    let w = [0.01, -0.02, 0.03];
+    d.inject(DeviceId::Gyro1, FaultKind::StuckAt { value_si: w })
+        .unwrap();
+    let (during, t) = gyro_frames(&mut d, t, 2.0);
+    assert!(during.len() >= 19);
+    for o in &during {
+        assert_eq!(o.value.omega_g_radps, Vector3::from(w));
+        assert!(o.valid && o.faults.contains(FaultTag::StuckAt));
+    }
+    d.clear(DeviceId::Gyro1, FaultTag::StuckAt);
+    let (after, _) = gyro_frames(&mut d, t, 2.0);
+    let o = after.last().unwrap();
+    let truth = gyro_truth(o.t_meas.as_ns()).omega_a_radps;
+    assert!((o.value.omega_g_radps - truth).norm() < 0.01 && o.faults.is_empty());
+
+    let b = [1e-5, 2e-5, -3e-5];
+    d.inject(DeviceId::Magnetometer, FaultKind::StuckAt { value_si: b })
+        .unwrap();
+    let (during, t) = mag_frames(&mut d, 0, 1.0);
+    assert!(during.iter().all(|o| o.value.b_m_t == Vector3::from(b)));
+    d.clear(DeviceId::Magnetometer, FaultTag::StuckAt);
+    let (after, _) = mag_frames(&mut d, t, 1.0);
+    let o = after.last().unwrap();
+    assert!((o.value.b_m_t - mag_truth(o.t_meas.as_ns()).b_a_t).norm() < 1e-6);
+
+    // Star tracker: valid-flagged output at the given quaternion even before acquisition.
+    let v = [0.6, 0.0, 0.0];
+    d.inject(DeviceId::StarTracker, FaultKind::StuckAt { value_si: v })
+        .unwrap();
+    let (during, t) = st_frames(&mut d, 0, 2.0);
+    let want = adcs_hil::devices::star_tracker::stuck_quaternion(&Vector3::from(v));
+    assert!((want.w - 0.8).abs() < 1e-12);
+    for o in &during[1..] {
+        assert!(o.valid && (o.value.q_st_i.angle_to(&want)) < 1e-12);
+    }
+    d.clear(DeviceId::StarTracker, FaultTag::StuckAt);
+    let (after, _) = st_frames(&mut d, t, 12.0);
+    let o = after.iter().rev().find(|o| o.valid).expect("tracks");
+    assert!(st_error(&d, o) < 1e-2);
+}
+
+#[test]
+fn gyro_range_limit_clips_at_the_new_range() {
+    let mut d = devices();
+    let (_, t) = gyro_frames(&mut d, 0, 1.0);
+    // The truth has |ω_z| = 0.015 rad/s and |ω_y| up to 0.02: a 5 mrad/s range clips both.
+    d.inject(
+        DeviceId::Gyro1,
+        FaultKind::GyroRangeLimit { range_radps: 0.005 },
+    )
+    .unwrap();
+    let (during, t) = gyro_frames(&mut d, t, 3.0);
+    for o in &during[1..] {
+        // Angle-register quantisation adds at most one count per interval.
+        assert!(
+            o.value
+                .omega_g_radps
+                .iter()
+                .all(|x| x.abs() <= 0.005 + 2e-4),
+            "{:?}",
+            o.value
+        );
+        assert!(o.faults.contains(FaultTag::GyroRangeLimit));
+    }
+    assert!(during[1..]
+        .iter()
+        .all(|o| (o.value.omega_g_radps.z + 0.005).abs() < 2e-4));
+    d.clear(DeviceId::Gyro1, FaultTag::GyroRangeLimit);
+    let (after, _) = gyro_frames(&mut d, t, 2.0);
+    let o = after.last().unwrap();
+    assert!(
+        (o.value.omega_g_radps.z + 0.015).abs() < 5e-3,
+        "{:?}",
+        o.value
+    );
+}
+
+#[test]
+fn wheel_held_keeps_the_speed_whatever_the_command() {
+    let mut d = devices();
+    let mut h = 0.0;
+    d.wheels[2].command(WheelCommand::Speed { radps: 300.0 });
+    run_wheel(&mut d, 2, &mut h, 30.0);
+    let h0 = h;
+    d.inject(DeviceId::RwZ, FaultKind::WheelHeld).unwrap();
+    d.wheels[2].command(WheelCommand::Speed { radps: -300.0 });
+    let o = run_wheel(&mut d, 2, &mut h, 10.0);
+    assert_eq!(o.mode, WheelMode::Held);
+    assert!(o.faults.contains(FaultTag::WheelHeld));
+    assert_eq!(o.tau_nm, 0.0);
+    assert!((h - h0).abs() < 1e-15, "speed held: {h} vs {h0}");
+    d.clear(DeviceId::RwZ, FaultTag::WheelHeld);
+    run_wheel(&mut d, 2, &mut h, 60.0);
+    assert!(
+        h / d.wheels[2].rotor_inertia_kgm2() < -250.0,
+        "follows the command again"
+    );
+}
+
+#[test]
+fn st_loses_track_with_its_own_reacquisition_time() {
+    let mut d = devices();
+    let (_, t) = st_frames(&mut d, 0, 15.0);
+    d.inject(
+        DeviceId::StarTracker,
+        FaultKind::StLosesTrack {
+            reacquire_s: Some(2.0),
+        },
+    )
+    .unwrap();
+    let (during, t) = st_frames(&mut d, t, 3.0);
+    assert!(during[1..].iter().all(|o| !o.valid));
+    d.clear(DeviceId::StarTracker, FaultTag::StLosesTrack);
+    let (after, t_end) = st_frames(&mut d, t, 5.0);
+    let first = after.iter().find(|o| o.valid).expect("re-acquires");
+    let acq = first.t_meas.as_ns() - t;
+    let t = t_end;
+    assert!(
+        acq >= ns_from_s(2.0) && acq <= ns_from_s(2.4),
+        "re-acquired after {acq} ns"
+    );
+    // The override is one-shot: a later loss takes the configured 10 s again.
+    d.inject(
+        DeviceId::StarTracker,
+        FaultKind::StLosesTrack { reacquire_s: None },
+    )
+    .unwrap();
+    let (_, t) = st_frames(&mut d, t, 1.0);
+    d.clear(DeviceId::StarTracker, FaultTag::StLosesTrack);
+    let (after, _) = st_frames(&mut d, t, 12.0);
+    let first = after.iter().find(|o| o.valid).expect("re-acquires");
+    assert!(first.t_meas.as_ns() - t >= ns_from_s(10.0));
 }

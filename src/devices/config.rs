@@ -464,8 +464,10 @@ impl DevicesConfig {
                 c.bad("at_s", format!("must be finite and >= 0, got {}", f.at_s));
             }
             if let Some(d) = f.duration_s {
-                if !(d.is_finite() && d >= 0.0) {
-                    c.bad("duration_s", format!("must be finite and >= 0, got {d}"));
+                // A zero-length fault would be cleared before it is injected (clears sort
+                // first at equal times): refuse it.
+                if !(d.is_finite() && d > 0.0) {
+                    c.bad("duration_s", format!("must be finite and > 0, got {d}"));
                 }
             }
             if let Err((key, msg)) = f.fault.check(self.max_extra_latency_s) {

@@ -27,6 +27,10 @@ use super::{ns_from_s, DeviceId, SimTime};
 pub enum FaultKind {
     /// Sensor values freeze at the last output; frames keep coming with new timestamps.
     Stuck,
+    /// Sensor values stuck at a given value (frames keep coming, flagged valid): rad/s (gyro,
+    /// sensor axes), T (magnetometer, sensor axes), or the vector part of the ECI → ST
+    /// quaternion (star tracker; scalar part `+√(1 − |v|²)`, so |v| ≤ 1).
+    StuckAt { value_si: [f64; 3] },
     /// The whole last frame (values, measurement time, sequence number) is re-sent.
     Frozen,
     /// A constant added to the output: rad/s (gyro, sensor axes), T (magnetometer, sensor
@@ -44,9 +48,14 @@ pub enum FaultKind {
     ExtraLatency { latency_s: f64 },
     /// Gyro: every axis reads the range limit (railed output), with the sign of the rate.
     GyroSaturation,
+    /// Gyro: the measurement range shrinks to ±`range_radps` (each axis clipped there).
+    GyroRangeLimit { range_radps: f64 },
     /// Wheel: the bearing seizes; the rotor stops relative to the body within one step
     /// (mechanical torque, not limited by the motor) and stays locked.
     WheelStuck,
+    /// Wheel: the drive holds the rotor at its current speed whatever the command (a stuck
+    /// speed loop): no net torque on the rotor, commands accepted but without effect.
+    WheelHeld,
     /// Wheel: the motor delivers only `remaining_fraction` (0…1) of its torque.
     TorqueLoss { remaining_fraction: f64 },
     /// Wheel: viscous and Coulomb friction multiplied by `factor`.
@@ -60,8 +69,13 @@ pub enum FaultKind {
     MtqOpen,
     /// Star tracker: lost-in-space acquisition never succeeds (PicSat's failure).
     StNeverAcquires,
-    /// Star tracker: tracking is lost; invalid output, and it must re-acquire after the clear.
-    StLosesTrack,
+    /// Star tracker: tracking is lost; invalid output while active, and after the clear a new
+    /// lost-in-space acquisition that takes `reacquire_s` (absent: the configured
+    /// `acquisition_time_s`).
+    StLosesTrack {
+        #[serde(default, skip_serializing_if = "Option::is_none")]
+        reacquire_s: Option<f64>,
+    },
     /// Star tracker: a valid-flagged but wrong solution, rotated by this rotation vector (rad,
     /// ST axes) from the truth.
     StWrongSolution { rotation_rad: [f64; 3] },
@@ -76,6 +90,9 @@ pub enum FaultKind {
 #[serde(deny_unknown_fields)]
 struct FaultKindRepr {
     kind: FaultTag,
+    value_si: Option<[f64; 3]>,
+    range_radps: Option<f64>,
+    reacquire_s: Option<f64>,
     bias_si: Option<[f64; 3]>,
     factor: Option<f64>,
     drop_probability: Option<f64>,
@@ -90,7 +107,10 @@ impl TryFrom<FaultKindRepr> for FaultKind {
     type Error = String;
 
     fn try_from(r: FaultKindRepr) -> Result<Self, String> {
-        let present: [(&str, bool); 8] = [
+        let present: [(&str, bool); 11] = [
+            ("value_si", r.value_si.is_some()),
+            ("range_radps", r.range_radps.is_some()),
+            ("reacquire_s", r.reacquire_s.is_some()),
             ("bias_si", r.bias_si.is_some()),
             ("factor", r.factor.is_some()),
             ("drop_probability", r.drop_probability.is_some()),
@@ -108,6 +128,12 @@ impl TryFrom<FaultKindRepr> for FaultKind {
         };
         let (kind, takes) = match r.kind {
             FaultTag::Stuck => (FaultKind::Stuck, ""),
+            FaultTag::StuckAt => (
+                FaultKind::StuckAt {
+                    value_si: need3(r.value_si, "value_si")?,
+                },
+                "value_si",
+            ),
             FaultTag::Frozen => (FaultKind::Frozen, ""),
             FaultTag::BiasStep => (
                 FaultKind::BiasStep {
@@ -141,6 +167,13 @@ impl TryFrom<FaultKindRepr> for FaultKind {
                 "latency_s",
             ),
             FaultTag::GyroSaturation => (FaultKind::GyroSaturation, ""),
+            FaultTag::GyroRangeLimit => (
+                FaultKind::GyroRangeLimit {
+                    range_radps: need(r.range_radps, "range_radps")?,
+                },
+                "range_radps",
+            ),
+            FaultTag::WheelHeld => (FaultKind::WheelHeld, ""),
             FaultTag::WheelStuck => (FaultKind::WheelStuck, ""),
             FaultTag::TorqueLoss => (
                 FaultKind::TorqueLoss {
@@ -163,7 +196,12 @@ impl TryFrom<FaultKindRepr> for FaultKind {
             ),
             FaultTag::MtqOpen => (FaultKind::MtqOpen, ""),
             FaultTag::StNeverAcquires => (FaultKind::StNeverAcquires, ""),
-            FaultTag::StLosesTrack => (FaultKind::StLosesTrack, ""),
+            FaultTag::StLosesTrack => (
+                FaultKind::StLosesTrack {
+                    reacquire_s: r.reacquire_s,
+                },
+                "reacquire_s",
+            ),
             FaultTag::StWrongSolution => (
                 FaultKind::StWrongSolution {
                     rotation_rad: need3(r.rotation_rad, "rotation_rad")?,
@@ -204,10 +242,13 @@ pub enum FaultTag {
     StLosesTrack = 16,
     StWrongSolution = 17,
     PowerCycle = 18,
+    StuckAt = 19,
+    GyroRangeLimit = 20,
+    WheelHeld = 21,
 }
 
 impl FaultTag {
-    pub const ALL: [FaultTag; 19] = [
+    pub const ALL: [FaultTag; 22] = [
         FaultTag::Stuck,
         FaultTag::Frozen,
         FaultTag::BiasStep,
@@ -227,6 +268,9 @@ impl FaultTag {
         FaultTag::StLosesTrack,
         FaultTag::StWrongSolution,
         FaultTag::PowerCycle,
+        FaultTag::StuckAt,
+        FaultTag::GyroRangeLimit,
+        FaultTag::WheelHeld,
     ];
 
     /// The bit of this fault in [`FaultFlags`].
@@ -256,6 +300,9 @@ impl FaultTag {
             FaultTag::StLosesTrack => "st_loses_track",
             FaultTag::StWrongSolution => "st_wrong_solution",
             FaultTag::PowerCycle => "power_cycle",
+            FaultTag::StuckAt => "stuck_at",
+            FaultTag::GyroRangeLimit => "gyro_range_limit",
+            FaultTag::WheelHeld => "wheel_held",
         }
     }
 }
@@ -264,6 +311,9 @@ impl FaultKind {
     pub const fn tag(&self) -> FaultTag {
         match self {
             FaultKind::Stuck => FaultTag::Stuck,
+            FaultKind::StuckAt { .. } => FaultTag::StuckAt,
+            FaultKind::GyroRangeLimit { .. } => FaultTag::GyroRangeLimit,
+            FaultKind::WheelHeld => FaultTag::WheelHeld,
             FaultKind::Frozen => FaultTag::Frozen,
             FaultKind::BiasStep { .. } => FaultTag::BiasStep,
             FaultKind::NoiseScale { .. } => FaultTag::NoiseScale,
@@ -279,7 +329,7 @@ impl FaultKind {
             FaultKind::MtqStuckOn { .. } => FaultTag::MtqStuckOn,
             FaultKind::MtqOpen => FaultTag::MtqOpen,
             FaultKind::StNeverAcquires => FaultTag::StNeverAcquires,
-            FaultKind::StLosesTrack => FaultTag::StLosesTrack,
+            FaultKind::StLosesTrack { .. } => FaultTag::StLosesTrack,
             FaultKind::StWrongSolution { .. } => FaultTag::StWrongSolution,
             FaultKind::PowerCycle => FaultTag::PowerCycle,
         }
@@ -336,6 +386,23 @@ impl FaultKind {
             FaultKind::StWrongSolution { rotation_rad } if !finite3(&rotation_rad) => {
                 Err(("rotation_rad", "must be finite".into()))
             }
+            FaultKind::StuckAt { value_si } if !finite3(&value_si) => {
+                Err(("value_si", "must be finite".into()))
+            }
+            FaultKind::GyroRangeLimit { range_radps }
+                if !(range_radps.is_finite() && range_radps > 0.0) =>
+            {
+                Err((
+                    "range_radps",
+                    format!("must be finite and > 0, got {range_radps}"),
+                ))
+            }
+            FaultKind::StLosesTrack {
+                reacquire_s: Some(r),
+            } if !(r.is_finite() && r >= 0.0) => Err((
+                "reacquire_s",
+                format!("must be finite and >= 0, got {r}"),
+            )),
             _ => Ok(()),
         }
     }
@@ -378,6 +445,7 @@ impl FaultFlags {
 /// Faults every sensor (gyro, magnetometer, star tracker) accepts.
 pub const SENSOR_FAULTS: FaultFlags = FaultFlags::of(&[
     FaultTag::Stuck,
+    FaultTag::StuckAt,
     FaultTag::Frozen,
     FaultTag::BiasStep,
     FaultTag::NoiseScale,
@@ -421,6 +489,12 @@ pub struct FaultState {
     pub friction_factor: f64,
     pub mtq_level: f64,
     pub st_rotation_rad: Vector3<f64>,
+    /// Stuck-at value (device units, see [`FaultKind::StuckAt`]).
+    pub stuck_value: Vector3<f64>,
+    /// Reduced gyro range, rad/s (`f64::INFINITY` when no range fault).
+    pub gyro_range_radps: f64,
+    /// Re-acquisition time after a loss of track, ns (`None`: as configured).
+    pub st_reacquire_ns: Option<i64>,
 }
 
 impl FaultState {
@@ -437,6 +511,9 @@ impl FaultState {
             friction_factor: 1.0,
             mtq_level: 0.0,
             st_rotation_rad: Vector3::zeros(),
+            stuck_value: Vector3::zeros(),
+            gyro_range_radps: f64::INFINITY,
+            st_reacquire_ns: None,
         }
     }
 
@@ -488,6 +565,11 @@ impl FaultState {
             FaultKind::StWrongSolution { rotation_rad } => {
                 self.st_rotation_rad = Vector3::from(rotation_rad)
             }
+            FaultKind::StuckAt { value_si } => self.stuck_value = Vector3::from(value_si),
+            FaultKind::GyroRangeLimit { range_radps } => self.gyro_range_radps = range_radps,
+            FaultKind::StLosesTrack { reacquire_s } => {
+                self.st_reacquire_ns = reacquire_s.map(ns_from_s)
+            }
             _ => {}
         }
         let rising = !self.flags.contains(tag);
@@ -510,6 +592,10 @@ impl FaultState {
             FaultTag::FrictionScale => self.friction_factor = 1.0,
             FaultTag::MtqStuckOn => self.mtq_level = 0.0,
             FaultTag::StWrongSolution => self.st_rotation_rad = Vector3::zeros(),
+            FaultTag::StuckAt => self.stuck_value = Vector3::zeros(),
+            FaultTag::GyroRangeLimit => self.gyro_range_radps = f64::INFINITY,
+            // `st_reacquire_ns` outlives the clear: the star tracker reads it when the
+            // re-acquisition starts (StarTracker::clear takes it).
             _ => {}
         }
         was

@@ -25,7 +25,7 @@ use super::{error_matrix, ns_from_s, r_sensor_a, s_from_ns, DeviceId, SimTime};
 
 /// Faults a gyro accepts.
 pub const SUPPORTED_FAULTS: FaultFlags =
-    FaultFlags(SENSOR_FAULTS.0 | FaultTag::GyroSaturation.bit());
+    FaultFlags(SENSOR_FAULTS.0 | FaultTag::GyroSaturation.bit() | FaultTag::GyroRangeLimit.bit());
 
 /// Allan variance of a first-order Gauss-Markov process of unit stationary variance at
 /// x = τ / T (derived from its autocorrelation e^{−|s|/T}).
@@ -192,7 +192,10 @@ impl Gyro {
 
         if self.fe.clock.due(t) && t > self.last_out_t {
             let dt = s_from_ns(t - self.last_out_t);
-            let reading = self.measure(dt);
+            let mut reading = self.measure(dt);
+            if self.faults.active(FaultTag::StuckAt) {
+                reading.omega_g_radps = self.faults.stuck_value;
+            }
             self.last_out_t = t;
             self.fe.emit(t, true, reading, &self.faults);
         }
@@ -217,10 +220,11 @@ impl Gyro {
         let mut rate = self.m_err * (self.theta_true_g / dt) + bias_mean + self.faults.bias_step;
         self.theta_true_g = Vector3::zeros();
         let saturate = self.faults.active(FaultTag::GyroSaturation);
+        let range = self.range.min(self.faults.gyro_range_radps);
         for i in 0..3 {
             // Angle random walk: white rate noise, σ = N/√Δ over an interval Δ.
             rate[i] += k * self.arw[i] / sqrt_dt * self.rng.normal();
-            rate[i] = rate[i].clamp(-self.range, self.range);
+            rate[i] = rate[i].clamp(-range, range);
             if saturate {
                 rate[i] = if rate[i] < 0.0 {
                     -self.range

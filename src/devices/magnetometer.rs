@@ -110,7 +110,10 @@ impl Magnetometer {
                 self.fe.power_on(t);
             }
             if self.fe.clock.due(t) {
-                let reading = self.measure(truth);
+                let mut reading = self.measure(truth);
+                if self.faults.active(FaultTag::StuckAt) {
+                    reading.b_m_t = self.faults.stuck_value;
+                }
                 self.fe.emit(t, true, reading, &self.faults);
             }
         }

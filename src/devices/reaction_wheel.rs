@@ -22,6 +22,7 @@ use super::{s_from_ns, DeviceId};
 /// Faults a wheel accepts.
 pub const SUPPORTED_FAULTS: FaultFlags = FaultFlags::of(&[
     FaultTag::WheelStuck,
+    FaultTag::WheelHeld,
     FaultTag::TorqueLoss,
     FaultTag::FrictionScale,
     FaultTag::WheelReset,
@@ -53,6 +54,8 @@ pub enum WheelMode {
     Off,
     /// Seized bearing.
     Stuck,
+    /// Speed held by a stuck drive (`wheel_held` fault).
+    Held,
 }
 
 /// What the wheel did over a step.
@@ -206,6 +209,18 @@ impl ReactionWheel {
             out.tau_friction_nm = -h / dt;
             out.tau_nm = out.tau_friction_nm;
             out.mode = WheelMode::Stuck;
+            return out;
+        }
+
+        if self.faults.active(FaultTag::WheelHeld) {
+            // The drive holds the speed: the motor cancels friction exactly, whatever the
+            // command (the command is kept for when the fault clears).
+            let tau_f = self.friction(w);
+            self.integ = 0.0;
+            self.tau_motor = -tau_f;
+            out.tau_motor_nm = -tau_f;
+            out.tau_friction_nm = tau_f;
+            out.mode = WheelMode::Held;
             return out;
         }
 

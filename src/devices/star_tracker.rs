@@ -95,6 +95,9 @@ pub struct StarTracker {
     // state
     mode: StMode,
     acq_since: Option<i64>,
+    /// Acquisition time of the next acquisition after an `st_loses_track` with its own
+    /// re-acquisition time, ns (consumed when tracking resumes).
+    acq_override_ns: Option<i64>,
     last_solution: UnitQuaternion<f64>,
     powered: bool,
     booting: bool,
@@ -136,6 +139,7 @@ impl StarTracker {
             min_stars: cfg.min_stars,
             mode: StMode::Acquiring,
             acq_since: None,
+            acq_override_ns: None,
             last_solution: UnitQuaternion::identity(),
             powered: true,
             booting: false,
@@ -214,7 +218,11 @@ impl StarTracker {
                 self.fe.power_on(t);
             }
             if self.fe.clock.due(t) {
-                let (valid, reading) = self.measure(truth, t);
+                let (mut valid, mut reading) = self.measure(truth, t);
+                if self.faults.active(FaultTag::StuckAt) {
+                    reading.q_st_i = stuck_quaternion(&self.faults.stuck_value);
+                    valid = true;
+                }
                 self.fe.emit(t, valid, reading, &self.faults);
             }
         }
@@ -250,8 +258,9 @@ impl StarTracker {
                     && !self.faults.active(FaultTag::StNeverAcquires);
                 if can_acquire {
                     let since = *self.acq_since.get_or_insert(t);
-                    if t - since >= self.acq_ns {
+                    if t - since >= self.acq_override_ns.unwrap_or(self.acq_ns) {
                         self.mode = StMode::Tracking;
+                        self.acq_override_ns = None;
                     }
                 } else {
                     self.acq_since = None;
@@ -302,9 +311,20 @@ impl StarTracker {
     /// Clears a fault. After `st_loses_track` or `power_cycle` the tracker starts a new
     /// lost-in-space acquisition.
     pub fn clear(&mut self, tag: FaultTag) {
+        if tag == FaultTag::StLosesTrack && self.faults.active(tag) {
+            self.acq_override_ns = self.faults.st_reacquire_ns.take();
+        }
         if self.faults.clear(tag) && tag == FaultTag::PowerCycle {
             self.powered = true;
             self.booting = true;
         }
     }
+}
+
+/// The ECI → ST quaternion of a `stuck_at` fault from its vector part `v` (scalar part
+/// `+√(1 − |v|²)`; a |v| > 1 is scaled back to the unit sphere).
+pub fn stuck_quaternion(v: &Vector3<f64>) -> UnitQuaternion<f64> {
+    let n2 = v.norm_squared();
+    let w = (1.0 - n2).max(0.0).sqrt();
+    UnitQuaternion::from_quaternion(nalgebra::Quaternion::new(w, v.x, v.y, v.z))
 }
