@@ -12,7 +12,7 @@
 //! name and maps every path to its line through the TOML spans ([`locate`]), so a section written
 //! in another module gets file/line/key errors without further code.
 
-use crate::dynamics::attitude::MAX_WHEELS;
+use crate::devices::DevicesConfig;
 use crate::dynamics::disturbances::DisturbancesConfig;
 use crate::dynamics::surface_forces::{SurfaceForceGeometry, SurfaceForcesConfig};
 use crate::dynamics::surfaces::{SolarPressure, SurfacesConfig, PICSAT_COM_S_M};
@@ -129,7 +129,7 @@ sections! {
     frames: FramesConfig,
     /// Integrator steps.
     integration: IntegrationConfig,
-    /// Mass properties, wheels, magnetorquers.
+    /// Rigid body: mass, inertia, centre of mass.
     spacecraft: SpacecraftConfig,
     /// Initial attitude state.
     attitude: AttitudeConfig,
@@ -145,6 +145,9 @@ sections! {
     surface_forces: SurfaceForcesConfig,
     /// Disturbance torques of eq. 2 / 13 (switches, residual dipole, K_dst).
     disturbances: DisturbancesConfig,
+    /// The iADCS-100's devices (gyros, magnetometer, star tracker, magnetorquers, wheels):
+    /// mounting, performance and the fault schedule. Owns the actuator geometry and limits.
+    devices: DevicesConfig,
 }
 
 /// `[environment]`: `[environment.magnetic]`, `[environment.eclipse]`,
@@ -179,28 +182,29 @@ impl Config {
     /// Checks that span sections.
     fn cross_checks(&self) -> Issues {
         let mut v = Issues::new();
-        if self.attitude.wheel_momentum_nms.len() != self.spacecraft.wheels.len() {
+        let wheels = self.devices.wheels();
+        if self.attitude.wheel_momentum_nms.len() != wheels.len() {
             v.push((
                 "attitude.wheel_momentum_nms".into(),
                 format!(
-                    "has {} entries but spacecraft.wheels lists {} wheels",
+                    "has {} entries but the unit has {} wheels (devices.rw_x, rw_y, rw_z)",
                     self.attitude.wheel_momentum_nms.len(),
-                    self.spacecraft.wheels.len()
+                    wheels.len()
                 ),
             ));
         }
-        for (i, (h, w)) in self
+        for (i, (h, (name, w))) in self
             .attitude
             .wheel_momentum_nms
             .iter()
-            .zip(self.spacecraft.wheels.iter())
+            .zip(wheels.iter())
             .enumerate()
         {
             if h.abs() > w.max_momentum_nms {
                 v.push((
                     format!("attitude.wheel_momentum_nms[{i}]"),
                     format!(
-                        "{h} N·m·s exceeds wheel {i}'s max_momentum_nms {}",
+                        "{h} N·m·s exceeds devices.{name}.max_momentum_nms {}",
                         w.max_momentum_nms
                     ),
                 ));
@@ -581,7 +585,8 @@ impl IntegrationConfig {
     }
 }
 
-/// `[spacecraft]`: mass properties and actuators (paper §5, Tables 1, 3-5).
+/// `[spacecraft]`: the rigid body (paper §5). The actuators' geometry and limits are in the
+/// device sections (`[devices.rw_*]`, `[devices.mtq_*]`), which own them.
 #[derive(Debug, Clone, PartialEq, Deserialize)]
 #[serde(deny_unknown_fields, default)]
 pub struct SpacecraftConfig {
@@ -591,40 +596,10 @@ pub struct SpacecraftConfig {
     /// Centre of mass w.r.t. the geometric centre, in S, m (the lever arms of the panel
     /// torques are taken about it).
     pub com_s_m: [f64; 3],
-    pub wheels: Vec<WheelConfig>,
-    pub magnetorquers: Vec<MagnetorquerConfig>,
-}
-
-/// `[[spacecraft.wheels]]`: one reaction wheel.
-#[derive(Debug, Clone, PartialEq, Deserialize)]
-#[serde(deny_unknown_fields)]
-pub struct WheelConfig {
-    /// Spin axis in S (normalised on use).
-    pub axis_s: [f64; 3],
-    pub max_torque_nm: f64,
-    pub max_momentum_nms: f64,
-}
-
-/// `[[spacecraft.magnetorquers]]`: one magnetorquer.
-#[derive(Debug, Clone, PartialEq, Deserialize)]
-#[serde(deny_unknown_fields)]
-pub struct MagnetorquerConfig {
-    /// Dipole axis in S (normalised on use).
-    pub axis_s: [f64; 3],
-    pub max_dipole_am2: f64,
 }
 
 impl Default for SpacecraftConfig {
     fn default() -> Self {
-        let wheel = |axis_s| WheelConfig {
-            axis_s,
-            max_torque_nm: 1.0e-4,
-            max_momentum_nms: 6.0e-3,
-        };
-        let mtq = |axis_s, max_dipole_am2| MagnetorquerConfig {
-            axis_s,
-            max_dipole_am2,
-        };
         Self {
             mass_kg: 3.5,
             inertia_s_kgm2: [
@@ -633,16 +608,6 @@ impl Default for SpacecraftConfig {
                 [0.00004, -0.00008, 0.00610],
             ],
             com_s_m: PICSAT_COM_S_M,
-            wheels: vec![
-                wheel([1.0, 0.0, 0.0]),
-                wheel([0.0, 1.0, 0.0]),
-                wheel([0.0, 0.0, 1.0]),
-            ],
-            magnetorquers: vec![
-                mtq([1.0, 0.0, 0.0], 0.2),
-                mtq([0.0, 1.0, 0.0], 0.2),
-                mtq([0.0, 0.0, 1.0], 0.1),
-            ],
         }
     }
 }
@@ -675,45 +640,6 @@ impl SpacecraftConfig {
                 )
             },
         );
-        check(&mut v, self.wheels.len() <= MAX_WHEELS, "wheels", || {
-            format!("at most {MAX_WHEELS} wheels, got {}", self.wheels.len())
-        });
-        for (i, w) in self.wheels.iter().enumerate() {
-            let n = Vector3::from(w.axis_s).norm();
-            check(
-                &mut v,
-                n.is_finite() && n > 1e-6,
-                &format!("wheels[{i}].axis_s"),
-                || "spin axis must be a non-zero vector".into(),
-            );
-            check(
-                &mut v,
-                w.max_torque_nm.is_finite() && w.max_torque_nm > 0.0,
-                &format!("wheels[{i}].max_torque_nm"),
-                || "must be > 0".into(),
-            );
-            check(
-                &mut v,
-                w.max_momentum_nms.is_finite() && w.max_momentum_nms > 0.0,
-                &format!("wheels[{i}].max_momentum_nms"),
-                || "must be > 0".into(),
-            );
-        }
-        for (i, m) in self.magnetorquers.iter().enumerate() {
-            let n = Vector3::from(m.axis_s).norm();
-            check(
-                &mut v,
-                n.is_finite() && n > 1e-6,
-                &format!("magnetorquers[{i}].axis_s"),
-                || "dipole axis must be a non-zero vector".into(),
-            );
-            check(
-                &mut v,
-                m.max_dipole_am2.is_finite() && m.max_dipole_am2 > 0.0,
-                &format!("magnetorquers[{i}].max_dipole_am2"),
-                || "must be > 0".into(),
-            );
-        }
         done(v)
     }
 }

@@ -430,7 +430,7 @@ pub fn build_plant_for(
         .map_err(|m| ScenarioError::Epoch(c.scenario.epoch_utc.clone(), m))?;
     let earth = earth_orientation(Some(&c.frames))?;
     let state = initial_orbit(c, epoch, &earth)?;
-    let sc = Spacecraft::from_config(&c.spacecraft)?;
+    let sc = Spacecraft::from_config(&c.spacecraft, &c.devices)?;
     let atm = atmosphere(&c.atmosphere, base_dir)?;
     check_space_weather(&atm, epoch, duration_s)?;
     let (accels, env) = orbit_model(c, base_dir, &sc, earth.clone(), &atm)?;

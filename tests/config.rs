@@ -84,11 +84,11 @@ fn missing_unit_names_the_unit_suffixed_key() {
     );
     assert!(e.to_string().starts_with("picsat-edit.toml:"), "{e}");
 
-    // in an array of tables
+    // in a device section (read as a patch over that device's defaults)
     let text = edit("max_torque_nm", "max_torque = 1.0e-4");
     let e = reject(&text);
     assert_eq!(e.issues()[0].line, line_of(&text, "max_torque = "));
-    assert!(e.issues()[0].key.starts_with("spacecraft.wheels"), "{e}");
+    assert_eq!(e.issues()[0].key, "devices.rw_x.max_torque", "{e}");
     assert!(e.to_string().contains("`max_torque_nm`"), "{e}");
 
     let text = edit("altitude_m", "altitude = 505000.0");
@@ -139,13 +139,38 @@ fn non_positive_definite_inertia_names_file_line_and_key() {
 
 #[test]
 fn other_bad_values_are_located() {
-    // a bad value inside an array of tables: the second wheel
-    let text = picsat_text().replacen("axis_s = [0.0, 1.0, 0.0]", "axis_s = [0.0, 0.0, 0.0]", 1);
+    // a bad value in a device section: the Y wheel's spin axis (the plant's wheel axis)
+    let i = picsat_text().find("[devices.rw_y]").unwrap();
+    let mut text = picsat_text();
+    text.replace_range(
+        i..,
+        &text[i..].replacen("axis_s = [0.0, 1.0, 0.0]", "axis_s = [0.0, 0.0, 0.0]", 1),
+    );
     let e = reject(&text);
-    assert_eq!(e.issues()[0].key, "spacecraft.wheels[1].axis_s");
+    assert_eq!(e.issues()[0].key, "devices.rw_y.axis_s");
     assert_eq!(
         e.issues()[0].line,
         line_of(&text, "axis_s = [0.0, 0.0, 0.0]")
+    );
+    // a bad value inside an array of tables: a scheduled fault
+    let text = picsat_text().replacen(
+        "faults = []",
+        "faults = [{ device = \"gyro1\", at_s = -1.0, fault = { kind = \"stuck\" } }]",
+        1,
+    );
+    let e = reject(&text);
+    assert_eq!(e.issues()[0].key, "devices.faults[0].at_s");
+    assert_eq!(e.issues()[0].line, line_of(&text, "faults = [{"));
+    // a wheel momentum above the wheel's limit (a cross-section check)
+    let text = edit(
+        "wheel_momentum_nms",
+        "wheel_momentum_nms = [0.0, 7e-3, 0.0]",
+    );
+    let e = reject(&text);
+    assert_eq!(e.issues()[0].key, "attitude.wheel_momentum_nms[1]");
+    assert!(
+        e.to_string().contains("devices.rw_y.max_momentum_nms"),
+        "{e}"
     );
     // a wrong type
     let text = edit("orbit_step_s", "orbit_step_s = \"ten\"");

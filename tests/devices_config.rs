@@ -1,10 +1,19 @@
-//! The device configuration: `hil-config/picsat.devices.toml` is exactly the PicSat defaults
-//! and complete, unknown keys are rejected, and `validate()` names the bad key.
+//! The device configuration: the `[devices]` sections of `hil-config/picsat.toml` are exactly
+//! the PicSat defaults and complete, unknown keys are rejected, partial sections default per
+//! device, and `validate()` names the bad key.
 
 use adcs_hil::devices::config::DevicesConfig;
 use serde::{Deserialize, Serialize};
 
-const FILE: &str = include_str!("../hil-config/picsat.devices.toml");
+const FILE: &str = include_str!("../hil-config/picsat.toml");
+
+/// The `[devices]` table of picsat.toml, alone.
+fn devices_table() -> toml::Value {
+    let all: toml::Value = toml::from_str(FILE).expect("picsat.toml parses");
+    let mut t = toml::Table::new();
+    t.insert("devices".into(), all["devices"].clone());
+    toml::Value::Table(t)
+}
 
 #[derive(Debug, Serialize, Deserialize)]
 #[serde(deny_unknown_fields)]
@@ -29,7 +38,9 @@ fn key_paths(v: &toml::Value, prefix: &str, out: &mut Vec<String>) {
 
 #[test]
 fn shipped_file_equals_the_defaults_and_is_complete() {
-    let w: Wrapper = toml::from_str(FILE).expect("picsat.devices.toml parses");
+    let w: Wrapper = devices_table()
+        .try_into()
+        .expect("[devices] of picsat.toml");
     assert_eq!(
         w.devices,
         DevicesConfig::default(),
@@ -42,12 +53,12 @@ fn shipped_file_equals_the_defaults_and_is_complete() {
         devices: DevicesConfig::default(),
     })
     .unwrap();
-    let file: toml::Value = toml::from_str(FILE).unwrap();
+    let file = devices_table();
     let (mut want, mut have) = (Vec::new(), Vec::new());
     key_paths(&defaults, "", &mut want);
     key_paths(&file, "", &mut have);
     for k in &want {
-        assert!(have.contains(k), "key {k} missing from picsat.devices.toml");
+        assert!(have.contains(k), "key {k} missing from picsat.toml");
     }
 }
 
@@ -70,6 +81,27 @@ fn unknown_keys_are_rejected() {
     let w: Wrapper = toml::from_str("[devices.star_tracker]\nacquisition_time_s = 30.0\n").unwrap();
     assert_eq!(w.devices.star_tracker.acquisition_time_s, 30.0);
     assert_eq!(w.devices.gyro1, DevicesConfig::default().gyro1);
+    // Rod and wheel sections default per slot: the Z rod is the MTQ200.10S on Z, the Y wheel
+    // spins about Y.
+    let w: Wrapper = toml::from_str(
+        "[devices.mtq_z]\ntime_constant_s = 0.05\n[devices.rw_y]\nmax_torque_nm = 5e-5\n",
+    )
+    .unwrap();
+    let d = DevicesConfig::default();
+    assert_eq!(w.devices.mtq_z.axis_s, [0.0, 0.0, 1.0]);
+    assert_eq!(w.devices.mtq_z.max_dipole_am2, 0.1);
+    assert_eq!(
+        w.devices.mtq_z.residual_dipole_am2,
+        d.mtq_z.residual_dipole_am2
+    );
+    assert_eq!(w.devices.mtq_z.time_constant_s, 0.05);
+    assert_eq!(w.devices.rw_y.axis_s, [0.0, 1.0, 0.0]);
+    assert_eq!(w.devices.rw_y.max_torque_nm, 5e-5);
+    assert_eq!(w.devices.rw_y.max_momentum_nms, d.rw_y.max_momentum_nms);
+    assert_eq!(w.devices.mtq_x, d.mtq_x);
+    // and an unknown key in a patched section is still refused
+    let r: Result<Wrapper, _> = toml::from_str("[devices.rw_z]\nmax_torque = 1e-4\n");
+    assert!(r.is_err());
 }
 
 #[test]
@@ -97,14 +129,14 @@ fn validate_names_every_bad_key() {
     let issues = w.devices.validate().expect_err("invalid values");
     let keys: Vec<&str> = issues.iter().map(|(k, _)| k.as_str()).collect();
     for want in [
-        "devices.gyro1.sample_period_s",
-        "devices.gyro1.misalignment_rad[0][0]",
-        "devices.star_tracker.mount_q_sensor_s",
-        "devices.mtq_z.axis_s",
-        "devices.rw_y.coulomb_friction_nm",
-        "devices.faults[0].fault.kind",
-        "devices.faults[1].at_s",
-        "devices.faults[1].fault.drop_probability",
+        "gyro1.sample_period_s",
+        "gyro1.misalignment_rad[0][0]",
+        "star_tracker.mount_q_sensor_s",
+        "mtq_z.axis_s",
+        "rw_y.coulomb_friction_nm",
+        "faults[0].fault.kind",
+        "faults[1].at_s",
+        "faults[1].fault.drop_probability",
     ] {
         assert!(keys.contains(&want), "{want} not reported; got {keys:?}");
     }
@@ -112,7 +144,7 @@ fn validate_names_every_bad_key() {
     // And building the devices from it fails with the same list.
     let e = adcs_hil::devices::Devices::new(&w.devices, &nalgebra::UnitQuaternion::identity(), 0)
         .expect_err("invalid");
-    assert!(e.to_string().contains("devices.rw_y.coulomb_friction_nm"));
+    assert!(e.to_string().contains("rw_y.coulomb_friction_nm"));
 }
 
 #[test]

@@ -51,7 +51,7 @@ fn orekit_d_config() -> Config {
 fn run(c: &Config, step_s: f64, reference: &[EphRow]) -> Vec<OrbitState> {
     let epoch = orekit_epoch();
     let earth = scenario::earth_orientation(Some(&c.frames)).unwrap();
-    let sc = Spacecraft::from_config(&c.spacecraft).unwrap();
+    let sc = Spacecraft::from_config(&c.spacecraft, &c.devices).unwrap();
     let atm = scenario::atmosphere(&c.atmosphere, Path::new(".")).unwrap();
     let (accels, env) = scenario::orbit_model(c, Path::new("."), &sc, earth, &atm).unwrap();
     let state = OrbitState {

@@ -40,9 +40,13 @@ pub fn run(a: Args) -> Result<()> {
     println!(
         "  spacecraft   {} kg, {} wheels, {} magnetorquers, tip-off {} deg/s",
         c.spacecraft.mass_kg,
-        c.spacecraft.wheels.len(),
-        c.spacecraft.magnetorquers.len(),
+        c.devices.wheels().len(),
+        c.devices.magnetorquers().len(),
         c.attitude.tipoff_rate_degps
+    );
+    println!(
+        "  devices      2 gyros, magnetometer, star tracker; {} scheduled faults",
+        c.devices.faults.len()
     );
     Ok(())
 }

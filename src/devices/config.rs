@@ -4,7 +4,21 @@
 //! `Default` is the PicSat / Hyperion iADCS-100 set; each default names its source: the paper
 //! (Tables 1-5, sections 5-6), a datasheet figure quoted in `shared/research/anchors.md` §5, an
 //! anchor simulator's default (42, NOS3, OPS-SAT NMF), or "assumed" with the reasoning where no
-//! public figure exists. `hil-config/picsat.devices.toml` holds the same values as TOML.
+//! public figure exists. The `[devices]` sections of `hil-config/picsat.toml` hold the same
+//! values as TOML (a test checks they equal `Default`).
+//!
+//! **Ownership.** Each device section is the whole description of that device: where it is
+//! mounted (sensor `mount_q_sensor_s`, magnetorquer dipole `axis_s`, wheel spin `axis_s`, all in
+//! S) and how it performs (datasheet limits, noise, lags). The plant takes the wheel spin axes
+//! from `rw_x/y/z.axis_s`; `[spacecraft]` holds only the rigid body (mass, inertia, CoM).
+//!
+//! **Partial sections.** A section that gives only some keys takes the rest from *its own*
+//! default (`[devices.mtq_z]` from the MTQ200.10S on Z, `[devices.rw_y]` from the RW210.60 on
+//! Y), not from a generic one: the rod and wheel sections are read as patches over
+//! `DevicesConfig::default()`'s value for that slot.
+//!
+//! **Validation** ([`DevicesConfig::validate`]) returns dotted key paths relative to
+//! `[devices]` (`rw_y.coulomb_friction_nm`, `faults[1].at_s`), as every config section does.
 //!
 //! Quaternions in the configuration are scalar first `[w, x, y, z]` (paper eq. A6).
 //! `mount_q_sensor_s` maps S (spacecraft frame) coordinates into the sensor frame:
@@ -39,17 +53,44 @@ pub struct DevicesConfig {
     pub magnetometer: MagnetometerConfig,
     pub star_tracker: StarTrackerConfig,
     /// MTQ200.20 on X (Table 1, Table 3).
+    #[serde(deserialize_with = "slot::mtq_x")]
     pub mtq_x: MagnetorquerConfig,
     /// MTQ200.20 on Y (Table 1, Table 3).
+    #[serde(deserialize_with = "slot::mtq_y")]
     pub mtq_y: MagnetorquerConfig,
     /// MTQ200.10S on Z (Table 1, Table 4).
+    #[serde(deserialize_with = "slot::mtq_z")]
     pub mtq_z: MagnetorquerConfig,
-    /// RW210.60 wheels (Table 1, Table 5). Spin axes are in the spacecraft (plant) config.
+    /// RW210.60 wheels on X, Y, Z (Table 1, Table 5); their spin axes are the plant's wheel
+    /// axes (eq. A15).
+    #[serde(deserialize_with = "slot::rw_x")]
     pub rw_x: ReactionWheelConfig,
+    #[serde(deserialize_with = "slot::rw_y")]
     pub rw_y: ReactionWheelConfig,
+    #[serde(deserialize_with = "slot::rw_z")]
     pub rw_z: ReactionWheelConfig,
     /// Scheduled faults (`[[devices.faults]]`).
     pub faults: Vec<ScheduledFault>,
+}
+
+impl DevicesConfig {
+    /// The wheel sections with their names, X, Y, Z (the plant's wheels 0, 1, 2).
+    pub fn wheels(&self) -> [(&'static str, &ReactionWheelConfig); 3] {
+        [
+            ("rw_x", &self.rw_x),
+            ("rw_y", &self.rw_y),
+            ("rw_z", &self.rw_z),
+        ]
+    }
+
+    /// The magnetorquer sections with their names, X, Y, Z.
+    pub fn magnetorquers(&self) -> [(&'static str, &MagnetorquerConfig); 3] {
+        [
+            ("mtq_x", &self.mtq_x),
+            ("mtq_y", &self.mtq_y),
+            ("mtq_z", &self.mtq_z),
+        ]
+    }
 }
 
 impl Default for DevicesConfig {
@@ -63,9 +104,9 @@ impl Default for DevicesConfig {
             mtq_x: MagnetorquerConfig::mtq200_20([1.0, 0.0, 0.0]),
             mtq_y: MagnetorquerConfig::mtq200_20([0.0, 1.0, 0.0]),
             mtq_z: MagnetorquerConfig::mtq200_10s([0.0, 0.0, 1.0]),
-            rw_x: ReactionWheelConfig::default(),
-            rw_y: ReactionWheelConfig::default(),
-            rw_z: ReactionWheelConfig::default(),
+            rw_x: ReactionWheelConfig::rw210_60([1.0, 0.0, 0.0]),
+            rw_y: ReactionWheelConfig::rw210_60([0.0, 1.0, 0.0]),
+            rw_z: ReactionWheelConfig::rw210_60([0.0, 0.0, 1.0]),
             faults: Vec::new(),
         }
     }
@@ -295,11 +336,13 @@ impl Default for MagnetorquerConfig {
     }
 }
 
-/// One reaction wheel (Hyperion RW210.60). Scalar model about its spin axis; the axis itself is
-/// in the spacecraft (plant) configuration.
+/// One reaction wheel (Hyperion RW210.60): a scalar model about its spin axis.
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
 #[serde(deny_unknown_fields, default)]
 pub struct ReactionWheelConfig {
+    /// Spin axis in S (unit vector); the plant's wheel axis (eq. A15). PicSat: the three
+    /// wheels along the S axes (assumed; paper Table 1 gives no mounting).
+    pub axis_s: [f64; 3],
     /// Largest motor torque, N·m: 0.1 mN·m (Table 5).
     pub max_torque_nm: f64,
     /// Largest angular momentum, N·m·s: 6 mN·m·s (Table 5).
@@ -325,11 +368,13 @@ pub struct ReactionWheelConfig {
     pub speed_loop_ki_per_s2: f64,
 }
 
-impl Default for ReactionWheelConfig {
-    fn default() -> Self {
+impl ReactionWheelConfig {
+    /// RW210.60 (Table 5) spinning about `axis_s`.
+    pub fn rw210_60(axis_s: [f64; 3]) -> Self {
         let h_max = 6.0e-3;
         let w_max = 10_000.0 * RPM_RADPS;
         Self {
+            axis_s,
             max_torque_nm: 1.0e-4,
             max_momentum_nms: h_max,
             rotor_inertia_kgm2: h_max / w_max,
@@ -344,6 +389,99 @@ impl Default for ReactionWheelConfig {
     }
 }
 
+impl Default for ReactionWheelConfig {
+    fn default() -> Self {
+        Self::rw210_60([1.0, 0.0, 0.0])
+    }
+}
+
+/// Per-slot deserialisation of the rod and wheel sections: a section is a patch over that
+/// slot's default (see the module docs, "Partial sections").
+mod slot {
+    use super::{DevicesConfig, MagnetorquerConfig, ReactionWheelConfig};
+    use serde::{Deserialize, Deserializer};
+
+    /// A patch type with every field of `$ty` optional (unknown keys rejected, so the error
+    /// lists the section's keys) and `apply` onto a base value.
+    macro_rules! patch {
+        ($patch:ident for $ty:ident { $($f:ident : $t:ty),* $(,)? }) => {
+            #[derive(Deserialize)]
+            #[serde(deny_unknown_fields)]
+            pub(super) struct $patch {
+                $( #[serde(default)] $f: Option<$t>, )*
+            }
+            impl $patch {
+                pub(super) fn apply(self, mut base: $ty) -> $ty {
+                    $( if let Some(v) = self.$f { base.$f = v; } )*
+                    base
+                }
+            }
+        };
+    }
+
+    patch!(MtqPatch for MagnetorquerConfig {
+        axis_s: [f64; 3],
+        max_dipole_am2: f64,
+        command_quantization_am2: f64,
+        time_constant_s: f64,
+        residual_dipole_am2: f64,
+    });
+
+    patch!(RwPatch for ReactionWheelConfig {
+        axis_s: [f64; 3],
+        max_torque_nm: f64,
+        max_momentum_nms: f64,
+        rotor_inertia_kgm2: f64,
+        motor_time_constant_s: f64,
+        viscous_friction_nm_per_radps: f64,
+        coulomb_friction_nm: f64,
+        coulomb_band_radps: f64,
+        speed_quantization_radps: f64,
+        speed_loop_kp_per_s: f64,
+        speed_loop_ki_per_s2: f64,
+    });
+
+    macro_rules! slots {
+        ($($name:ident: $patch:ident -> $ty:ident),* $(,)?) => {$(
+            pub(super) fn $name<'de, D: Deserializer<'de>>(d: D) -> Result<$ty, D::Error> {
+                $patch::deserialize(d).map(|p| p.apply(DevicesConfig::default().$name))
+            }
+        )*};
+    }
+
+    slots! {
+        mtq_x: MtqPatch -> MagnetorquerConfig,
+        mtq_y: MtqPatch -> MagnetorquerConfig,
+        mtq_z: MtqPatch -> MagnetorquerConfig,
+        rw_x: RwPatch -> ReactionWheelConfig,
+        rw_y: RwPatch -> ReactionWheelConfig,
+        rw_z: RwPatch -> ReactionWheelConfig,
+    }
+
+    #[cfg(test)]
+    mod tests {
+        use super::*;
+
+        /// Every field of the section types is in its patch (a missing one would be refused
+        /// as an unknown key when the full section is written).
+        #[test]
+        fn patches_cover_every_field() {
+            let m = toml::to_string(&MagnetorquerConfig::mtq200_10s([0.0, 0.0, 1.0])).unwrap();
+            let p: MtqPatch = toml::from_str(&m).unwrap();
+            assert_eq!(
+                p.apply(MagnetorquerConfig::default()),
+                MagnetorquerConfig::mtq200_10s([0.0, 0.0, 1.0])
+            );
+            let w = ReactionWheelConfig {
+                coulomb_band_radps: 0.25,
+                ..ReactionWheelConfig::rw210_60([0.0, 0.6, 0.8])
+            };
+            let p: RwPatch = toml::from_str(&toml::to_string(&w).unwrap()).unwrap();
+            assert_eq!(p.apply(ReactionWheelConfig::default()), w);
+        }
+    }
+}
+
 // ---------------------------------------------------------------------------------------------
 // Validation
 
@@ -354,7 +492,12 @@ struct Check<'a> {
 
 impl Check<'_> {
     fn bad(&mut self, key: &str, msg: String) {
-        self.issues.push((format!("{}.{}", self.prefix, key), msg));
+        let path = if self.prefix.is_empty() {
+            key.to_string()
+        } else {
+            format!("{}.{}", self.prefix, key)
+        };
+        self.issues.push((path, msg));
     }
     fn positive(&mut self, key: &str, v: f64) {
         if !(v.is_finite() && v > 0.0) {
@@ -436,7 +579,7 @@ impl DevicesConfig {
         let mut issues = Vec::new();
         {
             let mut c = Check {
-                prefix: "devices",
+                prefix: "",
                 issues: &mut issues,
             };
             c.non_negative("max_extra_latency_s", self.max_extra_latency_s);
@@ -444,18 +587,18 @@ impl DevicesConfig {
                 c.bad("max_extra_latency_s", "must be <= 60 s".into());
             }
         }
-        self.gyro1.check("devices.gyro1", &mut issues);
-        self.gyro2.check("devices.gyro2", &mut issues);
-        self.magnetometer.check("devices.magnetometer", &mut issues);
-        self.star_tracker.check("devices.star_tracker", &mut issues);
-        self.mtq_x.check("devices.mtq_x", &mut issues);
-        self.mtq_y.check("devices.mtq_y", &mut issues);
-        self.mtq_z.check("devices.mtq_z", &mut issues);
-        self.rw_x.check("devices.rw_x", &mut issues);
-        self.rw_y.check("devices.rw_y", &mut issues);
-        self.rw_z.check("devices.rw_z", &mut issues);
+        self.gyro1.check("gyro1", &mut issues);
+        self.gyro2.check("gyro2", &mut issues);
+        self.magnetometer.check("magnetometer", &mut issues);
+        self.star_tracker.check("star_tracker", &mut issues);
+        self.mtq_x.check("mtq_x", &mut issues);
+        self.mtq_y.check("mtq_y", &mut issues);
+        self.mtq_z.check("mtq_z", &mut issues);
+        self.rw_x.check("rw_x", &mut issues);
+        self.rw_y.check("rw_y", &mut issues);
+        self.rw_z.check("rw_z", &mut issues);
         for (i, f) in self.faults.iter().enumerate() {
-            let prefix = format!("devices.faults[{i}]");
+            let prefix = format!("faults[{i}]");
             let mut c = Check {
                 prefix: &prefix,
                 issues: &mut issues,
@@ -580,6 +723,7 @@ impl MagnetorquerConfig {
 impl ReactionWheelConfig {
     fn check(&self, prefix: &str, issues: &mut Vec<ConfigIssue>) {
         let mut c = Check { prefix, issues };
+        c.unit_vector("axis_s", &self.axis_s);
         c.positive("max_torque_nm", self.max_torque_nm);
         c.positive("max_momentum_nms", self.max_momentum_nms);
         c.positive("rotor_inertia_kgm2", self.rotor_inertia_kgm2);

@@ -166,7 +166,7 @@ pub fn error_matrix(
 /// Building the device set failed.
 #[derive(Debug, Error)]
 pub enum DeviceError {
-    #[error("invalid device configuration: {}", .0.iter().map(|(k, m)| format!("{k}: {m}")).collect::<Vec<_>>().join("; "))]
+    #[error("invalid device configuration: {}", .0.iter().map(|(k, m)| format!("devices.{k}: {m}")).collect::<Vec<_>>().join("; "))]
     Config(Vec<config::ConfigIssue>),
 }
 

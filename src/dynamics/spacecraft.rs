@@ -1,9 +1,11 @@
-//! Spacecraft mass properties and actuator geometry from the config: inertia in S, the
-//! principal-axis frame A (paper eq. A5 via `frames::principal_axes`), and the wheel and
-//! magnetorquer axes in S and A.
+//! Spacecraft mass properties and wheel geometry from the config: inertia in S, the
+//! principal-axis frame A (paper eq. A5 via `frames::principal_axes`), and the wheel spin axes
+//! in S and A. The rigid body comes from `[spacecraft]`; the wheel axes from the wheel device
+//! sections (`[devices.rw_x/y/z].axis_s`, which own the actuator geometry).
 
 use super::attitude::{RigidBody, RigidBodyError, MAX_WHEELS};
 use crate::config::SpacecraftConfig;
+use crate::devices::DevicesConfig;
 use crate::frames::{principal_axes, FrameError};
 use nalgebra::{Matrix3, UnitQuaternion, Vector3};
 
@@ -14,7 +16,7 @@ pub enum SpacecraftError {
     Inertia(#[from] FrameError),
     #[error("spacecraft: {0}")]
     Body(#[from] RigidBodyError),
-    #[error("spacecraft.wheels: {0} wheels, at most {MAX_WHEELS}")]
+    #[error("{0} wheels, at most {MAX_WHEELS}")]
     TooManyWheels(usize),
 }
 
@@ -30,29 +32,28 @@ pub struct Spacecraft {
     pub q_a_s: UnitQuaternion<f64>,
     /// CoM w.r.t. the geometric centre, in S.
     pub com_s_m: Vector3<f64>,
+    /// Wheel spin axes (unit vectors), in the plant's wheel order (RW X, Y, Z).
     pub wheel_axes_s: Vec<Vector3<f64>>,
     pub wheel_axes_a: Vec<Vector3<f64>>,
-    pub mtq_axes_a: Vec<Vector3<f64>>,
 }
 
 impl Spacecraft {
-    pub fn from_config(c: &SpacecraftConfig) -> Result<Self, SpacecraftError> {
-        if c.wheels.len() > MAX_WHEELS {
-            return Err(SpacecraftError::TooManyWheels(c.wheels.len()));
+    /// The rigid body of `c` with the wheels of `devices`.
+    pub fn from_config(
+        c: &SpacecraftConfig,
+        devices: &DevicesConfig,
+    ) -> Result<Self, SpacecraftError> {
+        let wheels = devices.wheels();
+        if wheels.len() > MAX_WHEELS {
+            return Err(SpacecraftError::TooManyWheels(wheels.len()));
         }
         let inertia_s = c.inertia_s();
         let pa = principal_axes(&inertia_s)?;
-        let wheel_axes_s: Vec<Vector3<f64>> = c
-            .wheels
+        let wheel_axes_s: Vec<Vector3<f64>> = wheels
             .iter()
-            .map(|w| Vector3::from(w.axis_s).normalize())
+            .map(|(_, w)| Vector3::from(w.axis_s).normalize())
             .collect();
         let wheel_axes_a = wheel_axes_s.iter().map(|a| pa.q_a_s * a).collect();
-        let mtq_axes_a = c
-            .magnetorquers
-            .iter()
-            .map(|m| pa.q_a_s * Vector3::from(m.axis_s).normalize())
-            .collect();
         Ok(Self {
             mass_kg: c.mass_kg,
             inertia_s_kgm2: inertia_s,
@@ -61,7 +62,6 @@ impl Spacecraft {
             com_s_m: Vector3::from(c.com_s_m),
             wheel_axes_s,
             wheel_axes_a,
-            mtq_axes_a,
         })
     }
 
@@ -80,7 +80,8 @@ mod tests {
 
     #[test]
     fn picsat_principal_axes() {
-        let sc = Spacecraft::from_config(&SpacecraftConfig::default()).unwrap();
+        let sc = Spacecraft::from_config(&SpacecraftConfig::default(), &DevicesConfig::default())
+            .unwrap();
         // A diagonalises I (eq. A5) and X_A is the long axis (≈ Z_S) for a 3U.
         let r = sc.q_a_s.to_rotation_matrix();
         let i_a = r.matrix() * sc.inertia_s_kgm2 * r.matrix().transpose();
