@@ -28,10 +28,12 @@
 //!   the rotor (motor + friction, both internal to the spacecraft), which is what
 //!   `dh_i/dt = tau_i` of the plant contract needs; the motor part alone is `tau_motor_nm`.
 //! - Faults: [`Devices::inject`]`(device, FaultKind)`, [`Devices::clear`]`(device, FaultTag)`,
-//!   [`Devices::clear_all`], [`Devices::active_faults`] (the live control channel's entry points);
+//!   [`Devices::clear_all`], [`Devices::active_faults`]; the simulator-control channel's
+//!   `InjectFault`/`ClearFault` messages reach them through [`control::FaultControl`];
 //!   bit flips on the wire: [`faults::BitFlipper::apply`] with the output's `bit_error_rate`.
 
 pub mod config;
+pub mod control;
 pub mod faults;
 pub mod gyro;
 pub mod magnetometer;
@@ -181,6 +183,7 @@ pub struct Devices {
     /// RW X, Y, Z (index 0, 1, 2).
     pub wheels: [ReactionWheel; 3],
     schedule: FaultSchedule,
+    max_extra_latency_s: f64,
 }
 
 impl Devices {
@@ -205,7 +208,13 @@ impl Devices {
                 ReactionWheel::new(DeviceId::RwZ, &cfg.rw_z),
             ],
             schedule: FaultSchedule::new(&cfg.faults),
+            max_extra_latency_s: xl,
         })
+    }
+
+    /// The largest extra latency a fault may add (`devices.max_extra_latency_s`), s.
+    pub fn max_extra_latency_s(&self) -> f64 {
+        self.max_extra_latency_s
     }
 
     /// Injects a fault now (live control channel). On `Unit` the fault goes to every device
