@@ -12,6 +12,7 @@
 //! name and maps every path to its line through the TOML spans ([`locate`]), so a section written
 //! in another module gets file/line/key errors without further code.
 
+use crate::controller::ControllerConfig;
 use crate::devices::DevicesConfig;
 use crate::dynamics::disturbances::DisturbancesConfig;
 use crate::dynamics::surface_forces::{SurfaceForceGeometry, SurfaceForcesConfig};
@@ -148,6 +149,8 @@ sections! {
     /// The iADCS-100's devices (gyros, magnetometer, star tracker, magnetorquers, wheels):
     /// mounting, performance and the fault schedule. Owns the actuator geometry and limits.
     devices: DevicesConfig,
+    /// The in-process closed loop (none, or the B-dot detumble of paper §6).
+    controller: ControllerConfig,
 }
 
 /// `[environment]`: `[environment.magnetic]`, `[environment.eclipse]`,
@@ -233,6 +236,8 @@ pub struct ScenarioConfig {
     pub epoch_utc: String,
     /// Length of a batch simulation, s.
     pub duration_s: f64,
+    /// Seed of every device's random streams (same seed ⇒ bit-identical run).
+    pub seed: u64,
 }
 
 impl Default for ScenarioConfig {
@@ -241,6 +246,7 @@ impl Default for ScenarioConfig {
             name: "picsat".into(),
             epoch_utc: "2018-01-22T00:00:00Z".into(),
             duration_s: 5683.0,
+            seed: 1,
         }
     }
 }
@@ -717,11 +723,17 @@ impl AttitudeConfig {
 pub struct OutputConfig {
     /// Truth CSV row interval, s (a multiple of the attitude step).
     pub truth_step_s: f64,
+    /// Device telemetry CSV row interval, s (a multiple of the attitude step). Fault
+    /// injections and clears are logged at the step they happen whatever this is.
+    pub devices_step_s: f64,
 }
 
 impl Default for OutputConfig {
     fn default() -> Self {
-        Self { truth_step_s: 1.0 }
+        Self {
+            truth_step_s: 1.0,
+            devices_step_s: 1.0,
+        }
     }
 }
 
@@ -732,6 +744,12 @@ impl OutputConfig {
             &mut v,
             self.truth_step_s.is_finite() && self.truth_step_s > 0.0,
             "truth_step_s",
+            || "must be > 0".into(),
+        );
+        check(
+            &mut v,
+            self.devices_step_s.is_finite() && self.devices_step_s > 0.0,
+            "devices_step_s",
             || "must be > 0".into(),
         );
         done(v)

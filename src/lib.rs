@@ -6,10 +6,13 @@
 //! hardware reports; links only move bytes.
 
 pub mod config;
+pub mod controller;
 pub mod devices;
 pub mod dynamics;
 pub mod env;
 pub mod frames;
+pub mod record;
 pub mod scenario;
+pub mod simulation;
 pub mod time;
 pub mod tle;

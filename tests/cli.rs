@@ -343,7 +343,11 @@ fn simulate_writes_truth_and_summary() {
     assert!(o.status.success(), "{}", stderr(&o));
     let summary = String::from_utf8_lossy(&o.stdout);
     assert!(
-        summary.contains("conservation") && summary.contains("truth"),
+        summary.contains("momentum, energy")
+            && summary.contains("truth")
+            && summary.contains("devices.csv")
+            && summary.contains("fault_events.csv")
+            && summary.contains("none (actuators idle)"),
         "{summary}"
     );
     let text = std::fs::read_to_string(dir.join("truth.csv")).unwrap();

@@ -1,11 +1,14 @@
-//! `adcs-hil simulate FILE [--out DIR]`: batch simulation of a scenario (orbit + attitude with
-//! the configured tip-off, wheels and torquers idle), writing `DIR/truth.csv` and a summary.
+//! `adcs-hil simulate FILE [--out DIR] [--duration S] [--controller none|bdot]`: batch
+//! simulation of a scenario: plant, devices, the configured fault schedule and (optionally) the
+//! in-process B-dot detumble, writing `DIR/truth.csv`, `DIR/devices.csv` and
+//! `DIR/fault_events.csv` (see `adcs_hil::record`) and a summary. A write error, or the plant
+//! stopping midway, ends the run with an error after the rows so far are flushed.
 
-use adcs_hil::dynamics::attitude::AttitudeInputs;
-use adcs_hil::frames::quat_to_wire;
+use adcs_hil::controller::ControllerMode;
+use adcs_hil::record::Recorder;
 use adcs_hil::scenario;
-use anyhow::{Context, Result};
-use std::io::Write;
+use adcs_hil::simulation::Simulation;
+use anyhow::Result;
 use std::path::PathBuf;
 use std::time::Instant;
 
@@ -19,7 +22,14 @@ pub struct Args {
     /// Override the scenario duration, s.
     #[arg(long)]
     pub duration: Option<f64>,
+    /// In-process controller, overriding `[controller].mode`: `none` (actuators idle) or
+    /// `bdot` (detumble, paper eq. 14).
+    #[arg(long)]
+    pub controller: Option<ControllerMode>,
 }
+
+/// The star tracker's rate limit, the detumble target (paper §6), deg/s.
+const ST_LIMIT_DEGPS: f64 = 0.2;
 
 pub fn run(a: Args) -> Result<()> {
     let loaded = adcs_hil::config::load(&a.file)?;
@@ -28,77 +38,55 @@ pub fn run(a: Args) -> Result<()> {
     if !(duration_s.is_finite() && duration_s > 0.0) {
         anyhow::bail!("--duration must be > 0 s, got {duration_s}");
     }
-    let (sc, mut plant) = scenario::build_loaded(&loaded, duration_s)?;
-    let n_wheels = sc.wheel_axes_a.len();
-    std::fs::create_dir_all(&a.out)
-        .with_context(|| format!("cannot create {}", a.out.display()))?;
-    let path = a.out.join("truth.csv");
-    let file = std::fs::File::create(&path)
-        .with_context(|| format!("cannot create {}", path.display()))?;
-    let mut w = std::io::BufWriter::new(file);
-    write!(
-        w,
-        "t_s,x_m,y_m,z_m,vx_mps,vy_mps,vz_mps,q0,q1,q2,q3,wx_radps,wy_radps,wz_radps"
-    )?;
-    for i in 0..n_wheels {
-        write!(w, ",h{}_nms", i + 1)?;
-    }
-    writeln!(w)?;
+    let (sc, plant) = scenario::build_loaded(&loaded, duration_s)?;
+    let mut sim = Simulation::from_parts(c, sc, plant, a.controller)?;
+    let mut rec = Recorder::create(&a.out)?;
 
-    let dt_ns = plant.attitude_step_ns();
-    let out_every = ((c.output.truth_step_s * 1e9).round() as i64 / dt_ns).max(1);
+    let dt_ns = sim.plant().attitude_step_ns();
+    let every = |s: f64| ((s * 1e9).round() as i64 / dt_ns).max(1);
+    let (truth_every, dev_every) = (every(c.output.truth_step_s), every(c.output.devices_step_s));
     let n_steps = ((duration_s * 1e9).round() as i64 + dt_ns - 1) / dt_ns;
-    let body = plant.body().clone();
-    let s0 = *plant.attitude();
+    let body = sim.plant().body().clone();
+    let s0 = *sim.plant().attitude();
     let (h0, e0) = (body.angular_momentum_i_nms(&s0), body.kinetic_energy_j(&s0));
-    let (mut alt_min, mut alt_max) = (f64::INFINITY, f64::NEG_INFINITY);
-    let mut rows = 0u64;
-    let inputs = AttitudeInputs::default(); // wheels and torquers idle
+    let mut stats = RunStats::new(ST_LIMIT_DEGPS.to_radians());
+    stats.rate(0.0, sim.rate_radps());
     let started = Instant::now();
-    for k in 0..=n_steps {
-        if k % out_every == 0 || k == n_steps {
-            let t = plant.truth();
-            let q = quat_to_wire(&t.q_a_i);
-            write!(
-                w,
-                "{},{},{},{},{},{},{},{},{},{},{},{},{},{}",
-                t.t_ns as f64 * 1e-9,
-                t.r_gcrf_m.x,
-                t.r_gcrf_m.y,
-                t.r_gcrf_m.z,
-                t.v_gcrf_mps.x,
-                t.v_gcrf_mps.y,
-                t.v_gcrf_mps.z,
-                q[0],
-                q[1],
-                q[2],
-                q[3],
-                t.omega_a_radps.x,
-                t.omega_a_radps.y,
-                t.omega_a_radps.z
-            )?;
-            for h in &t.h_wheels_nms[..n_wheels] {
-                write!(w, ",{h}")?;
+
+    let run = (|| -> Result<()> {
+        for k in 0..=n_steps {
+            if k % truth_every == 0 || k == n_steps {
+                let t = sim.truth();
+                rec.truth(&t)?;
+                stats.altitude(t.r_gcrf_m.norm() - adcs_hil::config::WGS84_A_M);
             }
-            writeln!(w)?;
-            rows += 1;
-            let alt = t.r_gcrf_m.norm() - adcs_hil::config::WGS84_A_M;
-            alt_min = alt_min.min(alt);
-            alt_max = alt_max.max(alt);
-        }
-        if k < n_steps {
-            plant.step(&inputs);
-            if let Some(f) = plant.fault() {
-                w.flush()?;
-                anyhow::bail!("the plant stopped: {f}");
+            if k < n_steps {
+                let s = *sim.step()?;
+                stats.edges += rec.fault_edges(&s)?;
+                if k % dev_every == 0 {
+                    rec.devices(&s)?;
+                }
+                stats.rate(sim.time().as_seconds(), sim.rate_radps());
+                if k >= n_steps - n_steps / 10 {
+                    stats.tail_sum += sim.rate_radps();
+                    stats.tail_n += 1;
+                }
             }
         }
+        Ok(())
+    })();
+    if let Err(e) = run {
+        // Keep what was recorded up to the failure; a failing flush is reported too.
+        return Err(match rec.flush() {
+            Ok(()) => e,
+            Err(f) => e.context(format!("and flushing the recorded rows failed: {f}")),
+        });
     }
-    w.flush()?;
+    let files = rec.finish()?;
     let wall = started.elapsed().as_secs_f64();
-    let s1 = *plant.attitude();
-    let t = plant.truth();
-    let sim_s = t.t_ns as f64 * 1e-9;
+    let s1 = *sim.plant().attitude();
+    let sim_s = sim.time().as_seconds();
+
     println!("adcs-hil simulate: {} ({})", c.scenario.name, loaded.file);
     println!(
         "  epoch            {} UTC, simulated {sim_s} s",
@@ -108,7 +96,7 @@ pub fn run(a: Args) -> Result<()> {
         "  steps            {} attitude (RK4, {} s), {} orbit (DOP853, {} s)",
         n_steps,
         c.integration.attitude_step_s,
-        plant.orbit().time_ns() / plant.orbit().step_ns(),
+        sim.plant().orbit().time_ns() / sim.plant().orbit().step_ns(),
         c.integration.orbit_step_s
     );
     println!(
@@ -117,19 +105,118 @@ pub fn run(a: Args) -> Result<()> {
     );
     println!(
         "  altitude         {:.1} … {:.1} km (above the WGS84 equatorial radius)",
-        alt_min / 1e3,
-        alt_max / 1e3
+        stats.alt_min / 1e3,
+        stats.alt_max / 1e3
     );
+    let controller = if sim.detumble().is_some() {
+        "B-dot detumble (in-process)"
+    } else {
+        "none (actuators idle)"
+    };
+    println!("  controller       {controller}");
     println!(
-        "  body rate        |ω| {:.4} → {:.4} deg/s",
+        "  body rate        |ω| {:.4} → {:.4} deg/s (mean over the last 10 % of the run {:.4})",
         s0.omega_a_radps.norm().to_degrees(),
-        s1.omega_a_radps.norm().to_degrees()
+        s1.omega_a_radps.norm().to_degrees(),
+        (stats.tail_sum / stats.tail_n.max(1) as f64).to_degrees()
+    );
+    match (stats.first_below_s, stats.settled_s(sim_s)) {
+        (Some(first), Some(settled)) => println!(
+            "  detumble         |ω| < {ST_LIMIT_DEGPS} deg/s (star-tracker limit) first at {first:.1} s, for good after {settled:.1} s"
+        ),
+        (Some(first), None) => println!(
+            "  detumble         |ω| < {ST_LIMIT_DEGPS} deg/s first at {first:.1} s, above it again at the end"
+        ),
+        (None, _) => println!("  detumble         |ω| never below {ST_LIMIT_DEGPS} deg/s"),
+    }
+    println!(
+        "  momentum, energy |ΔH_eci|/|H| {:.2e}, ΔE/E {:+.2e} (changed by the disturbance and control torques)",
+        (body.angular_momentum_i_nms(&s1) - h0).norm() / h0.norm().max(f64::MIN_POSITIVE),
+        (body.kinetic_energy_j(&s1) - e0) / e0.max(f64::MIN_POSITIVE)
     );
     println!(
-        "  conservation     |ΔH_eci|/|H| {:.2e}, ΔE/E {:.2e} (changed by the disturbance torques)",
-        (body.angular_momentum_i_nms(&s1) - h0).norm() / h0.norm().max(f64::MIN_POSITIVE),
-        (body.kinetic_energy_j(&s1) - e0).abs() / e0.max(f64::MIN_POSITIVE)
+        "  faults           {} scheduled, {} edges logged",
+        c.devices.faults.len(),
+        stats.edges
     );
-    println!("  truth            {} ({rows} rows)", path.display());
+    for (name, (path, rows)) in [
+        ("truth", &files.truth),
+        ("devices", &files.devices),
+        ("fault events", &files.fault_events),
+    ] {
+        println!("  {name:<16} {} ({rows} rows)", path.display());
+    }
     Ok(())
+}
+
+struct RunStats {
+    limit_radps: f64,
+    alt_min: f64,
+    alt_max: f64,
+    first_below_s: Option<f64>,
+    /// Last time |ω| was at or above the limit.
+    last_above_s: Option<f64>,
+    last_t_s: f64,
+    edges: usize,
+    tail_sum: f64,
+    tail_n: u64,
+}
+
+impl RunStats {
+    fn new(limit_radps: f64) -> Self {
+        Self {
+            limit_radps,
+            alt_min: f64::INFINITY,
+            alt_max: f64::NEG_INFINITY,
+            first_below_s: None,
+            last_above_s: None,
+            last_t_s: 0.0,
+            edges: 0,
+            tail_sum: 0.0,
+            tail_n: 0,
+        }
+    }
+
+    fn altitude(&mut self, alt_m: f64) {
+        self.alt_min = self.alt_min.min(alt_m);
+        self.alt_max = self.alt_max.max(alt_m);
+    }
+
+    fn rate(&mut self, t_s: f64, w_radps: f64) {
+        if w_radps < self.limit_radps {
+            self.first_below_s.get_or_insert(t_s);
+        } else {
+            self.last_above_s = Some(t_s);
+        }
+        self.last_t_s = t_s;
+    }
+
+    /// From when on |ω| stayed below the limit to the end (`None` if it is above at the end).
+    fn settled_s(&self, end_s: f64) -> Option<f64> {
+        self.first_below_s?;
+        match self.last_above_s {
+            Some(t) if t >= end_s || t >= self.last_t_s => None,
+            Some(t) => self
+                .first_below_s
+                .map(|first| if first > t { first } else { t }),
+            None => self.first_below_s,
+        }
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::RunStats;
+
+    #[test]
+    fn settled_time() {
+        let mut s = RunStats::new(1.0);
+        for (t, w) in [(0.0, 2.0), (1.0, 0.5), (2.0, 1.5), (3.0, 0.5), (4.0, 0.4)] {
+            s.rate(t, w);
+        }
+        assert_eq!(s.first_below_s, Some(1.0));
+        assert_eq!(s.settled_s(4.0), Some(2.0));
+        s.rate(5.0, 1.2);
+        assert_eq!(s.settled_s(5.0), None);
+    }
 }

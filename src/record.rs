@@ -1,0 +1,426 @@
+//! The recorder of a batch run: CSV files in one directory.
+//!
+//! - `truth.csv`: the plant truth (t, GCRF r and v, `q_a_i` scalar first, `omega_a`, wheel
+//!   momenta), every `output.truth_step_s`.
+//! - `devices.csv`: what the devices reported and did, every `output.devices_step_s` (SI, each
+//!   sensor in its own frame): per sensor its reading, measurement time (`*_t_meas_s`), frame
+//!   sequence number, valid and fresh flags and its active faults; per magnetorquer rod the
+//!   command, the accepted target and the actual dipole, with the torque m × B in A; per wheel
+//!   the command, mode, measured and true speed, net/motor torque; every device's active
+//!   faults (`*_faults`, names joined by `|`, empty when none).
+//! - `fault_events.csv`: every fault edge, at the step it happened, whatever the row interval
+//!   and whatever injected it (schedule, live control channel, a `unit` fault forwarded to each
+//!   device): `t_s,device,fault,event` with event `injected` or `cleared`.
+//!
+//! Every write error is returned (with the file's path), never dropped; [`Recorder::flush`]
+//! pushes buffered rows to the files (the caller flushes before reporting an error that stops a
+//! run midway, so the rows up to it are kept) and [`Recorder::finish`] flushes and syncs.
+//! Writing happens outside the step (not real-time code).
+
+use std::fs::File;
+use std::io::{BufWriter, Write};
+use std::path::{Path, PathBuf};
+
+use crate::devices::faults::FaultFlags;
+use crate::devices::reaction_wheel::{WheelCommand, WheelMode};
+use crate::devices::star_tracker::StMode;
+use crate::devices::DeviceId;
+use crate::dynamics::plant::Truth;
+use crate::frames::quat_to_wire;
+use crate::simulation::{DeviceSample, N_WHEELS};
+
+/// A write to one of the recorder's files failed.
+#[derive(Debug, thiserror::Error)]
+#[error("{path}: {source}")]
+pub struct RecordError {
+    pub path: String,
+    #[source]
+    pub source: std::io::Error,
+}
+
+struct Csv {
+    path: PathBuf,
+    w: BufWriter<File>,
+    rows: u64,
+}
+
+impl Csv {
+    fn create(path: PathBuf, header: &str) -> Result<Self, RecordError> {
+        let file = File::create(&path).map_err(|source| RecordError {
+            path: path.display().to_string(),
+            source,
+        })?;
+        let mut c = Self {
+            path,
+            w: BufWriter::new(file),
+            rows: 0,
+        };
+        c.io(|w| writeln!(w, "{header}"))?;
+        Ok(c)
+    }
+
+    fn io(
+        &mut self,
+        f: impl FnOnce(&mut BufWriter<File>) -> std::io::Result<()>,
+    ) -> Result<(), RecordError> {
+        f(&mut self.w).map_err(|source| RecordError {
+            path: self.path.display().to_string(),
+            source,
+        })
+    }
+
+    fn flush(&mut self) -> Result<(), RecordError> {
+        self.io(|w| w.flush())
+    }
+
+    fn finish(mut self) -> Result<(PathBuf, u64), RecordError> {
+        self.flush()?;
+        let path = self.path.clone();
+        self.w.get_ref().sync_all().map_err(|source| RecordError {
+            path: path.display().to_string(),
+            source,
+        })?;
+        Ok((self.path, self.rows))
+    }
+}
+
+/// What [`Recorder::finish`] wrote: (path, data rows) per file.
+#[derive(Debug, Clone)]
+pub struct RecordSummary {
+    pub truth: (PathBuf, u64),
+    pub devices: (PathBuf, u64),
+    pub fault_events: (PathBuf, u64),
+}
+
+/// The CSV recorder of one run.
+pub struct Recorder {
+    truth: Csv,
+    devices: Csv,
+    events: Csv,
+    prev_faults: [FaultFlags; 10],
+}
+
+/// File names in the output directory.
+pub const TRUTH_CSV: &str = "truth.csv";
+pub const DEVICES_CSV: &str = "devices.csv";
+pub const FAULT_EVENTS_CSV: &str = "fault_events.csv";
+
+/// Short column prefix of each device, in [`DeviceId::DEVICES`] order.
+fn prefix(id: DeviceId) -> &'static str {
+    match id {
+        DeviceId::Gyro1 => "g1",
+        DeviceId::Gyro2 => "g2",
+        DeviceId::Magnetometer => "mag",
+        DeviceId::StarTracker => "st",
+        DeviceId::MtqX => "mtq_x",
+        DeviceId::MtqY => "mtq_y",
+        DeviceId::MtqZ => "mtq_z",
+        DeviceId::RwX => "rw_x",
+        DeviceId::RwY => "rw_y",
+        DeviceId::RwZ => "rw_z",
+        DeviceId::Unit => "unit",
+    }
+}
+
+/// The `devices.csv` header.
+pub fn devices_header() -> String {
+    let mut h = vec!["t_s".to_string()];
+    let sensor = |h: &mut Vec<String>, p: &str, values: &[&str]| {
+        for c in ["t_meas_s", "seq", "valid", "fresh"] {
+            h.push(format!("{p}_{c}"));
+        }
+        for v in values {
+            h.push(format!("{p}_{v}"));
+        }
+        h.push(format!("{p}_faults"));
+    };
+    let w = ["wx_radps", "wy_radps", "wz_radps"];
+    sensor(&mut h, prefix(DeviceId::Gyro1), &w);
+    sensor(&mut h, prefix(DeviceId::Gyro2), &w);
+    sensor(
+        &mut h,
+        prefix(DeviceId::Magnetometer),
+        &["bx_t", "by_t", "bz_t"],
+    );
+    sensor(
+        &mut h,
+        prefix(DeviceId::StarTracker),
+        &["q0", "q1", "q2", "q3", "mode", "stars", "blocked"],
+    );
+    for p in [DeviceId::MtqX, DeviceId::MtqY, DeviceId::MtqZ].map(prefix) {
+        for c in ["cmd_am2", "target_am2", "dipole_am2", "faults"] {
+            h.push(format!("{p}_{c}"));
+        }
+    }
+    for c in ["mtq_tx_a_nm", "mtq_ty_a_nm", "mtq_tz_a_nm"] {
+        h.push(c.to_string());
+    }
+    for p in [DeviceId::RwX, DeviceId::RwY, DeviceId::RwZ].map(prefix) {
+        for c in [
+            "cmd",
+            "cmd_value",
+            "mode",
+            "speed_meas_radps",
+            "speed_true_radps",
+            "tau_nm",
+            "tau_motor_nm",
+            "faults",
+        ] {
+            h.push(format!("{p}_{c}"));
+        }
+    }
+    h.join(",")
+}
+
+/// Fault names joined by `|` (empty when none).
+struct Flags(FaultFlags);
+
+impl std::fmt::Display for Flags {
+    fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
+        for (i, t) in self.0.tags().enumerate() {
+            if i > 0 {
+                f.write_str("|")?;
+            }
+            f.write_str(t.name())?;
+        }
+        Ok(())
+    }
+}
+
+fn st_mode(m: StMode) -> &'static str {
+    match m {
+        StMode::Acquiring => "acquiring",
+        StMode::Tracking => "tracking",
+    }
+}
+
+fn wheel_mode(m: WheelMode) -> &'static str {
+    match m {
+        WheelMode::Idle => "idle",
+        WheelMode::Speed => "speed",
+        WheelMode::Acceleration => "acceleration",
+        WheelMode::Torque => "torque",
+        WheelMode::Off => "off",
+        WheelMode::Stuck => "stuck",
+        WheelMode::Held => "held",
+    }
+}
+
+fn wheel_cmd(c: WheelCommand) -> (&'static str, f64) {
+    match c {
+        WheelCommand::Idle => ("idle", 0.0),
+        WheelCommand::Speed { radps } => ("speed", radps),
+        WheelCommand::Acceleration { radps2 } => ("acceleration", radps2),
+        WheelCommand::Torque { nm } => ("torque", nm),
+    }
+}
+
+impl Recorder {
+    /// Creates `dir` (if needed) and the three files with their headers.
+    pub fn create(dir: &Path) -> Result<Self, RecordError> {
+        std::fs::create_dir_all(dir).map_err(|source| RecordError {
+            path: dir.display().to_string(),
+            source,
+        })?;
+        let mut th = String::from(
+            "t_s,x_m,y_m,z_m,vx_mps,vy_mps,vz_mps,q0,q1,q2,q3,wx_radps,wy_radps,wz_radps",
+        );
+        for i in 0..N_WHEELS {
+            th.push_str(&format!(",h{}_nms", i + 1));
+        }
+        Ok(Self {
+            truth: Csv::create(dir.join(TRUTH_CSV), &th)?,
+            devices: Csv::create(dir.join(DEVICES_CSV), &devices_header())?,
+            events: Csv::create(dir.join(FAULT_EVENTS_CSV), "t_s,device,fault,event")?,
+            prev_faults: [FaultFlags::NONE; 10],
+        })
+    }
+
+    /// One `truth.csv` row.
+    pub fn truth(&mut self, t: &Truth) -> Result<(), RecordError> {
+        let q = quat_to_wire(&t.q_a_i);
+        self.truth.io(|w| {
+            write!(
+                w,
+                "{},{},{},{},{},{},{},{},{},{},{},{},{},{}",
+                t.t_ns as f64 * 1e-9,
+                t.r_gcrf_m.x,
+                t.r_gcrf_m.y,
+                t.r_gcrf_m.z,
+                t.v_gcrf_mps.x,
+                t.v_gcrf_mps.y,
+                t.v_gcrf_mps.z,
+                q[0],
+                q[1],
+                q[2],
+                q[3],
+                t.omega_a_radps.x,
+                t.omega_a_radps.y,
+                t.omega_a_radps.z
+            )?;
+            for h in &t.h_wheels_nms[..N_WHEELS] {
+                write!(w, ",{h}")?;
+            }
+            writeln!(w)
+        })?;
+        self.truth.rows += 1;
+        Ok(())
+    }
+
+    /// Logs the fault edges of a step (every step: cheap when nothing changed); returns how
+    /// many edges were written.
+    pub fn fault_edges(&mut self, s: &DeviceSample) -> Result<usize, RecordError> {
+        let mut n = 0;
+        for (k, id) in DeviceId::DEVICES.iter().enumerate() {
+            let (old, new) = (self.prev_faults[k], s.faults[k]);
+            if old == new {
+                continue;
+            }
+            let t_s = s.t.as_seconds();
+            for tag in FaultFlags(old.0 | new.0).tags() {
+                let event = match (old.contains(tag), new.contains(tag)) {
+                    (false, true) => "injected",
+                    (true, false) => "cleared",
+                    _ => continue,
+                };
+                self.events
+                    .io(|w| writeln!(w, "{t_s},{},{},{event}", id.name(), tag.name()))?;
+                self.events.rows += 1;
+                n += 1;
+            }
+            self.prev_faults[k] = new;
+        }
+        Ok(n)
+    }
+
+    /// One `devices.csv` row.
+    pub fn devices(&mut self, s: &DeviceSample) -> Result<(), RecordError> {
+        let f = |id: DeviceId| {
+            Flags(
+                DeviceId::DEVICES
+                    .iter()
+                    .position(|d| *d == id)
+                    .map_or(FaultFlags::NONE, |k| s.faults[k]),
+            )
+        };
+        self.devices.io(|w| {
+            write!(w, "{}", s.t.as_seconds())?;
+            for (id, g) in [(DeviceId::Gyro1, &s.gyro1), (DeviceId::Gyro2, &s.gyro2)] {
+                let v = g.value.omega_g_radps;
+                write!(
+                    w,
+                    ",{},{},{},{},{},{},{},{}",
+                    g.t_meas.as_seconds(),
+                    g.seq,
+                    u8::from(g.valid),
+                    u8::from(g.fresh),
+                    v.x,
+                    v.y,
+                    v.z,
+                    f(id)
+                )?;
+            }
+            let m = &s.magnetometer;
+            let b = m.value.b_m_t;
+            write!(
+                w,
+                ",{},{},{},{},{},{},{},{}",
+                m.t_meas.as_seconds(),
+                m.seq,
+                u8::from(m.valid),
+                u8::from(m.fresh),
+                b.x,
+                b.y,
+                b.z,
+                f(DeviceId::Magnetometer)
+            )?;
+            let st = &s.star_tracker;
+            let q = quat_to_wire(&st.value.q_st_i);
+            write!(
+                w,
+                ",{},{},{},{},{},{},{},{},{},{},{},{}",
+                st.t_meas.as_seconds(),
+                st.seq,
+                u8::from(st.valid),
+                u8::from(st.fresh),
+                q[0],
+                q[1],
+                q[2],
+                q[3],
+                st_mode(st.value.mode),
+                st.value.star_count,
+                st.value.blocked,
+                f(DeviceId::StarTracker)
+            )?;
+            for (i, id) in [DeviceId::MtqX, DeviceId::MtqY, DeviceId::MtqZ]
+                .into_iter()
+                .enumerate()
+            {
+                let r = &s.mtq.rods[i];
+                write!(
+                    w,
+                    ",{},{},{},{}",
+                    s.mtq_cmd_am2[i],
+                    r.target_am2,
+                    r.end_am2,
+                    f(id)
+                )?;
+            }
+            let tq = s.mtq.torque_a_nm;
+            write!(w, ",{},{},{}", tq.x, tq.y, tq.z)?;
+            for (i, id) in [DeviceId::RwX, DeviceId::RwY, DeviceId::RwZ]
+                .into_iter()
+                .enumerate()
+            {
+                let o = &s.wheels[i];
+                let (c, cv) = wheel_cmd(s.wheel_cmd[i]);
+                write!(
+                    w,
+                    ",{c},{cv},{},{},{},{},{},{}",
+                    wheel_mode(o.mode),
+                    o.speed_meas_radps,
+                    o.speed_true_radps,
+                    o.tau_nm,
+                    o.tau_motor_nm,
+                    f(id)
+                )?;
+            }
+            writeln!(w)
+        })?;
+        self.devices.rows += 1;
+        Ok(())
+    }
+
+    /// Pushes every buffered row to its file.
+    pub fn flush(&mut self) -> Result<(), RecordError> {
+        self.truth.flush()?;
+        self.devices.flush()?;
+        self.events.flush()
+    }
+
+    /// Flushes and syncs every file.
+    pub fn finish(self) -> Result<RecordSummary, RecordError> {
+        Ok(RecordSummary {
+            truth: self.truth.finish()?,
+            devices: self.devices.finish()?,
+            fault_events: self.events.finish()?,
+        })
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn header_names_are_unique_and_prefixed() {
+        let h = devices_header();
+        let cols: Vec<&str> = h.split(',').collect();
+        let set: std::collections::HashSet<_> = cols.iter().collect();
+        assert_eq!(set.len(), cols.len());
+        for id in DeviceId::DEVICES {
+            let want = format!("{}_faults", prefix(id));
+            assert!(cols.contains(&want.as_str()), "{want}");
+        }
+    }
+}
