@@ -5,7 +5,6 @@
 use adcs_hil::time::SimTime;
 use std::alloc::{GlobalAlloc, Layout, System};
 use std::cell::Cell;
-use std::sync::atomic::{AtomicUsize, Ordering};
 
 use adcs_hil::devices::config::DevicesConfig;
 use adcs_hil::devices::faults::{BitFlipper, FaultKind, FaultTag, ScheduledFault};
@@ -17,15 +16,20 @@ use adcs_hil::devices::{DeviceId, Devices};
 use nalgebra::{UnitQuaternion, Vector3};
 
 struct Counting;
-static ALLOCS: AtomicUsize = AtomicUsize::new(0);
+// Per thread: the tests of this file run in parallel, each counts its own allocations.
 thread_local! {
     static WATCH: Cell<bool> = const { Cell::new(false) };
+    static ALLOCS: Cell<usize> = const { Cell::new(0) };
+}
+
+fn allocations() -> usize {
+    ALLOCS.with(Cell::get)
 }
 
 unsafe impl GlobalAlloc for Counting {
     unsafe fn alloc(&self, layout: Layout) -> *mut u8 {
         if WATCH.with(|w| w.get()) {
-            ALLOCS.fetch_add(1, Ordering::Relaxed);
+            ALLOCS.with(|a| a.set(a.get() + 1));
         }
         unsafe { System.alloc(layout) }
     }
@@ -34,7 +38,7 @@ unsafe impl GlobalAlloc for Counting {
     }
     unsafe fn realloc(&self, ptr: *mut u8, layout: Layout, new_size: usize) -> *mut u8 {
         if WATCH.with(|w| w.get()) {
-            ALLOCS.fetch_add(1, Ordering::Relaxed);
+            ALLOCS.with(|a| a.set(a.get() + 1));
         }
         unsafe { System.realloc(ptr, layout, new_size) }
     }
@@ -128,9 +132,73 @@ fn sampling_stepping_and_faults_do_not_allocate() {
         }
     }
     WATCH.with(|w| w.set(false));
-    assert_eq!(
-        ALLOCS.load(Ordering::Relaxed),
-        0,
-        "allocations in the step loop"
-    );
+    assert_eq!(allocations(), 0, "allocations in the step loop");
+}
+
+/// The whole simulation step (plant with its environment and disturbances, every device, the
+/// scheduled and live faults, the in-process B-dot) allocates nothing, and neither does the
+/// control channel's fault handling.
+#[test]
+fn simulation_step_and_fault_control_do_not_allocate() {
+    use adcs_hil::controller::ControllerMode;
+    use adcs_hil::simulation::Simulation;
+    use iadcs_protocol::sim::{
+        self, Command, DeviceKind, FaultHandle, FaultKind as Wire, FaultSpec,
+    };
+
+    let path = concat!(env!("CARGO_MANIFEST_DIR"), "/hil-config/picsat.toml");
+    let mut c = adcs_hil::config::load(std::path::Path::new(path))
+        .unwrap()
+        .config;
+    c.devices.faults = vec![
+        ScheduledFault {
+            device: DeviceId::Gyro2,
+            at_s: 3.0,
+            duration_s: Some(4.0),
+            fault: FaultKind::BiasStep {
+                bias_si: [1e-3, 0.0, 0.0],
+            },
+        },
+        ScheduledFault {
+            device: DeviceId::Unit,
+            at_s: 20.0,
+            duration_s: Some(1.5),
+            fault: FaultKind::PowerCycle,
+        },
+    ];
+    let dir = std::path::Path::new(path).parent().unwrap();
+    let mut s = Simulation::new(&c, dir, 60.0, Some(ControllerMode::Bdot)).unwrap();
+    s.set_wheel_command(1, WheelCommand::Speed { radps: 30.0 });
+    let inject = sim::Message::Request(Command::InjectFault(FaultSpec {
+        device: DeviceKind::Magnetometer,
+        index: 0,
+        kind: Wire::IntermittentDropout,
+        start_ns: 12_000_000_000,
+        duration_ns: 5_000_000_000,
+        params: [0.3, 0.0, 0.0, 0.0],
+    }));
+    let clear = sim::Message::Request(Command::ClearFault(FaultHandle { id: 1 }));
+    s.step().unwrap(); // first-step lazy initialisation outside the count
+    let mut sink = 0.0;
+    WATCH.with(|w| w.set(true));
+    for k in 0..400 {
+        if k == 10 || k == 300 {
+            let now = s.time();
+            let (ctl, dev) = s.fault_control();
+            let msg = if k == 10 { &inject } else { &clear };
+            sink += ctl.handle(msg, dev, now).is_some() as u8 as f64;
+        }
+        let d = s.step().unwrap();
+        sink += d.mtq.torque_a_nm.norm() + d.wheels[1].tau_nm;
+    }
+    WATCH.with(|w| w.set(false));
+    assert!(sink.is_finite());
+    // the counter counts (so the zero below means something)
+    let before = allocations();
+    WATCH.with(|w| w.set(true));
+    drop(std::hint::black_box(vec![0u8; 32]));
+    WATCH.with(|w| w.set(false));
+    assert_eq!(allocations(), before + 1);
+    ALLOCS.with(|a| a.set(before));
+    assert_eq!(allocations(), 0, "allocations in the simulation step");
 }
