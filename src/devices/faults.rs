@@ -3,7 +3,8 @@
 //!
 //! The same [`FaultKind`] values arrive from two places: the scenario's `[[devices.faults]]`
 //! schedule (applied by [`super::Devices::apply_schedule`]) and the live simulator-control
-//! channel (which calls [`super::Devices::inject`] / [`super::Devices::clear`]). A clear removes
+//! channel ([`super::control::FaultControl`] maps its wire faults onto
+//! [`super::Devices::inject`] / [`super::Devices::clear`]). A clear removes
 //! the fault kind whatever injected it. Every active fault sets a bit of [`FaultFlags`], and every
 //! device output carries the flags of the faults active when it was produced, so recorded
 //! telemetry shows them.

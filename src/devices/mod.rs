@@ -11,12 +11,14 @@
 //!   constant `q_a_s` (`v_a = q_a_s * v_s`, paper eq. A5, from `frames::principal_axes`).
 //!   Sensors report in their own sensor frame, as the hardware does.
 //! - Sensors: `sample(&truth, t)` is called every simulation step; the device samples on its own
-//!   clock and returns a [`sampling::SensorOutput`] with a timestamp (`t_meas_ns`), a validity
+//!   clock and returns a [`sampling::SensorOutput`] with a timestamp (`t_meas`), a validity
 //!   flag, a freshness flag and the active faults. Actuators take SI commands and `step(dt)`
 //!   returns what they physically do over the next step.
 //! - Every random draw comes from a per-device [`rng::DeviceRng`] derived from the scenario seed
 //!   and the device name: same seed ⇒ bit-identical outputs.
 //! - Real time: nothing here allocates, locks or does I/O after construction.
+//! - The whole step (plant truth → sensors → controller → actuators → plant) is wired in
+//!   [`crate::simulation::Simulation::step`].
 //!
 //! # API at a glance
 //! - [`Devices::new`]`(&cfg, &q_a_s, seed)` builds the whole unit; per step:
