@@ -143,7 +143,10 @@ fn propagate_with_cannonball_drag_and_srp_reproduces_orekit_d() {
     }
     println!("propagate drag+srp vs Orekit (d): max {max_d:.2e} m over 1 day; vs (c, no drag/SRP) {end_c:.1} m at the end");
     assert!(max_d < 0.05, "{max_d} m");
-    assert!(end_c > 100.0, "drag/SRP not applied? {end_c} m from the no-drag reference");
+    assert!(
+        end_c > 100.0,
+        "drag/SRP not applied? {end_c} m from the no-drag reference"
+    );
 }
 
 fn bad(args: &[&str], expect: &str) {

@@ -4,6 +4,7 @@ mod check_config;
 mod env;
 mod propagate;
 mod simulate;
+mod torque_budget;
 
 use clap::{Parser, Subcommand};
 use std::process::ExitCode;

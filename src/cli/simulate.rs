@@ -19,6 +19,10 @@ pub struct Args {
     /// Override the scenario duration, s.
     #[arg(long)]
     pub duration: Option<f64>,
+    /// Print the disturbance-torque budget (RMS and max of each term, worst ‖I⁻¹T_dst‖) over
+    /// the run instead of writing the truth CSV.
+    #[arg(long)]
+    pub torque_budget: bool,
 }
 
 pub fn run(a: Args) -> Result<()> {
@@ -27,6 +31,9 @@ pub fn run(a: Args) -> Result<()> {
     let duration_s = a.duration.unwrap_or(c.scenario.duration_s);
     if !(duration_s.is_finite() && duration_s > 0.0) {
         anyhow::bail!("--duration must be > 0 s, got {duration_s}");
+    }
+    if a.torque_budget {
+        return super::torque_budget::run(&loaded, duration_s);
     }
     let (sc, mut plant) = scenario::build_loaded(&loaded, duration_s)?;
     let n_wheels = sc.wheel_axes_a.len();

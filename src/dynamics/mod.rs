@@ -11,3 +11,4 @@ pub mod plant;
 pub mod spacecraft;
 pub mod surface_forces;
 pub mod surfaces;
+pub mod torque_budget;
