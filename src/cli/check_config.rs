@@ -44,5 +44,28 @@ pub fn run(a: Args) -> Result<()> {
         c.spacecraft.magnetorquers.len(),
         c.attitude.tipoff_rate_degps
     );
+    let a = &c.atmosphere;
+    let sw = &a.space_weather;
+    println!(
+        "  atmosphere   {:?}, local time {:?}, day/seconds in {:?}, space weather {:?} (F10.7 {} / {} sfu, Ap {})",
+        a.model, a.local_solar_time, a.time_scale, sw.source, sw.f107_sfu, sw.f107a_sfu, sw.ap_daily
+    );
+    let d = &c.disturbances;
+    println!(
+        "  torques      drag {}, srp {}, gravity gradient {}, residual dipole {} ({:?} A·m²), K_dst {:?}; IGRF degree {}",
+        d.drag,
+        d.srp,
+        d.gravity_gradient,
+        d.residual_dipole,
+        d.m_mag_s_am2,
+        d.k_dst,
+        c.environment.magnetic.degree
+    );
+    println!(
+        "  surfaces     {} panels, orbit surface forces {:?}, eclipse {:?}",
+        c.surfaces.panels.len(),
+        c.surface_forces.geometry,
+        c.environment.eclipse.earth_shape
+    );
     Ok(())
 }

@@ -484,8 +484,8 @@ impl Igrf {
 pub struct MagneticFieldConfig {
     /// Synthesis truncation degree, 1..=13 (13: full IGRF-14; NASA 42 allows at most 10).
     pub degree: usize,
-    /// A user `.shc` coefficient file replacing the embedded IGRF-14 (resolved by the config
-    /// loader); `None` = embedded IGRF-14.
+    /// A user `.shc` coefficient file replacing the embedded IGRF-14, relative to the config
+    /// file's directory (`scenario::magnetic_field`); `None` = embedded IGRF-14.
     pub coefficients_file: Option<String>,
 }
 
