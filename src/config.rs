@@ -33,7 +33,7 @@ pub struct ConfigIssue {
     /// 1-based line and column of the key (or of the closest enclosing table if the key is absent).
     pub line: usize,
     pub column: usize,
-    /// Dotted key path, e.g. `spacecraft.inertia_s_kgm2` or `spacecraft.wheels[0].axis_s`.
+    /// Dotted key path, e.g. `spacecraft.inertia_s_kgm2` or `devices.faults[0].at_s`.
     pub key: String,
     pub message: String,
 }
@@ -668,7 +668,7 @@ pub struct AttitudeConfig {
     pub tipoff_rate_degps: f64,
     /// Direction of the tip-off rate in A (normalised on use).
     pub tipoff_axis_a: [f64; 3],
-    /// Initial wheel momenta, one per `spacecraft.wheels` entry, N·m·s.
+    /// Initial wheel momenta of the RW X, Y, Z (`[devices.rw_*]`), N·m·s.
     pub wheel_momentum_nms: Vec<f64>,
 }
 

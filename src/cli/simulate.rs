@@ -26,6 +26,10 @@ pub struct Args {
     /// `bdot` (detumble, paper eq. 14).
     #[arg(long)]
     pub controller: Option<ControllerMode>,
+    /// Print the disturbance-torque budget (RMS and max of each term, worst ‖I⁻¹T_dst‖) over
+    /// the run instead of writing the truth CSV.
+    #[arg(long)]
+    pub torque_budget: bool,
 }
 
 /// The star tracker's rate limit, the detumble target (paper §6), deg/s.
@@ -37,6 +41,9 @@ pub fn run(a: Args) -> Result<()> {
     let duration_s = a.duration.unwrap_or(c.scenario.duration_s);
     if !(duration_s.is_finite() && duration_s > 0.0) {
         anyhow::bail!("--duration must be > 0 s, got {duration_s}");
+    }
+    if a.torque_budget {
+        return super::torque_budget::run(&loaded, duration_s);
     }
     let (sc, plant) = scenario::build_loaded(&loaded, duration_s)?;
     let mut sim = Simulation::from_parts(c, sc, plant, a.controller)?;
