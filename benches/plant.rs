@@ -59,7 +59,8 @@ fn bare_plant(cfg: &Config) -> Plant<adcs_hil::dynamics::orbit::EarthEnvironment
     let state = scenario::initial_orbit(cfg, epoch, &earth).unwrap();
     let accels = scenario::accelerations(&cfg.forces, Path::new(".")).unwrap();
     let orbit = scenario::propagator(epoch, state, 10.0, accels, earth, 3.5).unwrap();
-    let sc = adcs_hil::dynamics::spacecraft::Spacecraft::from_config(&cfg.spacecraft).unwrap();
+    let sc = adcs_hil::dynamics::spacecraft::Spacecraft::from_config(&cfg.spacecraft, &cfg.devices)
+        .unwrap();
     Plant::new(
         orbit,
         sc.rigid_body().unwrap(),

@@ -11,6 +11,7 @@ use adcs_hil::devices::magnetometer::{MagOutput, MagTruth};
 use adcs_hil::devices::reaction_wheel::{WheelCommand, WheelMode};
 use adcs_hil::devices::star_tracker::{StMode, StOutput, StTruth};
 use adcs_hil::devices::{ns_from_s, DeviceId, Devices};
+use adcs_hil::time::SimTime;
 use nalgebra::{UnitQuaternion, Vector3};
 
 const SEED: u64 = 42;
@@ -52,7 +53,7 @@ fn gyro_frames(d: &mut Devices, t0: i64, secs: f64) -> (Vec<GyroOutput>, i64) {
     let mut out = Vec::new();
     let mut t = t0;
     while t < t0 + ns_from_s(secs) {
-        let o = d.gyro1.sample(&gyro_truth(t), t);
+        let o = d.gyro1.sample(&gyro_truth(t), SimTime::from_ns(t));
         if o.fresh {
             out.push(o);
         }
@@ -65,7 +66,7 @@ fn mag_frames(d: &mut Devices, t0: i64, secs: f64) -> (Vec<MagOutput>, i64) {
     let mut out = Vec::new();
     let mut t = t0;
     while t < t0 + ns_from_s(secs) {
-        let o = d.magnetometer.sample(&mag_truth(t), t);
+        let o = d.magnetometer.sample(&mag_truth(t), SimTime::from_ns(t));
         if o.fresh {
             out.push(o);
         }
@@ -78,7 +79,7 @@ fn st_frames(d: &mut Devices, t0: i64, secs: f64) -> (Vec<StOutput>, i64) {
     let mut out = Vec::new();
     let mut t = t0;
     while t < t0 + ns_from_s(secs) {
-        let o = d.star_tracker.sample(&st_truth(t), t);
+        let o = d.star_tracker.sample(&st_truth(t), SimTime::from_ns(t));
         if o.fresh {
             out.push(o);
         }
@@ -89,7 +90,9 @@ fn st_frames(d: &mut Devices, t0: i64, secs: f64) -> (Vec<StOutput>, i64) {
 
 /// ST error angle of a frame, rad.
 fn st_error(d: &Devices, o: &StOutput) -> f64 {
-    let q_true = d.star_tracker.true_q_st_i(&st_truth(o.t_meas_ns).q_a_i);
+    let q_true = d
+        .star_tracker
+        .true_q_st_i(&st_truth(o.t_meas.as_ns()).q_a_i);
     (o.value.q_st_i * q_true.inverse()).angle()
 }
 
@@ -105,7 +108,7 @@ fn stuck_output_freezes_values_but_frames_keep_coming() {
         assert_eq!(o.value, last.value, "stuck value");
         assert!(o.faults.contains(FaultTag::Stuck));
         assert_eq!(o.seq, last.seq + 1 + i as u32, "frames keep coming");
-        assert!(o.t_meas_ns > last.t_meas_ns);
+        assert!(o.t_meas.as_ns() > last.t_meas.as_ns());
     }
     d.clear(DeviceId::Gyro1, FaultTag::Stuck);
     let (after, _) = gyro_frames(&mut d, t, 2.0);
@@ -114,7 +117,7 @@ fn stuck_output_freezes_values_but_frames_keep_coming() {
         .all(|o| o.value != last.value && o.faults.is_empty()));
     // Recovered: tracking the true rate again (within bias + noise).
     let o = after.last().unwrap();
-    let truth = gyro_truth(o.t_meas_ns).omega_a_radps;
+    let truth = gyro_truth(o.t_meas.as_ns()).omega_a_radps;
     assert!((o.value.omega_g_radps - truth).norm() < 0.01);
 }
 
@@ -128,15 +131,15 @@ fn frozen_frame_repeats_whole_frame() {
     assert!(during.len() >= 29);
     for o in &during {
         assert_eq!(
-            (o.value, o.seq, o.t_meas_ns),
-            (last.value, last.seq, last.t_meas_ns)
+            (o.value, o.seq, o.t_meas.as_ns()),
+            (last.value, last.seq, last.t_meas.as_ns())
         );
         assert!(o.faults.contains(FaultTag::Frozen));
     }
     d.clear(DeviceId::Magnetometer, FaultTag::Frozen);
     let (after, _) = mag_frames(&mut d, t, 1.0);
     assert_eq!(after[0].seq, last.seq + 1);
-    assert!(after[0].t_meas_ns > last.t_meas_ns && after[0].faults.is_empty());
+    assert!(after[0].t_meas.as_ns() > last.t_meas.as_ns() && after[0].faults.is_empty());
 }
 
 #[test]
@@ -185,7 +188,7 @@ fn noise_scale_multiplies_the_noise() {
     let (fb, _) = mag_frames(&mut b, 0, 300.0);
     let rms = |f: &[MagOutput]| {
         (f.iter()
-            .map(|o| (o.value.b_m_t - mag_truth(o.t_meas_ns).b_a_t).norm_squared())
+            .map(|o| (o.value.b_m_t - mag_truth(o.t_meas.as_ns()).b_a_t).norm_squared())
             .sum::<f64>()
             / f.len() as f64)
             .sqrt()
@@ -206,7 +209,7 @@ fn dropout_stops_frames() {
     d.inject(DeviceId::Gyro1, FaultKind::Dropout).unwrap();
     let mut t2 = t;
     while t2 < t + ns_from_s(3.0) {
-        let o = d.gyro1.sample(&gyro_truth(t2), t2);
+        let o = d.gyro1.sample(&gyro_truth(t2), SimTime::from_ns(t2));
         assert!(!o.fresh && o.faults.contains(FaultTag::Dropout));
         t2 += STEP;
     }
@@ -229,7 +232,7 @@ fn intermittent_dropout_drops_the_given_fraction() {
     let mut t = 0;
     let n_periods = 5000;
     while t < n_periods * ns_from_s(0.1) {
-        let o = d.gyro2.sample(&gyro_truth(t), t);
+        let o = d.gyro2.sample(&gyro_truth(t), SimTime::from_ns(t));
         if o.fresh {
             fresh += 1;
             assert!(o.faults.contains(FaultTag::IntermittentDropout));
@@ -241,7 +244,7 @@ fn intermittent_dropout_drops_the_given_fraction() {
     d.clear(DeviceId::Gyro2, FaultTag::IntermittentDropout);
     let mut kept = 0;
     for _ in 0..1000 {
-        if d.gyro2.sample(&gyro_truth(t), t).fresh {
+        if d.gyro2.sample(&gyro_truth(t), SimTime::from_ns(t)).fresh {
             kept += 1;
         }
         t += STEP;
@@ -290,13 +293,13 @@ fn bit_flips_are_flagged_for_the_link_and_applied_to_bytes() {
 #[test]
 fn extra_latency_delays_frames() {
     let mut d = devices();
-    let latency = |o: &MagOutput, t: i64| t - o.t_meas_ns;
+    let latency = |o: &MagOutput, t: i64| t - o.t_meas.as_ns();
     let mut t = 0;
     let check = |d: &mut Devices, t: &mut i64, secs: f64, want: i64, flag: bool| {
         let mut n = 0;
         let end = *t + ns_from_s(secs);
         while *t < end {
-            let o = d.magnetometer.sample(&mag_truth(*t), *t);
+            let o = d.magnetometer.sample(&mag_truth(*t), SimTime::from_ns(*t));
             if o.fresh && *t > ns_from_s(2.0) {
                 n += 1;
                 assert_eq!(latency(&o, *t), want);
@@ -315,7 +318,7 @@ fn extra_latency_delays_frames() {
     // Skip the 0.5 s gap, then every frame arrives 0.5 s after its measurement.
     let mut skip = 0;
     while skip < 60 {
-        d.magnetometer.sample(&mag_truth(t), t);
+        d.magnetometer.sample(&mag_truth(t), SimTime::from_ns(t));
         t += STEP;
         skip += 1;
     }
@@ -323,7 +326,7 @@ fn extra_latency_delays_frames() {
     d.clear(DeviceId::Magnetometer, FaultTag::ExtraLatency);
     // Frames already delayed drain first; then back to zero latency.
     for _ in 0..60 {
-        d.magnetometer.sample(&mag_truth(t), t);
+        d.magnetometer.sample(&mag_truth(t), SimTime::from_ns(t));
         t += STEP;
     }
     assert!(check(&mut d, &mut t, 2.0, 0, false) >= 19);
@@ -359,7 +362,7 @@ fn gyro_saturation_rails_the_output() {
     d.clear(DeviceId::Gyro1, FaultTag::GyroSaturation);
     let (after, _) = gyro_frames(&mut d, t, 2.0);
     for o in &after[2..] {
-        let truth = gyro_truth(o.t_meas_ns).omega_a_radps;
+        let truth = gyro_truth(o.t_meas.as_ns()).omega_a_radps;
         assert!(
             (o.value.omega_g_radps - truth).norm() < 0.01,
             "{:?}",
@@ -530,7 +533,7 @@ fn st_never_acquires_until_cleared() {
         .iter()
         .find(|o| o.valid)
         .expect("acquires after the clear");
-    let acq = first.t_meas_ns - t;
+    let acq = first.t_meas.as_ns() - t;
     assert!(
         acq >= ns_from_s(10.0) && acq <= ns_from_s(10.4),
         "acquired after {acq} ns"
@@ -542,8 +545,11 @@ fn st_loses_track_and_reacquires() {
     let mut d = devices();
     let (frames, t) = st_frames(&mut d, 0, 15.0);
     assert!(frames.last().unwrap().valid);
-    d.inject(DeviceId::StarTracker, FaultKind::StLosesTrack)
-        .unwrap();
+    d.inject(
+        DeviceId::StarTracker,
+        FaultKind::StLosesTrack { reacquire_s: None },
+    )
+    .unwrap();
     let (during, t) = st_frames(&mut d, t, 5.0);
     // The first frame may still be in the latency line from before the fault.
     assert!(during[1..]
@@ -556,7 +562,7 @@ fn st_loses_track_and_reacquires() {
     let (after, _) = st_frames(&mut d, t, 15.0);
     let first = after.iter().find(|o| o.valid).expect("re-acquires");
     assert!(
-        first.t_meas_ns - t >= ns_from_s(10.0),
+        first.t_meas.as_ns() - t >= ns_from_s(10.0),
         "must redo lost-in-space"
     );
 }
@@ -593,7 +599,7 @@ fn power_cycle_of_one_device_and_of_the_unit() {
         .unwrap();
     let mut t2 = t;
     while t2 < t + ns_from_s(3.0) {
-        let o = d.star_tracker.sample(&st_truth(t2), t2);
+        let o = d.star_tracker.sample(&st_truth(t2), SimTime::from_ns(t2));
         assert!(!o.fresh && !o.valid && o.faults.contains(FaultTag::PowerCycle));
         t2 += STEP;
     }
@@ -604,7 +610,7 @@ fn power_cycle_of_one_device_and_of_the_unit() {
         .iter()
         .find(|o| o.valid)
         .expect("valid after reboot + acquisition");
-    assert!(first.t_meas_ns - t2 >= ns_from_s(10.0));
+    assert!(first.t_meas.as_ns() - t2 >= ns_from_s(10.0));
 
     // The whole unit: every device off; wheels coast, MTQs decay; all flagged.
     let mut h = 0.0;
@@ -687,13 +693,16 @@ fn scheduled_faults_inject_and_clear_on_time() {
     let mut t = 0;
     let mut saw_bias = (i64::MAX, i64::MIN);
     while t < ns_from_s(8.0) {
-        d.apply_schedule(t);
-        let o = d.gyro1.sample(&gyro_truth(t), t);
+        d.apply_schedule(SimTime::from_ns(t));
+        let o = d.gyro1.sample(&gyro_truth(t), SimTime::from_ns(t));
         if o.fresh && o.faults.contains(FaultTag::BiasStep) {
-            saw_bias = (saw_bias.0.min(o.t_meas_ns), saw_bias.1.max(o.t_meas_ns));
+            saw_bias = (
+                saw_bias.0.min(o.t_meas.as_ns()),
+                saw_bias.1.max(o.t_meas.as_ns()),
+            );
             assert!(o.value.omega_g_radps[0] > 0.08);
         }
-        let s = d.star_tracker.sample(&st_truth(t), t);
+        let s = d.star_tracker.sample(&st_truth(t), SimTime::from_ns(t));
         assert!(!s.valid && s.faults.contains(FaultTag::StNeverAcquires));
         t += STEP;
     }
@@ -702,4 +711,142 @@ fn scheduled_faults_inject_and_clear_on_time() {
     assert!(!d
         .active_faults(DeviceId::Gyro1)
         .contains(FaultTag::BiasStep));
+}
+
+#[test]
+fn stuck_at_holds_the_given_value_on_every_sensor() {
+    let mut d = devices();
+    let (_, t) = gyro_frames(&mut d, 0, 1.0);
+    let w = [0.01, -0.02, 0.03];
+    d.inject(DeviceId::Gyro1, FaultKind::StuckAt { value_si: w })
+        .unwrap();
+    let (during, t) = gyro_frames(&mut d, t, 2.0);
+    assert!(during.len() >= 19);
+    for o in &during {
+        assert_eq!(o.value.omega_g_radps, Vector3::from(w));
+        assert!(o.valid && o.faults.contains(FaultTag::StuckAt));
+    }
+    d.clear(DeviceId::Gyro1, FaultTag::StuckAt);
+    let (after, _) = gyro_frames(&mut d, t, 2.0);
+    let o = after.last().unwrap();
+    let truth = gyro_truth(o.t_meas.as_ns()).omega_a_radps;
+    assert!((o.value.omega_g_radps - truth).norm() < 0.01 && o.faults.is_empty());
+
+    let b = [1e-5, 2e-5, -3e-5];
+    d.inject(DeviceId::Magnetometer, FaultKind::StuckAt { value_si: b })
+        .unwrap();
+    let (during, t) = mag_frames(&mut d, 0, 1.0);
+    assert!(during.iter().all(|o| o.value.b_m_t == Vector3::from(b)));
+    d.clear(DeviceId::Magnetometer, FaultTag::StuckAt);
+    let (after, _) = mag_frames(&mut d, t, 1.0);
+    let o = after.last().unwrap();
+    assert!((o.value.b_m_t - mag_truth(o.t_meas.as_ns()).b_a_t).norm() < 1e-6);
+
+    // Star tracker: valid-flagged output at the given quaternion even before acquisition.
+    let v = [0.6, 0.0, 0.0];
+    d.inject(DeviceId::StarTracker, FaultKind::StuckAt { value_si: v })
+        .unwrap();
+    let (during, t) = st_frames(&mut d, 0, 2.0);
+    let want = adcs_hil::devices::star_tracker::stuck_quaternion(&Vector3::from(v));
+    assert!((want.w - 0.8).abs() < 1e-12);
+    for o in &during[1..] {
+        assert!(o.valid && (o.value.q_st_i.angle_to(&want)) < 1e-12);
+    }
+    d.clear(DeviceId::StarTracker, FaultTag::StuckAt);
+    let (after, _) = st_frames(&mut d, t, 12.0);
+    let o = after.iter().rev().find(|o| o.valid).expect("tracks");
+    assert!(st_error(&d, o) < 1e-2);
+}
+
+#[test]
+fn gyro_range_limit_clips_at_the_new_range() {
+    let mut d = devices();
+    let (_, t) = gyro_frames(&mut d, 0, 1.0);
+    // The truth has |ω_z| = 0.015 rad/s and |ω_y| up to 0.02: a 5 mrad/s range clips both.
+    d.inject(
+        DeviceId::Gyro1,
+        FaultKind::GyroRangeLimit { range_radps: 0.005 },
+    )
+    .unwrap();
+    let (during, t) = gyro_frames(&mut d, t, 3.0);
+    for o in &during[1..] {
+        // Angle-register quantisation adds at most one count per interval.
+        assert!(
+            o.value
+                .omega_g_radps
+                .iter()
+                .all(|x| x.abs() <= 0.005 + 2e-4),
+            "{:?}",
+            o.value
+        );
+        assert!(o.faults.contains(FaultTag::GyroRangeLimit));
+    }
+    assert!(during[1..]
+        .iter()
+        .all(|o| (o.value.omega_g_radps.z + 0.005).abs() < 2e-4));
+    d.clear(DeviceId::Gyro1, FaultTag::GyroRangeLimit);
+    let (after, _) = gyro_frames(&mut d, t, 2.0);
+    let o = after.last().unwrap();
+    assert!(
+        (o.value.omega_g_radps.z + 0.015).abs() < 5e-3,
+        "{:?}",
+        o.value
+    );
+}
+
+#[test]
+fn wheel_held_keeps_the_speed_whatever_the_command() {
+    let mut d = devices();
+    let mut h = 0.0;
+    d.wheels[2].command(WheelCommand::Speed { radps: 300.0 });
+    run_wheel(&mut d, 2, &mut h, 30.0);
+    let h0 = h;
+    d.inject(DeviceId::RwZ, FaultKind::WheelHeld).unwrap();
+    d.wheels[2].command(WheelCommand::Speed { radps: -300.0 });
+    let o = run_wheel(&mut d, 2, &mut h, 10.0);
+    assert_eq!(o.mode, WheelMode::Held);
+    assert!(o.faults.contains(FaultTag::WheelHeld));
+    assert_eq!(o.tau_nm, 0.0);
+    assert!((h - h0).abs() < 1e-15, "speed held: {h} vs {h0}");
+    d.clear(DeviceId::RwZ, FaultTag::WheelHeld);
+    run_wheel(&mut d, 2, &mut h, 60.0);
+    assert!(
+        h / d.wheels[2].rotor_inertia_kgm2() < -250.0,
+        "follows the command again"
+    );
+}
+
+#[test]
+fn st_loses_track_with_its_own_reacquisition_time() {
+    let mut d = devices();
+    let (_, t) = st_frames(&mut d, 0, 15.0);
+    d.inject(
+        DeviceId::StarTracker,
+        FaultKind::StLosesTrack {
+            reacquire_s: Some(2.0),
+        },
+    )
+    .unwrap();
+    let (during, t) = st_frames(&mut d, t, 3.0);
+    assert!(during[1..].iter().all(|o| !o.valid));
+    d.clear(DeviceId::StarTracker, FaultTag::StLosesTrack);
+    let (after, t_end) = st_frames(&mut d, t, 5.0);
+    let first = after.iter().find(|o| o.valid).expect("re-acquires");
+    let acq = first.t_meas.as_ns() - t;
+    let t = t_end;
+    assert!(
+        acq >= ns_from_s(2.0) && acq <= ns_from_s(2.4),
+        "re-acquired after {acq} ns"
+    );
+    // The override is one-shot: a later loss takes the configured 10 s again.
+    d.inject(
+        DeviceId::StarTracker,
+        FaultKind::StLosesTrack { reacquire_s: None },
+    )
+    .unwrap();
+    let (_, t) = st_frames(&mut d, t, 1.0);
+    d.clear(DeviceId::StarTracker, FaultTag::StLosesTrack);
+    let (after, _) = st_frames(&mut d, t, 12.0);
+    let first = after.iter().find(|o| o.valid).expect("re-acquires");
+    assert!(first.t_meas.as_ns() - t >= ns_from_s(10.0));
 }

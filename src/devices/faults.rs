@@ -3,7 +3,8 @@
 //!
 //! The same [`FaultKind`] values arrive from two places: the scenario's `[[devices.faults]]`
 //! schedule (applied by [`super::Devices::apply_schedule`]) and the live simulator-control
-//! channel (which calls [`super::Devices::inject`] / [`super::Devices::clear`]). A clear removes
+//! channel ([`super::control::FaultControl`] maps its wire faults onto
+//! [`super::Devices::inject`] / [`super::Devices::clear`]). A clear removes
 //! the fault kind whatever injected it. Every active fault sets a bit of [`FaultFlags`], and every
 //! device output carries the flags of the faults active when it was produced, so recorded
 //! telemetry shows them.
@@ -17,7 +18,7 @@ use serde::{Deserialize, Serialize};
 use thiserror::Error;
 
 use super::rng::{DeviceRng, Stream};
-use super::{ns_from_s, DeviceId, SimTimeNs};
+use super::{ns_from_s, DeviceId, SimTime};
 
 /// A fault to inject, with its parameters (SI units, named in each key). In TOML an inline
 /// table `{ kind = "<snake_case name>", <parameters> }`; a parameter that the kind does not
@@ -27,6 +28,10 @@ use super::{ns_from_s, DeviceId, SimTimeNs};
 pub enum FaultKind {
     /// Sensor values freeze at the last output; frames keep coming with new timestamps.
     Stuck,
+    /// Sensor values stuck at a given value (frames keep coming, flagged valid): rad/s (gyro,
+    /// sensor axes), T (magnetometer, sensor axes), or the vector part of the ECI → ST
+    /// quaternion (star tracker; scalar part `+√(1 − |v|²)`, so |v| ≤ 1).
+    StuckAt { value_si: [f64; 3] },
     /// The whole last frame (values, measurement time, sequence number) is re-sent.
     Frozen,
     /// A constant added to the output: rad/s (gyro, sensor axes), T (magnetometer, sensor
@@ -44,9 +49,14 @@ pub enum FaultKind {
     ExtraLatency { latency_s: f64 },
     /// Gyro: every axis reads the range limit (railed output), with the sign of the rate.
     GyroSaturation,
+    /// Gyro: the measurement range shrinks to ±`range_radps` (each axis clipped there).
+    GyroRangeLimit { range_radps: f64 },
     /// Wheel: the bearing seizes; the rotor stops relative to the body within one step
     /// (mechanical torque, not limited by the motor) and stays locked.
     WheelStuck,
+    /// Wheel: the drive holds the rotor at its current speed whatever the command (a stuck
+    /// speed loop): no net torque on the rotor, commands accepted but without effect.
+    WheelHeld,
     /// Wheel: the motor delivers only `remaining_fraction` (0…1) of its torque.
     TorqueLoss { remaining_fraction: f64 },
     /// Wheel: viscous and Coulomb friction multiplied by `factor`.
@@ -60,8 +70,13 @@ pub enum FaultKind {
     MtqOpen,
     /// Star tracker: lost-in-space acquisition never succeeds (PicSat's failure).
     StNeverAcquires,
-    /// Star tracker: tracking is lost; invalid output, and it must re-acquire after the clear.
-    StLosesTrack,
+    /// Star tracker: tracking is lost; invalid output while active, and after the clear a new
+    /// lost-in-space acquisition that takes `reacquire_s` (absent: the configured
+    /// `acquisition_time_s`).
+    StLosesTrack {
+        #[serde(default, skip_serializing_if = "Option::is_none")]
+        reacquire_s: Option<f64>,
+    },
     /// Star tracker: a valid-flagged but wrong solution, rotated by this rotation vector (rad,
     /// ST axes) from the truth.
     StWrongSolution { rotation_rad: [f64; 3] },
@@ -76,6 +91,9 @@ pub enum FaultKind {
 #[serde(deny_unknown_fields)]
 struct FaultKindRepr {
     kind: FaultTag,
+    value_si: Option<[f64; 3]>,
+    range_radps: Option<f64>,
+    reacquire_s: Option<f64>,
     bias_si: Option<[f64; 3]>,
     factor: Option<f64>,
     drop_probability: Option<f64>,
@@ -90,7 +108,10 @@ impl TryFrom<FaultKindRepr> for FaultKind {
     type Error = String;
 
     fn try_from(r: FaultKindRepr) -> Result<Self, String> {
-        let present: [(&str, bool); 8] = [
+        let present: [(&str, bool); 11] = [
+            ("value_si", r.value_si.is_some()),
+            ("range_radps", r.range_radps.is_some()),
+            ("reacquire_s", r.reacquire_s.is_some()),
             ("bias_si", r.bias_si.is_some()),
             ("factor", r.factor.is_some()),
             ("drop_probability", r.drop_probability.is_some()),
@@ -108,6 +129,12 @@ impl TryFrom<FaultKindRepr> for FaultKind {
         };
         let (kind, takes) = match r.kind {
             FaultTag::Stuck => (FaultKind::Stuck, ""),
+            FaultTag::StuckAt => (
+                FaultKind::StuckAt {
+                    value_si: need3(r.value_si, "value_si")?,
+                },
+                "value_si",
+            ),
             FaultTag::Frozen => (FaultKind::Frozen, ""),
             FaultTag::BiasStep => (
                 FaultKind::BiasStep {
@@ -141,6 +168,13 @@ impl TryFrom<FaultKindRepr> for FaultKind {
                 "latency_s",
             ),
             FaultTag::GyroSaturation => (FaultKind::GyroSaturation, ""),
+            FaultTag::GyroRangeLimit => (
+                FaultKind::GyroRangeLimit {
+                    range_radps: need(r.range_radps, "range_radps")?,
+                },
+                "range_radps",
+            ),
+            FaultTag::WheelHeld => (FaultKind::WheelHeld, ""),
             FaultTag::WheelStuck => (FaultKind::WheelStuck, ""),
             FaultTag::TorqueLoss => (
                 FaultKind::TorqueLoss {
@@ -163,7 +197,12 @@ impl TryFrom<FaultKindRepr> for FaultKind {
             ),
             FaultTag::MtqOpen => (FaultKind::MtqOpen, ""),
             FaultTag::StNeverAcquires => (FaultKind::StNeverAcquires, ""),
-            FaultTag::StLosesTrack => (FaultKind::StLosesTrack, ""),
+            FaultTag::StLosesTrack => (
+                FaultKind::StLosesTrack {
+                    reacquire_s: r.reacquire_s,
+                },
+                "reacquire_s",
+            ),
             FaultTag::StWrongSolution => (
                 FaultKind::StWrongSolution {
                     rotation_rad: need3(r.rotation_rad, "rotation_rad")?,
@@ -204,10 +243,13 @@ pub enum FaultTag {
     StLosesTrack = 16,
     StWrongSolution = 17,
     PowerCycle = 18,
+    StuckAt = 19,
+    GyroRangeLimit = 20,
+    WheelHeld = 21,
 }
 
 impl FaultTag {
-    pub const ALL: [FaultTag; 19] = [
+    pub const ALL: [FaultTag; 22] = [
         FaultTag::Stuck,
         FaultTag::Frozen,
         FaultTag::BiasStep,
@@ -227,6 +269,9 @@ impl FaultTag {
         FaultTag::StLosesTrack,
         FaultTag::StWrongSolution,
         FaultTag::PowerCycle,
+        FaultTag::StuckAt,
+        FaultTag::GyroRangeLimit,
+        FaultTag::WheelHeld,
     ];
 
     /// The bit of this fault in [`FaultFlags`].
@@ -256,6 +301,9 @@ impl FaultTag {
             FaultTag::StLosesTrack => "st_loses_track",
             FaultTag::StWrongSolution => "st_wrong_solution",
             FaultTag::PowerCycle => "power_cycle",
+            FaultTag::StuckAt => "stuck_at",
+            FaultTag::GyroRangeLimit => "gyro_range_limit",
+            FaultTag::WheelHeld => "wheel_held",
         }
     }
 }
@@ -264,6 +312,9 @@ impl FaultKind {
     pub const fn tag(&self) -> FaultTag {
         match self {
             FaultKind::Stuck => FaultTag::Stuck,
+            FaultKind::StuckAt { .. } => FaultTag::StuckAt,
+            FaultKind::GyroRangeLimit { .. } => FaultTag::GyroRangeLimit,
+            FaultKind::WheelHeld => FaultTag::WheelHeld,
             FaultKind::Frozen => FaultTag::Frozen,
             FaultKind::BiasStep { .. } => FaultTag::BiasStep,
             FaultKind::NoiseScale { .. } => FaultTag::NoiseScale,
@@ -279,7 +330,7 @@ impl FaultKind {
             FaultKind::MtqStuckOn { .. } => FaultTag::MtqStuckOn,
             FaultKind::MtqOpen => FaultTag::MtqOpen,
             FaultKind::StNeverAcquires => FaultTag::StNeverAcquires,
-            FaultKind::StLosesTrack => FaultTag::StLosesTrack,
+            FaultKind::StLosesTrack { .. } => FaultTag::StLosesTrack,
             FaultKind::StWrongSolution { .. } => FaultTag::StWrongSolution,
             FaultKind::PowerCycle => FaultTag::PowerCycle,
         }
@@ -336,6 +387,23 @@ impl FaultKind {
             FaultKind::StWrongSolution { rotation_rad } if !finite3(&rotation_rad) => {
                 Err(("rotation_rad", "must be finite".into()))
             }
+            FaultKind::StuckAt { value_si } if !finite3(&value_si) => {
+                Err(("value_si", "must be finite".into()))
+            }
+            FaultKind::GyroRangeLimit { range_radps }
+                if !(range_radps.is_finite() && range_radps > 0.0) =>
+            {
+                Err((
+                    "range_radps",
+                    format!("must be finite and > 0, got {range_radps}"),
+                ))
+            }
+            FaultKind::StLosesTrack {
+                reacquire_s: Some(r),
+            } if !(r.is_finite() && r >= 0.0) => Err((
+                "reacquire_s",
+                format!("must be finite and >= 0, got {r}"),
+            )),
             _ => Ok(()),
         }
     }
@@ -378,6 +446,7 @@ impl FaultFlags {
 /// Faults every sensor (gyro, magnetometer, star tracker) accepts.
 pub const SENSOR_FAULTS: FaultFlags = FaultFlags::of(&[
     FaultTag::Stuck,
+    FaultTag::StuckAt,
     FaultTag::Frozen,
     FaultTag::BiasStep,
     FaultTag::NoiseScale,
@@ -416,11 +485,17 @@ pub struct FaultState {
     pub noise_factor: f64,
     pub drop_probability: f64,
     pub bit_error_rate: f64,
-    pub extra_latency_ns: SimTimeNs,
+    pub extra_latency_ns: i64,
     pub torque_fraction: f64,
     pub friction_factor: f64,
     pub mtq_level: f64,
     pub st_rotation_rad: Vector3<f64>,
+    /// Stuck-at value (device units, see [`FaultKind::StuckAt`]).
+    pub stuck_value: Vector3<f64>,
+    /// Reduced gyro range, rad/s (`f64::INFINITY` when no range fault).
+    pub gyro_range_radps: f64,
+    /// Re-acquisition time after a loss of track, ns (`None`: as configured).
+    pub st_reacquire_ns: Option<i64>,
 }
 
 impl FaultState {
@@ -437,6 +512,9 @@ impl FaultState {
             friction_factor: 1.0,
             mtq_level: 0.0,
             st_rotation_rad: Vector3::zeros(),
+            stuck_value: Vector3::zeros(),
+            gyro_range_radps: f64::INFINITY,
+            st_reacquire_ns: None,
         }
     }
 
@@ -488,6 +566,11 @@ impl FaultState {
             FaultKind::StWrongSolution { rotation_rad } => {
                 self.st_rotation_rad = Vector3::from(rotation_rad)
             }
+            FaultKind::StuckAt { value_si } => self.stuck_value = Vector3::from(value_si),
+            FaultKind::GyroRangeLimit { range_radps } => self.gyro_range_radps = range_radps,
+            FaultKind::StLosesTrack { reacquire_s } => {
+                self.st_reacquire_ns = reacquire_s.map(ns_from_s)
+            }
             _ => {}
         }
         let rising = !self.flags.contains(tag);
@@ -510,6 +593,10 @@ impl FaultState {
             FaultTag::FrictionScale => self.friction_factor = 1.0,
             FaultTag::MtqStuckOn => self.mtq_level = 0.0,
             FaultTag::StWrongSolution => self.st_rotation_rad = Vector3::zeros(),
+            FaultTag::StuckAt => self.stuck_value = Vector3::zeros(),
+            FaultTag::GyroRangeLimit => self.gyro_range_radps = f64::INFINITY,
+            // `st_reacquire_ns` outlives the clear: the star tracker reads it when the
+            // re-acquisition starts (StarTracker::clear takes it).
             _ => {}
         }
         was
@@ -543,13 +630,13 @@ pub enum ScheduleAction {
 /// does not allocate). At equal times clears come before injections.
 #[derive(Debug, Clone, Default)]
 pub struct FaultSchedule {
-    events: Vec<(SimTimeNs, ScheduleAction)>,
+    events: Vec<(i64, ScheduleAction)>,
     next: usize,
 }
 
 impl FaultSchedule {
     pub fn new(entries: &[ScheduledFault]) -> Self {
-        let mut keyed: Vec<(SimTimeNs, u8, usize, ScheduleAction)> = Vec::new();
+        let mut keyed: Vec<(i64, u8, usize, ScheduleAction)> = Vec::new();
         for (i, e) in entries.iter().enumerate() {
             let t0 = ns_from_s(e.at_s);
             keyed.push((t0, 1, i, ScheduleAction::Inject(e.device, e.fault)));
@@ -570,9 +657,9 @@ impl FaultSchedule {
     }
 
     /// The next action due at or before `t`, if any (call until `None`).
-    pub fn pop_due(&mut self, t: SimTimeNs) -> Option<ScheduleAction> {
+    pub fn pop_due(&mut self, t: SimTime) -> Option<ScheduleAction> {
         let (te, action) = *self.events.get(self.next)?;
-        if te <= t {
+        if te <= t.as_ns() {
             self.next += 1;
             Some(action)
         } else {
@@ -662,21 +749,21 @@ mod tests {
             e(2.0, None, FaultKind::NoiseScale { factor: 3.0 }),
             e(1.0, Some(1.0), FaultKind::NoiseScale { factor: 2.0 }),
         ]);
-        assert_eq!(s.pop_due(500_000_000), None);
+        assert_eq!(s.pop_due(SimTime::from_ns(500_000_000)), None);
         assert!(matches!(
-            s.pop_due(1_000_000_000),
+            s.pop_due(SimTime::from_ns(1_000_000_000)),
             Some(ScheduleAction::Inject(
                 _,
                 FaultKind::NoiseScale { factor: 2.0 }
             ))
         ));
-        assert_eq!(s.pop_due(1_999_999_999), None);
+        assert_eq!(s.pop_due(SimTime::from_ns(1_999_999_999)), None);
         assert!(matches!(
-            s.pop_due(2_000_000_000),
+            s.pop_due(SimTime::from_ns(2_000_000_000)),
             Some(ScheduleAction::Clear(_, FaultTag::NoiseScale))
         ));
         assert!(matches!(
-            s.pop_due(2_000_000_000),
+            s.pop_due(SimTime::from_ns(2_000_000_000)),
             Some(ScheduleAction::Inject(
                 _,
                 FaultKind::NoiseScale { factor: 3.0 }

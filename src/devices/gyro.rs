@@ -21,11 +21,11 @@ use super::config::GyroConfig;
 use super::faults::{FaultError, FaultFlags, FaultKind, FaultState, FaultTag, SENSOR_FAULTS};
 use super::rng::{DeviceRng, Stream};
 use super::sampling::{SampleClock, SensorFrontEnd, SensorOutput};
-use super::{error_matrix, ns_from_s, r_sensor_a, s_from_ns, DeviceId, SimTimeNs};
+use super::{error_matrix, ns_from_s, r_sensor_a, s_from_ns, DeviceId, SimTime};
 
 /// Faults a gyro accepts.
 pub const SUPPORTED_FAULTS: FaultFlags =
-    FaultFlags(SENSOR_FAULTS.0 | FaultTag::GyroSaturation.bit());
+    FaultFlags(SENSOR_FAULTS.0 | FaultTag::GyroSaturation.bit() | FaultTag::GyroRangeLimit.bit());
 
 /// Allan variance of a first-order Gauss-Markov process of unit stationary variance at
 /// x = τ / T (derived from its autocorrelation e^{−|s|/T}).
@@ -77,9 +77,9 @@ pub struct Gyro {
     b_gm: Vector3<f64>,
     b_rrw: Vector3<f64>,
     theta_true_g: Vector3<f64>,
-    last_t: Option<SimTimeNs>,
+    last_t: Option<i64>,
     last_omega_g: Vector3<f64>,
-    last_out_t: SimTimeNs,
+    last_out_t: i64,
     angle_res: Vector3<f64>,
     prev_readout_noise: Vector3<f64>,
     powered: bool,
@@ -166,7 +166,8 @@ impl Gyro {
     }
 
     /// Call every simulation step with the truth at `t`; returns the newest available output.
-    pub fn sample(&mut self, truth: &GyroTruth, t: SimTimeNs) -> GyroOutput {
+    pub fn sample(&mut self, truth: &GyroTruth, t: SimTime) -> GyroOutput {
+        let t = t.as_ns();
         let omega_g = self.r_g_a * truth.omega_a_radps;
         if !self.powered {
             self.last_t = Some(t);
@@ -191,7 +192,10 @@ impl Gyro {
 
         if self.fe.clock.due(t) && t > self.last_out_t {
             let dt = s_from_ns(t - self.last_out_t);
-            let reading = self.measure(dt);
+            let mut reading = self.measure(dt);
+            if self.faults.active(FaultTag::StuckAt) {
+                reading.omega_g_radps = self.faults.stuck_value;
+            }
             self.last_out_t = t;
             self.fe.emit(t, true, reading, &self.faults);
         }
@@ -216,10 +220,11 @@ impl Gyro {
         let mut rate = self.m_err * (self.theta_true_g / dt) + bias_mean + self.faults.bias_step;
         self.theta_true_g = Vector3::zeros();
         let saturate = self.faults.active(FaultTag::GyroSaturation);
+        let range = self.range.min(self.faults.gyro_range_radps);
         for i in 0..3 {
             // Angle random walk: white rate noise, σ = N/√Δ over an interval Δ.
             rate[i] += k * self.arw[i] / sqrt_dt * self.rng.normal();
-            rate[i] = rate[i].clamp(-self.range, self.range);
+            rate[i] = rate[i].clamp(-range, range);
             if saturate {
                 rate[i] = if rate[i] < 0.0 {
                     -self.range

@@ -2,19 +2,23 @@
 //! Truth in, what the hardware would report out (and commands in, what actuators would do out).
 //!
 //! # Conventions
-//! - Time: every call takes the simulation time as integer nanoseconds since the scenario epoch
-//!   ([`SimTimeNs`], a local alias until `crate::time::SimTime` lands; the lead reconciles them).
+//! - Time: instants are the project's [`SimTime`] (integer nanoseconds since the scenario
+//!   epoch): `sample(&truth, t)`, [`Devices::apply_schedule`], [`sampling::SensorOutput::t_meas`].
+//!   Durations (steps, periods, latencies) are plain `i64` nanoseconds (`dt_ns`, `period_ns`);
+//!   internally the models do their integer arithmetic on `SimTime::as_ns()`.
 //! - Frames: truth comes in A (principal axes: `omega_a_radps`, `b_a_t`, `q_a_i`), device
 //!   mountings are given in S (`mount_q_sensor_s`, `axis_s`), and each device is built with the
 //!   constant `q_a_s` (`v_a = q_a_s * v_s`, paper eq. A5, from `frames::principal_axes`).
 //!   Sensors report in their own sensor frame, as the hardware does.
 //! - Sensors: `sample(&truth, t)` is called every simulation step; the device samples on its own
-//!   clock and returns a [`sampling::SensorOutput`] with a timestamp (`t_meas_ns`), a validity
+//!   clock and returns a [`sampling::SensorOutput`] with a timestamp (`t_meas`), a validity
 //!   flag, a freshness flag and the active faults. Actuators take SI commands and `step(dt)`
 //!   returns what they physically do over the next step.
 //! - Every random draw comes from a per-device [`rng::DeviceRng`] derived from the scenario seed
 //!   and the device name: same seed ⇒ bit-identical outputs.
 //! - Real time: nothing here allocates, locks or does I/O after construction.
+//! - The whole step (plant truth → sensors → controller → actuators → plant) is wired in
+//!   [`crate::simulation::Simulation::step`].
 //!
 //! # API at a glance
 //! - [`Devices::new`]`(&cfg, &q_a_s, seed)` builds the whole unit; per step:
@@ -26,10 +30,12 @@
 //!   the rotor (motor + friction, both internal to the spacecraft), which is what
 //!   `dh_i/dt = tau_i` of the plant contract needs; the motor part alone is `tau_motor_nm`.
 //! - Faults: [`Devices::inject`]`(device, FaultKind)`, [`Devices::clear`]`(device, FaultTag)`,
-//!   [`Devices::clear_all`], [`Devices::active_faults`] (the live control channel's entry points);
+//!   [`Devices::clear_all`], [`Devices::active_faults`]; the simulator-control channel's
+//!   `InjectFault`/`ClearFault` messages reach them through [`control::FaultControl`];
 //!   bit flips on the wire: [`faults::BitFlipper::apply`] with the output's `bit_error_rate`.
 
 pub mod config;
+pub mod control;
 pub mod faults;
 pub mod gyro;
 pub mod magnetometer;
@@ -51,20 +57,18 @@ use magnetorquer::MagnetorquerSet;
 use reaction_wheel::ReactionWheel;
 use star_tracker::StarTracker;
 
-/// Simulation time: integer nanoseconds since the scenario epoch (local alias of the
-/// `time::SimTime` contract; no floating-point accumulation).
-pub type SimTimeNs = i64;
+pub use crate::time::SimTime;
 
 /// Nanoseconds per second.
 pub const NS_PER_S: i64 = 1_000_000_000;
 
 /// Seconds → nanoseconds, rounded to the nearest ns (saturating).
-pub fn ns_from_s(s: f64) -> SimTimeNs {
-    (s * 1e9).round() as SimTimeNs
+pub fn ns_from_s(s: f64) -> i64 {
+    (s * 1e9).round() as i64
 }
 
 /// Nanoseconds → seconds.
-pub fn s_from_ns(ns: SimTimeNs) -> f64 {
+pub fn s_from_ns(ns: i64) -> f64 {
     ns as f64 * 1e-9
 }
 
@@ -166,7 +170,7 @@ pub fn error_matrix(
 /// Building the device set failed.
 #[derive(Debug, Error)]
 pub enum DeviceError {
-    #[error("invalid device configuration: {}", .0.iter().map(|(k, m)| format!("{k}: {m}")).collect::<Vec<_>>().join("; "))]
+    #[error("invalid device configuration: {}", .0.iter().map(|(k, m)| format!("devices.{k}: {m}")).collect::<Vec<_>>().join("; "))]
     Config(Vec<config::ConfigIssue>),
 }
 
@@ -181,6 +185,7 @@ pub struct Devices {
     /// RW X, Y, Z (index 0, 1, 2).
     pub wheels: [ReactionWheel; 3],
     schedule: FaultSchedule,
+    max_extra_latency_s: f64,
 }
 
 impl Devices {
@@ -205,7 +210,13 @@ impl Devices {
                 ReactionWheel::new(DeviceId::RwZ, &cfg.rw_z),
             ],
             schedule: FaultSchedule::new(&cfg.faults),
+            max_extra_latency_s: xl,
         })
+    }
+
+    /// The largest extra latency a fault may add (`devices.max_extra_latency_s`), s.
+    pub fn max_extra_latency_s(&self) -> f64 {
+        self.max_extra_latency_s
     }
 
     /// Injects a fault now (live control channel). On `Unit` the fault goes to every device
@@ -305,7 +316,7 @@ impl Devices {
     /// Applies every scheduled injection/clear due at or before `t` (call once per step,
     /// before sampling). Returns how many actions were applied and the first error (a
     /// validated configuration produces none). Allocation-free.
-    pub fn apply_schedule(&mut self, t: SimTimeNs) -> (usize, Option<FaultError>) {
+    pub fn apply_schedule(&mut self, t: SimTime) -> (usize, Option<FaultError>) {
         let mut n = 0;
         let mut first_err = None;
         while let Some(action) = self.schedule.pop_due(t) {

@@ -17,11 +17,12 @@
 
 use super::config::ReactionWheelConfig;
 use super::faults::{FaultError, FaultFlags, FaultKind, FaultState, FaultTag};
-use super::{s_from_ns, DeviceId, SimTimeNs};
+use super::{s_from_ns, DeviceId};
 
 /// Faults a wheel accepts.
 pub const SUPPORTED_FAULTS: FaultFlags = FaultFlags::of(&[
     FaultTag::WheelStuck,
+    FaultTag::WheelHeld,
     FaultTag::TorqueLoss,
     FaultTag::FrictionScale,
     FaultTag::WheelReset,
@@ -53,6 +54,8 @@ pub enum WheelMode {
     Off,
     /// Seized bearing.
     Stuck,
+    /// Speed held by a stuck drive (`wheel_held` fault).
+    Held,
 }
 
 /// What the wheel did over a step.
@@ -182,7 +185,7 @@ impl ReactionWheel {
     }
 
     /// Advances the wheel by `dt_ns` given the plant's current wheel momentum `h_nms`.
-    pub fn step(&mut self, h_nms: f64, dt_ns: SimTimeNs) -> WheelOutput {
+    pub fn step(&mut self, h_nms: f64, dt_ns: i64) -> WheelOutput {
         let dt = s_from_ns(dt_ns);
         let h = if h_nms.is_finite() { h_nms } else { 0.0 };
         let w = h / self.j;
@@ -206,6 +209,18 @@ impl ReactionWheel {
             out.tau_friction_nm = -h / dt;
             out.tau_nm = out.tau_friction_nm;
             out.mode = WheelMode::Stuck;
+            return out;
+        }
+
+        if self.faults.active(FaultTag::WheelHeld) {
+            // The drive holds the speed: the motor cancels friction exactly, whatever the
+            // command (the command is kept for when the fault clears).
+            let tau_f = self.friction(w);
+            self.integ = 0.0;
+            self.tau_motor = -tau_f;
+            out.tau_motor_nm = -tau_f;
+            out.tau_friction_nm = tau_f;
+            out.mode = WheelMode::Held;
             return out;
         }
 

@@ -19,7 +19,7 @@ use super::config::StarTrackerConfig;
 use super::faults::{FaultError, FaultFlags, FaultKind, FaultState, FaultTag, SENSOR_FAULTS};
 use super::rng::{DeviceRng, Stream};
 use super::sampling::{SampleClock, SensorFrontEnd, SensorOutput};
-use super::{ns_from_s, unit_quaternion_wxyz, DeviceId, SimTimeNs};
+use super::{ns_from_s, unit_quaternion_wxyz, DeviceId, SimTime};
 
 /// Faults the star tracker accepts.
 pub const SUPPORTED_FAULTS: FaultFlags = FaultFlags(
@@ -89,12 +89,15 @@ pub struct StarTracker {
     earth_excl: f64,
     moon_excl: f64,
     max_rate: f64,
-    acq_ns: SimTimeNs,
+    acq_ns: i64,
     mean_stars: f64,
     min_stars: u32,
     // state
     mode: StMode,
-    acq_since: Option<SimTimeNs>,
+    acq_since: Option<i64>,
+    /// Acquisition time of the next acquisition after an `st_loses_track` with its own
+    /// re-acquisition time, ns (consumed when tracking resumes).
+    acq_override_ns: Option<i64>,
     last_solution: UnitQuaternion<f64>,
     powered: bool,
     booting: bool,
@@ -136,6 +139,7 @@ impl StarTracker {
             min_stars: cfg.min_stars,
             mode: StMode::Acquiring,
             acq_since: None,
+            acq_override_ns: None,
             last_solution: UnitQuaternion::identity(),
             powered: true,
             booting: false,
@@ -206,21 +210,26 @@ impl StarTracker {
     }
 
     /// Call every simulation step with the truth at `t`; returns the newest available output.
-    pub fn sample(&mut self, truth: &StTruth, t: SimTimeNs) -> StOutput {
+    pub fn sample(&mut self, truth: &StTruth, t: SimTime) -> StOutput {
+        let t = t.as_ns();
         if self.powered {
             if self.booting {
                 self.booting = false;
                 self.fe.power_on(t);
             }
             if self.fe.clock.due(t) {
-                let (valid, reading) = self.measure(truth, t);
+                let (mut valid, mut reading) = self.measure(truth, t);
+                if self.faults.active(FaultTag::StuckAt) {
+                    reading.q_st_i = stuck_quaternion(&self.faults.stuck_value);
+                    valid = true;
+                }
                 self.fe.emit(t, valid, reading, &self.faults);
             }
         }
         self.fe.output(t, &self.faults)
     }
 
-    fn measure(&mut self, truth: &StTruth, t: SimTimeNs) -> (bool, StReading) {
+    fn measure(&mut self, truth: &StTruth, t: i64) -> (bool, StReading) {
         let mut blocked_bits = self.blocking(truth);
         let star_count = if blocked_bits == 0 {
             self.rng.poisson(self.mean_stars).min(u32::from(u16::MAX))
@@ -249,8 +258,9 @@ impl StarTracker {
                     && !self.faults.active(FaultTag::StNeverAcquires);
                 if can_acquire {
                     let since = *self.acq_since.get_or_insert(t);
-                    if t - since >= self.acq_ns {
+                    if t - since >= self.acq_override_ns.unwrap_or(self.acq_ns) {
                         self.mode = StMode::Tracking;
+                        self.acq_override_ns = None;
                     }
                 } else {
                     self.acq_since = None;
@@ -301,9 +311,20 @@ impl StarTracker {
     /// Clears a fault. After `st_loses_track` or `power_cycle` the tracker starts a new
     /// lost-in-space acquisition.
     pub fn clear(&mut self, tag: FaultTag) {
+        if tag == FaultTag::StLosesTrack && self.faults.active(tag) {
+            self.acq_override_ns = self.faults.st_reacquire_ns.take();
+        }
         if self.faults.clear(tag) && tag == FaultTag::PowerCycle {
             self.powered = true;
             self.booting = true;
         }
     }
+}
+
+/// The ECI → ST quaternion of a `stuck_at` fault from its vector part `v` (scalar part
+/// `+√(1 − |v|²)`; a |v| > 1 is scaled back to the unit sphere).
+pub fn stuck_quaternion(v: &Vector3<f64>) -> UnitQuaternion<f64> {
+    let n2 = v.norm_squared();
+    let w = (1.0 - n2).max(0.0).sqrt();
+    UnitQuaternion::from_quaternion(nalgebra::Quaternion::new(w, v.x, v.y, v.z))
 }
