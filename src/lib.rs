@@ -1,7 +1,7 @@
 //! `adcs-hil`: a real-time Hardware-in-the-Loop / Onboard-In-the-Loop simulator for CubeSat
 //! attitude control, emulating a Hyperion iADCS-100 over UART, CAN or UDP.
 //!
-//! Architecture: `../shared/DESIGN.md` (summarised in `README.md`). The plant is pure,
+//! Architecture: the team's design document, summarised in `README.md`. The plant is pure,
 //! deterministic physics (SI units, frames named in identifiers); devices turn truth into what
 //! hardware reports; links only move bytes.
 
