@@ -8,10 +8,13 @@
 //! - `VCAN_IF`, `VCANFD_IF`: interface names (default `vcan0`, `vcanfd0`);
 //! - `VCAN_ARTIFACTS`: a directory whose contents the runner brings back to the host.
 
+pub mod bus;
+pub mod cpus;
 pub mod isotp;
 pub mod known;
 pub mod proc;
 pub mod rxq;
+pub mod signals;
 
 use std::path::PathBuf;
 use std::time::{Duration, Instant};
