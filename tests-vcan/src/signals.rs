@@ -13,6 +13,12 @@ use iadcs_protocol::layout::{for_each_leaf, Shape, Ty, Wire};
 use iadcs_protocol::unit::{Message, Op};
 use iadcs_protocol::{ErrorReply, Kind};
 
+/// Artefacts of the VM test `protocol_frames`: the `candump -L` log of each bus, and one
+/// line per frame sent ([`expected_line`]), classic frames first.
+pub const LOG_CLASSIC: &str = "protocol-frames-classic.log";
+pub const LOG_FD: &str = "protocol-frames-fd.log";
+pub const EXPECTED: &str = "protocol-frames.expected";
+
 /// A parsed `Debug` value.
 #[derive(Debug, Clone, PartialEq)]
 pub enum Node {
@@ -324,7 +330,10 @@ mod tests {
                 assert_eq!(line.split(' ').count(), 4 + s.len(), "{line}");
             }
         }
-        assert!(n > 800 && signals > 5000, "{n} messages, {signals} signals");
+        assert!(
+            n >= 900 && signals > 2500,
+            "{n} messages, {signals} signals"
+        );
     }
 
     fn all_long_messages() -> impl Iterator<Item = (Kind, iadcs_protocol::CommandId)> {

@@ -591,3 +591,71 @@ fn bare_isotp_of_every_length_both_ways() {
         eprintln!("{mode:?}: {n} bare ISO-TP transfers");
     }
 }
+
+/// The can-utils command lines of SPEC §5.2, verbatim, against our endpoints: `isotprecv`
+/// as the OBC receives the unit's sensor telemetry (77-byte SDU), `isotpsend` as the OBC sends
+/// a multi-frame request; classic, and FD with `-L 72:64:1`.
+#[test]
+fn the_spec_can_utils_command_lines_talk_to_our_endpoints() {
+    let _cpu = OneCpu::take().expect("one CPU");
+    use adcs_hil_vcan_tests::proc::{receivers_on, wait_for_receivers, Tool};
+    use adcs_hil_vcan_tests::{hex_spaced, parse_hex_spaced};
+    use std::io::Write as _;
+    use std::process::{Command, Stdio};
+    let sensor = messages(&[Kind::Response], Some(64))
+        .into_iter()
+        .find(|m| unit_bytes(m).len() == 77)
+        .expect("sensor TM response");
+    let request = messages(&[Kind::Request], Some(64))
+        .into_iter()
+        .next()
+        .expect("a long request");
+    for mode in MODES {
+        let iface = mode.iface();
+        let ll: &[&str] = if mode.fd { &["-L", "72:64:1"] } else { &[] };
+        // isotprecv -s 18DA30F1 -d 18DAF130 -p CC <if>: the unit's message.
+        let before = receivers_on(&iface).expect("rcvlist");
+        let rx = Tool::spawn(
+            "isotprecv",
+            Command::new("isotprecv")
+                .args(["-s", "18DA30F1", "-d", "18DAF130", "-p", "CC"])
+                .args(ll)
+                .arg(&iface)
+                .stdout(Stdio::piped()),
+        )
+        .expect("isotprecv");
+        wait_for_receivers(&iface, before, T).expect("isotprecv listening");
+        let mut unit =
+            Driver::open(&iface, Endpoint::new(Role::Unit, mode.endpoint_cfg(0, 0))).expect("ep");
+        let now = unit.now_us();
+        unit.engine.send(&sensor, now).expect("send");
+        unit.pump(false, T).expect("unit sends");
+        let out = rx.wait_output(T).expect("isotprecv exit");
+        assert!(out.status.success(), "isotprecv: {out:?}");
+        let got = parse_hex_spaced(&String::from_utf8_lossy(&out.stdout)).expect("hex");
+        assert_eq!(got, unit_bytes(&sensor), "{mode:?}: isotprecv");
+        // isotpsend -s 18DA30F1 -d 18DAF130 -p CC <if>: a request to the unit.
+        let mut tx = Tool::spawn(
+            "isotpsend",
+            Command::new("isotpsend")
+                .args(["-s", "18DA30F1", "-d", "18DAF130", "-p", "CC", "-b"])
+                .args(ll)
+                .arg(&iface)
+                .stdin(Stdio::piped()),
+        )
+        .expect("isotpsend");
+        {
+            let mut stdin = tx.stdin().expect("stdin");
+            writeln!(stdin, "{}", hex_spaced(&unit_bytes(&request))).expect("feed isotpsend");
+        }
+        let got = unit.pump(true, T).expect("unit receives").expect("message");
+        assert_eq!(got, request, "{mode:?}: isotpsend");
+        let out = tx.wait_output(T).expect("isotpsend exit");
+        assert!(out.status.success(), "isotpsend: {out:?}");
+        eprintln!(
+            "{mode:?}: isotprecv got {} bytes, isotpsend sent {} bytes",
+            unit_bytes(&sensor).len(),
+            unit_bytes(&request).len()
+        );
+    }
+}
