@@ -10,6 +10,7 @@ pub mod devices;
 pub mod dynamics;
 pub mod env;
 pub mod frames;
+pub mod link;
 pub mod scenario;
 pub mod time;
 pub mod tle;
