@@ -179,6 +179,31 @@ impl KernelIsoTp {
         Ok(())
     }
 
+    /// Sends one payload without blocking on a transfer in progress: retries while the
+    /// socket is busy (`EAGAIN`) for at most `timeout`.
+    pub fn send_within(&self, payload: &[u8], timeout: Duration) -> Result<()> {
+        io_ctx("ISO-TP nonblocking", self.sock.set_nonblocking(true))?;
+        let start = std::time::Instant::now();
+        loop {
+            match (&self.sock).write(payload) {
+                Ok(n) if n == payload.len() => return Ok(()),
+                Ok(n) => {
+                    return Err(crate::Error::Protocol(format!(
+                        "ISO-TP write took {n} of {} bytes",
+                        payload.len()
+                    )))
+                }
+                Err(e) if e.kind() == std::io::ErrorKind::WouldBlock => {
+                    if start.elapsed() > timeout {
+                        return Err(crate::Error::Timeout(timeout, "ISO-TP socket idle".into()));
+                    }
+                    std::thread::sleep(Duration::from_millis(1));
+                }
+                Err(e) => return io_ctx("ISO-TP write", Err(e)),
+            }
+        }
+    }
+
     /// Receives one reassembled payload, waiting at most `timeout`.
     pub fn recv(&self, timeout: Duration) -> Result<Vec<u8>> {
         io_ctx(

@@ -72,6 +72,25 @@ impl RawFrame {
             self.id_word & 0x7FF
         }
     }
+    /// The protocol crate's frame for a data frame; `None` for remote and error frames.
+    pub fn to_proto(&self) -> Option<iadcs_protocol::can::CanFrame> {
+        use iadcs_protocol::can::CanFrame;
+        if self.is_remote() || self.is_error() {
+            return None;
+        }
+        if self.fd {
+            CanFrame::new_fd(
+                self.raw_id(),
+                self.is_extended(),
+                self.flags & FD_BRS != 0,
+                self.payload(),
+            )
+            .ok()
+        } else {
+            CanFrame::new(self.raw_id(), self.is_extended(), self.payload()).ok()
+        }
+    }
+
     /// The payload (empty for a remote frame).
     pub fn payload(&self) -> &[u8] {
         if self.is_remote() {
@@ -117,16 +136,20 @@ impl CountingReceiver {
 
     /// The next frame, or `None` when nothing came within the timeout.
     pub fn recv(&mut self) -> Result<Option<RawFrame>> {
+        self.recv_flags(MsgFlags::empty())
+    }
+
+    /// The next frame if one is queued (never waits).
+    pub fn recv_nowait(&mut self) -> Result<Option<RawFrame>> {
+        self.recv_flags(MsgFlags::MSG_DONTWAIT)
+    }
+
+    fn recv_flags(&mut self, flags: MsgFlags) -> Result<Option<RawFrame>> {
         let mut buf = [0u8; 72];
         let mut cmsg = nix::cmsg_space!(u32);
         let (n, dropped) = {
             let mut iov = [IoSliceMut::new(&mut buf)];
-            match recvmsg::<()>(
-                self.sock.as_raw_fd(),
-                &mut iov,
-                Some(&mut cmsg),
-                MsgFlags::empty(),
-            ) {
+            match recvmsg::<()>(self.sock.as_raw_fd(), &mut iov, Some(&mut cmsg), flags) {
                 Ok(msg) => {
                     let mut dropped = None;
                     if let Ok(cmsgs) = msg.cmsgs() {
@@ -156,5 +179,10 @@ impl CountingReceiver {
     /// Frames the kernel dropped on this socket's full queue, as of the last frame received.
     pub fn dropped(&self) -> u32 {
         self.dropped
+    }
+
+    /// Sends a frame on the same socket (it does not come back to this socket).
+    pub fn send(&self, f: &socketcan::CanAnyFrame) -> Result<()> {
+        crate::bus::write_any(&self.sock, f)
     }
 }
