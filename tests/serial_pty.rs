@@ -295,3 +295,44 @@ fn a_path_that_is_not_a_serial_port_is_a_clear_error() {
         Err(SerialError::BadConfig(_))
     ));
 }
+
+/// `SerialLink::open` by path (raw mode, 8N1, 115200 set through termios) on a socat pty pair
+/// (`scripts/setup` installs socat): messages both ways.
+#[test]
+fn open_by_path_over_a_socat_pty_pair() {
+    let dir = std::env::temp_dir().join(format!("adcs-hil-socat-{}", std::process::id()));
+    std::fs::create_dir_all(&dir).expect("temp dir");
+    let (pa, pb) = (dir.join("a"), dir.join("b"));
+    let mut socat = std::process::Command::new("socat")
+        .arg("-d")
+        .arg(format!("pty,raw,echo=0,link={}", pa.display()))
+        .arg(format!("pty,raw,echo=0,link={}", pb.display()))
+        .stderr(std::process::Stdio::null())
+        .spawn()
+        .expect("socat (installed by scripts/setup)");
+    let deadline = Instant::now() + T;
+    while !(pa.exists() && pb.exists()) && Instant::now() < deadline {
+        std::thread::sleep(Duration::from_millis(20));
+    }
+    let result = std::panic::catch_unwind(|| {
+        let cfg = SerialConfig::default();
+        let a = SerialLink::open(&pa.to_string_lossy(), cfg).expect("open a");
+        let b = SerialLink::open(&pb.to_string_lossy(), cfg).expect("open b");
+        let msgs = every_message(21);
+        let msgs = &msgs[..40];
+        std::thread::scope(|s| {
+            s.spawn(|| send_all(&a, msgs));
+            s.spawn(|| send_all(&b, msgs));
+            let got_a = s.spawn(|| recv_n(&a, msgs.len()));
+            assert_eq!(recv_n(&b, msgs.len()), msgs, "a -> b");
+            assert_eq!(got_a.join().expect("receiver"), msgs, "b -> a");
+        });
+        assert_eq!(b.stats().rx_damaged(), 0);
+    });
+    let _ = socat.kill();
+    let _ = socat.wait();
+    let _ = std::fs::remove_dir_all(&dir);
+    if let Err(p) = result {
+        std::panic::resume_unwind(p);
+    }
+}

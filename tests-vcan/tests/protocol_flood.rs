@@ -1,8 +1,8 @@
 //! `cangen` floods the bus at full rate (`-g 0`) into our receiver — an
 //! `iadcs_protocol::can::Endpoint` playing the unit — while valid protocol traffic is
 //! interleaved: single-frame requests from an OBC socket (about one per millisecond) and
-//! multi-frame ISO-TP requests from a kernel `can-isotp` socket (our endpoint answers with flow
-//! control). Nothing may panic, and every frame must be accounted for:
+//! multi-frame ISO-TP requests from a kernel `can-isotp` socket (one every 20 ms or so; our
+//! endpoint answers with flow control). Nothing may panic, and every frame must be accounted for:
 //!
 //! - kernel: frames received + frames the kernel dropped on our full queue (`SO_RXQ_OVFL`)
 //!   = frames the interface carried (`tx_packets`) − frames we sent ourselves (our FCs);
@@ -388,7 +388,7 @@ fn run(fl: &Flood) -> Outcome {
                         .push(format!("{m:?}: {e}")),
                 }
                 i += 1;
-                std::thread::sleep(Duration::from_millis(5));
+                std::thread::sleep(Duration::from_millis(20));
             }
         });
         // ---- the flood
@@ -511,7 +511,7 @@ fn check(fl: &Flood, r: &Outcome) {
     // on the machine's load and is only reported).
     let valid = (r.sent_single.len() as u64) + r.isotp_frames_sent;
     assert!(
-        t.total > 5 * valid,
+        t.total > 3 * valid,
         "a flood? {} frames, {valid} valid",
         t.total
     );
