@@ -11,6 +11,7 @@ pub mod devices;
 pub mod dynamics;
 pub mod env;
 pub mod frames;
+pub mod link;
 pub mod record;
 pub mod scenario;
 pub mod simulation;
