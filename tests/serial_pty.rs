@@ -336,3 +336,142 @@ fn open_by_path_over_a_socat_pty_pair() {
         std::panic::resume_unwind(p);
     }
 }
+
+/// The wire bit-flip fault (issue 5) reaches the wire: a gyro with `BitFlips` injected marks
+/// its frames with the bit error rate, the link flips bits of those frames' wire bytes
+/// ([`SerialLink::send_with_bit_errors`]), and the receiver on the other tty drops and counts
+/// the damaged ones while every frame it does deliver is one that was sent unflipped; after the
+/// fault is cleared every frame arrives again and nothing more is damaged.
+#[test]
+fn the_bit_flip_fault_damages_frames_on_the_wire_until_cleared() {
+    use adcs_hil::devices::config::DevicesConfig;
+    use adcs_hil::devices::faults::{BitFlipper, FaultKind, FaultTag};
+    use adcs_hil::devices::gyro::GyroTruth;
+    use adcs_hil::devices::{ns_from_s, DeviceId, Devices};
+    use adcs_hil::time::SimTime;
+    use nalgebra::{UnitQuaternion, Vector3};
+
+    const SEED: u64 = 7;
+    const BER: f64 = 1.5e-3; // per bit: a ~85-byte wire frame is hit with probability ~0.64
+    let mut d = Devices::new(&DevicesConfig::default(), &UnitQuaternion::identity(), SEED)
+        .expect("default devices");
+    d.inject(
+        DeviceId::Gyro1,
+        FaultKind::BitFlips {
+            bit_error_rate: BER,
+        },
+    )
+    .expect("inject");
+    let truth = GyroTruth {
+        omega_a_radps: Vector3::new(0.01, -0.02, 0.005),
+    };
+    let op = Op::ALL
+        .iter()
+        .copied()
+        .find(|op| op.name() == "GetSensorTm")
+        .expect("GetSensorTm");
+    let mut flipper = BitFlipper::new(SEED, DeviceId::Gyro1);
+    // Room for every frame in both queues: received frames wait until the sending is done, and
+    // no send is refused and retried (a retry would draw new flips), so the run is repeatable.
+    let (master, slave) = TTYPort::pair().expect("pty pair");
+    let cfg = SerialConfig {
+        rx_queue: 1024,
+        tx_queue: 1024,
+        ..SerialConfig::default()
+    };
+    let a = SerialLink::from_port(master, cfg).expect("master link");
+    let b = SerialLink::from_port(slave, cfg).expect("slave link");
+    // Sends one sensor-telemetry frame per fresh gyro frame over [t0, t0 + secs); returns the
+    // messages sent unflipped, the number sent with flips and the bits flipped.
+    let mut run = |d: &mut Devices, t0: i64, secs: f64, seed0: u32, faulty: bool| {
+        let (mut clean, mut hit, mut bits) = (Vec::new(), 0u64, 0u64);
+        let mut t = t0;
+        let mut k = seed0;
+        while t < t0 + ns_from_s(secs) {
+            let o = d.gyro1.sample(&truth, SimTime::from_ns(t));
+            t += 10_000_000;
+            if !o.fresh {
+                continue;
+            }
+            assert_eq!(o.faults.contains(FaultTag::BitFlips), faulty, "{o:?}");
+            assert_eq!(o.bit_error_rate, if faulty { BER } else { 0.0 });
+            let m = Message::sample(Kind::Telemetry, op.id(), k).expect("sample");
+            k += 1;
+            let n = loop {
+                match a.send_with_bit_errors(&m, &mut flipper, o.bit_error_rate) {
+                    Ok(n) => break n,
+                    Err(SerialError::QueueFull(_)) => std::thread::sleep(Duration::from_millis(2)),
+                    Err(e) => panic!("send: {e}"),
+                }
+            };
+            if n == 0 {
+                clean.push(m);
+            } else {
+                hit += 1;
+                bits += u64::from(n);
+            }
+        }
+        (clean, hit, bits, t)
+    };
+    // Drains what arrives until the line has been quiet for 300 ms.
+    let drain = |rx: &SerialLink| {
+        let mut got = Vec::new();
+        while let Some(f) = rx.recv_timeout(Duration::from_millis(300)) {
+            got.push(f.message().expect("an intact frame decodes"));
+        }
+        got
+    };
+
+    let (clean, hit, bits, t) = run(&mut d, 0, 30.0, 0, true);
+    let got = drain(&b);
+    let st = b.stats();
+    eprintln!(
+        "faulty: {} clean + {hit} flipped frames ({bits} bits); delivered {}; {st:?}",
+        clean.len(),
+        got.len()
+    );
+    assert!(
+        clean.len() + hit as usize >= 290,
+        "a frame every 0.1 s for 30 s"
+    );
+    assert!(
+        hit >= 100 && clean.len() >= 50,
+        "{hit} hit, {} clean",
+        clean.len()
+    );
+    assert_eq!(a.stats().tx_bits_flipped, bits);
+    assert_eq!(a.stats().tx_queue_full, 0);
+    // No damaged frame is accepted: what arrives is, in order, a subsequence of the frames
+    // sent unflipped (a flip in a delimiter may also take its unflipped neighbour with it).
+    let mut it = clean.iter();
+    for m in &got {
+        assert!(
+            it.any(|c| c == m),
+            "a delivered frame that was not sent clean: {m:?}"
+        );
+    }
+    assert!(
+        got.len() * 10 >= clean.len() * 9,
+        "{} of {} clean frames",
+        got.len(),
+        clean.len()
+    );
+    assert!(
+        st.rx_damaged() >= hit / 2,
+        "{} damaged for {hit} hit frames",
+        st.rx_damaged()
+    );
+    assert_eq!(st.rx_queue_full, 0, "{st:?}");
+
+    d.clear(DeviceId::Gyro1, FaultTag::BitFlips);
+    let (clean2, hit2, _, _) = run(&mut d, t, 10.0, 1000, false);
+    let got2 = drain(&b);
+    assert_eq!(hit2, 0);
+    assert!(clean2.len() >= 95, "{}", clean2.len());
+    assert_eq!(got2, clean2, "after the clear every frame arrives");
+    assert_eq!(
+        b.stats().rx_damaged(),
+        st.rx_damaged(),
+        "no damage after the clear"
+    );
+}

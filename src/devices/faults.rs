@@ -11,7 +11,9 @@
 //!
 //! Bit flips are not applied by the devices (they produce SI values, not bytes): a device output
 //! carries the active bit error rate, and the link layer flips bits of the frame it encodes with
-//! [`BitFlipper::apply`].
+//! [`BitFlipper::apply`]: the UART link in [`crate::link::serial::SerialLink::send_with_bit_errors`]
+//! (tested over a pty in `tests/serial_pty.rs`); the daemon's UDP and CAN links are to do the
+//! same.
 
 use nalgebra::Vector3;
 use serde::{Deserialize, Serialize};

@@ -24,6 +24,7 @@ use std::sync::{Arc, Mutex};
 use std::thread::JoinHandle;
 use std::time::{Duration, Instant};
 
+use crate::devices::faults::BitFlipper;
 use iadcs_protocol::uart::{self, Deframer};
 use iadcs_protocol::unit::Message;
 use iadcs_protocol::{CommandId, Kind, MAX_PAYLOAD};
@@ -140,6 +141,9 @@ pub struct SerialStats {
     pub tx_frames: u64,
     /// Sends refused because the transmit queue was full.
     pub tx_queue_full: u64,
+    /// Bits flipped on purpose by [`SerialLink::send_with_bit_errors`] (the wire bit-flip
+    /// fault).
+    pub tx_bits_flipped: u64,
 }
 
 impl SerialStats {
@@ -162,6 +166,7 @@ struct Counters {
     tx_bytes: AtomicU64,
     tx_frames: AtomicU64,
     tx_queue_full: AtomicU64,
+    tx_bits_flipped: AtomicU64,
 }
 
 fn bump(c: &AtomicU64, n: u64) {
@@ -183,6 +188,7 @@ impl Counters {
             tx_bytes: g(&self.tx_bytes),
             tx_frames: g(&self.tx_frames),
             tx_queue_full: g(&self.tx_queue_full),
+            tx_bits_flipped: g(&self.tx_bits_flipped),
         }
     }
 
@@ -397,6 +403,29 @@ impl SerialLink {
         };
         item.len = uart::encode(msg, &mut item.buf).map_err(SerialError::Encode)?;
         self.queue(item)
+    }
+
+    /// Queues `msg` as one UART frame whose wire bytes (COBS-stuffed, delimiter included) then
+    /// suffer independent bit errors at `bit_error_rate` per bit: the wire bit-flip fault of a
+    /// device whose output carries that rate ([`crate::devices::faults::BitFlipper`]). Returns
+    /// the number of bits flipped; a rate of 0 (no fault) sends the frame unchanged. A send
+    /// refused with [`SerialError::QueueFull`] has still drawn its flips from `flipper`.
+    pub fn send_with_bit_errors(
+        &self,
+        msg: &Message,
+        flipper: &mut BitFlipper,
+        bit_error_rate: f64,
+    ) -> Result<u32, SerialError> {
+        let mut item = TxItem {
+            len: 0,
+            buf: [0; uart::MAX_WIRE],
+            frame: true,
+        };
+        item.len = uart::encode(msg, &mut item.buf).map_err(SerialError::Encode)?;
+        let flips = flipper.apply(&mut item.buf[..item.len], bit_error_rate);
+        self.queue(item)?;
+        bump(&self.shared.counters.tx_bits_flipped, u64::from(flips));
+        Ok(flips)
     }
 
     /// Queues raw bytes (no framing), up to [`uart::MAX_WIRE`] per call.
