@@ -202,3 +202,53 @@ fn every_fault_kind_round_trips_through_toml() {
         assert_eq!(back.f, k);
     }
 }
+
+/// A sensor latency line is allocated when the devices are built, so latencies are bounded in
+/// seconds and in sample periods: a huge `latency_s` (a typo, or 1e10) is a named error, not an
+/// allocation of gigabytes or an overflow; in-range values still build.
+#[test]
+fn latencies_are_bounded_before_anything_is_allocated() {
+    use adcs_hil::devices::config::{MAX_FRAMES_IN_FLIGHT, MAX_LATENCY_S};
+    use adcs_hil::devices::Devices;
+    use nalgebra::UnitQuaternion;
+    let keys = |c: &DevicesConfig| -> Vec<String> {
+        c.validate()
+            .expect_err("must be refused")
+            .into_iter()
+            .map(|(k, _)| k)
+            .collect()
+    };
+    let mut c = DevicesConfig::default();
+    c.gyro1.latency_s = 1e10;
+    c.star_tracker.latency_s = f64::INFINITY;
+    c.magnetometer.latency_s = -1.0;
+    let k = keys(&c);
+    for want in [
+        "gyro1.latency_s",
+        "star_tracker.latency_s",
+        "magnetometer.latency_s",
+    ] {
+        assert!(k.iter().any(|x| x == want), "{want} not in {k:?}");
+    }
+    assert!(
+        Devices::new(&c, &UnitQuaternion::identity(), 1).is_err(),
+        "building refuses it too"
+    );
+    // In seconds it is fine, but too many sample periods in flight.
+    let mut c = DevicesConfig::default();
+    c.gyro2.sample_period_s = 1e-6;
+    c.gyro2.latency_s = 1.0;
+    c.max_extra_latency_s = 0.0;
+    assert_eq!(keys(&c), ["gyro2.latency_s"]);
+    let mut c = DevicesConfig::default();
+    c.magnetometer.sample_period_s = 1e-6;
+    c.max_extra_latency_s = 1.0;
+    assert_eq!(keys(&c), ["max_extra_latency_s"]);
+    // At the bounds it builds.
+    let mut c = DevicesConfig::default();
+    c.gyro1.latency_s = MAX_LATENCY_S;
+    c.max_extra_latency_s = MAX_LATENCY_S;
+    assert!(MAX_LATENCY_S / c.gyro1.sample_period_s <= MAX_FRAMES_IN_FLIGHT as f64);
+    c.validate().expect("at the bounds");
+    Devices::new(&c, &UnitQuaternion::identity(), 1).expect("builds");
+}

@@ -526,6 +526,27 @@ impl Check<'_> {
             }
         }
     }
+    /// A sensor's output latency: at most [`MAX_LATENCY_S`], and at most
+    /// [`MAX_FRAMES_IN_FLIGHT`] sample periods (the latency line is allocated at build time).
+    fn latency(&mut self, latency_s: f64, period_s: f64) {
+        if !(latency_s.is_finite() && (0.0..=MAX_LATENCY_S).contains(&latency_s)) {
+            self.bad(
+                "latency_s",
+                format!("must be in [0, {MAX_LATENCY_S}] s, got {latency_s}"),
+            );
+        } else if period_s.is_finite()
+            && period_s > 0.0
+            && latency_s / period_s > MAX_FRAMES_IN_FLIGHT as f64
+        {
+            self.bad(
+                "latency_s",
+                format!(
+                    "{latency_s} s is more than {MAX_FRAMES_IN_FLIGHT} sample periods of \
+                     {period_s} s (frames in flight)"
+                ),
+            );
+        }
+    }
     fn period(&mut self, key: &str, v: f64) {
         if !(v.is_finite() && (1e-6..=3600.0).contains(&v)) {
             self.bad(key, format!("must be in [1e-6, 3600] s, got {v}"));
@@ -573,6 +594,12 @@ impl Check<'_> {
     }
 }
 
+/// Longest sensor output latency, and longest extra-latency fault, s.
+pub const MAX_LATENCY_S: f64 = 60.0;
+/// Most frames a sensor's latency line may hold for each of its latency and the
+/// extra-latency fault (the line is allocated when the devices are built).
+pub const MAX_FRAMES_IN_FLIGHT: usize = 100_000;
+
 impl DevicesConfig {
     /// Every bad value, as (dotted key path, message); empty when the configuration is usable.
     pub fn validate(&self) -> Result<(), Vec<ConfigIssue>> {
@@ -583,8 +610,31 @@ impl DevicesConfig {
                 issues: &mut issues,
             };
             c.non_negative("max_extra_latency_s", self.max_extra_latency_s);
-            if self.max_extra_latency_s > 60.0 {
-                c.bad("max_extra_latency_s", "must be <= 60 s".into());
+            if self.max_extra_latency_s > MAX_LATENCY_S {
+                c.bad(
+                    "max_extra_latency_s",
+                    format!("must be <= {MAX_LATENCY_S} s"),
+                );
+            }
+            // The extra-latency fault's share of each sensor's latency line.
+            for (name, period_s) in [
+                ("gyro1", self.gyro1.sample_period_s),
+                ("gyro2", self.gyro2.sample_period_s),
+                ("magnetometer", self.magnetometer.sample_period_s),
+                ("star_tracker", self.star_tracker.sample_period_s),
+            ] {
+                if period_s.is_finite()
+                    && period_s > 0.0
+                    && self.max_extra_latency_s / period_s > MAX_FRAMES_IN_FLIGHT as f64
+                {
+                    c.bad(
+                        "max_extra_latency_s",
+                        format!(
+                            "more than {MAX_FRAMES_IN_FLIGHT} sample periods of {name} \
+                             ({period_s} s)"
+                        ),
+                    );
+                }
             }
         }
         self.gyro1.check("gyro1", &mut issues);
@@ -641,7 +691,7 @@ impl GyroConfig {
     fn check(&self, prefix: &str, issues: &mut Vec<ConfigIssue>) {
         let mut c = Check { prefix, issues };
         c.period("sample_period_s", self.sample_period_s);
-        c.non_negative("latency_s", self.latency_s);
+        c.latency(self.latency_s, self.sample_period_s);
         c.quaternion("mount_q_sensor_s", &self.mount_q_sensor_s);
         c.finite3("initial_bias_radps", &self.initial_bias_radps);
         c.non_negative3("initial_bias_sigma_radps", &self.initial_bias_sigma_radps);
@@ -664,7 +714,7 @@ impl MagnetometerConfig {
     fn check(&self, prefix: &str, issues: &mut Vec<ConfigIssue>) {
         let mut c = Check { prefix, issues };
         c.period("sample_period_s", self.sample_period_s);
-        c.non_negative("latency_s", self.latency_s);
+        c.latency(self.latency_s, self.sample_period_s);
         c.quaternion("mount_q_sensor_s", &self.mount_q_sensor_s);
         c.finite3("bias_t", &self.bias_t);
         c.non_negative3("bias_sigma_t", &self.bias_sigma_t);
@@ -683,7 +733,7 @@ impl StarTrackerConfig {
     fn check(&self, prefix: &str, issues: &mut Vec<ConfigIssue>) {
         let mut c = Check { prefix, issues };
         c.period("sample_period_s", self.sample_period_s);
-        c.non_negative("latency_s", self.latency_s);
+        c.latency(self.latency_s, self.sample_period_s);
         c.quaternion("mount_q_sensor_s", &self.mount_q_sensor_s);
         c.non_negative("cross_boresight_sigma_rad", self.cross_boresight_sigma_rad);
         c.non_negative("about_boresight_sigma_rad", self.about_boresight_sigma_rad);

@@ -162,8 +162,12 @@ impl<T: Copy> SensorFrontEnd<T> {
         initial_value: T,
         fault_rng: DeviceRng,
     ) -> Self {
-        let span = latency_ns.max(0) + max_extra_latency_ns.max(0);
-        let capacity = (span / clock.period_ns() + 3) as usize;
+        // The configuration bounds both spans (`config::MAX_FRAMES_IN_FLIGHT` periods each);
+        // saturate anyway so that no input can overflow here.
+        let span = latency_ns
+            .max(0)
+            .saturating_add(max_extra_latency_ns.max(0));
+        let capacity = (span / clock.period_ns().max(1)).saturating_add(3) as usize;
         Self {
             clock,
             latency_ns: latency_ns.max(0),
@@ -219,7 +223,9 @@ impl<T: Copy> SensorFrontEnd<T> {
         {
             return;
         }
-        let avail = t + self.latency_ns + faults.extra_latency_ns;
+        let avail = t
+            .saturating_add(self.latency_ns)
+            .saturating_add(faults.extra_latency_ns);
         if self.line.push(avail, frame) {
             self.overflowed_frames += 1;
         }
