@@ -229,6 +229,49 @@ fn malformed_files_name_line_and_column() {
             ..
         })
     ));
+    // a typo'd year: outside 1900..=2200, or a run of missing dates no real file has (either
+    // would otherwise allocate a day slot per missing day)
+    for (typo, line) in [
+        (row2.replacen("2017-01-02", "201701-01-02", 1), 3),
+        (
+            row2.replacen("2017-01-02", "9223372036854775807-12-31", 1),
+            3,
+        ),
+        (row2.replacen("2017-01-02", "2199-01-02", 1), 3),
+    ] {
+        match SpaceWeatherTable::from_celestrak_csv(&format!("{header}\n{row1}\n{typo}\n")) {
+            Err(SpaceWeatherError::Parse {
+                line: l,
+                column: "DATE",
+                message,
+            }) => assert_eq!(l, line, "{message}"),
+            other => panic!("{typo}: {other:?}"),
+        }
+    }
+    // a gap within the limit is still read (and refused only where it is looked up)
+    let later = row2.replacen("2017-01-02", "2017-06-30", 1);
+    SpaceWeatherTable::from_celestrak_csv(&format!("{header}\n{row1}\n{later}\n"))
+        .expect("a 180-day gap is a gap, not a typo");
+    // values outside the plausible ranges of F10.7 (0-1000 sfu) and ap (0-400)
+    let mut f: Vec<String> = row1.split(',').map(String::from).collect();
+    f[12] = "1e300".into(); // AP1
+    match SpaceWeatherTable::from_celestrak_csv(&format!("{header}\n{}\n", f.join(","))) {
+        Err(SpaceWeatherError::Parse {
+            line: 2,
+            column: "AP1",
+            ..
+        }) => {}
+        other => panic!("{other:?}"),
+    }
+    let huge = row2.replacen(",OBS,", ",OBS,5000", 1);
+    match SpaceWeatherTable::from_celestrak_csv(&format!("{header}\n{row1}\n{huge}\n")) {
+        Err(SpaceWeatherError::Parse {
+            line: 3,
+            column: "F10.7_OBS_CENTER81",
+            ..
+        }) => {}
+        other => panic!("{other:?}"),
+    }
     // a header without a needed column, an empty file, a header only
     let no_obs = SW_CSV.replacen("F10.7_OBS,", "F10.7_XXX,", 1);
     assert_eq!(

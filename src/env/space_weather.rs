@@ -197,9 +197,20 @@ impl Columns {
     }
 }
 
+/// Years a space-weather file may date (CelesTrak's file starts in 1957).
+const YEARS: std::ops::RangeInclusive<i64> = 1900..=2200;
+/// Largest run of missing dates a file may have (more is a typo, not a gap: refused).
+const MAX_GAP_DAYS: i64 = 366;
+/// Plausible ranges of the file's values, as for the constant configuration.
+const F107_RANGE_SFU: (f64, f64) = (0.0, 1000.0);
+const AP_RANGE: (f64, f64) = (0.0, 400.0);
+
 fn parse_date(s: &str) -> Option<i64> {
     let mut it = s.trim().splitn(3, '-');
     let y: i64 = it.next()?.parse().ok()?;
+    if !YEARS.contains(&y) {
+        return None;
+    }
     let m: u32 = it.next()?.parse().ok()?;
     let d: u32 = it.next()?.parse().ok()?;
     let dim = match m {
@@ -255,7 +266,11 @@ impl SpaceWeatherTable {
             let day = parse_date(date_str).ok_or_else(|| SpaceWeatherError::Parse {
                 line: line_no,
                 column: "DATE",
-                message: format!("{date_str:?} is not a YYYY-MM-DD date"),
+                message: format!(
+                    "{date_str:?} is not a YYYY-MM-DD date in {}..={}",
+                    YEARS.start(),
+                    YEARS.end()
+                ),
             })?;
             if last_row_day.is_some_and(|prev| day <= prev) {
                 return Err(SpaceWeatherError::NotIncreasing {
@@ -268,28 +283,43 @@ impl SpaceWeatherTable {
             if cols.ap.iter().all(|&c| fields[c].is_empty()) {
                 continue;
             }
-            let num = |c: usize, name: &'static str| -> Result<f64, SpaceWeatherError> {
+            let num = |c: usize,
+                       name: &'static str,
+                       (lo, hi): (f64, f64)|
+             -> Result<f64, SpaceWeatherError> {
                 let f = fields[c];
                 match f.parse::<f64>() {
-                    Ok(v) if v.is_finite() && v >= 0.0 => Ok(v),
+                    Ok(v) if v.is_finite() && (lo..=hi).contains(&v) => Ok(v),
                     _ => Err(SpaceWeatherError::Parse {
                         line: line_no,
                         column: name,
-                        message: format!("{f:?} is not a non-negative number"),
+                        message: format!("{f:?} is not a number in [{lo}, {hi}]"),
                     }),
                 }
             };
             let mut ap_3h = [0.0; 8];
             for (k, slot) in ap_3h.iter_mut().enumerate() {
-                *slot = num(cols.ap[k], AP_NAMES[k])?;
+                *slot = num(cols.ap[k], AP_NAMES[k], AP_RANGE)?;
             }
             let rec = DayRecord {
                 ap_3h,
-                ap_daily: num(cols.ap_avg, "AP_AVG")?,
-                f107_obs_sfu: num(cols.f107_obs, "F10.7_OBS")?,
-                f107_obs_center81_sfu: num(cols.f107_c81, "F10.7_OBS_CENTER81")?,
+                ap_daily: num(cols.ap_avg, "AP_AVG", AP_RANGE)?,
+                f107_obs_sfu: num(cols.f107_obs, "F10.7_OBS", F107_RANGE_SFU)?,
+                f107_obs_center81_sfu: num(cols.f107_c81, "F10.7_OBS_CENTER81", F107_RANGE_SFU)?,
             };
             let first = *first_day.get_or_insert(day);
+            if let Some(prev) = first.checked_add(days.len() as i64) {
+                if day - prev > MAX_GAP_DAYS {
+                    return Err(SpaceWeatherError::Parse {
+                        line: line_no,
+                        column: "DATE",
+                        message: format!(
+                            "{date_str} comes after {} missing days (at most {MAX_GAP_DAYS})",
+                            day - prev
+                        ),
+                    });
+                }
+            }
             let idx = (day - first) as usize;
             if idx > days.len() {
                 days.resize(idx, None); // a gap of missing dates
