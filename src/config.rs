@@ -251,6 +251,10 @@ impl Default for ScenarioConfig {
     }
 }
 
+/// Longest batch run, s (10 years: well inside the ±292 years of i64 nanoseconds that
+/// [`crate::time::SimTime`] counts).
+pub const MAX_DURATION_S: f64 = 10.0 * 365.25 * 86_400.0;
+
 impl ScenarioConfig {
     /// The parsed epoch.
     pub fn epoch(&self) -> Result<hifitime::Epoch, String> {
@@ -266,9 +270,16 @@ impl ScenarioConfig {
         }
         check(
             &mut v,
-            self.duration_s.is_finite() && self.duration_s > 0.0,
+            self.duration_s.is_finite()
+                && self.duration_s > 0.0
+                && self.duration_s <= MAX_DURATION_S,
             "duration_s",
-            || format!("must be > 0, got {}", self.duration_s),
+            || {
+                format!(
+                    "must be in (0, {MAX_DURATION_S}] s, got {}",
+                    self.duration_s
+                )
+            },
         );
         done(v)
     }

@@ -391,19 +391,28 @@ impl Recorder {
         Ok(())
     }
 
-    /// Pushes every buffered row to its file.
+    /// Pushes every buffered row to its file. Every file is flushed even when one fails (a
+    /// full disk under `truth.csv` must not cost the rows of the others); the first error is
+    /// returned.
     pub fn flush(&mut self) -> Result<(), RecordError> {
-        self.truth.flush()?;
-        self.devices.flush()?;
-        self.events.flush()
+        let results = [
+            self.truth.flush(),
+            self.devices.flush(),
+            self.events.flush(),
+        ];
+        results.into_iter().collect()
     }
 
-    /// Flushes and syncs every file.
+    /// Flushes and syncs every file, each even when another fails; the first error is
+    /// returned.
     pub fn finish(self) -> Result<RecordSummary, RecordError> {
+        let truth = self.truth.finish();
+        let devices = self.devices.finish();
+        let fault_events = self.events.finish();
         Ok(RecordSummary {
-            truth: self.truth.finish()?,
-            devices: self.devices.finish()?,
-            fault_events: self.events.finish()?,
+            truth: truth?,
+            devices: devices?,
+            fault_events: fault_events?,
         })
     }
 }

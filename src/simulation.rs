@@ -85,6 +85,7 @@ pub struct Simulation {
     wheel_cmd: [WheelCommand; N_WHEELS],
     sample: Option<DeviceSample>,
     schedule_errors: u64,
+    rejected_commands: u64,
 }
 
 impl Simulation {
@@ -125,6 +126,7 @@ impl Simulation {
             wheel_cmd: [WheelCommand::Idle; N_WHEELS],
             sample: None,
             schedule_errors: 0,
+            rejected_commands: 0,
         })
     }
 
@@ -253,12 +255,25 @@ impl Simulation {
         self.detumble.as_ref()
     }
 
-    /// Commands the magnetorquers (rods X, Y, Z, A·m²) from the next step on; ignored while
-    /// the in-process controller runs (it owns the torquers).
-    pub fn set_mtq_command(&mut self, cmd_am2: [f64; 3]) {
-        if self.detumble.is_none() {
-            self.mtq_cmd_am2 = cmd_am2;
+    /// Commands the magnetorquers (rods X, Y, Z, A·m²) from the next step on (each rod
+    /// clamps to its maximum dipole); false, counted in [`Self::rejected_commands`] and the
+    /// previous command kept, if a value is not finite, and false while the in-process
+    /// controller runs (it owns the torquers).
+    pub fn set_mtq_command(&mut self, cmd_am2: [f64; 3]) -> bool {
+        if cmd_am2.iter().any(|v| !v.is_finite()) {
+            self.rejected_commands += 1;
+            return false;
         }
+        if self.detumble.is_some() {
+            return false;
+        }
+        self.mtq_cmd_am2 = cmd_am2;
+        true
+    }
+
+    /// Actuator commands refused for a non-finite value (magnetorquer or wheel).
+    pub fn rejected_commands(&self) -> u64 {
+        self.rejected_commands
     }
 
     /// Commands wheel `i` (0, 1, 2 = X, Y, Z); false if the wheel refused it (drive off, in
@@ -271,6 +286,8 @@ impl Simulation {
             .is_some_and(|w| w.command(cmd));
         if accepted {
             self.wheel_cmd[i] = cmd;
+        } else if !cmd.is_finite() {
+            self.rejected_commands += 1;
         }
         accepted
     }

@@ -253,3 +253,29 @@ fn environment_sections_are_located() {
     let e = reject(&text);
     assert_eq!(e.issues()[0].line, line_of(&text, "local_solar_time"));
 }
+
+/// A run length beyond ten years (or a typo like 1e10 s, which would overflow the nanosecond
+/// step count) is refused naming the key; `simulate --duration` refuses it likewise.
+#[test]
+fn an_absurd_duration_is_refused() {
+    let text = edit("duration_s", "duration_s = 1e10");
+    let e = reject(&text);
+    let issue = &e.issues()[0];
+    assert_eq!(issue.key, "scenario.duration_s");
+    assert_eq!(issue.line, line_of(&text, "duration_s = 1e10"));
+    assert!(issue.message.contains("must be in"), "{e}");
+    let o = std::process::Command::new(env!("CARGO_BIN_EXE_adcs-hil"))
+        .args([
+            "simulate",
+            PICSAT,
+            "--out",
+            "/nonexistent",
+            "--duration",
+            "1e10",
+        ])
+        .output()
+        .expect("run adcs-hil");
+    assert!(!o.status.success());
+    let err = String::from_utf8_lossy(&o.stderr);
+    assert!(err.contains("--duration must be in"), "{err}");
+}

@@ -258,3 +258,70 @@ fn truncated_files_are_clear_errors() {
         "{e}"
     );
 }
+
+/// Header values and rows that parse as numbers but cannot be a gravity field: a non-finite or
+/// non-positive GM or radius, a coefficient above 1 (fully normalised), a duplicated row —
+/// each an error naming the file (and the line where there is one), never a silently wrong
+/// field or a NaN at the first orbit step.
+#[test]
+fn implausible_headers_and_rows_are_clear_errors() {
+    let text = embedded_text();
+    let replace_header = |key: &str, value: &str| -> String {
+        text.lines()
+            .map(|l| {
+                if l.split_whitespace().next() == Some(key) {
+                    format!("{key} {value}\n")
+                } else {
+                    format!("{l}\n")
+                }
+            })
+            .collect()
+    };
+    for (key, value) in [
+        ("earth_gravity_constant", "nan"),
+        ("earth_gravity_constant", "inf"),
+        ("earth_gravity_constant", "-3.986004415E+14"),
+        ("radius", "0"),
+        ("radius", "-6378136.3"),
+    ] {
+        let bad = replace_header(key, value);
+        assert_ne!(bad, text, "{key} replaced");
+        let e = GravityCoefficients::from_gfc_str(&bad, "hdr.gfc").unwrap_err();
+        let msg = e.to_string();
+        assert!(
+            msg.contains("hdr.gfc") && msg.contains(key),
+            "{key} {value}: {msg}"
+        );
+    }
+    // a coefficient blown up (a corrupted exponent)
+    let (line_no, row) = text
+        .lines()
+        .enumerate()
+        .find(|(_, l)| l.starts_with("gfc    40   17"))
+        .expect("row 40 17");
+    let f: Vec<&str> = row.split_whitespace().collect();
+    let blown = text.replacen(
+        row,
+        &format!("gfc 40 17 1.0e+300 {} {} {}", f[4], f[5], f[6]),
+        1,
+    );
+    match GravityCoefficients::from_gfc_str(&blown, "big.gfc").unwrap_err() {
+        GravityError::Parse { line, message, .. } => {
+            assert_eq!(line, line_no + 1, "{message}");
+            assert!(message.contains("degree 40 order 17"), "{message}");
+        }
+        e => panic!("{e}"),
+    }
+    // the same row twice: the second is named, with the first's line
+    let twice = text.replacen(row, &format!("{row}\n{row}"), 1);
+    match GravityCoefficients::from_gfc_str(&twice, "dup.gfc").unwrap_err() {
+        GravityError::Parse { line, message, .. } => {
+            assert_eq!(line, line_no + 2, "{message}");
+            assert!(
+                message.contains(&format!("line {}", line_no + 1)),
+                "{message}"
+            );
+        }
+        e => panic!("{e}"),
+    }
+}

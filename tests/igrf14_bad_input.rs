@@ -175,3 +175,30 @@ fn magnetic_config_validation_names_the_key() {
     assert_eq!(cfg.build().expect("model").degree(), 10);
     assert!(toml::from_str::<MagneticFieldConfig>("degre = 10").is_err());
 }
+
+/// A coefficient that parses but cannot be geomagnetic (a corrupted exponent: 1e308 nT passes
+/// the finite check and would make every field value infinite) is refused naming its line and
+/// field.
+#[test]
+fn an_implausible_coefficient_names_its_line_and_field() {
+    let l = lines();
+    let (i, row) = l
+        .iter()
+        .enumerate()
+        .find(|(_, r)| {
+            let f: Vec<&str> = r.split_whitespace().collect();
+            f.len() > 3 && f[0] == "1" && f[1] == "0"
+        })
+        .expect("the g_1^0 row");
+    let mut f: Vec<String> = row.split_whitespace().map(String::from).collect();
+    f[4] = "1e308".into(); // third epoch
+    let mut bad = l.clone();
+    let joined = f.join(" ");
+    bad[i] = &joined;
+    match Igrf::from_shc_str(&bad.join("\n")) {
+        Err(IgrfError::Implausible { line, field, value }) => {
+            assert_eq!((line, field, value), (i + 1, 5, 1e308));
+        }
+        other => panic!("expected Implausible, got {other:?}"),
+    }
+}

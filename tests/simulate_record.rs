@@ -306,7 +306,24 @@ fn a_run_that_stops_midway_keeps_its_rows() {
     let last = truth.t(truth.rows.last().unwrap());
     println!("stopped after {last} s, {} truth rows", truth.rows.len());
     assert!(truth.rows.len() > 10 && last < 3600.0);
-    // every row up to the stop is there (1 s rows, the last one within a second of the stop)
-    assert_eq!(truth.rows.len(), last as usize + 1);
-    assert!((devices.t(devices.rows.last().unwrap()) - last).abs() <= 1.0);
+    // every row up to the stop is there: 1 s rows, and the truth the plant stopped at (a row
+    // of its own unless the stop fell on a row time)
+    let ts: Vec<f64> = truth.rows.iter().map(|r| truth.t(r)).collect();
+    let stop = ts[ts.len() - 1];
+    let whole = stop.floor() as usize + 1;
+    assert!(
+        ts.len() == whole || ts.len() == whole + 1,
+        "{} rows to {stop} s",
+        ts.len()
+    );
+    for (k, t) in ts[..whole].iter().enumerate() {
+        assert!((t - k as f64).abs() < 1e-9, "row {k} at {t} s");
+    }
+    // and the device sample of the step that stopped it (0.1 s steps)
+    let dev_last = devices.t(devices.rows.last().unwrap());
+    println!("last devices row at {dev_last} s");
+    assert!(
+        dev_last <= stop && stop - dev_last <= 0.1 + 1e-9,
+        "{dev_last} vs {stop}"
+    );
 }

@@ -32,15 +32,18 @@ pub struct Args {
     pub torque_budget: bool,
 }
 
-/// The star tracker's rate limit, the detumble target (paper §6), deg/s.
-const ST_LIMIT_DEGPS: f64 = 0.2;
-
 pub fn run(a: Args) -> Result<()> {
     let loaded = adcs_hil::config::load(&a.file)?;
     let c = &loaded.config;
     let duration_s = a.duration.unwrap_or(c.scenario.duration_s);
-    if !(duration_s.is_finite() && duration_s > 0.0) {
-        anyhow::bail!("--duration must be > 0 s, got {duration_s}");
+    if !(duration_s.is_finite()
+        && duration_s > 0.0
+        && duration_s <= adcs_hil::config::MAX_DURATION_S)
+    {
+        anyhow::bail!(
+            "--duration must be in (0, {}] s, got {duration_s}",
+            adcs_hil::config::MAX_DURATION_S
+        );
     }
     if a.torque_budget {
         return super::torque_budget::run(&loaded, duration_s);
@@ -52,23 +55,44 @@ pub fn run(a: Args) -> Result<()> {
     let dt_ns = sim.plant().attitude_step_ns();
     let every = |s: f64| ((s * 1e9).round() as i64 / dt_ns).max(1);
     let (truth_every, dev_every) = (every(c.output.truth_step_s), every(c.output.devices_step_s));
+    // (duration ≤ MAX_DURATION_S = 3.2e17 ns: no overflow)
     let n_steps = ((duration_s * 1e9).round() as i64 + dt_ns - 1) / dt_ns;
     let body = sim.plant().body().clone();
     let s0 = *sim.plant().attitude();
     let (h0, e0) = (body.angular_momentum_i_nms(&s0), body.kinetic_energy_j(&s0));
-    let mut stats = RunStats::new(ST_LIMIT_DEGPS.to_radians());
+    // The detumble target: the star tracker's rate limit (paper §6: 0.2 deg/s by default).
+    let st_limit_degps = c.devices.star_tracker.max_rate_radps.to_degrees();
+    let mut stats = RunStats::new(c.devices.star_tracker.max_rate_radps);
     stats.rate(0.0, sim.rate_radps());
     let started = Instant::now();
 
+    let mut last_truth_ns = None;
     let run = (|| -> Result<()> {
         for k in 0..=n_steps {
             if k % truth_every == 0 || k == n_steps {
                 let t = sim.truth();
                 rec.truth(&t)?;
+                last_truth_ns = Some(t.t_ns);
                 stats.altitude(t.r_gcrf_m.norm() - adcs_hil::config::WGS84_A_M);
             }
             if k < n_steps {
-                let s = *sim.step()?;
+                let s = match sim.step() {
+                    Ok(s) => *s,
+                    Err(e) => {
+                        // The plant stopped in this step: its device sample and the truth it
+                        // stopped at are recorded before the error ends the run.
+                        if let Some(s) = sim.last_sample() {
+                            let s = *s;
+                            stats.edges += rec.fault_edges(&s)?;
+                            rec.devices(&s)?;
+                        }
+                        let t = sim.truth();
+                        if last_truth_ns != Some(t.t_ns) {
+                            rec.truth(&t)?;
+                        }
+                        return Err(e.into());
+                    }
+                };
                 stats.edges += rec.fault_edges(&s)?;
                 if k % dev_every == 0 {
                     rec.devices(&s)?;
@@ -129,12 +153,12 @@ pub fn run(a: Args) -> Result<()> {
     );
     match (stats.first_below_s, stats.settled_s(sim_s)) {
         (Some(first), Some(settled)) => println!(
-            "  detumble         |ω| < {ST_LIMIT_DEGPS} deg/s (star-tracker limit) first at {first:.1} s, for good after {settled:.1} s"
+            "  detumble         |ω| < {st_limit_degps:.3} deg/s (star-tracker limit) first at {first:.1} s, for good after {settled:.1} s"
         ),
         (Some(first), None) => println!(
-            "  detumble         |ω| < {ST_LIMIT_DEGPS} deg/s first at {first:.1} s, above it again at the end"
+            "  detumble         |ω| < {st_limit_degps:.3} deg/s first at {first:.1} s, above it again at the end"
         ),
-        (None, _) => println!("  detumble         |ω| never below {ST_LIMIT_DEGPS} deg/s"),
+        (None, _) => println!("  detumble         |ω| never below {st_limit_degps:.3} deg/s"),
     }
     println!(
         "  momentum, energy |ΔH_eci|/|H| {:.2e}, ΔE/E {:+.2e} (changed by the disturbance and control torques)",
@@ -142,10 +166,27 @@ pub fn run(a: Args) -> Result<()> {
         (body.kinetic_energy_j(&s1) - e0) / e0.max(f64::MIN_POSITIVE)
     );
     println!(
-        "  faults           {} scheduled, {} edges logged",
+        "  faults           {} scheduled, {} edges logged, {} schedule errors",
         c.devices.faults.len(),
-        stats.edges
+        stats.edges,
+        sim.schedule_errors()
     );
+    println!(
+        "  rejected steps   {} (non-finite torque or state: the step was taken torque-free)",
+        sim.plant().rejected_steps()
+    );
+    if sim.plant().rejected_steps() > 0 || sim.schedule_errors() > 0 {
+        tracing::warn!(
+            rejected_steps = sim.plant().rejected_steps(),
+            schedule_errors = sim.schedule_errors(),
+            "the run had rejected steps or fault-schedule errors: check the inputs"
+        );
+        eprintln!(
+            "warning: {} rejected steps, {} fault-schedule errors: check the inputs",
+            sim.plant().rejected_steps(),
+            sim.schedule_errors()
+        );
+    }
     for (name, (path, rows)) in [
         ("truth", &files.truth),
         ("devices", &files.devices),

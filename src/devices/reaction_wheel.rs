@@ -43,6 +43,18 @@ pub enum WheelCommand {
     Torque { nm: f64 },
 }
 
+impl WheelCommand {
+    /// Whether its value (if any) is finite.
+    pub fn is_finite(&self) -> bool {
+        match *self {
+            WheelCommand::Idle => true,
+            WheelCommand::Speed { radps } => radps.is_finite(),
+            WheelCommand::Acceleration { radps2 } => radps2.is_finite(),
+            WheelCommand::Torque { nm } => nm.is_finite(),
+        }
+    }
+}
+
 /// What the wheel is doing (telemetry).
 #[derive(Debug, Clone, Copy, PartialEq, Eq)]
 pub enum WheelMode {
@@ -150,13 +162,7 @@ impl ReactionWheel {
     /// Sets the command. Ignored (returns false) while the drive is off, in reset, or the
     /// command is not finite.
     pub fn command(&mut self, cmd: WheelCommand) -> bool {
-        let finite = match cmd {
-            WheelCommand::Idle => true,
-            WheelCommand::Speed { radps } => radps.is_finite(),
-            WheelCommand::Acceleration { radps2 } => radps2.is_finite(),
-            WheelCommand::Torque { nm } => nm.is_finite(),
-        };
-        if !finite || self.electronics_off() {
+        if !cmd.is_finite() || self.electronics_off() {
             return false;
         }
         let same_kind = std::mem::discriminant(&cmd) == std::mem::discriminant(&self.cmd);

@@ -131,7 +131,7 @@ impl GravityCoefficients {
         let mut gm = None;
         let mut radius = None;
         let mut in_header = true;
-        let mut rows: Vec<(usize, usize, f64, f64)> = Vec::new();
+        let mut rows: Vec<(usize, usize, f64, f64, usize)> = Vec::new();
         // Every row must have the field count of the first one (with or without sigmas): a row
         // cut short by a truncated file otherwise parses with a truncated number.
         let mut row_fields: Option<usize> = None;
@@ -207,7 +207,15 @@ impl GravityCoefficients {
                     if !c.is_finite() || !s.is_finite() {
                         return Err(perr(line_no, "non-finite coefficient".into()));
                     }
-                    rows.push((n, m, c, s));
+                    // Fully normalised coefficients are bounded by C00 = 1 (the rest are
+                    // ≲ 1e-3): a larger one is a corrupted row.
+                    if c.abs() > 1.0 || s.abs() > 1.0 {
+                        return Err(perr(
+                            line_no,
+                            format!("coefficient of degree {n} order {m} exceeds 1 in magnitude (C {c}, S {s})"),
+                        ));
+                    }
+                    rows.push((n, m, c, s, line_no));
                 }
                 "gfct" | "trnd" | "asin" | "acos" => {
                     return Err(perr(
@@ -232,19 +240,37 @@ impl GravityCoefficients {
             source_name: source_name.to_string(),
             message: "header has no radius".into(),
         })?;
+        for (key, v) in [("earth_gravity_constant", gm_m3s2), ("radius", radius_m)] {
+            if !(v.is_finite() && v > 0.0) {
+                return Err(GravityError::Read {
+                    source_name: source_name.to_string(),
+                    message: format!("header {key} must be finite and > 0, got {v}"),
+                });
+            }
+        }
         let max_degree = rows.iter().map(|r| r.0).max().unwrap_or(0);
         let size = tri(max_degree, max_degree) + 1;
         let mut c = vec![0.0; size];
         let mut s = vec![0.0; size];
-        let mut seen = vec![false; size];
-        for &(n, m, cv, sv) in &rows {
-            c[tri(n, m)] = cv;
-            s[tri(n, m)] = sv;
-            seen[tri(n, m)] = true;
+        let mut seen = vec![0usize; size]; // line of the row, 0 = not seen
+        for &(n, m, cv, sv, line) in &rows {
+            let k = tri(n, m);
+            if seen[k] != 0 {
+                return Err(perr(
+                    line,
+                    format!(
+                        "a second gfc row for degree {n} order {m} (the first is at line {})",
+                        seen[k]
+                    ),
+                ));
+            }
+            c[k] = cv;
+            s[k] = sv;
+            seen[k] = line;
         }
         for n in 2..=max_degree {
             for m in 0..=n {
-                if !seen[tri(n, m)] {
+                if seen[tri(n, m)] == 0 {
                     return Err(GravityError::Missing {
                         source_name: source_name.to_string(),
                         n,

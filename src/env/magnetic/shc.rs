@@ -48,6 +48,12 @@ pub enum IgrfError {
         field: usize,
         text: String,
     },
+    #[error("line {line}, field {field}: coefficient {value} nT is implausible (|g|, |h| ≤ {max} nT; the largest geomagnetic coefficient, g_1^0, is about 31 500 nT)", max = MAX_COEFFICIENT_NT)]
+    Implausible {
+        line: usize,
+        field: usize,
+        value: f64,
+    },
     #[error("line {line}: coefficient n = {n}, m = {m} is outside degree {n_min}..={n_max} declared in the header")]
     DegreeMismatch {
         line: usize,
@@ -89,6 +95,10 @@ pub struct ShcTable {
     /// `h[i][tri(n, m)]` at `epochs[i]` (nT); `h_n^0` is zero.
     pub h: Vec<[f64; N_TRI]>,
 }
+
+/// Largest Gauss coefficient a `.shc` file may hold, nT (a corrupted exponent would otherwise
+/// pass as a finite number and make every field value infinite).
+pub const MAX_COEFFICIENT_NT: f64 = 1e5;
 
 fn parse_f64(text: &str, line: usize, field: usize) -> Result<f64, IgrfError> {
     match text.parse::<f64>() {
@@ -221,7 +231,15 @@ pub fn parse_shc(text: &str) -> Result<ShcTable, IgrfError> {
         }
         seen[k] = true;
         for (i, v) in f[2..].iter().enumerate() {
-            dst[i][k] = parse_f64(v, line, i + 3)?;
+            let value = parse_f64(v, line, i + 3)?;
+            if value.abs() > MAX_COEFFICIENT_NT {
+                return Err(IgrfError::Implausible {
+                    line,
+                    field: i + 3,
+                    value,
+                });
+            }
+            dst[i][k] = value;
         }
         found += 1;
     }
