@@ -63,8 +63,9 @@ pub struct ControllerConfig {
     /// `proportional` (paper eq. 14 with its gain k_det, the form the paper identifies PicSat's
     /// detumbling with, §6.1) or `maximum_gain` (bang-bang, the unit's Detumble mode).
     pub bdot_law: BdotLaw,
-    /// Proportional gain k_det per S axis, A·m²·s/T (paper eq. 14; PicSat's identified value is
-    /// not published). Default: 0.2 A·m² at dB/dt = 1e-6 T/s (a 30 µT field turning at
+    /// Proportional gain k_det per S axis, A·m²·s/T (paper eq. 14, which is written in the
+    /// principal frame A: a gain diagonal in A must be permuted onto S, A being a permutation
+    /// of S for PicSat; PicSat's identified value is not published). Default: 0.2 A·m² at dB/dt = 1e-6 T/s (a 30 µT field turning at
     /// 2 deg/s), so the law saturates only above the tip-off rate.
     pub bdot_gain_am2s_per_t: [f64; 3],
     /// Control cycle, s (assumed 1 s; the unit's control update interval is configurable,

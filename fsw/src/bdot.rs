@@ -40,11 +40,13 @@ impl Bdot {
         self.last = None;
     }
 
-    /// Feed one magnetometer sample (body frame, T) taken at `t_s`; returns the commanded dipole
-    /// (A·m², body frame). The first sample, a non-increasing time or a non-finite input yields a
+    /// Feed one magnetometer sample (in S, the structural body frame the torquer axes are given
+    /// in, T) taken at `t_s`; returns the commanded dipole (A·m², S). The gains are per S axis:
+    /// the paper writes eq. 14 in its principal frame A, so a gain diagonal in A must be
+    /// permuted onto S first (for PicSat A is a permutation of S). The first sample, a non-increasing time or a non-finite input yields a
     /// zero command: there is no derivative to act on.
-    pub fn update(&mut self, b_body_t: [f64; 3], t_s: f64) -> [f64; 3] {
-        let finite = b_body_t.iter().all(|v| v.is_finite()) && t_s.is_finite();
+    pub fn update(&mut self, b_s_t: [f64; 3], t_s: f64) -> [f64; 3] {
+        let finite = b_s_t.iter().all(|v| v.is_finite()) && t_s.is_finite();
         if !finite {
             self.last = None;
             return [0.0; 3];
@@ -54,7 +56,7 @@ impl Bdot {
                 let dt = t_s - t_prev;
                 let mut m = [0.0; 3];
                 for i in 0..3 {
-                    let b_dot = (b_body_t[i] - b_prev[i]) / dt; // eq. 14, first difference
+                    let b_dot = (b_s_t[i] - b_prev[i]) / dt; // eq. 14, first difference
                     m[i] = match self.mode {
                         BdotMode::Proportional => {
                             clamp(-self.k_det_am2_s_per_t[i] * b_dot, self.m_max_am2[i])
@@ -74,7 +76,7 @@ impl Bdot {
             }
             _ => [0.0; 3],
         };
-        self.last = Some((b_body_t, t_s));
+        self.last = Some((b_s_t, t_s));
         cmd
     }
 }

@@ -161,7 +161,7 @@ impl StarTracker {
         self.q_st_a * q_a_i
     }
 
-    /// The ST → A rotation of the mounting.
+    /// The A → ST rotation of the mounting (`v_st = q_st_a * v_a`).
     pub fn q_st_a(&self) -> &UnitQuaternion<f64> {
         &self.q_st_a
     }

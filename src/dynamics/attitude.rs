@@ -10,6 +10,11 @@
 //! `H_a = I_a ω_a + Σ h_i axis_i` exactly. Motor torque `τ_i` sets `dh_i/dt = τ_i`; the body feels
 //! `−Σ τ_i axis_i` (the `−Ḣ_rw` of eq. 1) and the gyroscopic `−ω × Σ h_i axis_i`.
 //! Unused wheel slots (beyond the spacecraft's wheel count) have a zero axis and stay at zero.
+//! Approximation (as the paper's eq. A14-A15): the rotor's own axial equation is
+//! `J_i (axis_i·ω̇ + Ω̇_i) = τ_i`, so strictly `dh_i/dt = τ_i − J_i axis_i·ω̇`; the term dropped is
+//! ≲ 6e-9 N·m for the RW210 (J = 5.7e-6 kg·m², |ω̇| ≲ 1e-3 rad/s²), i.e. a wheel's *relative*
+//! speed, not its inertial spin, is what an idle wheel keeps. Total momentum is conserved
+//! exactly either way.
 
 use super::integrator::{rk4_step, Axpy};
 use nalgebra::{Matrix3, Quaternion, UnitQuaternion, Vector3, Vector4};
@@ -205,8 +210,10 @@ impl RigidBody {
             h: s.h_wheels_nms,
         };
         let x1 = rk4_step(0.0, &x0, dt_s, |t, x| {
+            // The stage quaternion drifts off unit norm by O((h|ω|)²); torques rotate vectors
+            // with it, so they get the normalised copy (the integrated state is left alone).
             let stage = AttitudeState {
-                q_a_i: UnitQuaternion::new_unchecked(Quaternion::from(x.q)),
+                q_a_i: UnitQuaternion::new_normalize(Quaternion::from(x.q)),
                 omega_a_radps: x.w,
                 h_wheels_nms: x.h,
             };
