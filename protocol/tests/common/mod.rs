@@ -89,25 +89,72 @@ pub fn require_tool(cmd: &str, args: &[&str], hint: &str) {
     );
 }
 
-/// Compare a generated file with the committed one; with `IADCS_BLESS=1` write it instead.
-pub fn check_generated(rel: &str, content: &str) {
-    let path = std::path::Path::new(env!("CARGO_MANIFEST_DIR")).join(rel);
-    if std::env::var_os("IADCS_BLESS").is_some() {
-        std::fs::write(&path, content).unwrap();
-        return;
-    }
-    let have = std::fs::read_to_string(&path).unwrap_or_default();
-    assert!(
-        have == content,
-        "{rel} is out of date with the crate's layouts; regenerate with `IADCS_BLESS=1 cargo test -p iadcs-protocol`"
-    );
+/// What the generated-file checks do with the committed file.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub enum Mode {
+    /// Compare only (the default).
+    Check,
+    /// Rewrite the committed file, then re-read and compare it like [`Mode::Check`].
+    Bless,
 }
 
-/// Compare the region between `<!-- BEGIN name -->` and `<!-- END name -->` of a committed
-/// file with `content`; with `IADCS_BLESS=1` rewrite that region.
-pub fn check_region(rel: &str, name: &str, content: &str) {
-    let path = std::path::Path::new(env!("CARGO_MANIFEST_DIR")).join(rel);
-    let text = std::fs::read_to_string(&path).unwrap();
+impl Mode {
+    /// The mode the environment asks for: `IADCS_BLESS` set = [`Mode::Bless`], refused (panics)
+    /// when `CI` is set too.
+    pub fn from_env() -> Mode {
+        Mode::new(
+            std::env::var_os("IADCS_BLESS").is_some(),
+            std::env::var_os("CI").is_some(),
+        )
+    }
+
+    /// `bless`: blessing was asked for; `ci`: running under CI. Blessing under CI panics: a
+    /// CI run must compare against the committed files, never regenerate them (that would make
+    /// every generated-file check pass whatever the crate emits).
+    pub fn new(bless: bool, ci: bool) -> Mode {
+        if !bless {
+            return Mode::Check;
+        }
+        assert!(
+            !ci,
+            "IADCS_BLESS is set while CI is set: refusing to regenerate committed files in CI \
+             (the generated-file checks would then pass whatever the crate emits); \
+             bless locally and commit the result"
+        );
+        Mode::Bless
+    }
+}
+
+fn manifest_path(rel: &str) -> std::path::PathBuf {
+    std::path::Path::new(env!("CARGO_MANIFEST_DIR")).join(rel)
+}
+
+/// Compare a generated file with the committed one; with `IADCS_BLESS=1` write it first.
+pub fn check_generated(rel: &str, content: &str) {
+    check_generated_at(&manifest_path(rel), rel, content, Mode::from_env());
+}
+
+/// [`check_generated`] on an explicit path and mode. After blessing the file is read back
+/// and compared, so a bless that did not leave `content` on disk still fails.
+pub fn check_generated_at(path: &std::path::Path, rel: &str, content: &str, mode: Mode) {
+    if mode == Mode::Bless {
+        std::fs::write(path, content).unwrap_or_else(|e| panic!("{rel}: cannot write: {e}"));
+    }
+    let have = std::fs::read_to_string(path).unwrap_or_default();
+    match mode {
+        Mode::Check => assert!(
+            have == content,
+            "{rel} is out of date with the crate's layouts; regenerate with `IADCS_BLESS=1 cargo test -p iadcs-protocol`"
+        ),
+        Mode::Bless => assert!(
+            have == content,
+            "{rel}: blessed, but the file read back differs from what was written"
+        ),
+    }
+}
+
+/// The byte range of the region between `<!-- BEGIN name -->\n` and `<!-- END name -->`.
+fn region(text: &str, rel: &str, name: &str) -> std::ops::Range<usize> {
     let begin = format!("<!-- BEGIN {name} -->\n");
     let end = format!("<!-- END {name} -->");
     let a = text
@@ -118,15 +165,37 @@ pub fn check_region(rel: &str, name: &str, content: &str) {
         .find(&end)
         .unwrap_or_else(|| panic!("{rel}: no `{end}` marker"))
         + a;
-    if std::env::var_os("IADCS_BLESS").is_some() {
-        let new = format!("{}{}{}", &text[..a], content, &text[b..]);
-        std::fs::write(&path, new).unwrap();
-        return;
+    a..b
+}
+
+/// Compare the region between `<!-- BEGIN name -->` and `<!-- END name -->` of a committed
+/// file with `content`; with `IADCS_BLESS=1` rewrite that region first.
+pub fn check_region(rel: &str, name: &str, content: &str) {
+    check_region_at(&manifest_path(rel), rel, name, content, Mode::from_env());
+}
+
+/// [`check_region`] on an explicit path and mode. After blessing the file is read back and
+/// its region compared, so a bless that did not leave `content` there (e.g. content holding
+/// the region's own END marker) still fails.
+pub fn check_region_at(path: &std::path::Path, rel: &str, name: &str, content: &str, mode: Mode) {
+    let mut text = std::fs::read_to_string(path).unwrap();
+    if mode == Mode::Bless {
+        let r = region(&text, rel, name);
+        let new = format!("{}{}{}", &text[..r.start], content, &text[r.end..]);
+        std::fs::write(path, new).unwrap_or_else(|e| panic!("{rel}: cannot write: {e}"));
+        text = std::fs::read_to_string(path).unwrap();
     }
-    assert!(
-        text[a..b] == *content,
-        "{rel}: region `{name}` is out of date; regenerate with `IADCS_BLESS=1 cargo test -p iadcs-protocol`"
-    );
+    let r = region(&text, rel, name);
+    match mode {
+        Mode::Check => assert!(
+            text[r] == *content,
+            "{rel}: region `{name}` is out of date; regenerate with `IADCS_BLESS=1 cargo test -p iadcs-protocol`"
+        ),
+        Mode::Bless => assert!(
+            text[r] == *content,
+            "{rel}: region `{name}` blessed, but the file read back holds something else there"
+        ),
+    }
 }
 
 /// Defined values of an enum leaf.
