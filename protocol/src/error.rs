@@ -87,7 +87,8 @@ pub enum Error {
     /// The output buffer cannot hold the encoded frame.
     #[error("output buffer too small: need {needed}")]
     BufferTooSmall {
-        /// Bytes needed.
+        /// Least length of the output buffer that works: the whole frame (UDP, UART) or unit
+        /// (`encode_unit`), not just the part that did not fit.
         needed: usize,
     },
     /// A CAN frame that is not valid as such (length, id range, FD length code).

@@ -372,16 +372,23 @@ macro_rules! message_set {
             }
             /// Encode as a transport-independent unit `[kind][group][cmd][payload…]` (the
             /// ISO-TP SDU); returns its length.
+            /// [`Error::BufferTooSmall`] carries the length of the whole unit.
             pub fn encode_unit(&self, out: &mut [u8]) -> Result<usize> {
-                if out.len() < $crate::MESSAGE_HEADER {
-                    return Err(Error::BufferTooSmall { needed: $crate::MESSAGE_HEADER });
+                const H: usize = $crate::MESSAGE_HEADER;
+                let (head, body) = out.split_at_mut(out.len().min(H));
+                // (with a short head the body is empty: the payload reports its size)
+                let n = self.encode_payload(body).map_err(|e| match e {
+                    Error::BufferTooSmall { needed } => Error::BufferTooSmall { needed: H + needed },
+                    e => e,
+                })?;
+                if head.len() < H {
+                    return Err(Error::BufferTooSmall { needed: H + n });
                 }
                 let id = self.id();
-                out[0] = self.kind() as u8;
-                out[1] = id.group;
-                out[2] = id.cmd;
-                let n = self.encode_payload(&mut out[$crate::MESSAGE_HEADER..])?;
-                Ok($crate::MESSAGE_HEADER + n)
+                head[0] = self.kind() as u8;
+                head[1] = id.group;
+                head[2] = id.cmd;
+                Ok(H + n)
             }
             /// Decode a transport-independent unit `[kind][group][cmd][payload…]`.
             pub fn decode_unit(unit: &[u8]) -> Result<Message> {

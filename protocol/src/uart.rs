@@ -38,6 +38,7 @@ pub const fn wire_len(n: usize) -> usize {
 
 /// Encode a message as a UART frame (both delimiters included); returns the bytes written.
 /// Only the unit's set travels on the UART: simulator control is UDP-only.
+/// [`Error::BufferTooSmall`] carries the exact length of the frame on the wire.
 pub fn encode(msg: &Message, out: &mut [u8]) -> Result<usize> {
     let mut raw = [0u8; MAX_RAW];
     let id = msg.id();
@@ -47,9 +48,21 @@ pub fn encode(msg: &Message, out: &mut [u8]) -> Result<usize> {
     let n = msg.encode_payload(&mut raw[3..3 + MAX_PAYLOAD])?;
     let crc = crc16(&raw[..3 + n]);
     raw[3 + n..5 + n].copy_from_slice(&crc.to_be_bytes());
-    let needed = wire_len(n);
-    cobs::try_encode_including_sentinels(&raw[..n + OVERHEAD], out)
-        .map_err(|_| Error::BufferTooSmall { needed })
+    // Stuff into a buffer that always fits, then copy: cobs 0.5.1's
+    // `try_encode_including_sentinels` panics (index out of bounds) when the destination is
+    // exactly one byte short of the frame.
+    let mut wire = [0u8; MAX_WIRE];
+    let len =
+        cobs::try_encode_including_sentinels(&raw[..n + OVERHEAD], &mut wire).map_err(|_| {
+            Error::BufferTooSmall {
+                needed: wire_len(n),
+            }
+        })?;
+    let out = out
+        .get_mut(..len)
+        .ok_or(Error::BufferTooSmall { needed: len })?;
+    out.copy_from_slice(&wire[..len]);
+    Ok(len)
 }
 
 /// A received, CRC-checked frame (borrowed from the [`Deframer`]'s buffer).

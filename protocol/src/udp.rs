@@ -232,14 +232,27 @@ fn finish(frame: &mut [u8]) {
 }
 
 /// Encode a message of set `M` as one UDP frame; returns the frame length.
+/// [`Error::BufferTooSmall`] carries the length of the whole frame.
 pub fn encode<M: MessageSet>(msg: &M, seq: u16, sim_time_ns: u64, out: &mut [u8]) -> Result<usize> {
-    if out.len() < HEADER_LEN + CRC_LEN {
-        return Err(Error::BufferTooSmall {
-            needed: HEADER_LEN + CRC_LEN,
-        });
-    }
-    let room = (out.len() - HEADER_LEN - CRC_LEN).min(MAX_PAYLOAD);
-    let n = msg.encode_payload(&mut out[HEADER_LEN..HEADER_LEN + room])?;
+    // The payload goes between the header and the CRC; with no room for both, it is encoded
+    // into an empty slice just to learn its size (or its own error).
+    let start = out.len().min(HEADER_LEN);
+    let end = out
+        .len()
+        .saturating_sub(CRC_LEN)
+        .clamp(start, HEADER_LEN + MAX_PAYLOAD);
+    let n = msg
+        .encode_payload(&mut out[start..end])
+        .map_err(|e| match e {
+            Error::BufferTooSmall { needed } => Error::BufferTooSmall {
+                needed: HEADER_LEN + needed + CRC_LEN,
+            },
+            e => e,
+        })?;
+    let total = HEADER_LEN + n + CRC_LEN;
+    let out = out
+        .get_mut(..total)
+        .ok_or(Error::BufferTooSmall { needed: total })?;
     let repr = Repr {
         kind: msg.kind(),
         sim: M::SIM,
@@ -247,9 +260,8 @@ pub fn encode<M: MessageSet>(msg: &M, seq: u16, sim_time_ns: u64, out: &mut [u8]
         sim_time_ns,
         id: msg.id(),
     };
-    let total = HEADER_LEN + n + CRC_LEN;
-    repr.emit_header(n, &mut out[..total]);
-    finish(&mut out[..total]);
+    repr.emit_header(n, out);
+    finish(out);
     Ok(total)
 }
 

@@ -458,3 +458,78 @@ fn can_frame_errors() {
     assert_eq!(CanId::from_raw(can::isotp_id(0x30, 0xF1)), None);
     let _ = CommandId::new(0, 0);
 }
+
+/// `Err(BufferTooSmall { needed })` for every output buffer shorter than `needed`, and
+/// `Ok(needed)` for one of exactly `needed` bytes: `needed` is the least that works.
+fn assert_needs(
+    what: &str,
+    needed: usize,
+    mut encode: impl FnMut(&mut [u8]) -> Result<usize, Error>,
+) {
+    for len in 0..needed {
+        let mut b = vec![0u8; len];
+        assert_eq!(
+            encode(&mut b),
+            Err(Error::BufferTooSmall { needed }),
+            "{what} into {len} bytes"
+        );
+    }
+    let mut b = vec![0u8; needed];
+    assert_eq!(encode(&mut b), Ok(needed), "{what} into {needed} bytes");
+}
+
+/// Every encoder that writes into a caller's buffer. CAN and ISO-TP have none: a CAN frame is
+/// a value ([`CanFrame`]) and an ISO-TP [`Sender`] copies into its own buffer (too long a
+/// message is `Oversize`, see [`oversize`]).
+#[test]
+fn buffer_too_small() {
+    let sensor = Message::Response(Response::GetSensorTm(Default::default()));
+    let pause = sim::Message::Request(sim::Command::Pause);
+    let step = sim::Message::Request(sim::Command::Step(sim::StepCount { steps: 3 }));
+    // payload codec: the payload alone (SetDateTime 6 bytes)
+    let dt = DateTime {
+        seconds: 7,
+        millis: 8,
+    };
+    assert_needs("DateTime payload", 6, |b| {
+        iadcs_protocol::codec::encode(&dt, b)
+    });
+    // transport-independent unit: kind + ID + payload
+    assert_needs("unit SetDateTime", 3 + 6, |b| set_date().encode_unit(b));
+    assert_needs("unit Identify", 3, |b| {
+        Message::Request(Command::Identify).encode_unit(b)
+    });
+    assert_needs("unit SensorTm", 3 + 74, |b| sensor.encode_unit(b));
+    assert_needs("sim unit Pause", 3, |b| pause.encode_unit(b));
+    assert_needs("sim unit Step", 3 + 4, |b| step.encode_unit(b));
+    // UDP: 16-byte header + payload + CRC-32C
+    assert_needs("UDP SetDateTime", 16 + 6 + 4, |b| {
+        udp::encode(&set_date(), 1, 2, b)
+    });
+    assert_needs("UDP Identify", 16 + 4, |b| {
+        udp::encode(&Message::Request(Command::Identify), 1, 2, b)
+    });
+    assert_needs("UDP SensorTm", 16 + 74 + 4, |b| {
+        udp::encode(&sensor, 1, 2, b)
+    });
+    assert_needs("UDP sim Step", 16 + 4 + 4, |b| udp::encode(&step, 1, 2, b));
+    let repr = udp::Repr {
+        kind: Kind::Request,
+        sim: false,
+        seq: 1,
+        sim_time_ns: 2,
+        id: Op::SetDateTime.id(),
+    };
+    assert_needs("UDP Repr::emit", 16 + 6 + 4, |b| repr.emit(&[1; 6], b));
+    // UART: delimiter + COBS(flags, ID, payload, CRC-16) + delimiter; 11 raw bytes without
+    // a zero take one code byte: 14 on the wire (also what wire_len says)
+    assert_eq!(uart::wire_len(6), 14);
+    assert_needs("UART SetDateTime", 14, |b| uart::encode(&set_date(), b));
+    assert_needs("UART Identify", uart::wire_len(0), |b| {
+        uart::encode(&Message::Request(Command::Identify), b)
+    });
+    // (below 254 raw bytes COBS adds exactly one code byte, whatever the zeros)
+    assert_needs("UART SensorTm", 74 + 5 + 1 + 2, |b| {
+        uart::encode(&sensor, b)
+    });
+}
