@@ -92,19 +92,22 @@ fn uart_decode_all(bytes: &[u8]) -> (Vec<unit::Message>, usize) {
     (ok, bad)
 }
 
-/// Send `m` from `from` to `to` over a lossless bus; returns what `to` received.
+/// Send `m` from `from` to `to` over a lossless bus; returns what `to` received and how many
+/// frames `from` put on the bus.
 fn can_transfer(
     from: &mut Endpoint,
     to: &mut Endpoint,
     m: &unit::Message,
-) -> Option<unit::Message> {
+) -> (Option<unit::Message>, usize) {
     from.send(m, 0).unwrap();
     let mut got = None;
+    let mut frames = 0;
     let mut t = 0u64;
     for _ in 0..10_000 {
         let mut moved = false;
         while let Some(f) = from.poll(t).unwrap() {
             moved = true;
+            frames += 1;
             if let Some(x) = to.receive(&f, t).unwrap() {
                 got = Some(x);
             }
@@ -118,7 +121,53 @@ fn can_transfer(
         }
         t += if moved { 0 } else { 100 };
     }
-    got
+    (got, frames)
+}
+
+/// Every (command, kind) of the unit's set through both endpoints, classic CAN and CAN FD:
+/// the property test below only samples these pairs, so some would never cross the bus.
+/// Messages longer than one frame must really go as several (ISO-TP).
+#[test]
+fn every_unit_message_crosses_can_classic_and_fd() {
+    for (fd, cfg, single_max) in [
+        (false, can::Config::CLASSIC, 8),
+        (true, can::Config::FD, 64),
+    ] {
+        let (mut pairs, mut multi) = (0, 0);
+        for (i, &op) in unit::Op::ALL.iter().enumerate() {
+            for kind in Kind::ALL {
+                let Some(size) = op.payload_size(kind) else {
+                    continue;
+                };
+                let m = unit::Message::sample(kind, op.id(), i as u32).unwrap();
+                let mut obc = Endpoint::new(Role::Obc, cfg);
+                let mut unit = Endpoint::new(Role::Unit, cfg);
+                let (got, frames) = if kind == Kind::Request {
+                    can_transfer(&mut obc, &mut unit, &m)
+                } else {
+                    can_transfer(&mut unit, &mut obc, &m)
+                };
+                let what = format!("{kind:?} {} (fd {fd})", op.name());
+                assert_eq!(got, Some(m), "{what}");
+                if size > single_max {
+                    assert!(frames > 1, "{what}: {size} bytes in {frames} frame(s)");
+                    multi += 1;
+                } else {
+                    assert_eq!(frames, 1, "{what}: {size} bytes");
+                }
+                pairs += 1;
+            }
+        }
+        assert!(
+            pairs > 200 && multi > 0,
+            "fd {fd}: {pairs} pairs, {multi} multi-frame"
+        );
+        assert_eq!(
+            pairs - multi,
+            can::single_frame_messages(fd).count(),
+            "fd {fd}"
+        );
+    }
 }
 
 proptest! {
@@ -143,7 +192,7 @@ proptest! {
         for cfg in [can::Config::CLASSIC, can::Config::FD] {
             let mut obc = Endpoint::new(Role::Obc, cfg);
             let mut unit = Endpoint::new(Role::Unit, cfg);
-            let got = if m.kind() == Kind::Request {
+            let (got, _) = if m.kind() == Kind::Request {
                 can_transfer(&mut obc, &mut unit, &m)
             } else {
                 can_transfer(&mut unit, &mut obc, &m)
