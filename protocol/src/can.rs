@@ -356,6 +356,13 @@ pub struct Stats {
     pub bad: u64,
     /// Messages received.
     pub messages: u64,
+    /// ISO-TP receptions dropped because the peer's next consecutive frame did not come
+    /// within N_Cr (e.g. a peer that sent a first frame and vanished). Each made
+    /// [`Endpoint::poll`] return [`Error::Timeout`].
+    pub rx_timeouts: u64,
+    /// ISO-TP transmissions dropped because the peer's flow control did not come within
+    /// N_Bs. Each made [`Endpoint::poll`] return [`Error::Timeout`].
+    pub tx_timeouts: u64,
 }
 
 /// One end of the unit's CAN link: single frames plus one ISO-TP channel each way.
@@ -462,15 +469,23 @@ impl Endpoint {
 
     /// The next frame to send now, if any: a flow control we owe the peer, our single frame,
     /// or our next ISO-TP frame. [`Error::Timeout`] when an ISO-TP timer expired (that
-    /// transfer is dropped).
+    /// transfer is dropped and counted in [`Stats::rx_timeouts`] or [`Stats::tx_timeouts`]).
     pub fn poll(&mut self, now_us: u64) -> Result<Option<CanFrame>> {
-        if let Some(f) = self.rx.poll(now_us)? {
+        let rx = self.rx.poll(now_us);
+        if rx == Err(Error::Timeout) {
+            self.stats.rx_timeouts += 1;
+        }
+        if let Some(f) = rx? {
             return self.wrap(&f).map(Some);
         }
         if let Some(f) = self.single.take() {
             return Ok(Some(f));
         }
-        match self.tx.poll(now_us)? {
+        let tx = self.tx.poll(now_us);
+        if tx == Err(Error::Timeout) {
+            self.stats.tx_timeouts += 1;
+        }
+        match tx? {
             Some(f) => self.wrap(&f).map(Some),
             None => Ok(None),
         }

@@ -6,7 +6,7 @@ use common::golden::{sensor_tm, SENSORTM};
 use common::hex;
 use iadcs_protocol::can::{self, CanFrame, CanId, Endpoint, Role};
 use iadcs_protocol::unit::{Command, DateTime, Message, Op, Response};
-use iadcs_protocol::Kind;
+use iadcs_protocol::{Error, Kind};
 
 fn drain(ep: &mut Endpoint, t: u64) -> Vec<CanFrame> {
     let mut v = Vec::new();
@@ -231,4 +231,51 @@ fn every_single_frame_message_goes_through_the_endpoints() {
             assert_eq!(n, common::gen::dbc_messages().len(), "the DBC's messages");
         }
     }
+}
+
+#[test]
+fn isotp_timeouts_are_counted() {
+    let cfg = can::Config::CLASSIC;
+    let (n_cr, n_bs) = (cfg.isotp.n_cr_us, cfg.isotp.n_bs_us);
+    // The OBC sends the first frame of a 20-byte request, then vanishes: the unit's
+    // reassembly times out N_Cr after the FF, once.
+    let mut unit = Endpoint::new(Role::Unit, cfg);
+    let ff = CanFrame::new(0x18DA_30F1, true, &hex("10 14 00 AA 81 01 02 03")).unwrap();
+    assert_eq!(unit.receive(&ff, 1_000), Ok(None));
+    assert_eq!(drain(&mut unit, 1_000).len(), 1, "the FC");
+    assert_eq!(unit.next_deadline(), Some(1_000 + n_cr));
+    assert_eq!(unit.poll(1_000 + n_cr - 1), Ok(None));
+    assert_eq!(unit.stats().rx_timeouts, 0);
+    assert_eq!(unit.poll(1_000 + n_cr), Err(Error::Timeout));
+    assert_eq!(
+        unit.stats(),
+        can::Stats {
+            rx_timeouts: 1,
+            ..Default::default()
+        }
+    );
+    assert_eq!(unit.poll(1_000 + n_cr + 1), Ok(None));
+    assert_eq!(unit.next_deadline(), None);
+    assert_eq!(unit.stats().rx_timeouts, 1, "counted once");
+
+    // The unit sends a multi-frame response and no flow control comes: the transmission
+    // times out N_Bs after the FF went out, once, and the endpoint can send again.
+    let m = Message::Response(Response::GetSensorTm(sensor_tm()));
+    unit.send(&m, 5_000).unwrap();
+    assert_eq!(drain(&mut unit, 5_000).len(), 1, "the FF");
+    assert_eq!(unit.poll(5_000 + n_bs - 1), Ok(None));
+    assert_eq!(unit.poll(5_000 + n_bs), Err(Error::Timeout));
+    assert_eq!(
+        unit.stats(),
+        can::Stats {
+            rx_timeouts: 1,
+            tx_timeouts: 1,
+            ..Default::default()
+        }
+    );
+    assert!(!unit.is_sending());
+    assert_eq!(unit.poll(5_000 + n_bs + 1), Ok(None));
+    unit.send(&m, 6_000_000).unwrap();
+    assert_eq!(drain(&mut unit, 6_000_000).len(), 1, "a new FF");
+    assert_eq!(unit.stats().tx_timeouts, 1, "counted once");
 }
