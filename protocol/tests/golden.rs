@@ -3,11 +3,21 @@ mod common;
 
 use common::golden::{sim_cases, unit_cases};
 use common::hex;
+use common::ids::{id_bytes, SIM_IDS, UNIT_IDS};
 use iadcs_protocol::layout::Wire;
 use iadcs_protocol::{sim, unit, Kind};
 
-fn unit_bytes(kind: Kind, id: iadcs_protocol::CommandId, payload_hex: &str) -> Vec<u8> {
-    let mut v = vec![kind as u8, id.group, id.cmd];
+/// The expected unit `[kind][group][cmd][payload]`, its header written out by hand: the kind
+/// byte from SPEC.md and the ID from the hand-written table for the message's command (so a
+/// wrong ID in the crate cannot produce its own expectation).
+fn unit_bytes(kind: Kind, id: [u8; 2], payload_hex: &str) -> Vec<u8> {
+    let k = match kind {
+        Kind::Request => 0,
+        Kind::Response => 1,
+        Kind::Error => 2,
+        Kind::Telemetry => 3,
+    };
+    let mut v = vec![k, id[0], id[1]];
     v.extend(hex(payload_hex));
     v
 }
@@ -15,7 +25,8 @@ fn unit_bytes(kind: Kind, id: iadcs_protocol::CommandId, payload_hex: &str) -> V
 #[test]
 fn unit_messages_match_golden_bytes() {
     for (m, h) in unit_cases() {
-        let want = unit_bytes(m.kind(), m.id(), &h);
+        let op = unit::Op::from_id(m.id()).expect("a unit command");
+        let want = unit_bytes(m.kind(), id_bytes(UNIT_IDS, op.name()), &h);
         let mut out = [0u8; 300];
         let n = m.encode_unit(&mut out).unwrap();
         assert_eq!(&out[..n], &want[..], "encoding of {m:?}");
@@ -30,7 +41,8 @@ fn unit_messages_match_golden_bytes() {
 #[test]
 fn sim_messages_match_golden_bytes() {
     for (m, h) in sim_cases() {
-        let want = unit_bytes(m.kind(), m.id(), &h);
+        let op = sim::Op::from_id(m.id()).expect("a simulator command");
+        let want = unit_bytes(m.kind(), id_bytes(SIM_IDS, op.name()), &h);
         let mut out = [0u8; 300];
         let n = m.encode_unit(&mut out).unwrap();
         assert_eq!(&out[..n], &want[..], "encoding of {m:?}");

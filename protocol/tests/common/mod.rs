@@ -3,6 +3,7 @@
 
 pub mod gen;
 pub mod golden;
+pub mod ids;
 
 use iadcs_protocol::layout::{for_each_leaf, Leaf, Prim, Ty};
 
