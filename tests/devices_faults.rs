@@ -96,13 +96,59 @@ fn st_error(d: &Devices, o: &StOutput) -> f64 {
     (o.value.q_st_i * q_true.inverse()).angle()
 }
 
+/// Peak Allan deviation of a unit-variance first-order Gauss-Markov process (literature value,
+/// 0.437 q_c √T with σ² = q_c² T / 2; the configured bias instability is that peak).
+const GM_PEAK: f64 = 0.6174;
+
+/// Asserts that a healthy gyro-1 frame tracks the truth: the error minus the configured
+/// turn-on bias stays within 5 σ of the angle random walk over one period and of the
+/// Gauss-Markov bias (σ_b = B / 0.6174), plus one angle quantum per period and the change of
+/// the truth within the period (< 1.4e-3 rad/s² × 0.1 s). A gyro reading 0 for the
+/// 0.015 rad/s of Z fails this (tolerance 4.8e-3 rad/s on Z, 2.0e-3 on X, Y).
+fn assert_gyro_tracks_truth(o: &GyroOutput) {
+    let cfg = DevicesConfig::default().gyro1;
+    assert_eq!(cfg.initial_bias_sigma_radps, [0.0; 3], "fixed turn-on bias");
+    let dt = cfg.sample_period_s;
+    let truth = gyro_truth(o.t_meas.as_ns()).omega_a_radps;
+    for i in 0..3 {
+        let sigma_arw = cfg.arw_rad_per_sqrt_s[i] / dt.sqrt();
+        let sigma_gm = cfg.bias_instability_radps[i] / GM_PEAK;
+        let tol = 5.0 * (sigma_arw + sigma_gm) + cfg.angle_quantization_rad / dt + 1.4e-4;
+        let err = o.value.omega_g_radps[i] - truth[i] - cfg.initial_bias_radps[i];
+        assert!(
+            err.abs() < tol,
+            "axis {i}: error {err} (tolerance {tol}) at {} ns: {:?}",
+            o.t_meas.as_ns(),
+            o.value
+        );
+    }
+}
+
+/// Asserts that two gyro-1 frame lists (faulted device after the clear, fault-free twin) are
+/// the same frames, the values within `tol` rad/s per axis (0: bit-identical).
+fn assert_gyro_matches_twin(got: &[GyroOutput], twin: &[GyroOutput], tol: f64) {
+    assert_eq!(got.len(), twin.len(), "as many frames as the twin");
+    for (o, w) in got.iter().zip(twin) {
+        assert_eq!((o.seq, o.t_meas), (w.seq, w.t_meas));
+        let d = (o.value.omega_g_radps - w.value.omega_g_radps).amax();
+        assert!(
+            d <= tol,
+            "{:?} vs twin {:?} (diff {d}, tolerance {tol})",
+            o.value,
+            w.value
+        );
+    }
+}
+
 #[test]
 fn stuck_output_freezes_values_but_frames_keep_coming() {
-    let mut d = devices();
+    let (mut d, mut twin) = (devices(), devices());
     let (before, t) = gyro_frames(&mut d, 0, 5.0);
+    let _ = gyro_frames(&mut twin, 0, 5.0);
     let last = *before.last().unwrap();
     d.inject(DeviceId::Gyro1, FaultKind::Stuck).unwrap();
-    let (during, t) = gyro_frames(&mut d, t, 5.0);
+    let (during, t1) = gyro_frames(&mut d, t, 5.0);
+    let _ = gyro_frames(&mut twin, t, 5.0);
     assert!(during.len() >= 49);
     for (i, o) in during.iter().enumerate() {
         assert_eq!(o.value, last.value, "stuck value");
@@ -111,14 +157,17 @@ fn stuck_output_freezes_values_but_frames_keep_coming() {
         assert!(o.t_meas.as_ns() > last.t_meas.as_ns());
     }
     d.clear(DeviceId::Gyro1, FaultTag::Stuck);
-    let (after, _) = gyro_frames(&mut d, t, 2.0);
+    let (after, _) = gyro_frames(&mut d, t1, 2.0);
+    let (twin_after, _) = gyro_frames(&mut twin, t1, 2.0);
+    // 2 s at 10 Hz.
+    assert!(after.len() >= 19, "{} frames after the clear", after.len());
     assert!(after
         .iter()
         .all(|o| o.value != last.value && o.faults.is_empty()));
-    // Recovered: tracking the true rate again (within bias + noise).
-    let o = after.last().unwrap();
-    let truth = gyro_truth(o.t_meas.as_ns()).omega_a_radps;
-    assert!((o.value.omega_g_radps - truth).norm() < 0.01);
+    // Recovered: the gyro kept measuring under the fault (same noise draws), so after the
+    // clear it is bit-identical to the twin that never had it, and tracks the true rate.
+    assert_gyro_matches_twin(&after, &twin_after, 0.0);
+    after.iter().for_each(assert_gyro_tracks_truth);
 }
 
 #[test]
@@ -152,6 +201,13 @@ fn bias_step_shifts_output_by_exactly_the_step() {
         .unwrap();
     let (fa, t1) = gyro_frames(&mut a, t, 10.0);
     let (fb, _) = gyro_frames(&mut b, t, 10.0);
+    // 10 s at 10 Hz.
+    assert!(
+        fa.len() >= 99 && fb.len() == fa.len(),
+        "{} / {}",
+        fa.len(),
+        fb.len()
+    );
     // The integrating output carries the step exactly on average (quantization residues
     // stay in the angle register): mean difference over 100 frames within LSB/100.
     let n = fa.len() as f64;
@@ -166,6 +222,12 @@ fn bias_step_shifts_output_by_exactly_the_step() {
     b.clear(DeviceId::Gyro1, FaultTag::BiasStep);
     let (ga, _) = gyro_frames(&mut a, t1, 5.0);
     let (gb, _) = gyro_frames(&mut b, t1, 5.0);
+    assert!(
+        ga.len() >= 49 && gb.len() == ga.len(),
+        "{} / {}",
+        ga.len(),
+        gb.len()
+    );
     let diff = ga
         .iter()
         .zip(&gb)
@@ -186,6 +248,8 @@ fn noise_scale_multiplies_the_noise() {
     .unwrap();
     let (fa, t) = mag_frames(&mut a, 0, 300.0);
     let (fb, _) = mag_frames(&mut b, 0, 300.0);
+    // 300 s at 10 Hz.
+    assert!(fa.len() >= 2999 && fb.len() == fa.len());
     let rms = |f: &[MagOutput]| {
         (f.iter()
             .map(|o| (o.value.b_m_t - mag_truth(o.t_meas.as_ns()).b_a_t).norm_squared())
@@ -199,6 +263,8 @@ fn noise_scale_multiplies_the_noise() {
     b.clear(DeviceId::Magnetometer, FaultTag::NoiseScale);
     let (ga, _) = mag_frames(&mut a, t, 100.0);
     let (gb, _) = mag_frames(&mut b, t, 100.0);
+    assert!(ga.len() >= 999 && gb.len() == ga.len());
+    assert!(gb.iter().all(|o| o.faults.is_empty()));
     assert!((rms(&gb) / rms(&ga) - 1.0).abs() < 1e-9);
 }
 
@@ -263,6 +329,8 @@ fn bit_flips_are_flagged_for_the_link_and_applied_to_bytes() {
     )
     .unwrap();
     let (frames, t) = st_frames(&mut d, 0, 2.0);
+    // 5 Hz, 0.2 s latency: frames measured at 0, 0.2, …, 1.6 s arrive within the 2 s.
+    assert!(frames.len() >= 9, "{} frames", frames.len());
     let mut flipper = BitFlipper::new(SEED, DeviceId::StarTracker);
     let mut total = 0;
     for o in &frames {
@@ -283,7 +351,9 @@ fn bit_flips_are_flagged_for_the_link_and_applied_to_bytes() {
     assert!(total > 20 && total < 90, "flips {total}");
     d.clear(DeviceId::StarTracker, FaultTag::BitFlips);
     let (after, _) = st_frames(&mut d, t, 1.0);
+    assert!(after.len() >= 4, "{} frames after the clear", after.len());
     for o in &after {
+        assert!(!o.faults.contains(FaultTag::BitFlips));
         assert_eq!(o.bit_error_rate, 0.0);
         let mut wire = [0x5au8; 64];
         assert_eq!(flipper.apply(&mut wire, o.bit_error_rate), 0);
@@ -342,12 +412,17 @@ fn extra_latency_delays_frames() {
 
 #[test]
 fn gyro_saturation_rails_the_output() {
-    let mut d = devices();
-    let range = DevicesConfig::default().gyro1.range_radps;
+    let (mut d, mut twin) = (devices(), devices());
+    let cfg = DevicesConfig::default().gyro1;
+    let range = cfg.range_radps;
     let (_, t) = gyro_frames(&mut d, 0, 1.0);
+    let _ = gyro_frames(&mut twin, 0, 1.0);
     d.inject(DeviceId::Gyro1, FaultKind::GyroSaturation)
         .unwrap();
-    let (during, t) = gyro_frames(&mut d, t, 2.0);
+    let (during, t1) = gyro_frames(&mut d, t, 2.0);
+    let _ = gyro_frames(&mut twin, t, 2.0);
+    // 2 s at 10 Hz.
+    assert!(during.len() >= 19, "{} frames", during.len());
     // Skip the first frame (its angle register straddles the injection).
     for o in &during[1..] {
         for i in 0..3 {
@@ -360,15 +435,15 @@ fn gyro_saturation_rails_the_output() {
         assert!(o.faults.contains(FaultTag::GyroSaturation));
     }
     d.clear(DeviceId::Gyro1, FaultTag::GyroSaturation);
-    let (after, _) = gyro_frames(&mut d, t, 2.0);
-    for o in &after[2..] {
-        let truth = gyro_truth(o.t_meas.as_ns()).omega_a_radps;
-        assert!(
-            (o.value.omega_g_radps - truth).norm() < 0.01,
-            "{:?}",
-            o.value
-        );
-    }
+    let (after, _) = gyro_frames(&mut d, t1, 2.0);
+    let (twin_after, _) = gyro_frames(&mut twin, t1, 2.0);
+    assert!(after.len() >= 19, "{} frames after the clear", after.len());
+    // The noise draws are the same as the twin's; only the angle register's residue (less
+    // than one quantum) differs after the railed intervals, so from the first frame after the
+    // clear the output is the twin's within one quantum per period, and tracks the truth.
+    let one_count = cfg.angle_quantization_rad / cfg.sample_period_s;
+    assert_gyro_matches_twin(&after, &twin_after, one_count * 1.01);
+    after.iter().for_each(assert_gyro_tracks_truth);
 }
 
 /// Steps a wheel with the plant's momentum integration; returns the last output.
@@ -551,6 +626,8 @@ fn st_loses_track_and_reacquires() {
     )
     .unwrap();
     let (during, t) = st_frames(&mut d, t, 5.0);
+    // 5 s at 5 Hz.
+    assert!(during.len() >= 24, "{} frames", during.len());
     // The first frame may still be in the latency line from before the fault.
     assert!(during[1..]
         .iter()
@@ -578,12 +655,15 @@ fn st_wrong_solution_is_valid_but_wrong() {
     )
     .unwrap();
     let (during, t) = st_frames(&mut d, t, 3.0);
+    // 3 s at 5 Hz.
+    assert!(during.len() >= 14, "{} frames", during.len());
     for o in &during[1..] {
         assert!(o.valid && o.faults.contains(FaultTag::StWrongSolution));
         assert!((st_error(&d, o) - std::f64::consts::PI).abs() < 0.01);
     }
     d.clear(DeviceId::StarTracker, FaultTag::StWrongSolution);
     let (after, _) = st_frames(&mut d, t, 3.0);
+    assert!(after.len() >= 14, "{} frames after the clear", after.len());
     for o in &after[1..] {
         assert!(
             o.valid && st_error(&d, o) < 20.0 * 200.0 * adcs_hil::devices::config::ARCSEC_RAD / 5.0
@@ -715,30 +795,48 @@ fn scheduled_faults_inject_and_clear_on_time() {
 
 #[test]
 fn stuck_at_holds_the_given_value_on_every_sensor() {
-    let mut d = devices();
+    // The twin gets the same calls without the faults; each sensor keeps measuring under a
+    // stuck-at (same noise draws), so after the clear it is bit-identical to the twin.
+    let (mut d, mut twin) = (devices(), devices());
     let (_, t) = gyro_frames(&mut d, 0, 1.0);
+    let _ = gyro_frames(&mut twin, 0, 1.0);
     let w = [0.01, -0.02, 0.03];
     d.inject(DeviceId::Gyro1, FaultKind::StuckAt { value_si: w })
         .unwrap();
-    let (during, t) = gyro_frames(&mut d, t, 2.0);
+    let (during, t1) = gyro_frames(&mut d, t, 2.0);
+    let _ = gyro_frames(&mut twin, t, 2.0);
     assert!(during.len() >= 19);
     for o in &during {
         assert_eq!(o.value.omega_g_radps, Vector3::from(w));
         assert!(o.valid && o.faults.contains(FaultTag::StuckAt));
     }
     d.clear(DeviceId::Gyro1, FaultTag::StuckAt);
-    let (after, _) = gyro_frames(&mut d, t, 2.0);
-    let o = after.last().unwrap();
-    let truth = gyro_truth(o.t_meas.as_ns()).omega_a_radps;
-    assert!((o.value.omega_g_radps - truth).norm() < 0.01 && o.faults.is_empty());
+    let (after, _) = gyro_frames(&mut d, t1, 2.0);
+    let (twin_after, _) = gyro_frames(&mut twin, t1, 2.0);
+    // 2 s at 10 Hz.
+    assert!(after.len() >= 19, "{} frames after the clear", after.len());
+    assert!(after.iter().all(|o| o.faults.is_empty()));
+    assert_gyro_matches_twin(&after, &twin_after, 0.0);
+    after.iter().for_each(assert_gyro_tracks_truth);
 
     let b = [1e-5, 2e-5, -3e-5];
     d.inject(DeviceId::Magnetometer, FaultKind::StuckAt { value_si: b })
         .unwrap();
     let (during, t) = mag_frames(&mut d, 0, 1.0);
+    let _ = mag_frames(&mut twin, 0, 1.0);
+    // 1 s at 10 Hz from t = 0: frames at 0, 0.1, …, 0.9 s.
+    assert!(during.len() >= 10, "{} frames", during.len());
     assert!(during.iter().all(|o| o.value.b_m_t == Vector3::from(b)));
     d.clear(DeviceId::Magnetometer, FaultTag::StuckAt);
     let (after, _) = mag_frames(&mut d, t, 1.0);
+    let (twin_after, _) = mag_frames(&mut twin, t, 1.0);
+    assert!(after.len() >= 9, "{} frames after the clear", after.len());
+    assert_eq!(after.len(), twin_after.len());
+    for (o, w) in after.iter().zip(&twin_after) {
+        assert_eq!((o.value, o.seq, o.t_meas), (w.value, w.seq, w.t_meas));
+        assert!(o.faults.is_empty());
+    }
+    // 1e-6 T is 10 σ of the 100 nT noise.
     let o = after.last().unwrap();
     assert!((o.value.b_m_t - mag_truth(o.t_meas.as_ns()).b_a_t).norm() < 1e-6);
 
@@ -747,28 +845,51 @@ fn stuck_at_holds_the_given_value_on_every_sensor() {
     d.inject(DeviceId::StarTracker, FaultKind::StuckAt { value_si: v })
         .unwrap();
     let (during, t) = st_frames(&mut d, 0, 2.0);
+    let _ = st_frames(&mut twin, 0, 2.0);
     let want = adcs_hil::devices::star_tracker::stuck_quaternion(&Vector3::from(v));
     assert!((want.w - 0.8).abs() < 1e-12);
+    // 5 Hz, 0.2 s latency: frames measured at 0, 0.2, …, 1.6 s arrive within the 2 s.
+    assert!(during.len() >= 9, "{} frames", during.len());
     for o in &during[1..] {
         assert!(o.valid && (o.value.q_st_i.angle_to(&want)) < 1e-12);
     }
     d.clear(DeviceId::StarTracker, FaultTag::StuckAt);
     let (after, _) = st_frames(&mut d, t, 12.0);
+    let (twin_after, _) = st_frames(&mut twin, t, 12.0);
     let o = after.iter().rev().find(|o| o.valid).expect("tracks");
     assert!(st_error(&d, o) < 1e-2);
+    // The frames measured after the clear are the twin's.
+    let t_clear = t;
+    assert_eq!(after.len(), twin_after.len());
+    let mut n = 0;
+    for (o, w) in after.iter().zip(&twin_after) {
+        if o.t_meas.as_ns() >= t_clear {
+            assert_eq!(
+                (o.value, o.valid, o.seq, o.t_meas),
+                (w.value, w.valid, w.seq, w.t_meas)
+            );
+            n += 1;
+        }
+    }
+    assert!(n >= 55, "{n} frames compared");
 }
 
 #[test]
 fn gyro_range_limit_clips_at_the_new_range() {
-    let mut d = devices();
+    let (mut d, mut twin) = (devices(), devices());
+    let cfg = DevicesConfig::default().gyro1;
     let (_, t) = gyro_frames(&mut d, 0, 1.0);
+    let _ = gyro_frames(&mut twin, 0, 1.0);
     // The truth has |ω_z| = 0.015 rad/s and |ω_y| up to 0.02: a 5 mrad/s range clips both.
     d.inject(
         DeviceId::Gyro1,
         FaultKind::GyroRangeLimit { range_radps: 0.005 },
     )
     .unwrap();
-    let (during, t) = gyro_frames(&mut d, t, 3.0);
+    let (during, t1) = gyro_frames(&mut d, t, 3.0);
+    let _ = gyro_frames(&mut twin, t, 3.0);
+    // 3 s at 10 Hz.
+    assert!(during.len() >= 29, "{} frames", during.len());
     for o in &during[1..] {
         // Angle-register quantisation adds at most one count per interval.
         assert!(
@@ -785,7 +906,16 @@ fn gyro_range_limit_clips_at_the_new_range() {
         .iter()
         .all(|o| (o.value.omega_g_radps.z + 0.005).abs() < 2e-4));
     d.clear(DeviceId::Gyro1, FaultTag::GyroRangeLimit);
-    let (after, _) = gyro_frames(&mut d, t, 2.0);
+    let (after, _) = gyro_frames(&mut d, t1, 2.0);
+    let (twin_after, _) = gyro_frames(&mut twin, t1, 2.0);
+    assert!(after.len() >= 19, "{} frames after the clear", after.len());
+    assert!(after.iter().all(|o| o.faults.is_empty()));
+    // Same noise draws as the twin; the clipped intervals leave only a different residue (less
+    // than one quantum) in the angle register: within one quantum per period of the twin, and
+    // tracking the truth (Z within 4.8e-3 of −0.015 + 1e-3 bias).
+    let one_count = cfg.angle_quantization_rad / cfg.sample_period_s;
+    assert_gyro_matches_twin(&after, &twin_after, one_count * 1.01);
+    after.iter().for_each(assert_gyro_tracks_truth);
     let o = after.last().unwrap();
     assert!(
         (o.value.omega_g_radps.z + 0.015).abs() < 5e-3,
@@ -828,6 +958,7 @@ fn st_loses_track_with_its_own_reacquisition_time() {
     )
     .unwrap();
     let (during, t) = st_frames(&mut d, t, 3.0);
+    assert!(during.len() >= 14, "{} frames", during.len());
     assert!(during[1..].iter().all(|o| !o.valid));
     d.clear(DeviceId::StarTracker, FaultTag::StLosesTrack);
     let (after, t_end) = st_frames(&mut d, t, 5.0);
