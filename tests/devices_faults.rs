@@ -4,6 +4,8 @@
 //! checks use a twin device set with the same seed: the fault stream is separate from the noise
 //! stream, so the twin sees exactly the same noise.
 
+mod common;
+
 use adcs_hil::devices::config::DevicesConfig;
 use adcs_hil::devices::faults::{BitFlipper, FaultError, FaultKind, FaultTag};
 use adcs_hil::devices::gyro::{GyroOutput, GyroTruth};
@@ -12,6 +14,7 @@ use adcs_hil::devices::reaction_wheel::{WheelCommand, WheelMode};
 use adcs_hil::devices::star_tracker::{StMode, StOutput, StTruth};
 use adcs_hil::devices::{ns_from_s, DeviceId, Devices};
 use adcs_hil::time::SimTime;
+use common::gyro::{assert_gyro_matches_twin, one_count_radps};
 use nalgebra::{UnitQuaternion, Vector3};
 
 const SEED: u64 = 42;
@@ -96,48 +99,9 @@ fn st_error(d: &Devices, o: &StOutput) -> f64 {
     (o.value.q_st_i * q_true.inverse()).angle()
 }
 
-/// Peak Allan deviation of a unit-variance first-order Gauss-Markov process (literature value,
-/// 0.437 q_c √T with σ² = q_c² T / 2; the configured bias instability is that peak).
-const GM_PEAK: f64 = 0.6174;
-
-/// Asserts that a healthy gyro-1 frame tracks the truth: the error minus the configured
-/// turn-on bias stays within 5 σ of the angle random walk over one period and of the
-/// Gauss-Markov bias (σ_b = B / 0.6174), plus one angle quantum per period and the change of
-/// the truth within the period (< 1.4e-3 rad/s² × 0.1 s). A gyro reading 0 for the
-/// 0.015 rad/s of Z fails this (tolerance 4.8e-3 rad/s on Z, 2.0e-3 on X, Y).
+/// Recovery check of gyro 1 against the truth at the frame's measurement time.
 fn assert_gyro_tracks_truth(o: &GyroOutput) {
-    let cfg = DevicesConfig::default().gyro1;
-    assert_eq!(cfg.initial_bias_sigma_radps, [0.0; 3], "fixed turn-on bias");
-    let dt = cfg.sample_period_s;
-    let truth = gyro_truth(o.t_meas.as_ns()).omega_a_radps;
-    for i in 0..3 {
-        let sigma_arw = cfg.arw_rad_per_sqrt_s[i] / dt.sqrt();
-        let sigma_gm = cfg.bias_instability_radps[i] / GM_PEAK;
-        let tol = 5.0 * (sigma_arw + sigma_gm) + cfg.angle_quantization_rad / dt + 1.4e-4;
-        let err = o.value.omega_g_radps[i] - truth[i] - cfg.initial_bias_radps[i];
-        assert!(
-            err.abs() < tol,
-            "axis {i}: error {err} (tolerance {tol}) at {} ns: {:?}",
-            o.t_meas.as_ns(),
-            o.value
-        );
-    }
-}
-
-/// Asserts that two gyro-1 frame lists (faulted device after the clear, fault-free twin) are
-/// the same frames, the values within `tol` rad/s per axis (0: bit-identical).
-fn assert_gyro_matches_twin(got: &[GyroOutput], twin: &[GyroOutput], tol: f64) {
-    assert_eq!(got.len(), twin.len(), "as many frames as the twin");
-    for (o, w) in got.iter().zip(twin) {
-        assert_eq!((o.seq, o.t_meas), (w.seq, w.t_meas));
-        let d = (o.value.omega_g_radps - w.value.omega_g_radps).amax();
-        assert!(
-            d <= tol,
-            "{:?} vs twin {:?} (diff {d}, tolerance {tol})",
-            o.value,
-            w.value
-        );
-    }
+    common::gyro::assert_gyro_tracks_truth(o, &gyro_truth(o.t_meas.as_ns()).omega_a_radps);
 }
 
 #[test]
@@ -413,8 +377,7 @@ fn extra_latency_delays_frames() {
 #[test]
 fn gyro_saturation_rails_the_output() {
     let (mut d, mut twin) = (devices(), devices());
-    let cfg = DevicesConfig::default().gyro1;
-    let range = cfg.range_radps;
+    let range = DevicesConfig::default().gyro1.range_radps;
     let (_, t) = gyro_frames(&mut d, 0, 1.0);
     let _ = gyro_frames(&mut twin, 0, 1.0);
     d.inject(DeviceId::Gyro1, FaultKind::GyroSaturation)
@@ -441,8 +404,7 @@ fn gyro_saturation_rails_the_output() {
     // The noise draws are the same as the twin's; only the angle register's residue (less
     // than one quantum) differs after the railed intervals, so from the first frame after the
     // clear the output is the twin's within one quantum per period, and tracks the truth.
-    let one_count = cfg.angle_quantization_rad / cfg.sample_period_s;
-    assert_gyro_matches_twin(&after, &twin_after, one_count * 1.01);
+    assert_gyro_matches_twin(&after, &twin_after, one_count_radps() * 1.01);
     after.iter().for_each(assert_gyro_tracks_truth);
 }
 
@@ -877,7 +839,6 @@ fn stuck_at_holds_the_given_value_on_every_sensor() {
 #[test]
 fn gyro_range_limit_clips_at_the_new_range() {
     let (mut d, mut twin) = (devices(), devices());
-    let cfg = DevicesConfig::default().gyro1;
     let (_, t) = gyro_frames(&mut d, 0, 1.0);
     let _ = gyro_frames(&mut twin, 0, 1.0);
     // The truth has |ω_z| = 0.015 rad/s and |ω_y| up to 0.02: a 5 mrad/s range clips both.
@@ -913,8 +874,7 @@ fn gyro_range_limit_clips_at_the_new_range() {
     // Same noise draws as the twin; the clipped intervals leave only a different residue (less
     // than one quantum) in the angle register: within one quantum per period of the twin, and
     // tracking the truth (Z within 4.8e-3 of −0.015 + 1e-3 bias).
-    let one_count = cfg.angle_quantization_rad / cfg.sample_period_s;
-    assert_gyro_matches_twin(&after, &twin_after, one_count * 1.01);
+    assert_gyro_matches_twin(&after, &twin_after, one_count_radps() * 1.01);
     after.iter().for_each(assert_gyro_tracks_truth);
     let o = after.last().unwrap();
     assert!(

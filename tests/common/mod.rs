@@ -1,2 +1,5 @@
 #![allow(dead_code)]
+// Index loops over several arrays at once (the users that include only `gyro` lint it too).
+#[allow(clippy::needless_range_loop)]
 pub mod allan;
+pub mod gyro;
