@@ -5,6 +5,8 @@
 //! same seed (identical noise), and again after the clear. Refusals come back as the error
 //! replies the channel sends (code and field offset).
 
+mod common;
+
 use adcs_hil::devices::config::DevicesConfig;
 use adcs_hil::devices::control::{ControlError, FaultControl, MAX_LIVE_FAULTS};
 use adcs_hil::devices::faults::{BitFlipper, FaultKind, FaultTag, ScheduledFault};
@@ -15,6 +17,7 @@ use adcs_hil::devices::reaction_wheel::{WheelCommand, WheelMode, WheelOutput};
 use adcs_hil::devices::star_tracker::{StMode, StOutput, StTruth};
 use adcs_hil::devices::{ns_from_s, DeviceId, Devices};
 use adcs_hil::time::SimTime;
+use common::gyro::{assert_gyro_matches_twin, assert_gyro_tracks_truth, one_count_radps};
 use iadcs_protocol::sim::{
     self, Command, DeviceKind, FaultHandle, FaultKind as Wire, FaultSpec, Response, ALL_FAULTS,
 };
@@ -205,10 +208,18 @@ fn fresh<T: Copy>(
     v.iter().map(|(a, _)| f(a)).filter(|o| o.fresh).collect()
 }
 
+/// The twin's fresh frames.
+fn twin_fresh<T: Copy>(
+    v: &[(Out, Out)],
+    f: impl Fn(&Out) -> adcs_hil::devices::sampling::SensorOutput<T>,
+) -> Vec<adcs_hil::devices::sampling::SensorOutput<T>> {
+    v.iter().map(|(_, b)| f(b)).filter(|o| o.fresh).collect()
+}
+
 #[test]
 fn stuck_output_at_the_last_value_and_at_a_given_value() {
     let mut r = Rig::new();
-    r.run(1.0);
+    let last = *fresh(&r.run(1.0), |o| o.g1).last().unwrap();
     // p3 = 1: stuck at the last output
     let h = r.inject(spec(
         DeviceKind::Gyro,
@@ -220,12 +231,20 @@ fn stuck_output_at_the_last_value_and_at_a_given_value() {
     assert!(during.len() >= 19);
     assert!(during
         .iter()
-        .all(|o| o.value == during[0].value && o.faults.contains(FaultTag::Stuck)));
+        .all(|o| o.value == last.value && o.faults.contains(FaultTag::Stuck)));
     r.clear(h);
-    let after = fresh(&r.run(1.0), |o| o.g1);
+    let v = r.run(1.0);
+    let after = fresh(&v, |o| o.g1);
+    // 1 s at 10 Hz.
+    assert!(after.len() >= 9, "{} frames after the clear", after.len());
     assert!(after
         .iter()
         .all(|o| o.value != during[0].value && o.faults.is_empty()));
+    // The gyro kept measuring under the fault: identical to the twin after the clear.
+    assert_gyro_matches_twin(&after, &twin_fresh(&v, |o| o.g1), 0.0);
+    for o in &after {
+        assert_gyro_tracks_truth(o, &truth_gyro(o.t_meas.as_ns()).omega_a_radps);
+    }
 
     // p3 = 0: gyro at 100 mdeg/s on X (wire units)
     let h = r.inject(spec(
@@ -235,6 +254,7 @@ fn stuck_output_at_the_last_value_and_at_a_given_value() {
         [100.0, 0.0, -50.0, 0.0],
     ));
     let during = fresh(&r.run(1.0), |o| o.g2);
+    assert!(during.len() >= 9, "{} frames", during.len());
     for o in &during {
         let want = Vector3::new(100.0, 0.0, -50.0) * 1e-3 * std::f64::consts::PI / 180.0;
         assert!(
@@ -252,23 +272,28 @@ fn stuck_output_at_the_last_value_and_at_a_given_value() {
         Wire::StuckOutput,
         [10.0, 20.0, -30.0, 0.0],
     ));
-    let during = fresh(&r.run(1.0), |o| o.mag);
+    let v = r.run(1.0);
+    // gyro 2, cleared just before: identical to the twin's
+    let g2 = fresh(&v, |o| o.g2);
+    assert!(g2.len() >= 9, "{} gyro-2 frames after the clear", g2.len());
+    assert!(g2.iter().all(|o| o.faults.is_empty()));
+    assert_gyro_matches_twin(&g2, &twin_fresh(&v, |o| o.g2), 0.0);
+    let during = fresh(&v, |o| o.mag);
+    assert!(during.len() >= 9, "{} frames", during.len());
     assert!(during
         .iter()
         .all(|o| (o.value.b_m_t - Vector3::new(10e-6, 20e-6, -30e-6)).norm() < 1e-18));
     r.clear(h);
     let after = r.run(1.0);
     let o = fresh(&after, |o| o.mag);
-    let twin: Vec<_> = after
-        .iter()
-        .map(|(_, b)| b.mag)
-        .filter(|o| o.fresh)
-        .collect();
+    let twin = twin_fresh(&after, |o| o.mag);
+    assert!(o.len() >= 9, "{} frames after the clear", o.len());
     assert_eq!(
         o.last().unwrap().value,
         twin.last().unwrap().value,
         "recovered"
     );
+    assert_eq!(o, twin, "every frame after the clear is the twin's");
     // star tracker: vector part (0.6, 0, 0) → q0 = 0.8
     let h = r.inject(spec(
         DeviceKind::StarTracker,
@@ -289,16 +314,27 @@ fn stuck_output_at_the_last_value_and_at_a_given_value() {
 #[test]
 fn frozen_frame_repeats_sequence_and_timestamp() {
     let mut r = Rig::new();
-    r.run(1.0);
+    let last = *fresh(&r.run(1.0), |o| o.g2).last().unwrap();
     let h = r.inject(spec(DeviceKind::Gyro, 1, Wire::FrozenFrame, [0.0; 4]));
     let during = fresh(&r.run(1.0), |o| o.g2);
     assert!(during.len() >= 9);
+    // Every frozen frame is the whole last frame before the fault: value, sequence number
+    // and measurement time.
+    for o in &during {
+        assert_eq!(
+            (o.value, o.seq, o.t_meas),
+            (last.value, last.seq, last.t_meas)
+        );
+        assert!(o.faults.contains(FaultTag::Frozen));
+    }
     assert!(during
         .iter()
         .all(|o| o.seq == during[0].seq && o.t_meas == during[0].t_meas));
     r.clear(h);
     let after = fresh(&r.run(1.0), |o| o.g2);
+    assert!(after.len() >= 9, "{} frames after the clear", after.len());
     assert!(after.last().unwrap().seq > during[0].seq);
+    assert!(after[0].t_meas > last.t_meas && after.iter().all(|o| o.faults.is_empty()));
 }
 
 #[test]
@@ -325,6 +361,9 @@ fn bias_step_shifts_the_magnetometer_by_the_step() {
     assert!(n >= 19);
     r.clear(h);
     let v = r.run(1.0);
+    // 1 s at 10 Hz.
+    let n = v.iter().filter(|(a, _)| a.mag.fresh).count();
+    assert!(n >= 9, "{n} frames after the clear");
     assert!(v
         .iter()
         .filter(|(a, _)| a.mag.fresh)
@@ -335,6 +374,7 @@ fn bias_step_shifts_the_magnetometer_by_the_step() {
 fn noise_scale_multiplies_the_noise() {
     let mut r = Rig::new();
     let v = r.run(1.0);
+    assert!(fresh(&v, |o| o.mag).len() >= 9);
     assert!(
         v.iter().all(|(a, b)| a.mag.value == b.mag.value),
         "twins agree"
@@ -356,6 +396,7 @@ fn noise_scale_multiplies_the_noise() {
     assert!((rms / 9e-7 - 1.0).abs() < 0.15, "rms {rms}");
     r.clear(h);
     let v = r.run(1.0);
+    assert!(fresh(&v, |o| o.mag).len() >= 9);
     assert!(v.iter().all(|(a, b)| a.mag.value == b.mag.value));
 }
 
@@ -391,10 +432,9 @@ fn dropout_and_intermittent_dropout() {
     assert!((frac - 0.5).abs() < 0.05, "kept {frac}");
     r.clear(h);
     let v = r.run(1.0);
-    assert_eq!(
-        v.iter().filter(|(a, _)| a.mag.fresh).count(),
-        v.iter().filter(|(_, b)| b.mag.fresh).count()
-    );
+    let n = v.iter().filter(|(a, _)| a.mag.fresh).count();
+    assert!(n >= 9, "{n} frames after the clear");
+    assert_eq!(n, v.iter().filter(|(_, b)| b.mag.fresh).count());
 }
 
 #[test]
@@ -456,16 +496,20 @@ fn extra_latency_delays_frames() {
         .filter(|(a, _)| a.g1.fresh && a.t > v[0].0.t + ns_from_s(0.6))
         .map(|(a, _)| a.t - a.g1.t_meas.as_ns())
         .collect();
+    // 2.4 s at 10 Hz after the first 0.6 s.
     assert!(
-        !lat.is_empty() && lat.iter().all(|l| *l == ns_from_s(0.5)),
+        lat.len() >= 23 && lat.iter().all(|l| *l == ns_from_s(0.5)),
         "{lat:?}"
     );
     r.clear(h);
     let v = r.run(2.0);
-    assert!(v
+    let lat: Vec<i64> = v
         .iter()
         .filter(|(a, _)| a.g1.fresh && a.t > v[0].0.t + ns_from_s(0.6))
-        .all(|(a, _)| a.t == a.g1.t_meas.as_ns()));
+        .map(|(a, _)| a.t - a.g1.t_meas.as_ns())
+        .collect();
+    // 1.4 s at 10 Hz once the delayed frames have drained.
+    assert!(lat.len() >= 13 && lat.iter().all(|l| *l == 0), "{lat:?}");
 }
 
 #[test]
@@ -475,6 +519,8 @@ fn gyro_saturation_railed_and_at_a_new_limit() {
     let range = DevicesConfig::default().gyro1.range_radps;
     let h = r.inject(spec(DeviceKind::Gyro, 0, Wire::GyroSaturation, [0.0; 4]));
     let during = fresh(&r.run(2.0), |o| o.g1);
+    // 2 s at 10 Hz.
+    assert!(during.len() >= 19, "{} frames", during.len());
     assert!(during[1..].iter().all(|o| o
         .value
         .omega_g_radps
@@ -489,6 +535,7 @@ fn gyro_saturation_railed_and_at_a_new_limit() {
         [0.005, 0.0, 0.0, 0.0],
     ));
     let during = fresh(&r.run(2.0), |o| o.g1);
+    assert!(during.len() >= 19, "{} frames", during.len());
     assert!(during[1..].iter().all(|o| {
         o.value
             .omega_g_radps
@@ -497,8 +544,18 @@ fn gyro_saturation_railed_and_at_a_new_limit() {
             && o.faults.contains(FaultTag::GyroRangeLimit)
     }));
     r.clear(h);
-    let after = fresh(&r.run(2.0), |o| o.g1);
+    let v = r.run(2.0);
+    let after = fresh(&v, |o| o.g1);
+    assert!(after.len() >= 19, "{} frames after the clear", after.len());
     assert!(after.last().unwrap().value.omega_g_radps.z < -0.01);
+    // Same noise draws as the twin; the clipped intervals leave only a different residue (less
+    // than one quantum) in the angle register: within one quantum per period of the twin, and
+    // tracking the truth within the configured noise.
+    assert!(after.iter().all(|o| o.faults.is_empty()));
+    assert_gyro_matches_twin(&after, &twin_fresh(&v, |o| o.g1), one_count_radps() * 1.01);
+    for o in &after {
+        assert_gyro_tracks_truth(o, &truth_gyro(o.t_meas.as_ns()).omega_a_radps);
+    }
 }
 
 #[test]
