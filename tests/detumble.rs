@@ -96,13 +96,14 @@ fn torquers_are_off_when_the_magnetometer_is_read() {
     let period_ns = (c.controller.control_period_s * 1e9).round() as i64;
     let r_m_a = *s.devices().magnetometer.r_m_a();
     let (mut read_err, mut on_err) = (0.0f64, 0.0f64);
-    let mut actuated = 0;
+    let (mut actuated, mut relaxing, mut read) = (0, 0, 0);
     for _ in 0..600 {
         let b_true_m = r_m_a * s.plant().env().unwrap().b_a_t;
         let d = *s.step().unwrap();
         let in_cycle = d.t.as_ns() % period_ns;
         let err = (d.magnetometer.value.b_m_t - b_true_m).norm();
         if in_cycle < relax_ns {
+            relaxing += 1;
             assert_eq!(
                 d.mtq_cmd_am2, [0.0; 3],
                 "torquers commanded off while relaxing"
@@ -110,6 +111,7 @@ fn torquers_are_off_when_the_magnetometer_is_read() {
         }
         if in_cycle == relax_ns && d.magnetometer.fresh {
             // the frame B-dot reads: coils decayed for the relax time
+            read += 1;
             read_err = read_err.max(err);
             assert_eq!(s.detumble().unwrap().phase(), DetumblePhase::Actuate);
         } else if d.magnetometer.fresh && in_cycle > relax_ns + 100_000_000 {
@@ -117,8 +119,22 @@ fn torquers_are_off_when_the_magnetometer_is_read() {
             actuated += usize::from(d.mtq_cmd_am2.iter().any(|m| m.abs() > 0.05));
         }
     }
-    println!("magnetometer error: read frames {read_err:.2e} T, while actuating {on_err:.2e} T");
+    println!(
+        "magnetometer error: {read} read frames {read_err:.2e} T, while actuating {on_err:.2e} T"
+    );
     assert!(actuated > 100);
+    // One control cycle per second over 60 s: the read frame (fresh at exactly the end of
+    // the relax time) and the relaxing steps are seen in (nearly) every cycle, so the checks
+    // on them did not pass vacuously.
+    let cycles = 600.0 * c.integration.attitude_step_s / c.controller.control_period_s;
+    assert!(
+        read as f64 >= cycles - 1.0,
+        "{read} read frames in {cycles} cycles"
+    );
+    assert!(
+        relaxing as f64 >= cycles - 1.0,
+        "{relaxing} relaxing steps in {cycles} cycles"
+    );
     // left: core remanence (1 mA·m²) and e^-5 of the coil field, times the 2e-4 T/(A·m²) coupling
     assert!(
         read_err < 1.5e-6,
