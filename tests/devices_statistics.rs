@@ -44,6 +44,58 @@ fn static_gyro_record(cfg: &GyroConfig, n: usize, seed: u64) -> [Vec<f64>; 3] {
     out
 }
 
+/// Allan variance of a first-order Gauss-Markov process of stationary variance 1 and
+/// correlation time T at τ = x T, written here from the literature rather than taken from the
+/// crate (the Markov / correlated-noise term of IEEE Std 952-1997 Annex C, also in El-Sheimy,
+/// Hou & Niu, "Analysis and modeling of inertial sensors using Allan variance", IEEE Trans.
+/// Instrum. Meas. 57, 2008): AVAR = (q_c T)²/τ · [1 − T/(2τ) (3 − 4e^{−τ/T} + e^{−2τ/T})],
+/// with q_c² = 2σ²/T for the stationary variance σ² (the gyro's bias model, gyro.rs header).
+fn gauss_markov_avar(x: f64) -> f64 {
+    (2.0 / x) * (1.0 - (3.0 - 4.0 * (-x).exp() + (-2.0 * x).exp()) / (2.0 * x))
+}
+
+/// Maximum of √[`gauss_markov_avar`] (golden-section search): the peak Allan deviation of a
+/// unit-variance Gauss-Markov process, and where it lies (x = τ/T).
+fn gauss_markov_adev_peak() -> (f64, f64) {
+    let f = |x: f64| gauss_markov_avar(x).sqrt();
+    let g = (5f64.sqrt() - 1.0) / 2.0;
+    let (mut a, mut b) = (0.5, 5.0);
+    while b - a > 1e-9 {
+        let (c, d) = (b - g * (b - a), a + g * (b - a));
+        if f(c) > f(d) {
+            b = d;
+        } else {
+            a = c;
+        }
+    }
+    let x = 0.5 * (a + b);
+    (f(x), x)
+}
+
+#[test]
+fn gauss_markov_peak_factor_matches_the_literature_and_the_crate() {
+    let (peak, x) = gauss_markov_adev_peak();
+    println!("Gauss-Markov ADEV peak {peak:.7} σ at τ = {x:.4} T");
+    // The literature's 0.437 q_c √T at τ ≈ 1.89 T (q_c √T = √2 σ), to its 3 digits.
+    assert!(
+        (peak / (0.437 * 2f64.sqrt()) - 1.0).abs() < 1.5e-3,
+        "{peak}"
+    );
+    assert!((x - 1.89).abs() < 0.01, "{x}");
+    // What the gyro uses to set σ_b from the configured bias instability.
+    assert!(
+        (GM_ADEV_PEAK_FACTOR - peak).abs() < 1e-6,
+        "{GM_ADEV_PEAK_FACTOR}"
+    );
+    for x in [0.05, 0.5, 1.0, 1.9, 5.0, 50.0] {
+        let (ours, crate_) = (gauss_markov_avar(x), gm_allan_variance_shape(x));
+        assert!(
+            (crate_ / ours - 1.0).abs() < 1e-9,
+            "x = {x}: {crate_} vs {ours}"
+        );
+    }
+}
+
 /// Allan-deviation recovery of ARW (N) and bias instability (B) for the default gyro
 /// (ARW 0.3 deg/√h on X/Y, 0.9 on Z; B = 10 deg/h with T = 100 s; 16-bit quantization).
 ///
@@ -51,6 +103,15 @@ fn static_gyro_record(cfg: &GyroConfig, n: usize, seed: u64) -> [Vec<f64>; 3] {
 /// (1σ): ADEV at τ = 1 s from ≈ 2e5 independent clusters, < 0.3 %; the Gauss-Markov
 /// amplitude, set by ≈ 2000 correlation times, ≈ 1.6 % on σ_b (2 % for the peak read off the
 /// curve); so 10 % is ≥ 5σ. Measured over 10 seeds: see the report of the devices branch.
+///
+/// The bias-instability checks do not use the crate's Gauss-Markov constants (with which the
+/// gyro sets σ_b, so an error in them would cancel): the fit uses [`gauss_markov_avar`] and
+/// [`gauss_markov_adev_peak`], and on every axis, Z included, the configured ARW (N²/τ) and
+/// quantization (3 (q²/12) / τ², IEEE 952 Annex C) contributions are subtracted from the
+/// measured curve and its remaining peak is compared with B: for a first-order Gauss-Markov
+/// bias the Allan-deviation peak *is* the bias instability, whatever constant links it to σ_b.
+/// Over seeds 1…10 that remaining peak came within −5.6 … +3.2 % of B (Z: −5.6 … +1.8 %), at
+/// τ = 158 or 200 s.
 #[test]
 fn gyro_allan_deviation_recovers_arw_and_bias_instability() {
     let cfg = GyroConfig::default();
@@ -59,6 +120,7 @@ fn gyro_allan_deviation_recovers_arw_and_bias_instability() {
     let rec = static_gyro_record(&cfg, n, SEED);
     let ms = log_cluster_sizes(n / 20, 10);
     let t_c = cfg.bias_correlation_time_s;
+    let (gm_peak, _) = gauss_markov_adev_peak();
     for axis in 0..3 {
         let avar = overlapping_avar(&rec[axis], dt, &ms);
         let n_cfg = cfg.arw_rad_per_sqrt_s[axis];
@@ -68,10 +130,10 @@ fn gyro_allan_deviation_recovers_arw_and_bias_instability() {
         // angle random walk, Gauss-Markov bias with its configured correlation time).
         let q_term = |tau: f64| 1.0 / (tau * tau);
         let arw_term = |tau: f64| 1.0 / tau;
-        let gm_term = |tau: f64| gm_allan_variance_shape(tau / t_c);
+        let gm_term = |tau: f64| gauss_markov_avar(tau / t_c);
         let c = fit_avar(&avar, &[&q_term, &arw_term, &gm_term]);
         let n_fit = c[1].sqrt();
-        let b_fit = c[2].sqrt() * GM_ADEV_PEAK_FACTOR;
+        let b_fit = c[2].sqrt() * gm_peak;
 
         // Model-free reading of the same curve: ADEV at τ = 1 s (the ARW line, N = σ(1 s)·√1 s)
         // and the highest ADEV on the bias-instability plateau.
@@ -85,14 +147,26 @@ fn gyro_allan_deviation_recovers_arw_and_bias_instability() {
             .filter(|(tau, _)| (10.0..=3000.0).contains(tau))
             .map(|(_, v)| v.sqrt())
             .fold(0.0, f64::max);
+        // The same with the configured white-noise terms taken out.
+        let q2 = cfg.angle_quantization_rad.powi(2) / 12.0;
+        let (b_rest, tau_rest) = avar
+            .iter()
+            .filter(|(tau, _)| (10.0..=3000.0).contains(tau))
+            .map(|(tau, v)| {
+                let rest = v - n_cfg * n_cfg / tau - 3.0 * q2 / (tau * tau);
+                (rest.max(0.0).sqrt(), *tau)
+            })
+            .fold((0.0, 0.0), |m, p| if p.0 > m.0 { p } else { m });
 
         println!(
             "axis {axis}: N cfg {n_cfg:.4e} fit {n_fit:.4e} ({:+.2} %) adev(1 s) {adev_1s:.4e} ({:+.2} %); \
-             B cfg {b_cfg:.4e} fit {b_fit:.4e} ({:+.2} %) peak {b_peak:.4e} ({:+.2} %); Q fit {:.3e} (LSB²/4 = {:.3e})",
+             B cfg {b_cfg:.4e} fit {b_fit:.4e} ({:+.2} %) peak {b_peak:.4e} ({:+.2} %) \
+             peak less N²/τ {b_rest:.4e} ({:+.2} %) at {tau_rest:.0} s; Q fit {:.3e} (LSB²/4 = {:.3e})",
             100.0 * (n_fit / n_cfg - 1.0),
             100.0 * (adev_1s / n_cfg - 1.0),
             100.0 * (b_fit / b_cfg - 1.0),
             100.0 * (b_peak / b_cfg - 1.0),
+            100.0 * (b_rest / b_cfg - 1.0),
             c[0],
             cfg.angle_quantization_rad.powi(2) / 4.0,
         );
@@ -116,6 +190,16 @@ fn gyro_allan_deviation_recovers_arw_and_bias_instability() {
                 "axis {axis}: BI peak {b_peak} vs {b_cfg}"
             );
         }
+        // Every axis: the peak of what remains once the configured white noise is taken out,
+        // near τ = 1.89 T.
+        assert!(
+            (b_rest / b_cfg - 1.0).abs() < 0.10,
+            "axis {axis}: BI peak less N²/τ {b_rest} vs {b_cfg}"
+        );
+        assert!(
+            (tau_rest / (1.89 * t_c)).ln().abs() < 2f64.ln(),
+            "axis {axis}: peak at {tau_rest} s"
+        );
     }
 }
 
