@@ -176,15 +176,11 @@ pub fn run(a: Args) -> Result<()> {
         sim.plant().rejected_steps()
     );
     if sim.plant().rejected_steps() > 0 || sim.schedule_errors() > 0 {
+        // (tracing writes to stderr)
         tracing::warn!(
             rejected_steps = sim.plant().rejected_steps(),
             schedule_errors = sim.schedule_errors(),
             "the run had rejected steps or fault-schedule errors: check the inputs"
-        );
-        eprintln!(
-            "warning: {} rejected steps, {} fault-schedule errors: check the inputs",
-            sim.plant().rejected_steps(),
-            sim.schedule_errors()
         );
     }
     for (name, (path, rows)) in [

@@ -394,15 +394,20 @@ impl SerialLink {
         }
     }
 
-    /// Queues `msg` as one UART frame.
-    pub fn send(&self, msg: &Message) -> Result<(), SerialError> {
+    /// `msg` encoded as one UART frame, ready to queue.
+    fn frame_item(msg: &Message) -> Result<TxItem, SerialError> {
         let mut item = TxItem {
             len: 0,
             buf: [0; uart::MAX_WIRE],
             frame: true,
         };
         item.len = uart::encode(msg, &mut item.buf).map_err(SerialError::Encode)?;
-        self.queue(item)
+        Ok(item)
+    }
+
+    /// Queues `msg` as one UART frame.
+    pub fn send(&self, msg: &Message) -> Result<(), SerialError> {
+        self.queue(Self::frame_item(msg)?)
     }
 
     /// Queues `msg` as one UART frame whose wire bytes (COBS-stuffed, delimiter included) then
@@ -416,12 +421,7 @@ impl SerialLink {
         flipper: &mut BitFlipper,
         bit_error_rate: f64,
     ) -> Result<u32, SerialError> {
-        let mut item = TxItem {
-            len: 0,
-            buf: [0; uart::MAX_WIRE],
-            frame: true,
-        };
-        item.len = uart::encode(msg, &mut item.buf).map_err(SerialError::Encode)?;
+        let mut item = Self::frame_item(msg)?;
         let flips = flipper.apply(&mut item.buf[..item.len], bit_error_rate);
         self.queue(item)?;
         bump(&self.shared.counters.tx_bits_flipped, u64::from(flips));
