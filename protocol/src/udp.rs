@@ -23,7 +23,7 @@ use crate::{MessageSet, MAX_PAYLOAD};
 /// Frame format version.
 pub const VERSION: u8 = 1;
 /// Header length.
-pub const HEADER_LEN: usize = 16;
+pub const HEADER_LEN: usize = field::PAYLOAD;
 /// CRC trailer length.
 pub const CRC_LEN: usize = 4;
 /// Largest frame.
@@ -32,7 +32,7 @@ pub const MAX_FRAME: usize = HEADER_LEN + MAX_PAYLOAD + CRC_LEN;
 pub const FLAG_SIM: u8 = 1 << 2;
 const FLAGS_RESERVED: u8 = !0x07;
 
-/// Byte ranges of the header fields.
+/// Byte ranges of the frame's fields.
 pub mod field {
     use core::ops::Range;
     /// Version.
@@ -51,9 +51,21 @@ pub mod field {
     pub const LEN: Range<usize> = 14..16;
     /// Payload start.
     pub const PAYLOAD: usize = 16;
+
+    /// The payload of a frame with an `n`-byte payload.
+    pub const fn payload(n: usize) -> Range<usize> {
+        PAYLOAD..PAYLOAD + n
+    }
+    /// The CRC-32C of a frame with an `n`-byte payload (it covers `0..crc(n).start`).
+    pub const fn crc(n: usize) -> Range<usize> {
+        PAYLOAD + n..PAYLOAD + n + super::CRC_LEN
+    }
 }
 
 /// A zero-copy view of a UDP frame.
+///
+/// [`Packet::new_checked`] checks only what the accessors need to stay in bounds (the
+/// lengths); the contents (CRC, version, flags) are checked once, by [`Repr::parse`].
 #[derive(Debug, Clone)]
 pub struct Packet<T: AsRef<[u8]>> {
     buffer: T,
@@ -65,26 +77,29 @@ impl<T: AsRef<[u8]>> Packet<T> {
         Packet { buffer }
     }
 
-    /// Wrap a buffer, checking version, flags, length and CRC.
+    /// Wrap a buffer, checking its length against the declared payload length
+    /// ([`Packet::check_len`]).
     pub fn new_checked(buffer: T) -> Result<Packet<T>> {
         let p = Packet::new_unchecked(buffer);
-        p.check()?;
+        p.check_len()?;
         Ok(p)
     }
 
-    /// Check the frame: length, version, reserved flags, declared payload length, CRC.
-    pub fn check(&self) -> Result<()> {
-        let b = self.buffer.as_ref();
-        if b.len() > MAX_FRAME {
+    /// Check that the buffer is exactly one frame: at least a header and CRC, a declared
+    /// payload length ≤ [`MAX_PAYLOAD`], and as long as that length says. After this every
+    /// accessor is in bounds. Cheap (no CRC).
+    pub fn check_len(&self) -> Result<()> {
+        let len = self.buffer.as_ref().len();
+        if len > MAX_FRAME {
             return Err(Error::Oversize {
-                len: b.len(),
+                len,
                 max: MAX_FRAME,
             });
         }
-        if b.len() < HEADER_LEN + CRC_LEN {
+        if len < field::crc(0).end {
             return Err(Error::Truncated {
-                needed: HEADER_LEN + CRC_LEN,
-                got: b.len(),
+                needed: field::crc(0).end,
+                got: len,
             });
         }
         let n = self.payload_len();
@@ -94,37 +109,26 @@ impl<T: AsRef<[u8]>> Packet<T> {
                 max: MAX_PAYLOAD,
             });
         }
-        let total = HEADER_LEN + n + CRC_LEN;
-        if b.len() < total {
+        let total = field::crc(n).end;
+        if len < total {
             return Err(Error::Truncated {
                 needed: total,
-                got: b.len(),
+                got: len,
             });
         }
-        if b.len() > total {
+        if len > total {
             return Err(Error::BadLength {
                 id: self.command_id(),
                 expected: total,
-                got: b.len(),
+                got: len,
             });
-        }
-        let received = u32::from_be_bytes([b[total - 4], b[total - 3], b[total - 2], b[total - 1]]);
-        let computed = crc32c(&b[..total - CRC_LEN]);
-        if received != computed {
-            return Err(Error::BadCrc { computed, received });
-        }
-        if self.version() != VERSION {
-            return Err(Error::BadVersion(self.version()));
-        }
-        if self.flags() & FLAGS_RESERVED != 0 {
-            return Err(Error::BadFlags(self.flags()));
         }
         Ok(())
     }
 
-    fn be16(&self, r: core::ops::Range<usize>) -> u16 {
-        let b = self.buffer.as_ref();
-        u16::from_be_bytes([b[r.start], b[r.start + 1]])
+    /// Consume the view, returning the buffer.
+    pub fn into_inner(self) -> T {
+        self.buffer
     }
 
     /// Version byte.
@@ -145,12 +149,11 @@ impl<T: AsRef<[u8]>> Packet<T> {
     }
     /// Sequence number.
     pub fn seq(&self) -> u16 {
-        self.be16(field::SEQ)
+        u16::from_be_bytes(be(&self.buffer.as_ref()[field::SEQ]))
     }
     /// Simulation time, ns.
     pub fn sim_time_ns(&self) -> u64 {
-        let b = &self.buffer.as_ref()[field::TIME];
-        u64::from_be_bytes([b[0], b[1], b[2], b[3], b[4], b[5], b[6], b[7]])
+        u64::from_be_bytes(be(&self.buffer.as_ref()[field::TIME]))
     }
     /// Command ID.
     pub fn command_id(&self) -> CommandId {
@@ -159,12 +162,67 @@ impl<T: AsRef<[u8]>> Packet<T> {
     }
     /// Declared payload length.
     pub fn payload_len(&self) -> usize {
-        self.be16(field::LEN) as usize
+        u16::from_be_bytes(be(&self.buffer.as_ref()[field::LEN])) as usize
     }
-    /// The payload (only valid after [`Packet::check`]).
+    /// The payload (in bounds after [`Packet::check_len`]).
     pub fn payload(&self) -> &[u8] {
-        &self.buffer.as_ref()[field::PAYLOAD..field::PAYLOAD + self.payload_len()]
+        &self.buffer.as_ref()[field::payload(self.payload_len())]
     }
+    /// The CRC the frame carries (in bounds after [`Packet::check_len`]).
+    pub fn crc(&self) -> u32 {
+        u32::from_be_bytes(be(&self.buffer.as_ref()[field::crc(self.payload_len())]))
+    }
+    /// The CRC-32C of the bytes the CRC covers (in bounds after [`Packet::check_len`]).
+    pub fn computed_crc(&self) -> u32 {
+        crc32c(&self.buffer.as_ref()[..field::crc(self.payload_len()).start])
+    }
+}
+
+impl<T: AsRef<[u8]> + AsMut<[u8]>> Packet<T> {
+    /// Set the version byte.
+    pub fn set_version(&mut self, v: u8) {
+        self.buffer.as_mut()[field::VERSION] = v;
+    }
+    /// Set the flags byte.
+    pub fn set_flags(&mut self, v: u8) {
+        self.buffer.as_mut()[field::FLAGS] = v;
+    }
+    /// Set the sequence number.
+    pub fn set_seq(&mut self, v: u16) {
+        self.buffer.as_mut()[field::SEQ].copy_from_slice(&v.to_be_bytes());
+    }
+    /// Set the simulation time, ns.
+    pub fn set_sim_time_ns(&mut self, v: u64) {
+        self.buffer.as_mut()[field::TIME].copy_from_slice(&v.to_be_bytes());
+    }
+    /// Set the command ID.
+    pub fn set_command_id(&mut self, id: CommandId) {
+        let b = self.buffer.as_mut();
+        b[field::GROUP] = id.group;
+        b[field::CMD] = id.cmd;
+    }
+    /// Set the declared payload length.
+    pub fn set_payload_len(&mut self, n: u16) {
+        self.buffer.as_mut()[field::LEN].copy_from_slice(&n.to_be_bytes());
+    }
+    /// The payload, to write (its length is the declared one).
+    pub fn payload_mut(&mut self) -> &mut [u8] {
+        let r = field::payload(self.payload_len());
+        &mut self.buffer.as_mut()[r]
+    }
+    /// Compute the CRC over header and payload and write it.
+    pub fn fill_crc(&mut self) {
+        let crc = self.computed_crc();
+        let r = field::crc(self.payload_len());
+        self.buffer.as_mut()[r].copy_from_slice(&crc.to_be_bytes());
+    }
+}
+
+/// The big-endian bytes of a field whose range has exactly `N` bytes.
+fn be<const N: usize>(b: &[u8]) -> [u8; N] {
+    let mut a = [0u8; N];
+    a.copy_from_slice(b);
+    a
 }
 
 /// The parsed header of a UDP frame.
@@ -183,9 +241,21 @@ pub struct Repr {
 }
 
 impl Repr {
-    /// Parse a checked packet's header.
+    /// Parse a frame's header, checking its contents: lengths ([`Packet::check_len`], so an
+    /// unchecked view is safe too), then CRC, version and reserved flags. This is the one
+    /// place a received frame's CRC is computed.
     pub fn parse<T: AsRef<[u8]>>(p: &Packet<T>) -> Result<Repr> {
-        p.check()?;
+        p.check_len()?;
+        let (computed, received) = (p.computed_crc(), p.crc());
+        if received != computed {
+            return Err(Error::BadCrc { computed, received });
+        }
+        if p.version() != VERSION {
+            return Err(Error::BadVersion(p.version()));
+        }
+        if p.flags() & FLAGS_RESERVED != 0 {
+            return Err(Error::BadFlags(p.flags()));
+        }
         Ok(Repr {
             kind: p.kind(),
             sim: p.is_sim(),
@@ -193,6 +263,24 @@ impl Repr {
             sim_time_ns: p.sim_time_ns(),
             id: p.command_id(),
         })
+    }
+
+    /// The frame length of this header around an `n`-byte payload.
+    pub const fn frame_len(n: usize) -> usize {
+        field::crc(n).end
+    }
+
+    /// Write this header into `p` for a payload of `n ≤ MAX_PAYLOAD` bytes: the mirror of
+    /// [`Repr::parse`], the same fields in the same order. `p` holds the whole frame; the
+    /// caller writes the payload, then [`Packet::fill_crc`].
+    fn emit_header<T: AsRef<[u8]> + AsMut<[u8]>>(&self, p: &mut Packet<T>, n: usize) {
+        debug_assert!(n <= MAX_PAYLOAD);
+        p.set_version(VERSION);
+        p.set_flags(self.kind as u8 | if self.sim { FLAG_SIM } else { 0 });
+        p.set_seq(self.seq);
+        p.set_sim_time_ns(self.sim_time_ns);
+        p.set_command_id(self.id);
+        p.set_payload_len(n as u16);
     }
 
     /// Emit a frame with this header around `payload` into `out`; returns the frame length.
@@ -203,32 +291,16 @@ impl Repr {
                 max: MAX_PAYLOAD,
             });
         }
-        let total = HEADER_LEN + payload.len() + CRC_LEN;
+        let total = Repr::frame_len(payload.len());
         let out = out
             .get_mut(..total)
             .ok_or(Error::BufferTooSmall { needed: total })?;
-        self.emit_header(payload.len(), out);
-        out[field::PAYLOAD..field::PAYLOAD + payload.len()].copy_from_slice(payload);
-        finish(out);
+        let mut p = Packet::new_unchecked(out);
+        self.emit_header(&mut p, payload.len());
+        p.payload_mut().copy_from_slice(payload);
+        p.fill_crc();
         Ok(total)
     }
-
-    fn emit_header(&self, n: usize, out: &mut [u8]) {
-        out[field::VERSION] = VERSION;
-        out[field::FLAGS] = self.kind as u8 | if self.sim { FLAG_SIM } else { 0 };
-        out[field::SEQ].copy_from_slice(&self.seq.to_be_bytes());
-        out[field::TIME].copy_from_slice(&self.sim_time_ns.to_be_bytes());
-        out[field::GROUP] = self.id.group;
-        out[field::CMD] = self.id.cmd;
-        out[field::LEN].copy_from_slice(&(n as u16).to_be_bytes());
-    }
-}
-
-/// Write the CRC over `frame[..len-4]` into its last four bytes.
-fn finish(frame: &mut [u8]) {
-    let n = frame.len() - CRC_LEN;
-    let crc = crc32c(&frame[..n]);
-    frame[n..].copy_from_slice(&crc.to_be_bytes());
 }
 
 /// Encode a message of set `M` as one UDP frame; returns the frame length.
@@ -245,11 +317,11 @@ pub fn encode<M: MessageSet>(msg: &M, seq: u16, sim_time_ns: u64, out: &mut [u8]
         .encode_payload(&mut out[start..end])
         .map_err(|e| match e {
             Error::BufferTooSmall { needed } => Error::BufferTooSmall {
-                needed: HEADER_LEN + needed + CRC_LEN,
+                needed: Repr::frame_len(needed),
             },
             e => e,
         })?;
-    let total = HEADER_LEN + n + CRC_LEN;
+    let total = Repr::frame_len(n);
     let out = out
         .get_mut(..total)
         .ok_or(Error::BufferTooSmall { needed: total })?;
@@ -260,8 +332,9 @@ pub fn encode<M: MessageSet>(msg: &M, seq: u16, sim_time_ns: u64, out: &mut [u8]
         sim_time_ns,
         id: msg.id(),
     };
-    repr.emit_header(n, out);
-    finish(out);
+    let mut p = Packet::new_unchecked(out);
+    repr.emit_header(&mut p, n);
+    p.fill_crc();
     Ok(total)
 }
 
@@ -269,7 +342,8 @@ pub fn encode<M: MessageSet>(msg: &M, seq: u16, sim_time_ns: u64, out: &mut [u8]
 /// mismatch) is rejected with [`Error::BadFlags`]: the unit's port never accepts
 /// simulator-control messages and vice versa.
 pub fn decode<M: MessageSet>(datagram: &[u8]) -> Result<(Repr, M)> {
-    let p = Packet::new_checked(datagram)?;
+    // (`Repr::parse` checks the lengths before it reads anything, then the CRC, once)
+    let p = Packet::new_unchecked(datagram);
     let repr = Repr::parse(&p)?;
     if repr.sim != M::SIM {
         return Err(Error::BadFlags(p.flags()));
