@@ -18,8 +18,34 @@ use crate::id::{CommandId, Kind};
 use crate::unit::Message;
 use crate::MAX_PAYLOAD;
 
+/// Byte ranges of the unstuffed frame's fields.
+pub mod field {
+    use core::ops::Range;
+    /// Flags.
+    pub const FLAGS: usize = 0;
+    /// Command group.
+    pub const GROUP: usize = 1;
+    /// Command.
+    pub const CMD: usize = 2;
+    /// Payload start.
+    pub const PAYLOAD: usize = 3;
+
+    /// The payload of a frame with an `n`-byte payload.
+    pub const fn payload(n: usize) -> Range<usize> {
+        PAYLOAD..PAYLOAD + n
+    }
+    /// The CRC-16 of a frame with an `n`-byte payload (it covers `0..crc(n).start`).
+    pub const fn crc(n: usize) -> Range<usize> {
+        PAYLOAD + n..PAYLOAD + n + super::CRC_LEN
+    }
+}
+
+/// Header length of the unstuffed frame: flags, group, cmd.
+pub const HEADER_LEN: usize = field::PAYLOAD;
+/// CRC trailer length.
+pub const CRC_LEN: usize = 2;
 /// Bytes of the unstuffed frame around the payload: flags, group, cmd, CRC.
-pub const OVERHEAD: usize = 5;
+pub const OVERHEAD: usize = HEADER_LEN + CRC_LEN;
 /// Largest unstuffed frame.
 pub const MAX_RAW: usize = MAX_PAYLOAD + OVERHEAD;
 /// Largest frame on the wire (COBS overhead and both delimiters included).
@@ -36,28 +62,174 @@ pub const fn wire_len(n: usize) -> usize {
     raw + raw / 254 + 1 + 2
 }
 
+/// A zero-copy view of one unstuffed frame `flags | group | cmd | payload | crc16`; the
+/// payload is whatever lies between header and CRC.
+///
+/// [`Frame::new_checked`] checks only the length (what the accessors need to stay in
+/// bounds); the contents (CRC, flags) are checked once, by [`Repr::parse`].
+#[derive(Debug, Clone)]
+pub struct Frame<T: AsRef<[u8]>> {
+    buffer: T,
+}
+
+impl<T: AsRef<[u8]>> Frame<T> {
+    /// Wrap a buffer without checks.
+    pub const fn new_unchecked(buffer: T) -> Frame<T> {
+        Frame { buffer }
+    }
+
+    /// Wrap a buffer, checking its length ([`Frame::check_len`]).
+    pub fn new_checked(buffer: T) -> Result<Frame<T>> {
+        let f = Frame::new_unchecked(buffer);
+        f.check_len()?;
+        Ok(f)
+    }
+
+    /// Check that the buffer holds header and CRC and at most [`MAX_PAYLOAD`] between them.
+    pub fn check_len(&self) -> Result<()> {
+        let len = self.buffer.as_ref().len();
+        if len < OVERHEAD {
+            return Err(Error::Truncated {
+                needed: OVERHEAD,
+                got: len,
+            });
+        }
+        if len > MAX_RAW {
+            return Err(Error::Oversize { len, max: MAX_RAW });
+        }
+        Ok(())
+    }
+
+    /// Consume the view, returning the buffer.
+    pub fn into_inner(self) -> T {
+        self.buffer
+    }
+
+    /// Payload length (the bytes between header and CRC).
+    pub fn payload_len(&self) -> usize {
+        self.buffer.as_ref().len().saturating_sub(OVERHEAD)
+    }
+    /// Flags byte.
+    pub fn flags(&self) -> u8 {
+        self.buffer.as_ref()[field::FLAGS]
+    }
+    /// Message kind (flags bits 0-1).
+    pub fn kind(&self) -> Kind {
+        Kind::from_bits(self.flags())
+    }
+    /// Command ID.
+    pub fn command_id(&self) -> CommandId {
+        let b = self.buffer.as_ref();
+        CommandId::new(b[field::GROUP], b[field::CMD])
+    }
+    /// The payload.
+    pub fn payload(&self) -> &[u8] {
+        &self.buffer.as_ref()[field::payload(self.payload_len())]
+    }
+    /// The CRC the frame carries.
+    pub fn crc(&self) -> u16 {
+        let b = &self.buffer.as_ref()[field::crc(self.payload_len())];
+        u16::from_be_bytes([b[0], b[1]])
+    }
+    /// The CRC-16 of the bytes the CRC covers.
+    pub fn computed_crc(&self) -> u16 {
+        crc16(&self.buffer.as_ref()[..field::crc(self.payload_len()).start])
+    }
+}
+
+impl<'a> Frame<&'a [u8]> {
+    /// The payload, borrowed for as long as the buffer.
+    pub fn payload_ref(&self) -> &'a [u8] {
+        &self.buffer[field::payload(self.payload_len())]
+    }
+}
+
+impl<T: AsRef<[u8]> + AsMut<[u8]>> Frame<T> {
+    /// Set the flags byte.
+    pub fn set_flags(&mut self, v: u8) {
+        self.buffer.as_mut()[field::FLAGS] = v;
+    }
+    /// Set the command ID.
+    pub fn set_command_id(&mut self, id: CommandId) {
+        let b = self.buffer.as_mut();
+        b[field::GROUP] = id.group;
+        b[field::CMD] = id.cmd;
+    }
+    /// The payload, to write.
+    pub fn payload_mut(&mut self) -> &mut [u8] {
+        let r = field::payload(self.payload_len());
+        &mut self.buffer.as_mut()[r]
+    }
+    /// Compute the CRC over header and payload and write it.
+    pub fn fill_crc(&mut self) {
+        let crc = self.computed_crc();
+        let r = field::crc(self.payload_len());
+        self.buffer.as_mut()[r].copy_from_slice(&crc.to_be_bytes());
+    }
+}
+
+/// The parsed header of an unstuffed frame.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub struct Repr {
+    /// Message kind.
+    pub kind: Kind,
+    /// Command ID.
+    pub id: CommandId,
+}
+
+impl Repr {
+    /// Parse a frame's header, checking length ([`Frame::check_len`], so an unchecked view is
+    /// safe too), CRC and reserved flags. This is the one place a received frame's CRC is
+    /// computed.
+    pub fn parse<T: AsRef<[u8]>>(f: &Frame<T>) -> Result<Repr> {
+        f.check_len()?;
+        let (computed, received) = (f.computed_crc(), f.crc());
+        if received != computed {
+            return Err(Error::BadCrc {
+                computed: computed.into(),
+                received: received.into(),
+            });
+        }
+        if f.flags() & FLAGS_RESERVED != 0 {
+            return Err(Error::BadFlags(f.flags()));
+        }
+        Ok(Repr {
+            kind: f.kind(),
+            id: f.command_id(),
+        })
+    }
+
+    /// Write this header into `f` (the mirror of [`Repr::parse`]); the caller writes the
+    /// payload, then [`Frame::fill_crc`]. `f` holds the whole frame.
+    pub fn emit<T: AsRef<[u8]> + AsMut<[u8]>>(&self, f: &mut Frame<T>) {
+        f.set_flags(self.kind as u8);
+        f.set_command_id(self.id);
+    }
+}
+
 /// Encode a message as a UART frame (both delimiters included); returns the bytes written.
 /// Only the unit's set travels on the UART: simulator control is UDP-only.
 /// [`Error::BufferTooSmall`] carries the exact length of the frame on the wire.
 pub fn encode(msg: &Message, out: &mut [u8]) -> Result<usize> {
     let mut raw = [0u8; MAX_RAW];
-    let id = msg.id();
-    raw[0] = msg.kind() as u8;
-    raw[1] = id.group;
-    raw[2] = id.cmd;
-    let n = msg.encode_payload(&mut raw[3..3 + MAX_PAYLOAD])?;
-    let crc = crc16(&raw[..3 + n]);
-    raw[3 + n..5 + n].copy_from_slice(&crc.to_be_bytes());
+    let n = msg.encode_payload(&mut raw[field::payload(MAX_PAYLOAD)])?;
+    let mut frame = Frame::new_unchecked(&mut raw[..field::crc(n).end]);
+    Repr {
+        kind: msg.kind(),
+        id: msg.id(),
+    }
+    .emit(&mut frame);
+    frame.fill_crc();
+    let raw = frame.into_inner();
     // Stuff into a buffer that always fits, then copy: cobs 0.5.1's
     // `try_encode_including_sentinels` panics (index out of bounds) when the destination is
     // exactly one byte short of the frame.
     let mut wire = [0u8; MAX_WIRE];
-    let len =
-        cobs::try_encode_including_sentinels(&raw[..n + OVERHEAD], &mut wire).map_err(|_| {
-            Error::BufferTooSmall {
-                needed: wire_len(n),
-            }
-        })?;
+    let len = cobs::try_encode_including_sentinels(raw, &mut wire).map_err(|_| {
+        Error::BufferTooSmall {
+            needed: wire_len(n),
+        }
+    })?;
     let out = out
         .get_mut(..len)
         .ok_or(Error::BufferTooSmall { needed: len })?;
@@ -85,34 +257,12 @@ impl RawFrame<'_> {
 
 /// Parse one unstuffed frame `flags | group | cmd | payload | crc16`.
 pub fn parse_raw(raw: &[u8]) -> Result<RawFrame<'_>> {
-    if raw.len() < OVERHEAD {
-        return Err(Error::Truncated {
-            needed: OVERHEAD,
-            got: raw.len(),
-        });
-    }
-    if raw.len() > MAX_RAW {
-        return Err(Error::Oversize {
-            len: raw.len(),
-            max: MAX_RAW,
-        });
-    }
-    let (body, crc) = raw.split_at(raw.len() - 2);
-    let received = u16::from_be_bytes([crc[0], crc[1]]);
-    let computed = crc16(body);
-    if received != computed {
-        return Err(Error::BadCrc {
-            computed: computed.into(),
-            received: received.into(),
-        });
-    }
-    if body[0] & FLAGS_RESERVED != 0 {
-        return Err(Error::BadFlags(body[0]));
-    }
+    let frame = Frame::new_unchecked(raw);
+    let Repr { kind, id } = Repr::parse(&frame)?;
     Ok(RawFrame {
-        kind: Kind::from_bits(body[0]),
-        id: CommandId::new(body[1], body[2]),
-        payload: &body[3..],
+        kind,
+        id,
+        payload: frame.payload_ref(),
     })
 }
 
