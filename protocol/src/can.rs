@@ -31,6 +31,42 @@ pub const SFF_MASK: u32 = 0x7FF;
 /// Pad byte of CAN FD single frames.
 pub const PAD: u8 = isotp::PAD;
 
+/// Bit fields of the 29-bit identifier (bit 0 = least significant), with the accessors that
+/// read and write them: no shifts or masks outside this module.
+///
+/// Both id forms share one layout, the SAE J1939 one that ISO 15765-2 normal fixed addressing
+/// also uses: priority, two page bits, PF, PS, SA. A single-frame id puts the message kind in
+/// the page bits, the command group in PF, the command in PS and the unit's node address in
+/// SA; an ISO-TP id has priority 6, page bits 0, PF `0xDA` (physical addressing), the
+/// target address in PS and the source address in SA.
+pub mod field {
+    use core::ops::Range;
+
+    /// Priority (0 wins arbitration).
+    pub const PRIORITY: Range<u32> = 26..29;
+    /// Message kind (single frames; the J1939 EDP and DP bits, 0 in ISO-TP ids).
+    pub const KIND: Range<u32> = 24..26;
+    /// Command group (single frames) or PDU format (ISO-TP: [`PF_PHYSICAL`]).
+    pub const GROUP: Range<u32> = 16..24;
+    /// Command (single frames) or the target address (ISO-TP).
+    pub const CMD: Range<u32> = 8..16;
+    /// The unit's node address (single frames) or the source address (ISO-TP).
+    pub const NODE: Range<u32> = 0..8;
+    /// ISO-TP: the target address.
+    pub const TARGET: Range<u32> = CMD;
+    /// ISO-TP: the source address.
+    pub const SOURCE: Range<u32> = NODE;
+
+    /// Priority of ISO-TP ids (ISO 15765-2 normal fixed addressing).
+    pub const ISOTP_PRIORITY: u32 = 6;
+    /// PDU format of physically addressed ISO-TP frames.
+    pub const PF_PHYSICAL: u8 = 0xDA;
+    /// PDU format of functionally addressed ISO-TP frames.
+    pub const PF_FUNCTIONAL: u8 = 0xDB;
+
+    pub use crate::bits::{get, put};
+}
+
 /// Priority of each kind on the bus (lower = wins arbitration). Receivers ignore it.
 pub const fn default_priority(kind: Kind) -> u8 {
     match kind {
@@ -42,7 +78,10 @@ pub const fn default_priority(kind: Kind) -> u8 {
 
 /// The ISO-TP id for a frame from `source` to `target` (normal fixed addressing, physical).
 pub const fn isotp_id(target: u8, source: u8) -> u32 {
-    0x18DA_0000 | ((target as u32) << 8) | source as u32
+    field::put(field::PRIORITY, field::ISOTP_PRIORITY)
+        | field::put(field::GROUP, field::PF_PHYSICAL as u32)
+        | field::put(field::TARGET, target as u32)
+        | field::put(field::SOURCE, source as u32)
 }
 
 /// The fields of a single-frame message's 29-bit id.
@@ -68,29 +107,31 @@ impl CanId {
             node,
         }
     }
-    /// The raw 29-bit identifier.
-    pub const fn to_raw(self) -> u32 {
-        ((self.priority as u32 & 7) << 26)
-            | ((self.kind as u32) << 24)
-            | ((self.id.group as u32) << 16)
-            | ((self.id.cmd as u32) << 8)
-            | self.node as u32
-    }
-    /// The fields of a raw 29-bit identifier (`None` for the ISO-TP groups 0xDA/0xDB).
+    /// The fields of a raw 29-bit identifier (`None` above 29 bits, and for the ISO-TP
+    /// groups [`field::PF_PHYSICAL`]/[`field::PF_FUNCTIONAL`]).
     pub const fn from_raw(raw: u32) -> Option<CanId> {
         if raw > EFF_MASK {
             return None;
         }
-        let group = (raw >> 16) as u8;
-        if group == 0xDA || group == 0xDB {
+        let group = field::get(raw, field::GROUP) as u8;
+        if group == field::PF_PHYSICAL || group == field::PF_FUNCTIONAL {
             return None;
         }
         Some(CanId {
-            priority: ((raw >> 26) & 7) as u8,
-            kind: Kind::from_bits((raw >> 24) as u8),
-            id: CommandId::new(group, (raw >> 8) as u8),
-            node: raw as u8,
+            priority: field::get(raw, field::PRIORITY) as u8,
+            kind: Kind::from_bits(field::get(raw, field::KIND) as u8),
+            id: CommandId::new(group, field::get(raw, field::CMD) as u8),
+            node: field::get(raw, field::NODE) as u8,
         })
+    }
+    /// The raw 29-bit identifier (the mirror of [`CanId::from_raw`]; a priority above 7 is
+    /// cut to its three bits).
+    pub const fn to_raw(self) -> u32 {
+        field::put(field::PRIORITY, self.priority as u32)
+            | field::put(field::KIND, self.kind as u32)
+            | field::put(field::GROUP, self.id.group as u32)
+            | field::put(field::CMD, self.id.cmd as u32)
+            | field::put(field::NODE, self.node as u32)
     }
 }
 
@@ -236,22 +277,22 @@ impl fmt::Display for Candump<'_> {
     }
 }
 
-/// Encode a message as one single frame for the unit at `node`; [`Error::Oversize`] if its
-/// payload does not fit (use ISO-TP, e.g. through [`Endpoint`]).
-pub fn encode_single(msg: &Message, node: u8, fd: bool, brs: bool) -> Result<CanFrame> {
-    let mut buf = [PAD; 64];
-    let max = if fd { 64 } else { 8 };
-    let mut tmp = [0u8; crate::MAX_PAYLOAD];
-    let n = msg.encode_payload(&mut tmp)?;
-    if n > max {
-        return Err(Error::Oversize { len: n, max });
+/// Data length of a single frame carrying an `n`-byte payload: `n` on classic CAN (≤ 8),
+/// the smallest valid FD length ≥ `n` on CAN FD (≤ 64); `None` if it does not fit one frame.
+pub const fn single_data_len(n: usize, fd: bool) -> Option<usize> {
+    match (fd, n) {
+        (false, 0..=8) => Some(n),
+        (true, 0..=64) => Some(isotp::fd_padlen(n)),
+        _ => None,
     }
-    buf[..n].copy_from_slice(&tmp[..n]);
-    let id = CanId::new(msg.kind(), msg.id(), node).to_raw();
+}
+
+/// Largest payload of a single frame.
+const fn single_max(fd: bool) -> usize {
     if fd {
-        CanFrame::new_fd(id, true, brs, &buf[..isotp::fd_padlen(n)])
+        64
     } else {
-        CanFrame::new(id, true, &buf[..n])
+        8
     }
 }
 
@@ -265,36 +306,46 @@ pub fn decode_single(frame: &CanFrame) -> Result<(CanId, Message)> {
     let cid = CanId::from_raw(frame.id).ok_or(bad_id)?;
     let size = Message::payload_size(cid.kind, cid.id)?;
     let d = frame.data();
-    let payload = if frame.fd {
-        if size > 64 || d.len() != isotp::fd_padlen(size) {
-            return Err(Error::BadLength {
-                id: cid.id,
-                expected: size,
-                got: d.len(),
-            });
-        }
-        &d[..size]
+    if single_data_len(size, frame.fd) != Some(d.len()) {
+        return Err(Error::BadLength {
+            id: cid.id,
+            expected: size,
+            got: d.len(),
+        });
+    }
+    Ok((cid, Message::decode(cid.kind, cid.id, &d[..size])?))
+}
+
+/// Encode a message as one single frame for the unit at `node` (the mirror of
+/// [`decode_single`]); [`Error::Oversize`] if its payload does not fit (use ISO-TP, e.g.
+/// through [`Endpoint`]).
+pub fn encode_single(msg: &Message, node: u8, fd: bool, brs: bool) -> Result<CanFrame> {
+    let cid = CanId::new(msg.kind(), msg.id(), node);
+    let mut payload = [0u8; crate::MAX_PAYLOAD];
+    let n = msg.encode_payload(&mut payload)?;
+    let len = single_data_len(n, fd).ok_or(Error::Oversize {
+        len: n,
+        max: single_max(fd),
+    })?;
+    let mut data = [PAD; 64];
+    data[..n].copy_from_slice(&payload[..n]);
+    if fd {
+        CanFrame::new_fd(cid.to_raw(), true, brs, &data[..len])
     } else {
-        if size > 8 || d.len() != size {
-            return Err(Error::BadLength {
-                id: cid.id,
-                expected: size,
-                got: d.len(),
-            });
-        }
-        d
-    };
-    Ok((cid, Message::decode(cid.kind, cid.id, payload)?))
+        CanFrame::new(cid.to_raw(), true, &data[..len])
+    }
 }
 
 /// Every (kind, command) of the unit's set that travels as one frame: payload ≤ 8 bytes
 /// (classic) or ≤ 64 (FD). These are the messages of `iadcs.dbc` (classic).
 pub fn single_frame_messages(fd: bool) -> impl Iterator<Item = (Kind, CommandId)> {
-    let max = if fd { 64 } else { 8 };
     crate::unit::Op::ALL.iter().flat_map(move |op| {
         Kind::ALL
             .into_iter()
-            .filter(move |&k| op.payload_size(k).is_some_and(|n| n <= max))
+            .filter(move |&k| {
+                op.payload_size(k)
+                    .is_some_and(|n| single_data_len(n, fd).is_some())
+            })
             .map(move |k| (k, op.id()))
     })
 }
@@ -437,18 +488,19 @@ impl Endpoint {
         if !self.accepts_send(msg.kind()) {
             return Err(Error::BadFlags(msg.kind() as u8));
         }
-        match encode_single(msg, self.cfg.unit, self.cfg.fd, self.cfg.brs) {
-            Ok(f) => {
-                self.single = Some(f);
-                Ok(())
-            }
-            Err(Error::Oversize { .. }) => {
-                let mut unit = [0u8; MAX_MESSAGE];
-                let n = msg.encode_unit(&mut unit)?;
-                self.tx.start(&unit[..n], now_us)
-            }
-            Err(e) => Err(e),
+        let size = Message::payload_size(msg.kind(), msg.id())?;
+        if single_data_len(size, self.cfg.fd).is_some() {
+            self.single = Some(encode_single(
+                msg,
+                self.cfg.unit,
+                self.cfg.fd,
+                self.cfg.brs,
+            )?);
+            return Ok(());
         }
+        let mut unit = [0u8; MAX_MESSAGE];
+        let n = msg.encode_unit(&mut unit)?;
+        self.tx.start(&unit[..n], now_us)
     }
 
     fn accepts_send(&self, kind: Kind) -> bool {

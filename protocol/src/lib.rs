@@ -9,7 +9,7 @@
 //!   exact-length payload decoder every message goes through.
 //! - [`layout`]: a const description of every payload (field names, wire types, units) that
 //!   SPEC.md, `iadcs.dbc` and `c/iadcs.h` are checked against.
-//! - [`unit`]: the iADCS-100 command/telemetry set ([`unit::Command`], [`unit::Response`],
+//! - [`unit`](mod@unit): the iADCS-100 command/telemetry set ([`unit::Command`], [`unit::Response`],
 //!   [`unit::Message`]); [`sim`]: the simulator-control set (UDP only, its own port).
 //! - framings: [`udp`] (one frame per datagram, CRC-32C), [`uart`] (COBS, CRC-16/CCITT-FALSE),
 //!   [`can`] (29-bit ids, single frames, CAN FD) and [`isotp`] (ISO 15765-2 segmentation).
@@ -20,6 +20,7 @@
 #[macro_use]
 mod macros;
 
+mod bits;
 pub mod can;
 pub mod codec;
 pub mod crc;
