@@ -17,10 +17,107 @@ pub const PAD: u8 = 0xCC;
 /// Largest link-layer payload (CAN FD).
 pub const MAX_DL: usize = 64;
 
-const PCI_SF: u8 = 0x00;
-const PCI_FF: u8 = 0x10;
-const PCI_CF: u8 = 0x20;
-const PCI_FC: u8 = 0x30;
+/// Link-layer payload of a classic CAN frame.
+pub const CLASSIC_DL: usize = 8;
+
+/// Byte offsets and bit fields of the protocol control information (normal addressing: the
+/// PCI starts at byte 0), with the accessors that read and write the PCI byte.
+///
+/// ```text
+/// SF   [TYPE_SF | SF_DL] data…                    (SF_DL 1–7)
+/// SF   [TYPE_SF | 0] [SF_DL] data…                (CAN FD escape, frame > 8 bytes)
+/// FF   [TYPE_FF | FF_DL 11..8] [FF_DL 7..0] data… (FF_DL 8–4095)
+/// FF   [TYPE_FF | 0] [0] [FF_DL, u32 BE] data…    (escape, FF_DL > 4095)
+/// CF   [TYPE_CF | SN] data…
+/// FC   [TYPE_FC | FS] [BS] [STmin]
+/// ```
+pub mod field {
+    use core::ops::Range;
+
+    use crate::bits;
+
+    /// The PCI byte.
+    pub const PCI: usize = 0;
+    /// Bits of the PCI byte: the frame type ([`TYPE_SF`], [`TYPE_FF`], [`TYPE_CF`],
+    /// [`TYPE_FC`]).
+    pub const PCI_TYPE: Range<u32> = 4..8;
+    /// Bits of the PCI byte: SF_DL (classic SF), FF_DL bits 11–8 (FF), SN (CF), FS (FC).
+    pub const PCI_LOW: Range<u32> = 0..4;
+
+    /// Frame type: single frame.
+    pub const TYPE_SF: u8 = 0;
+    /// Frame type: first frame.
+    pub const TYPE_FF: u8 = 1;
+    /// Frame type: consecutive frame.
+    pub const TYPE_CF: u8 = 2;
+    /// Frame type: flow control.
+    pub const TYPE_FC: u8 = 3;
+
+    /// SF: start of the data (SF_DL in the PCI byte).
+    pub const SF_DATA: usize = 1;
+    /// Largest SF_DL the PCI byte holds (larger SFs use the escape form).
+    pub const SF_DL_MAX: usize = 7;
+    /// SF escape form: the SF_DL byte.
+    pub const SF_ESC_DL: usize = 1;
+    /// SF escape form: start of the data.
+    pub const SF_ESC_DATA: usize = 2;
+    /// Largest SF_DL of the escape form (one byte).
+    pub const SF_ESC_DL_MAX: usize = u8::MAX as usize;
+
+    /// FF: the byte holding FF_DL bits 7–0.
+    pub const FF_DL: usize = 1;
+    /// Bits of FF_DL that the PCI byte's low nibble holds.
+    pub const FF_DL_IN_PCI: Range<u32> = 8..12;
+    /// Bits of FF_DL that byte [`FF_DL`] holds.
+    pub const FF_DL_IN_BYTE: Range<u32> = 0..8;
+    /// Largest FF_DL of the 12-bit form (larger ones use the escape form).
+    pub const FF_DL_MAX: u32 = 4095;
+    /// FF: start of the data (12-bit FF_DL).
+    pub const FF_DATA: usize = 2;
+    /// FF escape form: the 32-bit FF_DL (after a zero 12-bit FF_DL).
+    pub const FF_ESC_DL: Range<usize> = 2..6;
+    /// FF escape form: start of the data.
+    pub const FF_ESC_DATA: usize = 6;
+
+    /// CF: start of the data.
+    pub const CF_DATA: usize = 1;
+
+    /// FC: block size.
+    pub const FC_BS: usize = 1;
+    /// FC: STmin (raw).
+    pub const FC_ST_MIN: usize = 2;
+    /// FC: length.
+    pub const FC_LEN: usize = 3;
+
+    /// The frame type of a PCI byte.
+    pub const fn pci_type(pci: u8) -> u8 {
+        bits::get(pci as u32, PCI_TYPE) as u8
+    }
+    /// The low nibble of a PCI byte.
+    pub const fn pci_low(pci: u8) -> u8 {
+        bits::get(pci as u32, PCI_LOW) as u8
+    }
+    /// A PCI byte from its frame type and low nibble (excess bits dropped).
+    pub const fn pci(frame_type: u8, low: u8) -> u8 {
+        (bits::put(PCI_TYPE, frame_type as u32) | bits::put(PCI_LOW, low as u32)) as u8
+    }
+    /// A 12-bit FF_DL from the PCI byte's low nibble and byte [`FF_DL`].
+    pub const fn ff_dl(low: u8, byte: u8) -> u32 {
+        bits::put(FF_DL_IN_PCI, bits::get(low as u32, PCI_LOW))
+            | bits::put(FF_DL_IN_BYTE, byte as u32)
+    }
+    /// The PCI low nibble and byte [`FF_DL`] of a 12-bit FF_DL.
+    pub const fn split_ff_dl(total: u32) -> (u8, u8) {
+        (
+            bits::get(total, FF_DL_IN_PCI) as u8,
+            bits::get(total, FF_DL_IN_BYTE) as u8,
+        )
+    }
+    /// The sequence number after `sn` (they count 1, 2, … 15, 0, 1 …).
+    pub const fn next_sn(sn: u8) -> u8 {
+        bits::get(sn as u32 + 1, PCI_LOW) as u8
+    }
+}
 
 /// Flow status of a flow-control frame.
 #[derive(Debug, Clone, Copy, PartialEq, Eq)]
@@ -132,14 +229,14 @@ fn finish_frame(f: &mut Frame, content: usize, slot: usize, cfg: &Config) {
     let mut len = content;
     if content < slot {
         if let Some(p) = cfg.padding {
-            len = if content <= 8 {
-                8.max(content)
+            len = if content <= CLASSIC_DL {
+                CLASSIC_DL
             } else {
                 fd_padlen(content)
             };
-            len = len.min(slot.max(8));
+            len = len.min(slot.max(CLASSIC_DL));
             f.data[content..len].fill(p);
-        } else if content > 8 {
+        } else if content > CLASSIC_DL {
             len = fd_padlen(content);
             f.data[content..len].fill(PAD);
         }
@@ -179,85 +276,159 @@ pub enum Pci<'a> {
 
 /// Parse a frame's PCI (normal addressing: PCI in byte 0).
 pub fn parse(data: &[u8]) -> Result<Pci<'_>> {
-    let first = *data.first().ok_or(Error::Truncated { needed: 1, got: 0 })?;
-    match first & 0xF0 {
-        PCI_SF => {
-            let nibble = (first & 0x0F) as usize;
-            if data.len() <= 8 {
-                if nibble == 0 || nibble > data.len() - 1 {
-                    return Err(Error::BadPci(first));
-                }
-                Ok(Pci::Single(&data[1..1 + nibble]))
+    use field::*;
+    let pci = *data
+        .get(PCI)
+        .ok_or(Error::Truncated { needed: 1, got: 0 })?;
+    let low = pci_low(pci);
+    match pci_type(pci) {
+        TYPE_SF => {
+            let (n, start) = if data.len() <= CLASSIC_DL {
+                (low as usize, SF_DATA)
             } else {
-                // CAN FD: only the escape form `00 len` is valid for frames longer than 8.
-                let len = *data.get(1).ok_or(Error::Truncated {
-                    needed: 2,
-                    got: data.len(),
-                })? as usize;
-                if nibble != 0 || len == 0 || len > data.len() - 2 {
-                    return Err(Error::BadPci(first));
+                // CAN FD: only the escape form is valid for frames longer than 8.
+                if low != 0 {
+                    return Err(Error::BadPci(pci));
                 }
-                Ok(Pci::Single(&data[2..2 + len]))
+                (data[SF_ESC_DL] as usize, SF_ESC_DATA)
+            };
+            if n == 0 || n > data.len() - start {
+                return Err(Error::BadPci(pci));
             }
+            Ok(Pci::Single(&data[start..start + n]))
         }
-        PCI_FF => {
-            if data.len() < 8 || !is_fd_len(data.len()) {
+        TYPE_FF => {
+            if data.len() < CLASSIC_DL || !is_fd_len(data.len()) {
                 return Err(Error::Truncated {
-                    needed: 8,
+                    needed: CLASSIC_DL,
                     got: data.len(),
                 });
             }
-            let short = (((first & 0x0F) as u32) << 8) | data[1] as u32;
-            let (total, start) = if short != 0 {
-                (short, 2)
-            } else {
-                (u32::from_be_bytes([data[2], data[3], data[4], data[5]]), 6)
+            let (total, start) = match ff_dl(low, data[FF_DL]) {
+                0 => {
+                    let b = &data[FF_ESC_DL];
+                    (u32::from_be_bytes([b[0], b[1], b[2], b[3]]), FF_ESC_DATA)
+                }
+                short => (short, FF_DATA),
             };
             // The FF must carry less than the whole message (else it should have been an SF;
             // ISO 15765-2: FF_DL > the largest SF). Linux checks a weaker bound; it never
             // sends such an FF.
             if (total as usize) <= data.len() - start {
-                return Err(Error::BadPci(first));
+                return Err(Error::BadPci(pci));
             }
             Ok(Pci::First {
                 total,
                 data: &data[start..],
             })
         }
-        PCI_CF => Ok(Pci::Consecutive {
-            sn: first & 0x0F,
-            data: &data[1..],
+        TYPE_CF => Ok(Pci::Consecutive {
+            sn: low,
+            data: &data[CF_DATA..],
         }),
-        PCI_FC => {
-            if data.len() < 3 {
+        TYPE_FC => {
+            if data.len() < FC_LEN {
                 return Err(Error::Truncated {
-                    needed: 3,
+                    needed: FC_LEN,
                     got: data.len(),
                 });
             }
-            let status = match first & 0x0F {
+            let status = match low {
                 0 => FlowStatus::ClearToSend,
                 1 => FlowStatus::Wait,
                 2 => FlowStatus::Overflow,
-                _ => return Err(Error::BadPci(first)),
+                _ => return Err(Error::BadPci(pci)),
             };
             Ok(Pci::FlowControl {
                 status,
-                block_size: data[1],
-                st_min: data[2],
+                block_size: data[FC_BS],
+                st_min: data[FC_ST_MIN],
             })
         }
-        _ => Err(Error::BadPci(first)),
+        _ => Err(Error::BadPci(pci)),
     }
+}
+
+impl Pci<'_> {
+    /// Write this PCI and its data into `out` (the mirror of [`parse`]: an SF of up to 7
+    /// bytes in the classic form, a longer one in the escape form; an FF_DL above 4095 in
+    /// the escape form); returns the bytes written, before any padding.
+    /// [`Error::BufferTooSmall`] if `out` is shorter, [`Error::Truncated`] for an empty SF,
+    /// [`Error::Oversize`] for an SF longer than the escape form holds.
+    pub fn emit(&self, out: &mut [u8]) -> Result<usize> {
+        use field::*;
+        // the bytes before the data, at their frame offsets (at most the FF escape's six)
+        let mut head = [0u8; FF_ESC_DATA];
+        let (start, data): (usize, &[u8]) = match *self {
+            Pci::Single([]) => {
+                return Err(Error::Truncated { needed: 1, got: 0 });
+            }
+            Pci::Single(d) if d.len() <= SF_DL_MAX => {
+                head[PCI] = pci(TYPE_SF, d.len() as u8);
+                (SF_DATA, d)
+            }
+            Pci::Single(d) => {
+                head[PCI] = pci(TYPE_SF, 0);
+                head[SF_ESC_DL] = u8::try_from(d.len()).map_err(|_| Error::Oversize {
+                    len: d.len(),
+                    max: SF_ESC_DL_MAX,
+                })?;
+                (SF_ESC_DATA, d)
+            }
+            Pci::First { total, data } if total > FF_DL_MAX => {
+                // a zero 12-bit FF_DL, then the 32-bit one
+                head[PCI] = pci(TYPE_FF, 0);
+                head[FF_DL] = 0;
+                head[FF_ESC_DL].copy_from_slice(&total.to_be_bytes());
+                (FF_ESC_DATA, data)
+            }
+            Pci::First { total, data } => {
+                let (low, byte) = split_ff_dl(total);
+                head[PCI] = pci(TYPE_FF, low);
+                head[FF_DL] = byte;
+                (FF_DATA, data)
+            }
+            Pci::Consecutive { sn, data } => {
+                head[PCI] = pci(TYPE_CF, sn);
+                (CF_DATA, data)
+            }
+            Pci::FlowControl {
+                status,
+                block_size,
+                st_min,
+            } => {
+                head[PCI] = pci(TYPE_FC, status as u8);
+                head[FC_BS] = block_size;
+                head[FC_ST_MIN] = st_min;
+                (FC_LEN, &[])
+            }
+        };
+        let end = start + data.len();
+        let out = out
+            .get_mut(..end)
+            .ok_or(Error::BufferTooSmall { needed: end })?;
+        out[..start].copy_from_slice(&head[..start]);
+        out[start..end].copy_from_slice(data);
+        Ok(end)
+    }
+}
+
+/// The PCI byte of a flow-control frame with `status`.
+const fn fc_pci(status: FlowStatus) -> u8 {
+    field::pci(field::TYPE_FC, status as u8)
 }
 
 /// Build a flow-control frame.
 pub fn flow_control(status: FlowStatus, block_size: u8, st_min: u8, cfg: &Config) -> Frame {
     let mut f = Frame::new();
-    f.data[0] = PCI_FC | status as u8;
-    f.data[1] = block_size;
-    f.data[2] = st_min;
-    finish_frame(&mut f, 3, 8, cfg);
+    let fc = Pci::FlowControl {
+        status,
+        block_size,
+        st_min,
+    };
+    // (an FC is three bytes: it always fits a frame)
+    let n = fc.emit(&mut f.data).unwrap_or(0);
+    finish_frame(&mut f, n, CLASSIC_DL, cfg);
     f
 }
 
@@ -294,8 +465,8 @@ pub struct Sender<const N: usize> {
 impl<const N: usize> Sender<N> {
     /// An idle sender. A `tx_dl` that is not a CAN FD length is rounded up to one.
     pub fn new(mut cfg: Config) -> Self {
-        cfg.tx_dl = if cfg.tx_dl <= 8 {
-            8
+        cfg.tx_dl = if cfg.tx_dl as usize <= CLASSIC_DL {
+            CLASSIC_DL as u8
         } else {
             fd_padlen(cfg.tx_dl as usize) as u8
         };
@@ -335,10 +506,10 @@ impl<const N: usize> Sender<N> {
     }
 
     fn sf_max(&self) -> usize {
-        if self.cfg.tx_dl as usize > 8 {
-            self.cfg.tx_dl as usize - 2
+        if self.cfg.tx_dl as usize > CLASSIC_DL {
+            self.cfg.tx_dl as usize - field::SF_ESC_DATA
         } else {
-            7
+            field::SF_DL_MAX
         }
     }
 
@@ -356,38 +527,32 @@ impl<const N: usize> Sender<N> {
                 max: N,
             });
         }
-        let dl = (self.cfg.tx_dl as usize).clamp(8, MAX_DL);
+        let dl = (self.cfg.tx_dl as usize).clamp(CLASSIC_DL, MAX_DL);
         let mut f = Frame::new();
         if msg.len() <= self.sf_max() {
-            let content = if msg.len() <= 7 {
-                f.data[0] = PCI_SF | msg.len() as u8;
-                f.data[1..1 + msg.len()].copy_from_slice(msg);
-                1 + msg.len()
-            } else {
-                f.data[0] = PCI_SF;
-                f.data[1] = msg.len() as u8;
-                f.data[2..2 + msg.len()].copy_from_slice(msg);
-                2 + msg.len()
-            };
+            let content = Pci::Single(msg).emit(&mut f.data)?;
             finish_frame(&mut f, content, dl, &self.cfg);
             self.first = Some(f);
             return Ok(());
         }
+        let total = u32::try_from(msg.len()).map_err(|_| Error::Oversize {
+            len: msg.len(),
+            max: u32::MAX as usize,
+        })?;
+        // the FF fills the whole frame: as many bytes as its header leaves room for
+        let header = if total > field::FF_DL_MAX {
+            field::FF_ESC_DATA
+        } else {
+            field::FF_DATA
+        };
+        let n = dl - header;
+        let first = Pci::First {
+            total,
+            data: &msg[..n],
+        };
+        f.len = first.emit(&mut f.data)? as u8;
         self.buf[..msg.len()].copy_from_slice(msg);
         self.len = msg.len();
-        let start = if msg.len() > 4095 {
-            f.data[0] = PCI_FF;
-            f.data[1] = 0;
-            f.data[2..6].copy_from_slice(&(msg.len() as u32).to_be_bytes());
-            6
-        } else {
-            f.data[0] = PCI_FF | (msg.len() >> 8) as u8;
-            f.data[1] = msg.len() as u8;
-            2
-        };
-        let n = dl - start;
-        f.data[start..dl].copy_from_slice(&msg[..n]);
-        f.len = dl as u8;
         self.idx = n;
         self.sn = 1;
         self.waits = 0;
@@ -408,11 +573,11 @@ impl<const N: usize> Sender<N> {
         now_us: u64,
     ) -> Result<()> {
         let TxState::WaitFc { first, .. } = self.state else {
-            return Err(Error::UnexpectedFrame(PCI_FC | status as u8));
+            return Err(Error::UnexpectedFrame(fc_pci(status)));
         };
         if self.first.is_some() {
             // FC before our FF went out: not possible on a real bus.
-            return Err(Error::UnexpectedFrame(PCI_FC | status as u8));
+            return Err(Error::UnexpectedFrame(fc_pci(status)));
         }
         match status {
             FlowStatus::ClearToSend => {
@@ -464,14 +629,17 @@ impl<const N: usize> Sender<N> {
                 if now_us < next_at {
                     return Ok(None);
                 }
-                let dl = (self.cfg.tx_dl as usize).clamp(8, MAX_DL);
+                let dl = (self.cfg.tx_dl as usize).clamp(CLASSIC_DL, MAX_DL);
                 let mut f = Frame::new();
-                f.data[0] = PCI_CF | self.sn;
-                let n = (self.len - self.idx).min(dl - 1);
-                f.data[1..1 + n].copy_from_slice(&self.buf[self.idx..self.idx + n]);
-                finish_frame(&mut f, 1 + n, dl, &self.cfg);
+                let n = (self.len - self.idx).min(dl - field::CF_DATA);
+                let cf = Pci::Consecutive {
+                    sn: self.sn,
+                    data: &self.buf[self.idx..self.idx + n],
+                };
+                let content = cf.emit(&mut f.data)?;
+                finish_frame(&mut f, content, dl, &self.cfg);
                 self.idx += n;
-                self.sn = (self.sn + 1) & 0x0F;
+                self.sn = field::next_sn(self.sn);
                 self.block_count = self.block_count.wrapping_add(1);
                 self.state = if self.idx >= self.len {
                     TxState::Idle
@@ -618,7 +786,7 @@ impl<const N: usize> Receiver<N> {
                     ..
                 } = self.state
                 else {
-                    return Err(Error::UnexpectedFrame(data[0]));
+                    return Err(Error::UnexpectedFrame(data[field::PCI]));
                 };
                 if data.len() > ll_dl {
                     self.state = RxState::Idle;
@@ -660,14 +828,14 @@ impl<const N: usize> Receiver<N> {
                 }
                 self.state = RxState::Receiving {
                     total,
-                    next_sn: (next_sn + 1) & 0x0F,
+                    next_sn: field::next_sn(next_sn),
                     block_count,
                     deadline: now_us.saturating_add(self.cfg.n_cr_us),
                     ll_dl,
                 };
                 Ok(RxEvent::InProgress)
             }
-            Pci::FlowControl { .. } => Err(Error::UnexpectedFrame(data[0])),
+            Pci::FlowControl { .. } => Err(Error::UnexpectedFrame(data[field::PCI])),
         }
     }
 }
