@@ -20,18 +20,34 @@ pub const CONFIG: Configuration<BigEndian, Fixint, Limit<MAX_PAYLOAD>> =
         .with_fixed_int_encoding()
         .with_limit::<MAX_PAYLOAD>();
 
-/// Encode `value` into `out`, returning the bytes written.
+/// Encode `value` into `out`, returning the bytes written (always `T::SIZE`).
+///
+/// Errors: [`Error::BufferTooSmall`] (with `T::SIZE`) when `out` is shorter;
+/// [`Error::Encode`] with bincode's reason when the encoder fails, or when the encoding is not
+/// exactly `T::SIZE` bytes (the type's layout and its `Encode` disagree).
 pub fn encode<T: Wire>(value: &T, out: &mut [u8]) -> Result<usize> {
-    if out.len() < T::SIZE {
-        return Err(Error::BufferTooSmall { needed: T::SIZE });
+    let out = out
+        .get_mut(..T::SIZE)
+        .ok_or(Error::BufferTooSmall { needed: T::SIZE })?;
+    // (the slice is exactly the layout's size, so running out of it is a layout mismatch)
+    let written = bincode::encode_into_slice(value, out, CONFIG).map_err(map_encode_error)?;
+    if written != T::SIZE {
+        return Err(LAYOUT_MISMATCH);
     }
-    bincode::encode_into_slice(value, out, CONFIG).map_err(|e| match e {
-        EncodeError::UnexpectedEnd => Error::BufferTooSmall { needed: T::SIZE },
-        _ => Error::Oversize {
-            len: T::SIZE,
-            max: MAX_PAYLOAD,
-        },
-    })
+    Ok(written)
+}
+
+const LAYOUT_MISMATCH: Error = Error::Encode("encoded length differs from the payload layout");
+
+fn map_encode_error(e: EncodeError) -> Error {
+    match e {
+        EncodeError::UnexpectedEnd => LAYOUT_MISMATCH,
+        EncodeError::Other(why) => Error::Encode(why),
+        EncodeError::RefCellAlreadyBorrowed { type_name, .. } => Error::Encode(type_name),
+        // (variants of bincode's std/alloc/serde features; none is reachable from this
+        // crate's types)
+        _ => Error::Encode("bincode encode error"),
+    }
 }
 
 /// Decode the payload of message `id`: its length must be exactly `T::SIZE`, every enum field
@@ -51,8 +67,8 @@ pub fn decode<T: Wire>(id: CommandId, payload: &[u8]) -> Result<T> {
         });
     }
     check_floats(&T::TY, payload)?;
-    let (value, used) =
-        bincode::decode_from_slice::<T, _>(payload, CONFIG).map_err(map_decode_error)?;
+    let (value, used) = bincode::decode_from_slice::<T, _>(payload, CONFIG)
+        .map_err(|e| map_decode_error(e, payload.len()))?;
     if used != payload.len() {
         return Err(Error::BadLength {
             id,
@@ -63,11 +79,13 @@ pub fn decode<T: Wire>(id: CommandId, payload: &[u8]) -> Result<T> {
     Ok(value)
 }
 
-fn map_decode_error(e: DecodeError) -> Error {
+/// (Only reached for what the length check before cannot see: the payload is exactly
+/// `T::SIZE` bytes when bincode reads it.)
+fn map_decode_error(e: DecodeError, got: usize) -> Error {
     match e {
         DecodeError::UnexpectedEnd { additional } => Error::Truncated {
-            needed: additional,
-            got: 0,
+            needed: got + additional,
+            got,
         },
         DecodeError::LimitExceeded => Error::Oversize {
             len: MAX_PAYLOAD + 1,
@@ -105,4 +123,90 @@ fn check_floats(ty: &Ty, bytes: &[u8]) -> Result<()> {
         i += 1;
     }
     Ok(())
+}
+
+#[cfg(test)]
+mod tests {
+    use bincode::de::Decoder;
+    use bincode::enc::Encoder;
+    use bincode::error::{DecodeError, EncodeError};
+
+    use super::{decode, encode, LAYOUT_MISMATCH};
+    use crate::layout::{Prim, Ty, Wire};
+    use crate::{CommandId, Error, ErrorReply};
+
+    /// A one-byte payload whose encoder misbehaves on request: 0 fails, 1 writes nothing,
+    /// 2 writes two bytes; any other value is written as its byte.
+    #[derive(Debug, PartialEq)]
+    struct Faulty(u8);
+
+    impl bincode::Encode for Faulty {
+        fn encode<E: Encoder>(&self, e: &mut E) -> core::result::Result<(), EncodeError> {
+            match self.0 {
+                0 => Err(EncodeError::Other("refused by the test type")),
+                1 => Ok(()),
+                2 => bincode::Encode::encode(&0x1234u16, e),
+                v => bincode::Encode::encode(&v, e),
+            }
+        }
+    }
+    impl<C> bincode::Decode<C> for Faulty {
+        fn decode<D: Decoder<Context = C>>(d: &mut D) -> core::result::Result<Self, DecodeError> {
+            Ok(Faulty(bincode::Decode::decode(d)?))
+        }
+    }
+    impl Wire for Faulty {
+        const TY: Ty = Ty::prim(Prim::U8);
+    }
+
+    #[test]
+    fn each_encode_error_surfaces_as_itself() {
+        let mut out = [0xEEu8; 4];
+        assert_eq!(encode(&Faulty(9), &mut out), Ok(1));
+        assert_eq!(
+            out,
+            [9, 0xEE, 0xEE, 0xEE],
+            "writes exactly the layout's size"
+        );
+        assert_eq!(
+            encode(&Faulty(9), &mut []),
+            Err(Error::BufferTooSmall { needed: 1 })
+        );
+        assert_eq!(
+            encode(&Faulty(0), &mut out),
+            Err(Error::Encode("refused by the test type"))
+        );
+        // an encoding shorter or longer than the layout is the type's bug, not the buffer's
+        assert_eq!(encode(&Faulty(1), &mut out), Err(LAYOUT_MISMATCH));
+        assert_eq!(encode(&Faulty(2), &mut out), Err(LAYOUT_MISMATCH));
+        assert!(matches!(LAYOUT_MISMATCH, Error::Encode(_)));
+    }
+
+    #[test]
+    fn each_decode_error_surfaces_as_itself() {
+        let id = CommandId::new(0xAA, 0x01);
+        assert_eq!(decode::<Faulty>(id, &[5]), Ok(Faulty(5)));
+        assert_eq!(
+            decode::<Faulty>(id, &[5, 6]),
+            Err(Error::BadLength {
+                id,
+                expected: 1,
+                got: 2
+            })
+        );
+        assert_eq!(
+            decode::<Faulty>(id, &[0; 257]),
+            Err(Error::Oversize { len: 257, max: 256 })
+        );
+        // ErrorReply: code (enum, 1..=6), detail u16
+        assert_eq!(decode::<ErrorReply>(id, &[0, 0, 0]), Err(Error::OutOfRange));
+        assert_eq!(
+            decode::<f32>(id, &f32::NAN.to_be_bytes()),
+            Err(Error::OutOfRange)
+        );
+        assert_eq!(
+            decode::<f32>(id, &f32::NEG_INFINITY.to_be_bytes()),
+            Err(Error::OutOfRange)
+        );
+    }
 }

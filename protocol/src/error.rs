@@ -94,4 +94,9 @@ pub enum Error {
     /// A CAN frame that is not valid as such (length, id range, FD length code).
     #[error("invalid CAN frame: {0}")]
     BadCanFrame(&'static str),
+    /// The payload encoder failed on a value: bincode's reason, or an encoding whose length
+    /// differs from the payload's layout (a bug of the type's declaration, never of the
+    /// caller's buffer, which is [`Error::BufferTooSmall`]).
+    #[error("payload encoding failed: {0}")]
+    Encode(&'static str),
 }

@@ -533,3 +533,62 @@ fn buffer_too_small() {
         uart::encode(&sensor, b)
     });
 }
+
+/// A message that cannot be encoded fails with its own error in every framing (not
+/// `Oversize`, not `BufferTooSmall`, whatever the output buffer): `Telemetry(Ack)` is
+/// `UnknownId` (telemetry always carries data), an `Ack` of a command with return data is
+/// `BadLength`, an `Ack` of an unknown command `UnknownId`.
+#[test]
+fn encode_errors_surface_through_every_framing() {
+    let no_data = Op::SetDateTime.id();
+    let sensor = Op::GetSensorTm.id();
+    let unknown = CommandId::new(0xAA, 0xFE);
+    let cases = [
+        (
+            Message::Telemetry(Response::Ack(no_data)),
+            Error::UnknownId(no_data),
+        ),
+        (
+            Message::Response(Response::Ack(sensor)),
+            Error::BadLength {
+                id: sensor,
+                expected: 74,
+                got: 0,
+            },
+        ),
+        (
+            Message::Response(Response::Ack(unknown)),
+            Error::UnknownId(unknown),
+        ),
+    ];
+    for (m, e) in cases {
+        for len in [0, 2, 512] {
+            let mut buf = vec![0u8; len];
+            assert_eq!(m.encode_payload(&mut buf), Err(e), "payload of {m:?}");
+            assert_eq!(m.encode_unit(&mut buf), Err(e), "unit of {m:?}");
+            assert_eq!(udp::encode(&m, 1, 2, &mut buf), Err(e), "UDP {m:?}");
+            assert_eq!(uart::encode(&m, &mut buf), Err(e), "UART {m:?}");
+        }
+        for fd in [false, true] {
+            assert_eq!(
+                can::encode_single(&m, 0x30, fd, false),
+                Err(e),
+                "CAN {m:?}"
+            );
+            let cfg = if fd {
+                can::Config::FD
+            } else {
+                can::Config::CLASSIC
+            };
+            let mut ep = Endpoint::new(Role::Unit, cfg);
+            assert_eq!(ep.send(&m, 0), Err(e), "endpoint {m:?}");
+            assert!(!ep.is_sending());
+        }
+    }
+    let status = sim::Op::GetStatus.id();
+    let m = sim::Message::Response(sim::Response::Ack(status));
+    assert!(matches!(
+        udp::encode(&m, 1, 2, &mut [0u8; 64]),
+        Err(Error::BadLength { id, got: 0, .. }) if id == status
+    ));
+}
