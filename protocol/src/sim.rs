@@ -1,6 +1,9 @@
 //! The simulator-control set: not part of the unit. It travels only in UDP frames with the
 //! `SIM` flag, on the simulator's own control port, never on the unit's UART or CAN ids.
 //! Group `0xE0`.
+//!
+//! Its command table (`message_set!`, at the end of this file) generates [`Op`], [`Command`],
+//! [`Response`] and [`Message`], the same API as [`crate::unit`]'s.
 
 wire_enum! {
     /// Run state of the simulation.

@@ -6,6 +6,10 @@
 //! (`AA 60`/`AA 61`) are ours: the pushed-telemetry service has no counterpart in the model.
 //! Groups `0xDA`/`0xDB` are reserved (their CAN ids are the ISO-TP channel) and `0xE0` is the
 //! simulator-control set ([`crate::sim`]), never valid here.
+//!
+//! The command table below generates (`message_set!`) this module's [`Op`] (one entry per
+//! command: ID, name, payload layouts), [`Command`] (a request), [`Response`] (return data or
+//! `Ack`) and [`Message`] (any of them with its kind), whose pages list every command.
 
 pub mod payloads;
 pub mod telemetry;
