@@ -175,9 +175,9 @@ size_t iadcs_pack_sensor_tm(const iadcs_sensor_tm_t *v, uint8_t *out) {
     iadcs_put_f32(out + 0, v->mag_ut[0]);
     iadcs_put_f32(out + 4, v->mag_ut[1]);
     iadcs_put_f32(out + 8, v->mag_ut[2]);
-    iadcs_put_f32(out + 12, v->accel_m_s2[0]);
-    iadcs_put_f32(out + 16, v->accel_m_s2[1]);
-    iadcs_put_f32(out + 20, v->accel_m_s2[2]);
+    iadcs_put_f32(out + 12, v->accel_mps2[0]);
+    iadcs_put_f32(out + 16, v->accel_mps2[1]);
+    iadcs_put_f32(out + 20, v->accel_mps2[2]);
     iadcs_put_f32(out + 24, v->gyro1_mdps[0]);
     iadcs_put_f32(out + 28, v->gyro1_mdps[1]);
     iadcs_put_f32(out + 32, v->gyro1_mdps[2]);
@@ -201,11 +201,11 @@ int iadcs_unpack_sensor_tm(const uint8_t *in, size_t len, iadcs_sensor_tm_t *v) 
     if (!iadcs_f32_finite(in + 4)) return IADCS_E_RANGE;
     v->mag_ut[2] = iadcs_get_f32(in + 8);
     if (!iadcs_f32_finite(in + 8)) return IADCS_E_RANGE;
-    v->accel_m_s2[0] = iadcs_get_f32(in + 12);
+    v->accel_mps2[0] = iadcs_get_f32(in + 12);
     if (!iadcs_f32_finite(in + 12)) return IADCS_E_RANGE;
-    v->accel_m_s2[1] = iadcs_get_f32(in + 16);
+    v->accel_mps2[1] = iadcs_get_f32(in + 16);
     if (!iadcs_f32_finite(in + 16)) return IADCS_E_RANGE;
-    v->accel_m_s2[2] = iadcs_get_f32(in + 20);
+    v->accel_mps2[2] = iadcs_get_f32(in + 20);
     if (!iadcs_f32_finite(in + 20)) return IADCS_E_RANGE;
     v->gyro1_mdps[0] = iadcs_get_f32(in + 24);
     if (!iadcs_f32_finite(in + 24)) return IADCS_E_RANGE;
@@ -253,9 +253,9 @@ size_t iadcs_pack_attitude_tm(const iadcs_attitude_tm_t *v, uint8_t *out) {
     iadcs_put_f32(out + 4, v->q[1]);
     iadcs_put_f32(out + 8, v->q[2]);
     iadcs_put_f32(out + 12, v->q[3]);
-    iadcs_put_f32(out + 16, v->omega_rad_s[0]);
-    iadcs_put_f32(out + 20, v->omega_rad_s[1]);
-    iadcs_put_f32(out + 24, v->omega_rad_s[2]);
+    iadcs_put_f32(out + 16, v->omega_radps[0]);
+    iadcs_put_f32(out + 20, v->omega_radps[1]);
+    iadcs_put_f32(out + 24, v->omega_radps[2]);
     return IADCS_ATTITUDE_TM_SIZE;
 }
 
@@ -269,11 +269,11 @@ int iadcs_unpack_attitude_tm(const uint8_t *in, size_t len, iadcs_attitude_tm_t 
     if (!iadcs_f32_finite(in + 8)) return IADCS_E_RANGE;
     v->q[3] = iadcs_get_f32(in + 12);
     if (!iadcs_f32_finite(in + 12)) return IADCS_E_RANGE;
-    v->omega_rad_s[0] = iadcs_get_f32(in + 16);
+    v->omega_radps[0] = iadcs_get_f32(in + 16);
     if (!iadcs_f32_finite(in + 16)) return IADCS_E_RANGE;
-    v->omega_rad_s[1] = iadcs_get_f32(in + 20);
+    v->omega_radps[1] = iadcs_get_f32(in + 20);
     if (!iadcs_f32_finite(in + 20)) return IADCS_E_RANGE;
-    v->omega_rad_s[2] = iadcs_get_f32(in + 24);
+    v->omega_radps[2] = iadcs_get_f32(in + 24);
     if (!iadcs_f32_finite(in + 24)) return IADCS_E_RANGE;
     return IADCS_OK;
 }
@@ -405,17 +405,17 @@ int iadcs_unpack_rw_speeds(const uint8_t *in, size_t len, iadcs_rw_speeds_t *v) 
 }
 
 size_t iadcs_pack_rw_accels(const iadcs_rw_accels_t *v, uint8_t *out) {
-    iadcs_put_i16(out + 0, v->rpm_per_s[0]);
-    iadcs_put_i16(out + 2, v->rpm_per_s[1]);
-    iadcs_put_i16(out + 4, v->rpm_per_s[2]);
+    iadcs_put_i16(out + 0, v->rpmps[0]);
+    iadcs_put_i16(out + 2, v->rpmps[1]);
+    iadcs_put_i16(out + 4, v->rpmps[2]);
     return IADCS_RW_ACCELS_SIZE;
 }
 
 int iadcs_unpack_rw_accels(const uint8_t *in, size_t len, iadcs_rw_accels_t *v) {
     if (len != IADCS_RW_ACCELS_SIZE) return IADCS_E_LENGTH;
-    v->rpm_per_s[0] = iadcs_get_i16(in + 0);
-    v->rpm_per_s[1] = iadcs_get_i16(in + 2);
-    v->rpm_per_s[2] = iadcs_get_i16(in + 4);
+    v->rpmps[0] = iadcs_get_i16(in + 0);
+    v->rpmps[1] = iadcs_get_i16(in + 2);
+    v->rpmps[2] = iadcs_get_i16(in + 4);
     return IADCS_OK;
 }
 
@@ -480,13 +480,13 @@ int iadcs_unpack_rw_speed(const uint8_t *in, size_t len, iadcs_rw_speed_t *v) {
 }
 
 size_t iadcs_pack_rw_accel(const iadcs_rw_accel_t *v, uint8_t *out) {
-    iadcs_put_i16(out + 0, v->rpm_per_s);
+    iadcs_put_i16(out + 0, v->rpmps);
     return IADCS_RW_ACCEL_SIZE;
 }
 
 int iadcs_unpack_rw_accel(const uint8_t *in, size_t len, iadcs_rw_accel_t *v) {
     if (len != IADCS_RW_ACCEL_SIZE) return IADCS_E_LENGTH;
-    v->rpm_per_s = iadcs_get_i16(in + 0);
+    v->rpmps = iadcs_get_i16(in + 0);
     return IADCS_OK;
 }
 
@@ -523,38 +523,38 @@ int iadcs_unpack_quaternion(const uint8_t *in, size_t len, iadcs_quaternion_t *v
 }
 
 size_t iadcs_pack_gyro_rate(const iadcs_gyro_rate_t *v, uint8_t *out) {
-    iadcs_put_f32(out + 0, v->rad_s[0]);
-    iadcs_put_f32(out + 4, v->rad_s[1]);
-    iadcs_put_f32(out + 8, v->rad_s[2]);
+    iadcs_put_f32(out + 0, v->radps[0]);
+    iadcs_put_f32(out + 4, v->radps[1]);
+    iadcs_put_f32(out + 8, v->radps[2]);
     return IADCS_GYRO_RATE_SIZE;
 }
 
 int iadcs_unpack_gyro_rate(const uint8_t *in, size_t len, iadcs_gyro_rate_t *v) {
     if (len != IADCS_GYRO_RATE_SIZE) return IADCS_E_LENGTH;
-    v->rad_s[0] = iadcs_get_f32(in + 0);
+    v->radps[0] = iadcs_get_f32(in + 0);
     if (!iadcs_f32_finite(in + 0)) return IADCS_E_RANGE;
-    v->rad_s[1] = iadcs_get_f32(in + 4);
+    v->radps[1] = iadcs_get_f32(in + 4);
     if (!iadcs_f32_finite(in + 4)) return IADCS_E_RANGE;
-    v->rad_s[2] = iadcs_get_f32(in + 8);
+    v->radps[2] = iadcs_get_f32(in + 8);
     if (!iadcs_f32_finite(in + 8)) return IADCS_E_RANGE;
     return IADCS_OK;
 }
 
 size_t iadcs_pack_gyro_rate_tm(const iadcs_gyro_rate_tm_t *v, uint8_t *out) {
-    iadcs_put_f32(out + 0, v->rad_s[0]);
-    iadcs_put_f32(out + 4, v->rad_s[1]);
-    iadcs_put_f32(out + 8, v->rad_s[2]);
+    iadcs_put_f32(out + 0, v->radps[0]);
+    iadcs_put_f32(out + 4, v->radps[1]);
+    iadcs_put_f32(out + 8, v->radps[2]);
     iadcs_put_u64(out + 12, v->time_ms);
     return IADCS_GYRO_RATE_TM_SIZE;
 }
 
 int iadcs_unpack_gyro_rate_tm(const uint8_t *in, size_t len, iadcs_gyro_rate_tm_t *v) {
     if (len != IADCS_GYRO_RATE_TM_SIZE) return IADCS_E_LENGTH;
-    v->rad_s[0] = iadcs_get_f32(in + 0);
+    v->radps[0] = iadcs_get_f32(in + 0);
     if (!iadcs_f32_finite(in + 0)) return IADCS_E_RANGE;
-    v->rad_s[1] = iadcs_get_f32(in + 4);
+    v->radps[1] = iadcs_get_f32(in + 4);
     if (!iadcs_f32_finite(in + 4)) return IADCS_E_RANGE;
-    v->rad_s[2] = iadcs_get_f32(in + 8);
+    v->radps[2] = iadcs_get_f32(in + 8);
     if (!iadcs_f32_finite(in + 8)) return IADCS_E_RANGE;
     v->time_ms = iadcs_get_u64(in + 12);
     return IADCS_OK;
@@ -572,19 +572,19 @@ int iadcs_unpack_interval32(const uint8_t *in, size_t len, iadcs_interval32_t *v
 }
 
 size_t iadcs_pack_accel(const iadcs_accel_t *v, uint8_t *out) {
-    iadcs_put_f32(out + 0, v->m_s2[0]);
-    iadcs_put_f32(out + 4, v->m_s2[1]);
-    iadcs_put_f32(out + 8, v->m_s2[2]);
+    iadcs_put_f32(out + 0, v->mps2[0]);
+    iadcs_put_f32(out + 4, v->mps2[1]);
+    iadcs_put_f32(out + 8, v->mps2[2]);
     return IADCS_ACCEL_SIZE;
 }
 
 int iadcs_unpack_accel(const uint8_t *in, size_t len, iadcs_accel_t *v) {
     if (len != IADCS_ACCEL_SIZE) return IADCS_E_LENGTH;
-    v->m_s2[0] = iadcs_get_f32(in + 0);
+    v->mps2[0] = iadcs_get_f32(in + 0);
     if (!iadcs_f32_finite(in + 0)) return IADCS_E_RANGE;
-    v->m_s2[1] = iadcs_get_f32(in + 4);
+    v->mps2[1] = iadcs_get_f32(in + 4);
     if (!iadcs_f32_finite(in + 4)) return IADCS_E_RANGE;
-    v->m_s2[2] = iadcs_get_f32(in + 8);
+    v->mps2[2] = iadcs_get_f32(in + 8);
     if (!iadcs_f32_finite(in + 8)) return IADCS_E_RANGE;
     return IADCS_OK;
 }
@@ -733,9 +733,9 @@ int iadcs_unpack_target_pointing(const uint8_t *in, size_t len, iadcs_target_poi
 }
 
 size_t iadcs_pack_target_pointing_status(const iadcs_target_pointing_status_t *v, uint8_t *out) {
-    iadcs_put_f32(out + 0, v->omega_rad_s[0]);
-    iadcs_put_f32(out + 4, v->omega_rad_s[1]);
-    iadcs_put_f32(out + 8, v->omega_rad_s[2]);
+    iadcs_put_f32(out + 0, v->omega_radps[0]);
+    iadcs_put_f32(out + 4, v->omega_radps[1]);
+    iadcs_put_f32(out + 8, v->omega_radps[2]);
     iadcs_put_f32(out + 12, v->q[0]);
     iadcs_put_f32(out + 16, v->q[1]);
     iadcs_put_f32(out + 20, v->q[2]);
@@ -752,11 +752,11 @@ size_t iadcs_pack_target_pointing_status(const iadcs_target_pointing_status_t *v
 
 int iadcs_unpack_target_pointing_status(const uint8_t *in, size_t len, iadcs_target_pointing_status_t *v) {
     if (len != IADCS_TARGET_POINTING_STATUS_SIZE) return IADCS_E_LENGTH;
-    v->omega_rad_s[0] = iadcs_get_f32(in + 0);
+    v->omega_radps[0] = iadcs_get_f32(in + 0);
     if (!iadcs_f32_finite(in + 0)) return IADCS_E_RANGE;
-    v->omega_rad_s[1] = iadcs_get_f32(in + 4);
+    v->omega_radps[1] = iadcs_get_f32(in + 4);
     if (!iadcs_f32_finite(in + 4)) return IADCS_E_RANGE;
-    v->omega_rad_s[2] = iadcs_get_f32(in + 8);
+    v->omega_radps[2] = iadcs_get_f32(in + 8);
     if (!iadcs_f32_finite(in + 8)) return IADCS_E_RANGE;
     v->q[0] = iadcs_get_f32(in + 12);
     if (!iadcs_f32_finite(in + 12)) return IADCS_E_RANGE;
@@ -870,9 +870,9 @@ size_t iadcs_pack_ext_sensor_tm(const iadcs_ext_sensor_tm_t *v, uint8_t *out) {
     iadcs_put_f32(out + 0, v->sensor.mag_ut[0]);
     iadcs_put_f32(out + 4, v->sensor.mag_ut[1]);
     iadcs_put_f32(out + 8, v->sensor.mag_ut[2]);
-    iadcs_put_f32(out + 12, v->sensor.accel_m_s2[0]);
-    iadcs_put_f32(out + 16, v->sensor.accel_m_s2[1]);
-    iadcs_put_f32(out + 20, v->sensor.accel_m_s2[2]);
+    iadcs_put_f32(out + 12, v->sensor.accel_mps2[0]);
+    iadcs_put_f32(out + 16, v->sensor.accel_mps2[1]);
+    iadcs_put_f32(out + 20, v->sensor.accel_mps2[2]);
     iadcs_put_f32(out + 24, v->sensor.gyro1_mdps[0]);
     iadcs_put_f32(out + 28, v->sensor.gyro1_mdps[1]);
     iadcs_put_f32(out + 32, v->sensor.gyro1_mdps[2]);
@@ -906,11 +906,11 @@ int iadcs_unpack_ext_sensor_tm(const uint8_t *in, size_t len, iadcs_ext_sensor_t
     if (!iadcs_f32_finite(in + 4)) return IADCS_E_RANGE;
     v->sensor.mag_ut[2] = iadcs_get_f32(in + 8);
     if (!iadcs_f32_finite(in + 8)) return IADCS_E_RANGE;
-    v->sensor.accel_m_s2[0] = iadcs_get_f32(in + 12);
+    v->sensor.accel_mps2[0] = iadcs_get_f32(in + 12);
     if (!iadcs_f32_finite(in + 12)) return IADCS_E_RANGE;
-    v->sensor.accel_m_s2[1] = iadcs_get_f32(in + 16);
+    v->sensor.accel_mps2[1] = iadcs_get_f32(in + 16);
     if (!iadcs_f32_finite(in + 16)) return IADCS_E_RANGE;
-    v->sensor.accel_m_s2[2] = iadcs_get_f32(in + 20);
+    v->sensor.accel_mps2[2] = iadcs_get_f32(in + 20);
     if (!iadcs_f32_finite(in + 20)) return IADCS_E_RANGE;
     v->sensor.gyro1_mdps[0] = iadcs_get_f32(in + 24);
     if (!iadcs_f32_finite(in + 24)) return IADCS_E_RANGE;
@@ -952,9 +952,9 @@ size_t iadcs_pack_ext_attitude_tm(const iadcs_ext_attitude_tm_t *v, uint8_t *out
     iadcs_put_f32(out + 4, v->attitude.q[1]);
     iadcs_put_f32(out + 8, v->attitude.q[2]);
     iadcs_put_f32(out + 12, v->attitude.q[3]);
-    iadcs_put_f32(out + 16, v->attitude.omega_rad_s[0]);
-    iadcs_put_f32(out + 20, v->attitude.omega_rad_s[1]);
-    iadcs_put_f32(out + 24, v->attitude.omega_rad_s[2]);
+    iadcs_put_f32(out + 16, v->attitude.omega_radps[0]);
+    iadcs_put_f32(out + 20, v->attitude.omega_radps[1]);
+    iadcs_put_f32(out + 24, v->attitude.omega_radps[2]);
     iadcs_put_u64(out + 28, v->st_ms);
     return IADCS_EXT_ATTITUDE_TM_SIZE;
 }
@@ -969,11 +969,11 @@ int iadcs_unpack_ext_attitude_tm(const uint8_t *in, size_t len, iadcs_ext_attitu
     if (!iadcs_f32_finite(in + 8)) return IADCS_E_RANGE;
     v->attitude.q[3] = iadcs_get_f32(in + 12);
     if (!iadcs_f32_finite(in + 12)) return IADCS_E_RANGE;
-    v->attitude.omega_rad_s[0] = iadcs_get_f32(in + 16);
+    v->attitude.omega_radps[0] = iadcs_get_f32(in + 16);
     if (!iadcs_f32_finite(in + 16)) return IADCS_E_RANGE;
-    v->attitude.omega_rad_s[1] = iadcs_get_f32(in + 20);
+    v->attitude.omega_radps[1] = iadcs_get_f32(in + 20);
     if (!iadcs_f32_finite(in + 20)) return IADCS_E_RANGE;
-    v->attitude.omega_rad_s[2] = iadcs_get_f32(in + 24);
+    v->attitude.omega_radps[2] = iadcs_get_f32(in + 24);
     if (!iadcs_f32_finite(in + 24)) return IADCS_E_RANGE;
     v->st_ms = iadcs_get_u64(in + 28);
     return IADCS_OK;
@@ -1219,9 +1219,9 @@ size_t iadcs_pack_extended_tm(const iadcs_extended_tm_t *v, uint8_t *out) {
     iadcs_put_f32(out + 60, v->sensor.mag_ut[0]);
     iadcs_put_f32(out + 64, v->sensor.mag_ut[1]);
     iadcs_put_f32(out + 68, v->sensor.mag_ut[2]);
-    iadcs_put_f32(out + 72, v->sensor.accel_m_s2[0]);
-    iadcs_put_f32(out + 76, v->sensor.accel_m_s2[1]);
-    iadcs_put_f32(out + 80, v->sensor.accel_m_s2[2]);
+    iadcs_put_f32(out + 72, v->sensor.accel_mps2[0]);
+    iadcs_put_f32(out + 76, v->sensor.accel_mps2[1]);
+    iadcs_put_f32(out + 80, v->sensor.accel_mps2[2]);
     iadcs_put_f32(out + 84, v->sensor.gyro1_mdps[0]);
     iadcs_put_f32(out + 88, v->sensor.gyro1_mdps[1]);
     iadcs_put_f32(out + 92, v->sensor.gyro1_mdps[2]);
@@ -1250,9 +1250,9 @@ size_t iadcs_pack_extended_tm(const iadcs_extended_tm_t *v, uint8_t *out) {
     iadcs_put_f32(out + 159, v->attitude.q[1]);
     iadcs_put_f32(out + 163, v->attitude.q[2]);
     iadcs_put_f32(out + 167, v->attitude.q[3]);
-    iadcs_put_f32(out + 171, v->attitude.omega_rad_s[0]);
-    iadcs_put_f32(out + 175, v->attitude.omega_rad_s[1]);
-    iadcs_put_f32(out + 179, v->attitude.omega_rad_s[2]);
+    iadcs_put_f32(out + 171, v->attitude.omega_radps[0]);
+    iadcs_put_f32(out + 175, v->attitude.omega_radps[1]);
+    iadcs_put_f32(out + 179, v->attitude.omega_radps[2]);
     return IADCS_EXTENDED_TM_SIZE;
 }
 
@@ -1293,11 +1293,11 @@ int iadcs_unpack_extended_tm(const uint8_t *in, size_t len, iadcs_extended_tm_t 
     if (!iadcs_f32_finite(in + 64)) return IADCS_E_RANGE;
     v->sensor.mag_ut[2] = iadcs_get_f32(in + 68);
     if (!iadcs_f32_finite(in + 68)) return IADCS_E_RANGE;
-    v->sensor.accel_m_s2[0] = iadcs_get_f32(in + 72);
+    v->sensor.accel_mps2[0] = iadcs_get_f32(in + 72);
     if (!iadcs_f32_finite(in + 72)) return IADCS_E_RANGE;
-    v->sensor.accel_m_s2[1] = iadcs_get_f32(in + 76);
+    v->sensor.accel_mps2[1] = iadcs_get_f32(in + 76);
     if (!iadcs_f32_finite(in + 76)) return IADCS_E_RANGE;
-    v->sensor.accel_m_s2[2] = iadcs_get_f32(in + 80);
+    v->sensor.accel_mps2[2] = iadcs_get_f32(in + 80);
     if (!iadcs_f32_finite(in + 80)) return IADCS_E_RANGE;
     v->sensor.gyro1_mdps[0] = iadcs_get_f32(in + 84);
     if (!iadcs_f32_finite(in + 84)) return IADCS_E_RANGE;
@@ -1344,11 +1344,11 @@ int iadcs_unpack_extended_tm(const uint8_t *in, size_t len, iadcs_extended_tm_t 
     if (!iadcs_f32_finite(in + 163)) return IADCS_E_RANGE;
     v->attitude.q[3] = iadcs_get_f32(in + 167);
     if (!iadcs_f32_finite(in + 167)) return IADCS_E_RANGE;
-    v->attitude.omega_rad_s[0] = iadcs_get_f32(in + 171);
+    v->attitude.omega_radps[0] = iadcs_get_f32(in + 171);
     if (!iadcs_f32_finite(in + 171)) return IADCS_E_RANGE;
-    v->attitude.omega_rad_s[1] = iadcs_get_f32(in + 175);
+    v->attitude.omega_radps[1] = iadcs_get_f32(in + 175);
     if (!iadcs_f32_finite(in + 175)) return IADCS_E_RANGE;
-    v->attitude.omega_rad_s[2] = iadcs_get_f32(in + 179);
+    v->attitude.omega_radps[2] = iadcs_get_f32(in + 179);
     if (!iadcs_f32_finite(in + 179)) return IADCS_E_RANGE;
     return IADCS_OK;
 }

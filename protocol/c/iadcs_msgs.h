@@ -209,7 +209,7 @@ int iadcs_unpack_power_rail(const uint8_t *in, size_t len, iadcs_power_rail_t *v
 #define IADCS_SENSOR_TM_SIZE 74u
 typedef struct {
     float mag_ut[3]; /* Magnetic field, body frame. [uT] */
-    float accel_m_s2[3]; /* Accelerometer, body frame. [m/s2] */
+    float accel_mps2[3]; /* Accelerometer, body frame. [m/s2] */
     float gyro1_mdps[3]; /* Gyro 1 rate, body frame. [mdeg/s] */
     float gyro2_mdps[3]; /* Gyro 2 rate, body frame. [mdeg/s] */
     uint64_t st_time_s; /* Star tracker solution time, whole seconds since 1970-01-01 UTC (unit clock). [s] */
@@ -237,7 +237,7 @@ int iadcs_unpack_wheel_tm(const uint8_t *in, size_t len, iadcs_wheel_tm_t *v);
 #define IADCS_ATTITUDE_TM_SIZE 28u
 typedef struct {
     float q[4]; /* Estimated attitude q_b_i, scalar first. */
-    float omega_rad_s[3]; /* Estimated body rate. [rad/s] */
+    float omega_radps[3]; /* Estimated body rate. [rad/s] */
 } iadcs_attitude_tm_t;
 /* Writes IADCS_ATTITUDE_TM_SIZE bytes; returns that size. */
 size_t iadcs_pack_attitude_tm(const iadcs_attitude_tm_t *v, uint8_t *out);
@@ -332,7 +332,7 @@ int iadcs_unpack_rw_speeds(const uint8_t *in, size_t len, iadcs_rw_speeds_t *v);
 /* Accelerations of all wheels (6 bytes). */
 #define IADCS_RW_ACCELS_SIZE 6u
 typedef struct {
-    int16_t rpm_per_s[3]; /* X, Y, Z. [rpm/s] */
+    int16_t rpmps[3]; /* X, Y, Z. [rpm/s] */
 } iadcs_rw_accels_t;
 /* Writes IADCS_RW_ACCELS_SIZE bytes; returns that size. */
 size_t iadcs_pack_rw_accels(const iadcs_rw_accels_t *v, uint8_t *out);
@@ -392,7 +392,7 @@ int iadcs_unpack_rw_speed(const uint8_t *in, size_t len, iadcs_rw_speed_t *v);
 /* Acceleration of one wheel (2 bytes). */
 #define IADCS_RW_ACCEL_SIZE 2u
 typedef struct {
-    int16_t rpm_per_s; /* Acceleration. [rpm/s] */
+    int16_t rpmps; /* Acceleration. [rpm/s] */
 } iadcs_rw_accel_t;
 /* Writes IADCS_RW_ACCEL_SIZE bytes; returns that size. */
 size_t iadcs_pack_rw_accel(const iadcs_rw_accel_t *v, uint8_t *out);
@@ -422,7 +422,7 @@ int iadcs_unpack_quaternion(const uint8_t *in, size_t len, iadcs_quaternion_t *v
 /* HIL: gyro rate (12 bytes). */
 #define IADCS_GYRO_RATE_SIZE 12u
 typedef struct {
-    float rad_s[3]; /* Rate, body frame. [rad/s] */
+    float radps[3]; /* Rate, body frame. [rad/s] */
 } iadcs_gyro_rate_t;
 /* Writes IADCS_GYRO_RATE_SIZE bytes; returns that size. */
 size_t iadcs_pack_gyro_rate(const iadcs_gyro_rate_t *v, uint8_t *out);
@@ -432,7 +432,7 @@ int iadcs_unpack_gyro_rate(const uint8_t *in, size_t len, iadcs_gyro_rate_t *v);
 /* Gyro reading with its time (20 bytes). */
 #define IADCS_GYRO_RATE_TM_SIZE 20u
 typedef struct {
-    float rad_s[3]; /* Rate, body frame. [rad/s] */
+    float radps[3]; /* Rate, body frame. [rad/s] */
     uint64_t time_ms; /* Sample time. [ms] */
 } iadcs_gyro_rate_tm_t;
 /* Writes IADCS_GYRO_RATE_TM_SIZE bytes; returns that size. */
@@ -453,7 +453,7 @@ int iadcs_unpack_interval32(const uint8_t *in, size_t len, iadcs_interval32_t *v
 /* HIL or reading: acceleration (12 bytes). */
 #define IADCS_ACCEL_SIZE 12u
 typedef struct {
-    float m_s2[3]; /* Acceleration, body frame. [m/s2] */
+    float mps2[3]; /* Acceleration, body frame. [m/s2] */
 } iadcs_accel_t;
 /* Writes IADCS_ACCEL_SIZE bytes; returns that size. */
 size_t iadcs_pack_accel(const iadcs_accel_t *v, uint8_t *out);
@@ -535,7 +535,7 @@ int iadcs_unpack_target_pointing(const uint8_t *in, size_t len, iadcs_target_poi
 /* Target pointing status (56 bytes). */
 #define IADCS_TARGET_POINTING_STATUS_SIZE 56u
 typedef struct {
-    float omega_rad_s[3]; /* Body rate. [rad/s] */
+    float omega_radps[3]; /* Body rate. [rad/s] */
     float q[4]; /* Attitude q_b_i. */
     float q_target[4]; /* Current target q_b_i. */
     float rw_rpm[3]; /* Wheel speeds. [rpm] */

@@ -180,9 +180,9 @@ static void print_sensor_tm(const iadcs_sensor_tm_t *v, FILE *o) {
     { uint32_t u; memcpy(&u, &v->mag_ut[0], 4); fprintf(o, " 0x%08" PRIX32, u); }
     { uint32_t u; memcpy(&u, &v->mag_ut[1], 4); fprintf(o, " 0x%08" PRIX32, u); }
     { uint32_t u; memcpy(&u, &v->mag_ut[2], 4); fprintf(o, " 0x%08" PRIX32, u); }
-    { uint32_t u; memcpy(&u, &v->accel_m_s2[0], 4); fprintf(o, " 0x%08" PRIX32, u); }
-    { uint32_t u; memcpy(&u, &v->accel_m_s2[1], 4); fprintf(o, " 0x%08" PRIX32, u); }
-    { uint32_t u; memcpy(&u, &v->accel_m_s2[2], 4); fprintf(o, " 0x%08" PRIX32, u); }
+    { uint32_t u; memcpy(&u, &v->accel_mps2[0], 4); fprintf(o, " 0x%08" PRIX32, u); }
+    { uint32_t u; memcpy(&u, &v->accel_mps2[1], 4); fprintf(o, " 0x%08" PRIX32, u); }
+    { uint32_t u; memcpy(&u, &v->accel_mps2[2], 4); fprintf(o, " 0x%08" PRIX32, u); }
     { uint32_t u; memcpy(&u, &v->gyro1_mdps[0], 4); fprintf(o, " 0x%08" PRIX32, u); }
     { uint32_t u; memcpy(&u, &v->gyro1_mdps[1], 4); fprintf(o, " 0x%08" PRIX32, u); }
     { uint32_t u; memcpy(&u, &v->gyro1_mdps[2], 4); fprintf(o, " 0x%08" PRIX32, u); }
@@ -206,11 +206,11 @@ static void sample_sensor_tm(iadcs_sensor_tm_t *v, uint32_t seed, uint32_t *k) {
     h = mix(seed, *k); (*k)++;
     v->mag_ut[2] = ((float)(h % 20001u) - 10000.0f) / 8.0f;
     h = mix(seed, *k); (*k)++;
-    v->accel_m_s2[0] = ((float)(h % 20001u) - 10000.0f) / 8.0f;
+    v->accel_mps2[0] = ((float)(h % 20001u) - 10000.0f) / 8.0f;
     h = mix(seed, *k); (*k)++;
-    v->accel_m_s2[1] = ((float)(h % 20001u) - 10000.0f) / 8.0f;
+    v->accel_mps2[1] = ((float)(h % 20001u) - 10000.0f) / 8.0f;
     h = mix(seed, *k); (*k)++;
-    v->accel_m_s2[2] = ((float)(h % 20001u) - 10000.0f) / 8.0f;
+    v->accel_mps2[2] = ((float)(h % 20001u) - 10000.0f) / 8.0f;
     h = mix(seed, *k); (*k)++;
     v->gyro1_mdps[0] = ((float)(h % 20001u) - 10000.0f) / 8.0f;
     h = mix(seed, *k); (*k)++;
@@ -258,9 +258,9 @@ static void print_attitude_tm(const iadcs_attitude_tm_t *v, FILE *o) {
     { uint32_t u; memcpy(&u, &v->q[1], 4); fprintf(o, " 0x%08" PRIX32, u); }
     { uint32_t u; memcpy(&u, &v->q[2], 4); fprintf(o, " 0x%08" PRIX32, u); }
     { uint32_t u; memcpy(&u, &v->q[3], 4); fprintf(o, " 0x%08" PRIX32, u); }
-    { uint32_t u; memcpy(&u, &v->omega_rad_s[0], 4); fprintf(o, " 0x%08" PRIX32, u); }
-    { uint32_t u; memcpy(&u, &v->omega_rad_s[1], 4); fprintf(o, " 0x%08" PRIX32, u); }
-    { uint32_t u; memcpy(&u, &v->omega_rad_s[2], 4); fprintf(o, " 0x%08" PRIX32, u); }
+    { uint32_t u; memcpy(&u, &v->omega_radps[0], 4); fprintf(o, " 0x%08" PRIX32, u); }
+    { uint32_t u; memcpy(&u, &v->omega_radps[1], 4); fprintf(o, " 0x%08" PRIX32, u); }
+    { uint32_t u; memcpy(&u, &v->omega_radps[2], 4); fprintf(o, " 0x%08" PRIX32, u); }
 }
 
 static void sample_attitude_tm(iadcs_attitude_tm_t *v, uint32_t seed, uint32_t *k) {
@@ -274,11 +274,11 @@ static void sample_attitude_tm(iadcs_attitude_tm_t *v, uint32_t seed, uint32_t *
     h = mix(seed, *k); (*k)++;
     v->q[3] = ((float)(h % 20001u) - 10000.0f) / 8.0f;
     h = mix(seed, *k); (*k)++;
-    v->omega_rad_s[0] = ((float)(h % 20001u) - 10000.0f) / 8.0f;
+    v->omega_radps[0] = ((float)(h % 20001u) - 10000.0f) / 8.0f;
     h = mix(seed, *k); (*k)++;
-    v->omega_rad_s[1] = ((float)(h % 20001u) - 10000.0f) / 8.0f;
+    v->omega_radps[1] = ((float)(h % 20001u) - 10000.0f) / 8.0f;
     h = mix(seed, *k); (*k)++;
-    v->omega_rad_s[2] = ((float)(h % 20001u) - 10000.0f) / 8.0f;
+    v->omega_radps[2] = ((float)(h % 20001u) - 10000.0f) / 8.0f;
 }
 
 static void print_magnetic_tm(const iadcs_magnetic_tm_t *v, FILE *o) {
@@ -401,19 +401,19 @@ static void sample_rw_speeds(iadcs_rw_speeds_t *v, uint32_t seed, uint32_t *k) {
 }
 
 static void print_rw_accels(const iadcs_rw_accels_t *v, FILE *o) {
-    fprintf(o, " %ld", (long)v->rpm_per_s[0]);
-    fprintf(o, " %ld", (long)v->rpm_per_s[1]);
-    fprintf(o, " %ld", (long)v->rpm_per_s[2]);
+    fprintf(o, " %ld", (long)v->rpmps[0]);
+    fprintf(o, " %ld", (long)v->rpmps[1]);
+    fprintf(o, " %ld", (long)v->rpmps[2]);
 }
 
 static void sample_rw_accels(iadcs_rw_accels_t *v, uint32_t seed, uint32_t *k) {
     uint32_t h;
     h = mix(seed, *k); (*k)++;
-    v->rpm_per_s[0] = (int16_t)(uint16_t)h;
+    v->rpmps[0] = (int16_t)(uint16_t)h;
     h = mix(seed, *k); (*k)++;
-    v->rpm_per_s[1] = (int16_t)(uint16_t)h;
+    v->rpmps[1] = (int16_t)(uint16_t)h;
     h = mix(seed, *k); (*k)++;
-    v->rpm_per_s[2] = (int16_t)(uint16_t)h;
+    v->rpmps[2] = (int16_t)(uint16_t)h;
 }
 
 static void print_rw_sleep(const iadcs_rw_sleep_t *v, FILE *o) {
@@ -473,13 +473,13 @@ static void sample_rw_speed(iadcs_rw_speed_t *v, uint32_t seed, uint32_t *k) {
 }
 
 static void print_rw_accel(const iadcs_rw_accel_t *v, FILE *o) {
-    fprintf(o, " %ld", (long)v->rpm_per_s);
+    fprintf(o, " %ld", (long)v->rpmps);
 }
 
 static void sample_rw_accel(iadcs_rw_accel_t *v, uint32_t seed, uint32_t *k) {
     uint32_t h;
     h = mix(seed, *k); (*k)++;
-    v->rpm_per_s = (int16_t)(uint16_t)h;
+    v->rpmps = (int16_t)(uint16_t)h;
 }
 
 static void print_rw_id(const iadcs_rw_id_t *v, FILE *o) {
@@ -512,36 +512,36 @@ static void sample_quaternion(iadcs_quaternion_t *v, uint32_t seed, uint32_t *k)
 }
 
 static void print_gyro_rate(const iadcs_gyro_rate_t *v, FILE *o) {
-    { uint32_t u; memcpy(&u, &v->rad_s[0], 4); fprintf(o, " 0x%08" PRIX32, u); }
-    { uint32_t u; memcpy(&u, &v->rad_s[1], 4); fprintf(o, " 0x%08" PRIX32, u); }
-    { uint32_t u; memcpy(&u, &v->rad_s[2], 4); fprintf(o, " 0x%08" PRIX32, u); }
+    { uint32_t u; memcpy(&u, &v->radps[0], 4); fprintf(o, " 0x%08" PRIX32, u); }
+    { uint32_t u; memcpy(&u, &v->radps[1], 4); fprintf(o, " 0x%08" PRIX32, u); }
+    { uint32_t u; memcpy(&u, &v->radps[2], 4); fprintf(o, " 0x%08" PRIX32, u); }
 }
 
 static void sample_gyro_rate(iadcs_gyro_rate_t *v, uint32_t seed, uint32_t *k) {
     uint32_t h;
     h = mix(seed, *k); (*k)++;
-    v->rad_s[0] = ((float)(h % 20001u) - 10000.0f) / 8.0f;
+    v->radps[0] = ((float)(h % 20001u) - 10000.0f) / 8.0f;
     h = mix(seed, *k); (*k)++;
-    v->rad_s[1] = ((float)(h % 20001u) - 10000.0f) / 8.0f;
+    v->radps[1] = ((float)(h % 20001u) - 10000.0f) / 8.0f;
     h = mix(seed, *k); (*k)++;
-    v->rad_s[2] = ((float)(h % 20001u) - 10000.0f) / 8.0f;
+    v->radps[2] = ((float)(h % 20001u) - 10000.0f) / 8.0f;
 }
 
 static void print_gyro_rate_tm(const iadcs_gyro_rate_tm_t *v, FILE *o) {
-    { uint32_t u; memcpy(&u, &v->rad_s[0], 4); fprintf(o, " 0x%08" PRIX32, u); }
-    { uint32_t u; memcpy(&u, &v->rad_s[1], 4); fprintf(o, " 0x%08" PRIX32, u); }
-    { uint32_t u; memcpy(&u, &v->rad_s[2], 4); fprintf(o, " 0x%08" PRIX32, u); }
+    { uint32_t u; memcpy(&u, &v->radps[0], 4); fprintf(o, " 0x%08" PRIX32, u); }
+    { uint32_t u; memcpy(&u, &v->radps[1], 4); fprintf(o, " 0x%08" PRIX32, u); }
+    { uint32_t u; memcpy(&u, &v->radps[2], 4); fprintf(o, " 0x%08" PRIX32, u); }
     fprintf(o, " %" PRIu64, v->time_ms);
 }
 
 static void sample_gyro_rate_tm(iadcs_gyro_rate_tm_t *v, uint32_t seed, uint32_t *k) {
     uint32_t h;
     h = mix(seed, *k); (*k)++;
-    v->rad_s[0] = ((float)(h % 20001u) - 10000.0f) / 8.0f;
+    v->radps[0] = ((float)(h % 20001u) - 10000.0f) / 8.0f;
     h = mix(seed, *k); (*k)++;
-    v->rad_s[1] = ((float)(h % 20001u) - 10000.0f) / 8.0f;
+    v->radps[1] = ((float)(h % 20001u) - 10000.0f) / 8.0f;
     h = mix(seed, *k); (*k)++;
-    v->rad_s[2] = ((float)(h % 20001u) - 10000.0f) / 8.0f;
+    v->radps[2] = ((float)(h % 20001u) - 10000.0f) / 8.0f;
     h = mix(seed, *k); (*k)++;
     v->time_ms = ((uint64_t)h << 32) | mix(seed ^ 0x5555u, *k);
 }
@@ -557,19 +557,19 @@ static void sample_interval32(iadcs_interval32_t *v, uint32_t seed, uint32_t *k)
 }
 
 static void print_accel(const iadcs_accel_t *v, FILE *o) {
-    { uint32_t u; memcpy(&u, &v->m_s2[0], 4); fprintf(o, " 0x%08" PRIX32, u); }
-    { uint32_t u; memcpy(&u, &v->m_s2[1], 4); fprintf(o, " 0x%08" PRIX32, u); }
-    { uint32_t u; memcpy(&u, &v->m_s2[2], 4); fprintf(o, " 0x%08" PRIX32, u); }
+    { uint32_t u; memcpy(&u, &v->mps2[0], 4); fprintf(o, " 0x%08" PRIX32, u); }
+    { uint32_t u; memcpy(&u, &v->mps2[1], 4); fprintf(o, " 0x%08" PRIX32, u); }
+    { uint32_t u; memcpy(&u, &v->mps2[2], 4); fprintf(o, " 0x%08" PRIX32, u); }
 }
 
 static void sample_accel(iadcs_accel_t *v, uint32_t seed, uint32_t *k) {
     uint32_t h;
     h = mix(seed, *k); (*k)++;
-    v->m_s2[0] = ((float)(h % 20001u) - 10000.0f) / 8.0f;
+    v->mps2[0] = ((float)(h % 20001u) - 10000.0f) / 8.0f;
     h = mix(seed, *k); (*k)++;
-    v->m_s2[1] = ((float)(h % 20001u) - 10000.0f) / 8.0f;
+    v->mps2[1] = ((float)(h % 20001u) - 10000.0f) / 8.0f;
     h = mix(seed, *k); (*k)++;
-    v->m_s2[2] = ((float)(h % 20001u) - 10000.0f) / 8.0f;
+    v->mps2[2] = ((float)(h % 20001u) - 10000.0f) / 8.0f;
 }
 
 static void print_mag_field(const iadcs_mag_field_t *v, FILE *o) {
@@ -711,9 +711,9 @@ static void sample_target_pointing(iadcs_target_pointing_t *v, uint32_t seed, ui
 }
 
 static void print_target_pointing_status(const iadcs_target_pointing_status_t *v, FILE *o) {
-    { uint32_t u; memcpy(&u, &v->omega_rad_s[0], 4); fprintf(o, " 0x%08" PRIX32, u); }
-    { uint32_t u; memcpy(&u, &v->omega_rad_s[1], 4); fprintf(o, " 0x%08" PRIX32, u); }
-    { uint32_t u; memcpy(&u, &v->omega_rad_s[2], 4); fprintf(o, " 0x%08" PRIX32, u); }
+    { uint32_t u; memcpy(&u, &v->omega_radps[0], 4); fprintf(o, " 0x%08" PRIX32, u); }
+    { uint32_t u; memcpy(&u, &v->omega_radps[1], 4); fprintf(o, " 0x%08" PRIX32, u); }
+    { uint32_t u; memcpy(&u, &v->omega_radps[2], 4); fprintf(o, " 0x%08" PRIX32, u); }
     { uint32_t u; memcpy(&u, &v->q[0], 4); fprintf(o, " 0x%08" PRIX32, u); }
     { uint32_t u; memcpy(&u, &v->q[1], 4); fprintf(o, " 0x%08" PRIX32, u); }
     { uint32_t u; memcpy(&u, &v->q[2], 4); fprintf(o, " 0x%08" PRIX32, u); }
@@ -730,11 +730,11 @@ static void print_target_pointing_status(const iadcs_target_pointing_status_t *v
 static void sample_target_pointing_status(iadcs_target_pointing_status_t *v, uint32_t seed, uint32_t *k) {
     uint32_t h;
     h = mix(seed, *k); (*k)++;
-    v->omega_rad_s[0] = ((float)(h % 20001u) - 10000.0f) / 8.0f;
+    v->omega_radps[0] = ((float)(h % 20001u) - 10000.0f) / 8.0f;
     h = mix(seed, *k); (*k)++;
-    v->omega_rad_s[1] = ((float)(h % 20001u) - 10000.0f) / 8.0f;
+    v->omega_radps[1] = ((float)(h % 20001u) - 10000.0f) / 8.0f;
     h = mix(seed, *k); (*k)++;
-    v->omega_rad_s[2] = ((float)(h % 20001u) - 10000.0f) / 8.0f;
+    v->omega_radps[2] = ((float)(h % 20001u) - 10000.0f) / 8.0f;
     h = mix(seed, *k); (*k)++;
     v->q[0] = ((float)(h % 20001u) - 10000.0f) / 8.0f;
     h = mix(seed, *k); (*k)++;
@@ -862,9 +862,9 @@ static void print_ext_sensor_tm(const iadcs_ext_sensor_tm_t *v, FILE *o) {
     { uint32_t u; memcpy(&u, &v->sensor.mag_ut[0], 4); fprintf(o, " 0x%08" PRIX32, u); }
     { uint32_t u; memcpy(&u, &v->sensor.mag_ut[1], 4); fprintf(o, " 0x%08" PRIX32, u); }
     { uint32_t u; memcpy(&u, &v->sensor.mag_ut[2], 4); fprintf(o, " 0x%08" PRIX32, u); }
-    { uint32_t u; memcpy(&u, &v->sensor.accel_m_s2[0], 4); fprintf(o, " 0x%08" PRIX32, u); }
-    { uint32_t u; memcpy(&u, &v->sensor.accel_m_s2[1], 4); fprintf(o, " 0x%08" PRIX32, u); }
-    { uint32_t u; memcpy(&u, &v->sensor.accel_m_s2[2], 4); fprintf(o, " 0x%08" PRIX32, u); }
+    { uint32_t u; memcpy(&u, &v->sensor.accel_mps2[0], 4); fprintf(o, " 0x%08" PRIX32, u); }
+    { uint32_t u; memcpy(&u, &v->sensor.accel_mps2[1], 4); fprintf(o, " 0x%08" PRIX32, u); }
+    { uint32_t u; memcpy(&u, &v->sensor.accel_mps2[2], 4); fprintf(o, " 0x%08" PRIX32, u); }
     { uint32_t u; memcpy(&u, &v->sensor.gyro1_mdps[0], 4); fprintf(o, " 0x%08" PRIX32, u); }
     { uint32_t u; memcpy(&u, &v->sensor.gyro1_mdps[1], 4); fprintf(o, " 0x%08" PRIX32, u); }
     { uint32_t u; memcpy(&u, &v->sensor.gyro1_mdps[2], 4); fprintf(o, " 0x%08" PRIX32, u); }
@@ -898,11 +898,11 @@ static void sample_ext_sensor_tm(iadcs_ext_sensor_tm_t *v, uint32_t seed, uint32
     h = mix(seed, *k); (*k)++;
     v->sensor.mag_ut[2] = ((float)(h % 20001u) - 10000.0f) / 8.0f;
     h = mix(seed, *k); (*k)++;
-    v->sensor.accel_m_s2[0] = ((float)(h % 20001u) - 10000.0f) / 8.0f;
+    v->sensor.accel_mps2[0] = ((float)(h % 20001u) - 10000.0f) / 8.0f;
     h = mix(seed, *k); (*k)++;
-    v->sensor.accel_m_s2[1] = ((float)(h % 20001u) - 10000.0f) / 8.0f;
+    v->sensor.accel_mps2[1] = ((float)(h % 20001u) - 10000.0f) / 8.0f;
     h = mix(seed, *k); (*k)++;
-    v->sensor.accel_m_s2[2] = ((float)(h % 20001u) - 10000.0f) / 8.0f;
+    v->sensor.accel_mps2[2] = ((float)(h % 20001u) - 10000.0f) / 8.0f;
     h = mix(seed, *k); (*k)++;
     v->sensor.gyro1_mdps[0] = ((float)(h % 20001u) - 10000.0f) / 8.0f;
     h = mix(seed, *k); (*k)++;
@@ -954,9 +954,9 @@ static void print_ext_attitude_tm(const iadcs_ext_attitude_tm_t *v, FILE *o) {
     { uint32_t u; memcpy(&u, &v->attitude.q[1], 4); fprintf(o, " 0x%08" PRIX32, u); }
     { uint32_t u; memcpy(&u, &v->attitude.q[2], 4); fprintf(o, " 0x%08" PRIX32, u); }
     { uint32_t u; memcpy(&u, &v->attitude.q[3], 4); fprintf(o, " 0x%08" PRIX32, u); }
-    { uint32_t u; memcpy(&u, &v->attitude.omega_rad_s[0], 4); fprintf(o, " 0x%08" PRIX32, u); }
-    { uint32_t u; memcpy(&u, &v->attitude.omega_rad_s[1], 4); fprintf(o, " 0x%08" PRIX32, u); }
-    { uint32_t u; memcpy(&u, &v->attitude.omega_rad_s[2], 4); fprintf(o, " 0x%08" PRIX32, u); }
+    { uint32_t u; memcpy(&u, &v->attitude.omega_radps[0], 4); fprintf(o, " 0x%08" PRIX32, u); }
+    { uint32_t u; memcpy(&u, &v->attitude.omega_radps[1], 4); fprintf(o, " 0x%08" PRIX32, u); }
+    { uint32_t u; memcpy(&u, &v->attitude.omega_radps[2], 4); fprintf(o, " 0x%08" PRIX32, u); }
     fprintf(o, " %" PRIu64, v->st_ms);
 }
 
@@ -971,11 +971,11 @@ static void sample_ext_attitude_tm(iadcs_ext_attitude_tm_t *v, uint32_t seed, ui
     h = mix(seed, *k); (*k)++;
     v->attitude.q[3] = ((float)(h % 20001u) - 10000.0f) / 8.0f;
     h = mix(seed, *k); (*k)++;
-    v->attitude.omega_rad_s[0] = ((float)(h % 20001u) - 10000.0f) / 8.0f;
+    v->attitude.omega_radps[0] = ((float)(h % 20001u) - 10000.0f) / 8.0f;
     h = mix(seed, *k); (*k)++;
-    v->attitude.omega_rad_s[1] = ((float)(h % 20001u) - 10000.0f) / 8.0f;
+    v->attitude.omega_radps[1] = ((float)(h % 20001u) - 10000.0f) / 8.0f;
     h = mix(seed, *k); (*k)++;
-    v->attitude.omega_rad_s[2] = ((float)(h % 20001u) - 10000.0f) / 8.0f;
+    v->attitude.omega_radps[2] = ((float)(h % 20001u) - 10000.0f) / 8.0f;
     h = mix(seed, *k); (*k)++;
     v->st_ms = ((uint64_t)h << 32) | mix(seed ^ 0x5555u, *k);
 }
@@ -1257,9 +1257,9 @@ static void print_extended_tm(const iadcs_extended_tm_t *v, FILE *o) {
     { uint32_t u; memcpy(&u, &v->sensor.mag_ut[0], 4); fprintf(o, " 0x%08" PRIX32, u); }
     { uint32_t u; memcpy(&u, &v->sensor.mag_ut[1], 4); fprintf(o, " 0x%08" PRIX32, u); }
     { uint32_t u; memcpy(&u, &v->sensor.mag_ut[2], 4); fprintf(o, " 0x%08" PRIX32, u); }
-    { uint32_t u; memcpy(&u, &v->sensor.accel_m_s2[0], 4); fprintf(o, " 0x%08" PRIX32, u); }
-    { uint32_t u; memcpy(&u, &v->sensor.accel_m_s2[1], 4); fprintf(o, " 0x%08" PRIX32, u); }
-    { uint32_t u; memcpy(&u, &v->sensor.accel_m_s2[2], 4); fprintf(o, " 0x%08" PRIX32, u); }
+    { uint32_t u; memcpy(&u, &v->sensor.accel_mps2[0], 4); fprintf(o, " 0x%08" PRIX32, u); }
+    { uint32_t u; memcpy(&u, &v->sensor.accel_mps2[1], 4); fprintf(o, " 0x%08" PRIX32, u); }
+    { uint32_t u; memcpy(&u, &v->sensor.accel_mps2[2], 4); fprintf(o, " 0x%08" PRIX32, u); }
     { uint32_t u; memcpy(&u, &v->sensor.gyro1_mdps[0], 4); fprintf(o, " 0x%08" PRIX32, u); }
     { uint32_t u; memcpy(&u, &v->sensor.gyro1_mdps[1], 4); fprintf(o, " 0x%08" PRIX32, u); }
     { uint32_t u; memcpy(&u, &v->sensor.gyro1_mdps[2], 4); fprintf(o, " 0x%08" PRIX32, u); }
@@ -1288,9 +1288,9 @@ static void print_extended_tm(const iadcs_extended_tm_t *v, FILE *o) {
     { uint32_t u; memcpy(&u, &v->attitude.q[1], 4); fprintf(o, " 0x%08" PRIX32, u); }
     { uint32_t u; memcpy(&u, &v->attitude.q[2], 4); fprintf(o, " 0x%08" PRIX32, u); }
     { uint32_t u; memcpy(&u, &v->attitude.q[3], 4); fprintf(o, " 0x%08" PRIX32, u); }
-    { uint32_t u; memcpy(&u, &v->attitude.omega_rad_s[0], 4); fprintf(o, " 0x%08" PRIX32, u); }
-    { uint32_t u; memcpy(&u, &v->attitude.omega_rad_s[1], 4); fprintf(o, " 0x%08" PRIX32, u); }
-    { uint32_t u; memcpy(&u, &v->attitude.omega_rad_s[2], 4); fprintf(o, " 0x%08" PRIX32, u); }
+    { uint32_t u; memcpy(&u, &v->attitude.omega_radps[0], 4); fprintf(o, " 0x%08" PRIX32, u); }
+    { uint32_t u; memcpy(&u, &v->attitude.omega_radps[1], 4); fprintf(o, " 0x%08" PRIX32, u); }
+    { uint32_t u; memcpy(&u, &v->attitude.omega_radps[2], 4); fprintf(o, " 0x%08" PRIX32, u); }
 }
 
 static void sample_extended_tm(iadcs_extended_tm_t *v, uint32_t seed, uint32_t *k) {
@@ -1360,11 +1360,11 @@ static void sample_extended_tm(iadcs_extended_tm_t *v, uint32_t seed, uint32_t *
     h = mix(seed, *k); (*k)++;
     v->sensor.mag_ut[2] = ((float)(h % 20001u) - 10000.0f) / 8.0f;
     h = mix(seed, *k); (*k)++;
-    v->sensor.accel_m_s2[0] = ((float)(h % 20001u) - 10000.0f) / 8.0f;
+    v->sensor.accel_mps2[0] = ((float)(h % 20001u) - 10000.0f) / 8.0f;
     h = mix(seed, *k); (*k)++;
-    v->sensor.accel_m_s2[1] = ((float)(h % 20001u) - 10000.0f) / 8.0f;
+    v->sensor.accel_mps2[1] = ((float)(h % 20001u) - 10000.0f) / 8.0f;
     h = mix(seed, *k); (*k)++;
-    v->sensor.accel_m_s2[2] = ((float)(h % 20001u) - 10000.0f) / 8.0f;
+    v->sensor.accel_mps2[2] = ((float)(h % 20001u) - 10000.0f) / 8.0f;
     h = mix(seed, *k); (*k)++;
     v->sensor.gyro1_mdps[0] = ((float)(h % 20001u) - 10000.0f) / 8.0f;
     h = mix(seed, *k); (*k)++;
@@ -1422,11 +1422,11 @@ static void sample_extended_tm(iadcs_extended_tm_t *v, uint32_t seed, uint32_t *
     h = mix(seed, *k); (*k)++;
     v->attitude.q[3] = ((float)(h % 20001u) - 10000.0f) / 8.0f;
     h = mix(seed, *k); (*k)++;
-    v->attitude.omega_rad_s[0] = ((float)(h % 20001u) - 10000.0f) / 8.0f;
+    v->attitude.omega_radps[0] = ((float)(h % 20001u) - 10000.0f) / 8.0f;
     h = mix(seed, *k); (*k)++;
-    v->attitude.omega_rad_s[1] = ((float)(h % 20001u) - 10000.0f) / 8.0f;
+    v->attitude.omega_radps[1] = ((float)(h % 20001u) - 10000.0f) / 8.0f;
     h = mix(seed, *k); (*k)++;
-    v->attitude.omega_rad_s[2] = ((float)(h % 20001u) - 10000.0f) / 8.0f;
+    v->attitude.omega_radps[2] = ((float)(h % 20001u) - 10000.0f) / 8.0f;
 }
 
 int roundtrip(int type, const uint8_t *in, size_t len, uint8_t *out, FILE *o) {

@@ -226,7 +226,7 @@ wire_struct! {
     /// Accelerations of all wheels (6 bytes).
     pub struct RwAccels {
         /// X, Y, Z.
-        rpm_per_s: [i16; 3] = "rpm/s",
+        rpmps: [i16; 3] = "rpm/s",
     }
 }
 
@@ -242,7 +242,7 @@ wire_struct! {
     /// Acceleration of one wheel (2 bytes).
     pub struct RwAccel {
         /// Acceleration.
-        rpm_per_s: i16 = "rpm/s",
+        rpmps: i16 = "rpm/s",
     }
 }
 
@@ -298,7 +298,7 @@ wire_struct! {
     /// HIL: gyro rate (12 bytes).
     pub struct GyroRate {
         /// Rate, body frame.
-        rad_s: [f32; 3] = "rad/s",
+        radps: [f32; 3] = "rad/s",
     }
 }
 
@@ -306,7 +306,7 @@ wire_struct! {
     /// Gyro reading with its time (20 bytes).
     pub struct GyroRateTm {
         /// Rate, body frame.
-        rad_s: [f32; 3] = "rad/s",
+        radps: [f32; 3] = "rad/s",
         /// Sample time.
         time_ms: u64 = "ms",
     }
@@ -324,7 +324,7 @@ wire_struct! {
     /// HIL or reading: acceleration (12 bytes).
     pub struct Accel {
         /// Acceleration, body frame.
-        m_s2: [f32; 3] = "m/s2",
+        mps2: [f32; 3] = "m/s2",
     }
 }
 
@@ -407,7 +407,7 @@ wire_struct! {
     /// Target pointing status (56 bytes).
     pub struct TargetPointingStatus {
         /// Body rate.
-        omega_rad_s: [f32; 3] = "rad/s",
+        omega_radps: [f32; 3] = "rad/s",
         /// Attitude q_b_i.
         q: [f32; 4] = "",
         /// Current target q_b_i.

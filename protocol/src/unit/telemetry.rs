@@ -12,7 +12,7 @@ wire_struct! {
         /// Magnetic field, body frame.
         mag_ut: [f32; 3] = "uT",
         /// Accelerometer, body frame.
-        accel_m_s2: [f32; 3] = "m/s2",
+        accel_mps2: [f32; 3] = "m/s2",
         /// Gyro 1 rate, body frame.
         gyro1_mdps: [f32; 3] = "mdeg/s",
         /// Gyro 2 rate, body frame.
@@ -54,7 +54,7 @@ wire_struct! {
         /// Estimated attitude q_b_i, scalar first.
         q: [f32; 4] = "",
         /// Estimated body rate.
-        omega_rad_s: [f32; 3] = "rad/s",
+        omega_radps: [f32; 3] = "rad/s",
     }
 }
 

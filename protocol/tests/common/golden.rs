@@ -107,7 +107,7 @@ pub fn dipoles() -> Dipoles {
 }
 pub fn gyro_rate() -> GyroRate {
     GyroRate {
-        rad_s: [0.25, -0.5, 1.0],
+        radps: [0.25, -0.5, 1.0],
     }
 }
 pub fn sun_sensors() -> SunSensors {
@@ -129,7 +129,7 @@ pub fn mode_window() -> ModeWindow {
 pub fn sensor_tm() -> SensorTm {
     SensorTm {
         mag_ut: [20.0, -10.0, 30.0],
-        accel_m_s2: [0.0; 3],
+        accel_mps2: [0.0; 3],
         gyro1_mdps: [100.0, -100.0, 50.0],
         gyro2_mdps: [1000.0, 0.0, -50.0],
         st_time_s: 1_700_000_000,
@@ -162,7 +162,7 @@ pub fn actuator_tm() -> ActuatorTm {
 pub fn attitude_tm() -> AttitudeTm {
     AttitudeTm {
         q: [0.5; 4],
-        omega_rad_s: [0.25, 0.0, -0.125],
+        omega_radps: [0.25, 0.0, -0.125],
     }
 }
 pub fn power_status() -> PowerStatus {
@@ -211,7 +211,7 @@ pub fn unit_cases() -> Vec<(unit::Message, String)> {
     let s = |h: &str| h.to_string();
     let dipole = Dipole { ma_m2: -200 };
     let rws = RwSpeed { rpm: -1500 };
-    let rwa = RwAccel { rpm_per_s: 250 };
+    let rwa = RwAccel { rpmps: 250 };
     let sleep = RwSleep {
         mode: SleepMode::PassiveBrake,
     };
@@ -344,7 +344,7 @@ pub fn unit_cases() -> Vec<(unit::Message, String)> {
         (P(R::GetSpeedAllRws(rw_speeds())), s(RWSPEEDS)),
         (
             Q(C::SetAccAllRws(RwAccels {
-                rpm_per_s: [100, -100, 50],
+                rpmps: [100, -100, 50],
             })),
             s(RWACCELS),
         ),
@@ -374,7 +374,7 @@ pub fn unit_cases() -> Vec<(unit::Message, String)> {
         ack(C::SetStUpdateInterval(i64_)),
         (
             Q(C::HilSetAccel(Accel {
-                m_s2: [0.0, 0.0, 9.75],
+                mps2: [0.0, 0.0, 9.75],
             })),
             s(ACCEL),
         ),
@@ -382,7 +382,7 @@ pub fn unit_cases() -> Vec<(unit::Message, String)> {
         (Q(C::GetAccel), s("")),
         (
             P(R::GetAccel(Accel {
-                m_s2: [0.0, 0.0, 9.75],
+                mps2: [0.0, 0.0, 9.75],
             })),
             s(ACCEL),
         ),
@@ -448,7 +448,7 @@ pub fn unit_cases() -> Vec<(unit::Message, String)> {
         (Q(C::GetTargetPointingStatus), s("")),
         (
             P(R::GetTargetPointingStatus(TargetPointingStatus {
-                omega_rad_s: [0.0, 0.0, 0.125],
+                omega_radps: [0.0, 0.0, 0.125],
                 q: [1.0, 0.0, 0.0, 0.0],
                 q_target: [0.5; 4],
                 rw_rpm: [1000.0, -1000.0, 0.0],
@@ -572,7 +572,7 @@ pub fn unit_cases() -> Vec<(unit::Message, String)> {
         v.push((Q(get), s("")));
         v.push((
             P(got(GyroRateTm {
-                rad_s: gyro_rate().rad_s,
+                radps: gyro_rate().radps,
                 time_ms: 1_700_000_000_500,
             })),
             s(GYRORATETM),
