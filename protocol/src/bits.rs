@@ -1,5 +1,6 @@
 //! Bit fields of an integer given as bit ranges (bit 0 = least significant): the one place
-//! the framings' `field` modules turn a named range into shifts and masks.
+//! the framings' `field` modules turn a named range into shifts and masks. Also the bytes of
+//! a multi-byte field as an array, for `uN::from_be_bytes`.
 
 use core::ops::Range;
 
@@ -20,6 +21,14 @@ pub const fn get(raw: u32, bits: Range<u32>) -> u32 {
 /// beyond the field's width are dropped).
 pub const fn put(bits: Range<u32>, value: u32) -> u32 {
     (value & mask(&bits)) << bits.start
+}
+
+/// The bytes of a field as an array; `b` is the field's range of a checked frame, exactly `N`
+/// bytes long (its fixed width; anything else is a wrong range in a `field` module).
+pub(crate) fn array<const N: usize>(b: &[u8]) -> [u8; N] {
+    let mut a = [0u8; N];
+    a.copy_from_slice(b);
+    a
 }
 
 #[cfg(test)]

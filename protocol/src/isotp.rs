@@ -305,10 +305,10 @@ pub fn parse(data: &[u8]) -> Result<Pci<'_>> {
                 });
             }
             let (total, start) = match ff_dl(low, data[FF_DL]) {
-                0 => {
-                    let b = &data[FF_ESC_DL];
-                    (u32::from_be_bytes([b[0], b[1], b[2], b[3]]), FF_ESC_DATA)
-                }
+                0 => (
+                    u32::from_be_bytes(crate::bits::array(&data[FF_ESC_DL])),
+                    FF_ESC_DATA,
+                ),
                 short => (short, FF_DATA),
             };
             // The FF must carry less than the whole message (else it should have been an SF;

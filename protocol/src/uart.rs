@@ -12,6 +12,7 @@
 //! takes `(n + 8 + floor((n + 5) / 254)) × 86.8 µs` at most, e.g. the 74-byte sensor telemetry
 //! response 82 bytes = 7.12 ms.
 
+use crate::bits::array;
 use crate::crc::crc16;
 use crate::error::{Error, Result};
 use crate::id::{CommandId, Kind};
@@ -128,8 +129,7 @@ impl<T: AsRef<[u8]>> Frame<T> {
     }
     /// The CRC the frame carries.
     pub fn crc(&self) -> u16 {
-        let b = &self.buffer.as_ref()[field::crc(self.payload_len())];
-        u16::from_be_bytes([b[0], b[1]])
+        u16::from_be_bytes(array(&self.buffer.as_ref()[field::crc(self.payload_len())]))
     }
     /// The CRC-16 of the bytes the CRC covers.
     pub fn computed_crc(&self) -> u16 {

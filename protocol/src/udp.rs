@@ -15,6 +15,7 @@
 //! ```
 //! All fields big-endian. [`Packet`] is a zero-copy view, [`Repr`] its parsed header.
 
+use crate::bits::array;
 use crate::crc::crc32c;
 use crate::error::{Error, Result};
 use crate::id::{CommandId, Kind};
@@ -149,11 +150,11 @@ impl<T: AsRef<[u8]>> Packet<T> {
     }
     /// Sequence number.
     pub fn seq(&self) -> u16 {
-        u16::from_be_bytes(be(&self.buffer.as_ref()[field::SEQ]))
+        u16::from_be_bytes(array(&self.buffer.as_ref()[field::SEQ]))
     }
     /// Simulation time, ns.
     pub fn sim_time_ns(&self) -> u64 {
-        u64::from_be_bytes(be(&self.buffer.as_ref()[field::TIME]))
+        u64::from_be_bytes(array(&self.buffer.as_ref()[field::TIME]))
     }
     /// Command ID.
     pub fn command_id(&self) -> CommandId {
@@ -162,7 +163,7 @@ impl<T: AsRef<[u8]>> Packet<T> {
     }
     /// Declared payload length.
     pub fn payload_len(&self) -> usize {
-        u16::from_be_bytes(be(&self.buffer.as_ref()[field::LEN])) as usize
+        u16::from_be_bytes(array(&self.buffer.as_ref()[field::LEN])) as usize
     }
     /// The payload (in bounds after [`Packet::check_len`]).
     pub fn payload(&self) -> &[u8] {
@@ -170,7 +171,7 @@ impl<T: AsRef<[u8]>> Packet<T> {
     }
     /// The CRC the frame carries (in bounds after [`Packet::check_len`]).
     pub fn crc(&self) -> u32 {
-        u32::from_be_bytes(be(&self.buffer.as_ref()[field::crc(self.payload_len())]))
+        u32::from_be_bytes(array(&self.buffer.as_ref()[field::crc(self.payload_len())]))
     }
     /// The CRC-32C of the bytes the CRC covers (in bounds after [`Packet::check_len`]).
     pub fn computed_crc(&self) -> u32 {
@@ -216,13 +217,6 @@ impl<T: AsRef<[u8]> + AsMut<[u8]>> Packet<T> {
         let r = field::crc(self.payload_len());
         self.buffer.as_mut()[r].copy_from_slice(&crc.to_be_bytes());
     }
-}
-
-/// The big-endian bytes of a field whose range has exactly `N` bytes.
-fn be<const N: usize>(b: &[u8]) -> [u8; N] {
-    let mut a = [0u8; N];
-    a.copy_from_slice(b);
-    a
 }
 
 /// The parsed header of a UDP frame.

@@ -570,11 +570,7 @@ fn encode_errors_surface_through_every_framing() {
             assert_eq!(uart::encode(&m, &mut buf), Err(e), "UART {m:?}");
         }
         for fd in [false, true] {
-            assert_eq!(
-                can::encode_single(&m, 0x30, fd, false),
-                Err(e),
-                "CAN {m:?}"
-            );
+            assert_eq!(can::encode_single(&m, 0x30, fd, false), Err(e), "CAN {m:?}");
             let cfg = if fd {
                 can::Config::FD
             } else {

@@ -92,7 +92,7 @@ fn udp_setters_write_the_fields_the_getters_read() {
 fn udp_crc_is_checked_by_parse_not_by_the_length_check() {
     let mut f = hex(UDP_1);
     f[17] ^= 0x01; // a payload bit
-    // the view only checks lengths: its accessors are in bounds, the contents unverified
+                   // the view only checks lengths: its accessors are in bounds, the contents unverified
     let p = udp::Packet::new_checked(&f[..]).unwrap();
     assert_ne!(p.crc(), p.computed_crc());
     assert_eq!(
@@ -238,10 +238,7 @@ fn can_id_fields_are_the_spec_bits() {
             assert_eq!(CanId::from_raw(c.to_raw()), Some(c));
         }
     }
-    let hi = CanId {
-        priority: 9,
-        ..cid
-    };
+    let hi = CanId { priority: 9, ..cid };
     assert_eq!(CanId::from_raw(hi.to_raw()).unwrap().priority, 1);
 }
 
@@ -314,10 +311,7 @@ fn pci_emit_mirrors_parse() {
         ),
         // SPEC.md isotp-1, frame 3: CF 1
         (
-            Pci::Consecutive {
-                sn: 1,
-                data: &cf1,
-            },
+            Pci::Consecutive { sn: 1, data: &cf1 },
             hex("21 00 C1 20 00 00 41 F0"),
         ),
         (Pci::Single(&[0xAA, 0x01, 0x02]), hex("03 AA 01 02")),
