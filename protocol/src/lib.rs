@@ -13,6 +13,10 @@
 //!   [`unit::Message`]); [`sim`]: the simulator-control set (UDP only, its own port).
 //! - framings: [`udp`] (one frame per datagram, CRC-32C), [`uart`] (COBS, CRC-16/CCITT-FALSE),
 //!   [`can`] (29-bit ids, single frames, CAN FD) and [`isotp`] (ISO 15765-2 segmentation).
+//!   Each has a `field` module of byte ranges (bit ranges for the CAN id and the ISO-TP PCI)
+//!   and a `parse`/`emit` pair that read and write the same fields in the same order;
+//!   [`udp::Packet`] and [`uart::Frame`] are views checked for length, and their
+//!   `Repr::parse` checks the contents, the CRC once.
 #![no_std]
 #![forbid(unsafe_code)]
 #![warn(missing_docs)]
