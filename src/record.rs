@@ -12,13 +12,15 @@
 //!   and whatever injected it (schedule, live control channel, a `unit` fault forwarded to each
 //!   device): `t_s,device,fault,event` with event `injected` or `cleared`.
 //!
-//! Every write error is returned (with the file's path), never dropped; [`Recorder::flush`]
-//! pushes buffered rows to the files (the caller flushes before reporting an error that stops a
-//! run midway, so the rows up to it are kept) and [`Recorder::finish`] flushes and syncs.
-//! Writing happens outside the step (not real-time code).
+//! Every file has its header and only whole rows ([`row_file`]), after an error, a signal or
+//! a kill; a full disk costs at most the rows not yet flushed. The run folder holds only the
+//! run's files ([`run_folder`]). Every write error is returned (with the file's path, once),
+//! never dropped; [`Recorder::flush`] pushes buffered rows to the files (the caller flushes
+//! before reporting an error that stops a run midway, so the rows up to it are kept, and at
+//! least every second, so a kill costs at most that) and [`Recorder::finish`] flushes and
+//! syncs. Writing happens outside the step (not real-time code).
 
-use std::fs::File;
-use std::io::{BufWriter, Write};
+use std::io::Write;
 use std::path::{Path, PathBuf};
 
 use crate::devices::faults::FaultFlags;
@@ -29,59 +31,40 @@ use crate::dynamics::plant::Truth;
 use crate::frames::quat_to_wire;
 use crate::simulation::{DeviceSample, N_WHEELS};
 
-/// A write to one of the recorder's files failed.
+pub mod escape;
+pub mod row_file;
+pub mod run_folder;
+
+pub use escape::{escaped, shown, Escaped};
+use row_file::RowFile;
+pub use run_folder::FolderError;
+
+/// A write to one of the recorder's files failed. The message names the file and the cause
+/// once (`writing out/truth.csv: No space left on device (os error 28)`): the I/O error is
+/// part of the message, not a separate source.
 #[derive(Debug, thiserror::Error)]
-#[error("{path}: {source}")]
+#[error("writing {path}: {error}")]
 pub struct RecordError {
     pub path: String,
-    #[source]
-    pub source: std::io::Error,
+    pub error: std::io::Error,
 }
 
-struct Csv {
-    path: PathBuf,
-    w: BufWriter<File>,
-    rows: u64,
+impl RecordError {
+    pub fn new(path: &Path, error: std::io::Error) -> Self {
+        Self {
+            path: shown(path),
+            error,
+        }
+    }
 }
 
-impl Csv {
-    fn create(path: PathBuf, header: &str) -> Result<Self, RecordError> {
-        let file = File::create(&path).map_err(|source| RecordError {
-            path: path.display().to_string(),
-            source,
-        })?;
-        let mut c = Self {
-            path,
-            w: BufWriter::new(file),
-            rows: 0,
-        };
-        c.io(|w| writeln!(w, "{header}"))?;
-        Ok(c)
-    }
-
-    fn io(
-        &mut self,
-        f: impl FnOnce(&mut BufWriter<File>) -> std::io::Result<()>,
-    ) -> Result<(), RecordError> {
-        f(&mut self.w).map_err(|source| RecordError {
-            path: self.path.display().to_string(),
-            source,
-        })
-    }
-
-    fn flush(&mut self) -> Result<(), RecordError> {
-        self.io(|w| w.flush())
-    }
-
-    fn finish(mut self) -> Result<(PathBuf, u64), RecordError> {
-        self.flush()?;
-        let path = self.path.clone();
-        self.w.get_ref().sync_all().map_err(|source| RecordError {
-            path: path.display().to_string(),
-            source,
-        })?;
-        Ok((self.path, self.rows))
-    }
+/// Why [`Recorder::open_run`] could not start a run.
+#[derive(Debug, thiserror::Error)]
+pub enum OpenError {
+    #[error(transparent)]
+    Folder(#[from] FolderError),
+    #[error(transparent)]
+    Write(#[from] RecordError),
 }
 
 /// What [`Recorder::finish`] wrote: (path, data rows) per file.
@@ -94,9 +77,9 @@ pub struct RecordSummary {
 
 /// The CSV recorder of one run.
 pub struct Recorder {
-    truth: Csv,
-    devices: Csv,
-    events: Csv,
+    truth: RowFile,
+    devices: RowFile,
+    events: RowFile,
     prev_faults: [FaultFlags; 10],
 }
 
@@ -216,12 +199,16 @@ fn wheel_cmd(c: WheelCommand) -> (&'static str, f64) {
 }
 
 impl Recorder {
-    /// Creates `dir` (if needed) and the three files with their headers.
+    /// Prepares the run folder `dir` ([`run_folder::prepare`]: created if needed, refused if
+    /// it holds anything but a previous run, which `force` replaces) and creates the files.
+    pub fn open_run(dir: &Path, force: bool) -> Result<Self, OpenError> {
+        run_folder::prepare(dir, &[TRUTH_CSV, DEVICES_CSV, FAULT_EVENTS_CSV], force)?;
+        Ok(Self::create(dir)?)
+    }
+
+    /// Creates `dir` (if needed) and the three files with their headers, overwriting them.
     pub fn create(dir: &Path) -> Result<Self, RecordError> {
-        std::fs::create_dir_all(dir).map_err(|source| RecordError {
-            path: dir.display().to_string(),
-            source,
-        })?;
+        std::fs::create_dir_all(dir).map_err(|e| RecordError::new(dir, e))?;
         let mut th = String::from(
             "t_s,x_m,y_m,z_m,vx_mps,vy_mps,vz_mps,q0,q1,q2,q3,wx_radps,wy_radps,wz_radps",
         );
@@ -229,9 +216,9 @@ impl Recorder {
             th.push_str(&format!(",h{}_nms", i + 1));
         }
         Ok(Self {
-            truth: Csv::create(dir.join(TRUTH_CSV), &th)?,
-            devices: Csv::create(dir.join(DEVICES_CSV), &devices_header())?,
-            events: Csv::create(dir.join(FAULT_EVENTS_CSV), "t_s,device,fault,event")?,
+            truth: RowFile::create(dir.join(TRUTH_CSV), &th)?,
+            devices: RowFile::create(dir.join(DEVICES_CSV), &devices_header())?,
+            events: RowFile::create(dir.join(FAULT_EVENTS_CSV), "t_s,device,fault,event")?,
             prev_faults: [FaultFlags::NONE; 10],
         })
     }
@@ -239,7 +226,7 @@ impl Recorder {
     /// One `truth.csv` row.
     pub fn truth(&mut self, t: &Truth) -> Result<(), RecordError> {
         let q = quat_to_wire(&t.q_a_i);
-        self.truth.io(|w| {
+        self.truth.row(|w| {
             write!(
                 w,
                 "{},{},{},{},{},{},{},{},{},{},{},{},{},{}",
@@ -261,10 +248,8 @@ impl Recorder {
             for h in &t.h_wheels_nms[..N_WHEELS] {
                 write!(w, ",{h}")?;
             }
-            writeln!(w)
-        })?;
-        self.truth.rows += 1;
-        Ok(())
+            Ok(())
+        })
     }
 
     /// Logs the fault edges of a step (every step: cheap when nothing changed); returns how
@@ -284,8 +269,7 @@ impl Recorder {
                     _ => continue,
                 };
                 self.events
-                    .io(|w| writeln!(w, "{t_s},{},{},{event}", id.name(), tag.name()))?;
-                self.events.rows += 1;
+                    .row(|w| write!(w, "{t_s},{},{},{event}", id.name(), tag.name()))?;
                 n += 1;
             }
             self.prev_faults[k] = new;
@@ -303,7 +287,7 @@ impl Recorder {
                     .map_or(FaultFlags::NONE, |k| s.faults[k]),
             )
         };
-        self.devices.io(|w| {
+        self.devices.row(|w| {
             write!(w, "{}", s.t.as_seconds())?;
             for (id, g) in [(DeviceId::Gyro1, &s.gyro1), (DeviceId::Gyro2, &s.gyro2)] {
                 let v = g.value.omega_g_radps;
@@ -385,10 +369,8 @@ impl Recorder {
                     f(id)
                 )?;
             }
-            writeln!(w)
-        })?;
-        self.devices.rows += 1;
-        Ok(())
+            Ok(())
+        })
     }
 
     /// Pushes every buffered row to its file. Every file is flushed even when one fails (a

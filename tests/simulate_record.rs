@@ -255,6 +255,7 @@ fn a_failed_write_is_an_error() {
     let out = dir.join("out");
     std::fs::create_dir_all(&out).unwrap();
     std::os::unix::fs::symlink("/dev/full", out.join("devices.csv")).unwrap();
+    // (--force: the folder holds a file of a run, which the run writes through)
     let o = run(&[
         "simulate",
         PICSAT,
@@ -262,6 +263,7 @@ fn a_failed_write_is_an_error() {
         out.to_str().unwrap(),
         "--duration",
         "5",
+        "--force",
     ]);
     assert_eq!(o.status.code(), Some(1));
     let e = String::from_utf8_lossy(&o.stderr);

@@ -1,5 +1,6 @@
 //! `adcs-hil check-config FILE`
 
+use adcs_hil::record::Escaped;
 use anyhow::Result;
 use std::path::PathBuf;
 
@@ -12,10 +13,13 @@ pub struct Args {
 pub fn run(a: Args) -> Result<()> {
     let loaded = adcs_hil::config::load(&a.file)?;
     let c = &loaded.config;
-    println!("{}: ok", loaded.file);
+    // User strings are printed escaped: a name holding a newline cannot fake a line.
+    println!("{}: ok", Escaped(&loaded.file));
     println!(
         "  scenario     {} from {} for {} s",
-        c.scenario.name, c.scenario.epoch_utc, c.scenario.duration_s
+        Escaped(&c.scenario.name),
+        Escaped(&c.scenario.epoch_utc),
+        c.scenario.duration_s
     );
     let orbit = if let Some(k) = &c.orbit.keplerian {
         format!(

@@ -2,7 +2,9 @@
 
 mod check_config;
 mod env;
+mod output;
 mod propagate;
+pub mod signal;
 mod simulate;
 mod torque_budget;
 
@@ -54,7 +56,11 @@ pub fn run() -> ExitCode {
     match result {
         Ok(()) => ExitCode::SUCCESS,
         Err(e) => {
-            eprintln!("error: {e:#}");
+            // Messages may quote user text (names, paths, cells): no raw control characters
+            // reach the terminal; the message's own line breaks stay.
+            let msg = format!("{e:#}");
+            let lines: Vec<String> = msg.split('\n').map(adcs_hil::record::escaped).collect();
+            eprintln!("error: {}", lines.join("\n"));
             ExitCode::from(1)
         }
     }

@@ -29,7 +29,9 @@ use adcs_hil::dynamics::surface_forces::{
 use adcs_hil::dynamics::surfaces::SurfaceModel;
 use adcs_hil::env::space_weather::SpaceWeatherSource;
 use adcs_hil::scenario;
-use anyhow::{anyhow, bail, Context, Result};
+use super::output::CsvOut;
+use super::signal;
+use anyhow::{anyhow, bail, Result};
 use nalgebra::UnitQuaternion;
 use std::io::Write;
 use std::path::PathBuf;
@@ -342,33 +344,43 @@ pub fn run(a: Args) -> Result<()> {
         a.output_step
     );
 
-    let sink: Box<dyn Write> = match &a.out {
-        Some(p) => Box::new(
-            std::fs::File::create(p).with_context(|| format!("cannot create {}", p.display()))?,
-        ),
-        None => Box::new(std::io::stdout().lock()),
+    signal::install();
+    let mut inputs: Vec<&std::path::Path> = Vec::new();
+    inputs.extend(a.config.as_deref());
+    let mut w = CsvOut::create(a.out.as_deref(), &inputs, "t_s,x_m,y_m,z_m,vx_mps,vy_mps,vz_mps")?;
+    let row = |w: &mut CsvOut, t: f64, r: &nalgebra::Vector3<f64>, v: &nalgebra::Vector3<f64>| {
+        w.row(|w| write!(w, "{t},{},{},{},{},{},{}", r.x, r.y, r.z, v.x, v.y, v.z))
     };
-    let mut w = std::io::BufWriter::new(sink);
-    writeln!(w, "t_s,x_m,y_m,z_m,vx_mps,vy_mps,vz_mps")?;
-    let row =
-        |w: &mut dyn Write, t: f64, r: &nalgebra::Vector3<f64>, v: &nalgebra::Vector3<f64>| {
-            writeln!(w, "{t},{},{},{},{},{},{}", r.x, r.y, r.z, v.x, v.y, v.z)
-        };
     let s0 = prop.state();
     row(&mut w, 0.0, &s0.r_gcrf_m, &s0.v_gcrf_mps)?;
+    // Rows every --output-step, and the end state when the duration is not a multiple of it.
     let n_out = (a.duration / a.output_step + 1e-9).floor() as u64;
+    let end_row = a.duration - n_out as f64 * a.output_step > 1e-9;
+    let t_row = |k: u64| {
+        if k > n_out {
+            a.duration
+        } else {
+            k as f64 * a.output_step
+        }
+    };
+    let last = n_out + u64::from(end_row);
     let mut k = 1u64;
-    while k <= n_out {
+    while k <= last {
+        if let Some(sig) = signal::pending() {
+            bail!(
+                "stopped by {} at t = {} s; {}",
+                signal::name(sig),
+                prop.time_ns() as f64 * 1e-9,
+                w.left()
+            );
+        }
         let seg = match prop.try_step() {
             Ok(seg) => seg,
-            Err(f) => {
-                w.flush()?;
-                bail!("propagation stopped: {f}");
-            }
+            Err(f) => bail!("propagation stopped: {f}; {}", w.left()),
         };
         let t_end = seg.t0_s + seg.h_s;
-        while k <= n_out {
-            let t = k as f64 * a.output_step;
+        while k <= last {
+            let t = t_row(k);
             if t > t_end + 1e-9 {
                 break;
             }
@@ -381,9 +393,9 @@ pub fn run(a: Args) -> Result<()> {
             k += 1;
         }
     }
-    w.flush()?;
+    let rows = w.commit()?;
     if let Some(p) = &a.out {
-        tracing::info!("wrote {} rows to {}", n_out + 1, p.display());
+        tracing::info!("wrote {rows} rows to {}", adcs_hil::record::shown(p));
     }
     Ok(())
 }

@@ -2,23 +2,32 @@
 //! simulation of a scenario: plant, devices, the configured fault schedule and (optionally) the
 //! in-process B-dot detumble, writing `DIR/truth.csv`, `DIR/devices.csv` and
 //! `DIR/fault_events.csv` (see `adcs_hil::record`) and a summary. A write error, or the plant
-//! stopping midway, ends the run with an error after the rows so far are flushed.
+//! stopping midway, ends the run with an error after the rows so far are flushed. SIGINT or
+//! SIGTERM stops the run at the next step boundary: the rows so far are flushed, the summary
+//! printed, and the exit status is 130 or 143 (see `signal`). `DIR` holds only the run's files:
+//! a folder with a previous run is replaced only with `--force`, one with other files never
+//! (`adcs_hil::record::run_folder`).
 
+use super::signal;
 use adcs_hil::controller::ControllerMode;
-use adcs_hil::record::Recorder;
+use adcs_hil::record::{Escaped, RecordError, Recorder};
 use adcs_hil::scenario;
 use adcs_hil::simulation::Simulation;
 use anyhow::Result;
 use std::path::PathBuf;
-use std::time::Instant;
+use std::time::{Duration, Instant};
 
 #[derive(Debug, clap::Args)]
 pub struct Args {
     /// Scenario TOML file.
     pub file: PathBuf,
-    /// Output directory (created if needed).
+    /// Output folder (created if needed). It must be new, empty, or hold a previous run,
+    /// which only `--force` replaces; a folder with other files is refused.
     #[arg(long, default_value = "out")]
     pub out: PathBuf,
+    /// Replace the previous run in the output folder (never other files).
+    #[arg(long, overrides_with = "force")]
+    pub force: bool,
     /// Override the scenario duration, s.
     #[arg(long)]
     pub duration: Option<f64>,
@@ -50,7 +59,8 @@ pub fn run(a: Args) -> Result<()> {
     }
     let (sc, plant) = scenario::build_loaded(&loaded, duration_s)?;
     let mut sim = Simulation::from_parts(c, sc, plant, a.controller)?;
-    let mut rec = Recorder::create(&a.out)?;
+    let mut rec = Recorder::open_run(&a.out, a.force)?;
+    signal::install();
 
     let dt_ns = sim.plant().attitude_step_ns();
     let every = |s: f64| ((s * 1e9).round() as i64 / dt_ns).max(1);
@@ -67,8 +77,26 @@ pub fn run(a: Args) -> Result<()> {
     let started = Instant::now();
 
     let mut last_truth_ns = None;
+    // (signal, steps taken) when a stop signal ended the run early.
+    let mut stopped: Option<(i32, i64)> = None;
+    let mut flushed = Instant::now();
     let run = (|| -> Result<()> {
         for k in 0..=n_steps {
+            // At most a second of rows is lost to a kill.
+            if flushed.elapsed() >= Duration::from_secs(1) {
+                rec.flush()?;
+                flushed = Instant::now();
+            }
+            if let Some(sig) = signal::pending().filter(|_| k < n_steps) {
+                // A step boundary: record the state reached, unless that row is written.
+                let t = sim.truth();
+                if last_truth_ns != Some(t.t_ns) {
+                    rec.truth(&t)?;
+                    stats.altitude(t.r_gcrf_m.norm() - adcs_hil::config::WGS84_A_M);
+                }
+                stopped = Some((sig, k));
+                break;
+            }
             if k % truth_every == 0 || k == n_steps {
                 let t = sim.truth();
                 rec.truth(&t)?;
@@ -107,9 +135,11 @@ pub fn run(a: Args) -> Result<()> {
         Ok(())
     })();
     if let Err(e) = run {
-        // Keep what was recorded up to the failure; a failing flush is reported too.
+        // Keep what was recorded up to the failure. A failing flush is reported too, unless
+        // the failure was a write (the disk is full: its cause is said once, first).
         return Err(match rec.flush() {
             Ok(()) => e,
+            Err(_) if e.downcast_ref::<RecordError>().is_some() => e,
             Err(f) => e.context(format!("and flushing the recorded rows failed: {f}")),
         });
     }
@@ -118,14 +148,18 @@ pub fn run(a: Args) -> Result<()> {
     let s1 = *sim.plant().attitude();
     let sim_s = sim.time().as_seconds();
 
-    println!("adcs-hil simulate: {} ({})", c.scenario.name, loaded.file);
+    println!(
+        "adcs-hil simulate: {} ({})",
+        Escaped(&c.scenario.name),
+        Escaped(&loaded.file)
+    );
     println!(
         "  epoch            {} UTC, simulated {sim_s} s",
         c.scenario.epoch_utc
     );
     println!(
         "  steps            {} attitude (RK4, {} s), {} orbit (DOP853, {} s)",
-        n_steps,
+        stopped.map_or(n_steps, |(_, k)| k),
         c.integration.attitude_step_s,
         sim.plant().orbit().time_ns() / sim.plant().orbit().step_ns(),
         c.integration.orbit_step_s
@@ -139,17 +173,30 @@ pub fn run(a: Args) -> Result<()> {
         stats.alt_min / 1e3,
         stats.alt_max / 1e3
     );
+    if let Some((sig, k)) = stopped {
+        println!(
+            "  stopped          by {} after {k} of {n_steps} steps: the files hold the run to t = {sim_s} s",
+            signal::name(sig)
+        );
+    }
     let controller = if sim.detumble().is_some() {
         "B-dot detumble (in-process)"
     } else {
         "none (actuators idle)"
     };
     println!("  controller       {controller}");
+    let tail = if stats.tail_n > 0 {
+        format!(
+            "mean over the last 10 % of the run {:.4}",
+            (stats.tail_sum / stats.tail_n as f64).to_degrees()
+        )
+    } else {
+        "stopped before the last 10 % of the run".to_string()
+    };
     println!(
-        "  body rate        |ω| {:.4} → {:.4} deg/s (mean over the last 10 % of the run {:.4})",
+        "  body rate        |ω| {:.4} → {:.4} deg/s ({tail})",
         s0.omega_a_radps.norm().to_degrees(),
         s1.omega_a_radps.norm().to_degrees(),
-        (stats.tail_sum / stats.tail_n.max(1) as f64).to_degrees()
     );
     match (stats.first_below_s, stats.settled_s(sim_s)) {
         (Some(first), Some(settled)) => println!(
@@ -188,7 +235,10 @@ pub fn run(a: Args) -> Result<()> {
         ("devices", &files.devices),
         ("fault events", &files.fault_events),
     ] {
-        println!("  {name:<16} {} ({rows} rows)", path.display());
+        println!(
+            "  {name:<16} {} ({rows} rows)",
+            Escaped(&path.to_string_lossy())
+        );
     }
     Ok(())
 }
