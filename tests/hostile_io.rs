@@ -46,14 +46,27 @@ fn whole_csv(path: &Path) -> Vec<Vec<String>> {
         &text[text.len().saturating_sub(80)..]
     );
     let mut lines = text.lines();
-    let header = lines.next().unwrap_or_else(|| panic!("{}: no header", path.display()));
-    assert!(header.starts_with("t_s,"), "{}: header {header}", path.display());
+    let header = lines
+        .next()
+        .unwrap_or_else(|| panic!("{}: no header", path.display()));
+    assert!(
+        header.starts_with("t_s,"),
+        "{}: header {header}",
+        path.display()
+    );
     let n = header.split(',').count();
     lines
         .enumerate()
         .map(|(i, l)| {
             let f: Vec<String> = l.split(',').map(str::to_string).collect();
-            assert_eq!(f.len(), n, "{}: row {} has {} of {n} fields", path.display(), i + 1, f.len());
+            assert_eq!(
+                f.len(),
+                n,
+                "{}: row {} has {} of {n} fields",
+                path.display(),
+                i + 1,
+                f.len()
+            );
             f
         })
         .collect()
@@ -76,30 +89,34 @@ fn config(dir: &Path, from: &str, to: &str) -> PathBuf {
     p
 }
 
-fn stop_with(sig: i32, code: i32, name: &str) {
-    let dir = tmp(name);
-    let out = dir.join("out");
+/// Starts a long simulate run into `out` and waits until rows reach truth.csv (flushed at
+/// least every second).
+fn long_run(out: &Path) -> std::process::Child {
     let mut child = Command::new(EXE)
-        .args(["simulate", PICSAT, "--out", s(&out), "--duration", "3000000"])
+        .args(["simulate", PICSAT, "--out", s(out), "--duration", "3000000"])
         .env("RUST_LOG", "warn")
         .stdout(Stdio::piped())
         .stderr(Stdio::piped())
         .spawn()
         .unwrap();
-    // Wait until rows reach truth.csv (flushed at least every second).
     let started = Instant::now();
     loop {
         let len = std::fs::metadata(out.join("truth.csv")).map_or(0, |m| m.len());
         if len > 2000 {
-            break;
+            return child;
         }
-        assert!(
-            started.elapsed() < Duration::from_secs(120),
-            "no rows after 120 s"
-        );
-        assert!(child.try_wait().unwrap().is_none(), "the run ended early");
+        if started.elapsed() > Duration::from_secs(120) || child.try_wait().unwrap().is_some() {
+            let _ = child.kill();
+            panic!("no rows after {:?}", started.elapsed());
+        }
         std::thread::sleep(Duration::from_millis(50));
     }
+}
+
+fn stop_with(sig: i32, code: i32, name: &str) {
+    let dir = tmp(name);
+    let out = dir.join("out");
+    let mut child = long_run(&out);
     // SAFETY: kill(2) on our own child.
     assert_eq!(unsafe { libc::kill(child.id() as i32, sig) }, 0);
     let started = Instant::now();
@@ -114,22 +131,51 @@ fn stop_with(sig: i32, code: i32, name: &str) {
         std::thread::sleep(Duration::from_millis(20));
     };
     let (mut so, mut se) = (String::new(), String::new());
-    child.stdout.take().unwrap().read_to_string(&mut so).unwrap();
-    child.stderr.take().unwrap().read_to_string(&mut se).unwrap();
+    child
+        .stdout
+        .take()
+        .unwrap()
+        .read_to_string(&mut so)
+        .unwrap();
+    child
+        .stderr
+        .take()
+        .unwrap()
+        .read_to_string(&mut se)
+        .unwrap();
     assert_eq!(status.code(), Some(code), "{status:?}\n{se}");
-    assert!(so.contains("momentum, energy") && so.contains("truth.csv"), "summary:\n{so}");
+    assert!(
+        so.contains("momentum, energy") && so.contains("truth.csv"),
+        "summary:\n{so}"
+    );
     let line = so
         .lines()
         .find(|l| l.contains(&format!("stopped          by {name}")))
         .unwrap_or_else(|| panic!("no stop line:\n{so}"));
-    let t_stop: f64 = line.rsplit("t = ").next().unwrap().trim_end_matches(" s").parse().unwrap();
+    let t_stop: f64 = line
+        .rsplit("t = ")
+        .next()
+        .unwrap()
+        .trim_end_matches(" s")
+        .parse()
+        .unwrap();
     let [truth, devices, events] = whole_run(&out);
-    assert!(truth.len() > 10 && !devices.is_empty(), "{} truth rows", truth.len());
+    assert!(
+        truth.len() > 10 && !devices.is_empty(),
+        "{} truth rows",
+        truth.len()
+    );
     let t_last: f64 = truth.last().unwrap()[0].parse().unwrap();
-    assert_eq!(t_last, t_stop, "the last truth row is the state the run stopped at");
+    assert_eq!(
+        t_last, t_stop,
+        "the last truth row is the state the run stopped at"
+    );
     assert!(events.is_empty());
     let rows = |k: usize| so.contains(&format!("({k} rows)"));
-    assert!(rows(truth.len()) && rows(devices.len()), "row counts in\n{so}");
+    assert!(
+        rows(truth.len()) && rows(devices.len()),
+        "row counts in\n{so}"
+    );
 }
 
 #[test]
@@ -143,12 +189,38 @@ fn sigterm_stops_the_run_likewise_with_status_143() {
 }
 
 #[test]
+fn a_kill_leaves_every_file_whole_with_its_header() {
+    let dir = tmp("kill");
+    let out = dir.join("out");
+    let mut child = long_run(&out);
+    std::thread::sleep(Duration::from_millis(1500));
+    child.kill().unwrap(); // SIGKILL: no handler runs
+    let status = child.wait().unwrap();
+    assert_eq!(status.signal(), Some(libc::SIGKILL));
+    let [truth, devices, _] = whole_run(&out);
+    // the rows flushed every second are there
+    assert!(
+        truth.len() > 10 && !devices.is_empty(),
+        "{} truth rows",
+        truth.len()
+    );
+}
+
+#[test]
 fn a_full_disk_names_the_file_and_its_cause_once() {
     let dir = tmp("devfull");
     let out = dir.join("out");
     std::fs::create_dir_all(&out).unwrap();
     std::os::unix::fs::symlink("/dev/full", out.join("truth.csv")).unwrap();
-    let o = run(&["simulate", PICSAT, "--out", s(&out), "--duration", "5", "--force"]);
+    let o = run(&[
+        "simulate",
+        PICSAT,
+        "--out",
+        s(&out),
+        "--duration",
+        "5",
+        "--force",
+    ]);
     assert_eq!(o.status.code(), Some(1));
     let e = stderr(&o);
     let want = format!(
@@ -196,7 +268,10 @@ fn a_disk_that_fills_midway_leaves_whole_rows_in_every_file() {
     assert_eq!(o.status.code(), Some(1), "{}", stderr(&o));
     let e = stderr(&o);
     assert_eq!(e.matches("No space left on device").count(), 1, "{e}");
-    assert!(e.starts_with("error: writing ") && e.contains(".csv: No space"), "{e}");
+    assert!(
+        e.starts_with("error: writing ") && e.contains(".csv: No space"),
+        "{e}"
+    );
     let [truth, devices, _events] = whole_run(&out);
     assert!(!truth.is_empty() && !devices.is_empty());
 }
@@ -241,15 +316,26 @@ fn a_bad_row_midway_leaves_an_existing_env_output_as_it_was() {
     std::fs::write(&out, "precious\n").unwrap();
     let o = run(&["env", "igrf", "--csv", s(&input), "--out", s(&out)]);
     assert_eq!(o.status.code(), Some(1));
-    assert!(stderr(&o).contains("in.csv:3: lat_deg 95"), "{}", stderr(&o));
+    assert!(
+        stderr(&o).contains("in.csv:3: lat_deg 95"),
+        "{}",
+        stderr(&o)
+    );
     assert_eq!(std::fs::read_to_string(&out).unwrap(), "precious\n");
     assert_eq!(names(&dir), ["in.csv", "out.csv"]);
     // and a good run replaces it whole
-    std::fs::write(&input, "utc,lat_deg,lon_deg,alt_km\n2018-01-22T00:00:00Z,10,20,505\n").unwrap();
+    std::fs::write(
+        &input,
+        "utc,lat_deg,lon_deg,alt_km\n2018-01-22T00:00:00Z,10,20,505\n",
+    )
+    .unwrap();
     let o = run(&["env", "igrf", "--csv", s(&input), "--out", s(&out)]);
     assert!(o.status.success(), "{}", stderr(&o));
     let text = std::fs::read_to_string(&out).unwrap();
-    assert!(text.starts_with("utc,lat_deg") && text.lines().count() == 2, "{text}");
+    assert!(
+        text.starts_with("utc,lat_deg") && text.lines().count() == 2,
+        "{text}"
+    );
     assert_eq!(names(&dir), ["in.csv", "out.csv"]);
 }
 
@@ -282,7 +368,10 @@ fn a_reentry_leaves_an_existing_propagate_output_as_it_was() {
     let o = propagate_falling(&out, "3600");
     assert_eq!(o.status.code(), Some(1));
     let e = stderr(&o);
-    assert!(e.contains("re-entered") && e.contains("eph.csv is unchanged"), "{e}");
+    assert!(
+        e.contains("re-entered") && e.contains("eph.csv is unchanged"),
+        "{e}"
+    );
     assert_eq!(std::fs::read_to_string(&out).unwrap(), "precious\n");
     assert_eq!(names(&dir), ["eph.csv"]);
 }
@@ -316,7 +405,11 @@ fn propagate_always_writes_the_end_state() {
     let t: Vec<&str> = r60.iter().map(|r| r[0].as_str()).collect();
     assert_eq!(t, ["0", "60", "120", "150"]);
     let r30 = rows("30");
-    assert_eq!(r60.last(), r30.last(), "the end state is the same whatever the output step");
+    assert_eq!(
+        r60.last(),
+        r30.last(),
+        "the end state is the same whatever the output step"
+    );
 }
 
 #[test]
@@ -334,12 +427,21 @@ fn a_run_folder_holds_only_that_runs_files() {
     assert!(sim(false).status.success());
     let o = sim(false);
     assert_eq!(o.status.code(), Some(1));
-    assert!(stderr(&o).contains("previous run") && stderr(&o).contains("--force"), "{}", stderr(&o));
+    assert!(
+        stderr(&o).contains("previous run") && stderr(&o).contains("--force"),
+        "{}",
+        stderr(&o)
+    );
     let o = sim(true);
     assert!(o.status.success(), "{}", stderr(&o));
     assert_eq!(
         names(&out),
-        [".adcs-hil-run", "devices.csv", "fault_events.csv", "truth.csv"]
+        [
+            ".adcs-hil-run",
+            "devices.csv",
+            "fault_events.csv",
+            "truth.csv"
+        ]
     );
     whole_run(&out);
     // a file that is not the run's: refused with or without --force, and kept
@@ -350,7 +452,10 @@ fn a_run_folder_holds_only_that_runs_files() {
         assert_eq!(o.status.code(), Some(1));
         assert!(stderr(&o).contains("notes.txt"), "{}", stderr(&o));
     }
-    assert_eq!(std::fs::read_to_string(out.join("notes.txt")).unwrap(), "mine");
+    assert_eq!(
+        std::fs::read_to_string(out.join("notes.txt")).unwrap(),
+        "mine"
+    );
     assert_eq!(std::fs::read(out.join("truth.csv")).unwrap(), before);
     // a regular file as --out: said once, naming the path and that it is a file
     let file = dir.join("plain");
@@ -358,7 +463,10 @@ fn a_run_folder_holds_only_that_runs_files() {
     let o = run(&["simulate", PICSAT, "--out", s(&file), "--duration", "2"]);
     assert_eq!(o.status.code(), Some(1));
     let e = stderr(&o);
-    let want = format!("error: --out {}: it is a file, not a folder", file.display());
+    let want = format!(
+        "error: --out {}: it is a file, not a folder",
+        file.display()
+    );
     assert!(e.contains(&want) && !e.contains("File exists"), "{e}");
     assert_eq!(e.matches("not a folder").count(), 1, "{e}");
 }
@@ -396,9 +504,17 @@ fn a_closed_pipe_ends_the_process_quietly() {
     ] {
         let o = closed_pipe(&args);
         let e = stderr(&o);
-        assert!(!e.contains("panicked") && !e.contains("Broken pipe"), "{args:?}: {e}");
+        assert!(
+            !e.contains("panicked") && !e.contains("Broken pipe"),
+            "{args:?}: {e}"
+        );
         // killed by SIGPIPE, as `yes | :` is (a shell reports 141)
-        assert_eq!(o.status.signal(), Some(libc::SIGPIPE), "{args:?}: {:?}", o.status);
+        assert_eq!(
+            o.status.signal(),
+            Some(libc::SIGPIPE),
+            "{args:?}: {:?}",
+            o.status
+        );
     }
     // the run's files were complete before the summary was printed
     let [truth, _, _] = whole_run(&out);
@@ -441,7 +557,11 @@ fn user_text_in_messages_is_escaped() {
     assert!(o.status.success(), "{}", stderr(&o));
     let so = String::from_utf8_lossy(&o.stdout);
     assert!(!so.contains('\u{1b}'), "{so}");
-    assert_eq!(so.lines().filter(|l| l.ends_with(": ok")).count(), 1, "{so}");
+    assert_eq!(
+        so.lines().filter(|l| l.ends_with(": ok")).count(),
+        1,
+        "{so}"
+    );
     assert!(so.contains("x\\u{1b}[32m\\n/etc/fake.toml: ok"), "{so}");
     // a CSV cell in an error
     let input = dir.join("in.csv");
@@ -449,14 +569,24 @@ fn user_text_in_messages_is_escaped() {
     let o = run(&["env", "sun", "--csv", s(&input)]);
     assert_eq!(o.status.code(), Some(1));
     let e = stderr(&o);
-    assert!(!e.contains('\u{1b}') && e.contains("2018\\u{1b}[31m"), "{e}");
+    assert!(
+        !e.contains('\u{1b}') && e.contains("2018\\u{1b}[31m"),
+        "{e}"
+    );
 }
 
 #[test]
 fn env_help_lists_the_columns_of_every_model() {
     let o = run(&["env", "--help"]);
     let h = String::from_utf8_lossy(&o.stdout);
-    for c in ["lat_deg", "b_north_nt", "f107a", "ap_array", "rho_kgm3", "x_m"] {
+    for c in [
+        "lat_deg",
+        "b_north_nt",
+        "f107a",
+        "ap_array",
+        "rho_kgm3",
+        "x_m",
+    ] {
         assert!(h.contains(c), "env --help lacks {c}:\n{h}");
     }
     let o = run(&["env", "msis", "--help"]);

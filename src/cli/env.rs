@@ -24,18 +24,18 @@
 //! * Sun and Moon: the analytic series of `env::ephemeris` (SOFA epv00 / moon98) through the
 //!   simulator's own interpolating cache (`Ephemeris`, hourly knots: ≤ 1 cm for the Sun,
 //!   ~8 cm for the Moon, far below the series' km-level error), so the output is what the
-//!   integrator sees; `--direct` evaluates the series at every row (`epv00` alone costs
-//!   ~50 µs: its ~2000 terms, each with a cos and a sin).
+//!   integrator sees; `--direct` evaluates the series at every row (profiled: 96 % of a
+//!   direct Sun run is `epv00`'s ~2000 terms, each a sin and a cos; parsing the epoch < 1 %).
 //!
 //! The input is read one row at a time (memory does not grow with it); `--out` is written to
 //! a temporary file renamed over it when the run succeeds (see `output`).
 
+use super::output::CsvOut;
+use super::signal;
 use adcs_hil::env::atmosphere::{gtd7d, mean_local_solar_time_h, MsisInput, Switches};
 use adcs_hil::env::ephemeris::{moon_gcrf_m, sun_gcrf_m, Ephemeris};
 use adcs_hil::env::magnetic::{decimal_year, Ellipsoid, Igrf};
 use adcs_hil::env::space_weather::utc_day_doy_seconds;
-use super::output::CsvOut;
-use super::signal;
 use adcs_hil::record::{shown, Escaped};
 use anyhow::{anyhow, bail, Context, Result};
 use hifitime::Epoch;
@@ -50,7 +50,8 @@ const MSIS_HEADER: &str =
     "utc,lat_deg,lon_deg,alt_km,f107,f107a,ap,doy,ut_s,lst_h,rho_kgm3,t_k,t_exo_k";
 const BODY_HEADER: &str = "utc,x_m,y_m,z_m";
 
-const IGRF_COLUMNS: &str = "Columns: reads utc,lat_deg,lon_deg,alt_km (geodetic, WGS84); writes them, then \
+const IGRF_COLUMNS: &str =
+    "Columns: reads utc,lat_deg,lon_deg,alt_km (geodetic, WGS84); writes them, then \
 b_north_nt,b_east_nt,b_down_nt,b_total_nt (geodetic NED) and decimal_year.";
 const MSIS_COLUMNS: &str = "Columns: reads utc,lat_deg,lon_deg,alt_km,f107,f107a,ap (f107 of the previous day, \
 f107a the 81-day mean, ap the daily Ap; 0 <= alt_km <= 1000) and optionally ap_array (7 values separated by `;`: \
@@ -92,8 +93,9 @@ pub struct BodyArgs {
     #[command(flatten)]
     pub io: Io,
     /// Evaluate the series at every row instead of interpolating the simulator's hourly
-    /// knots (≤ 1 cm for the Sun, ~8 cm for the Moon; ~50 µs a row instead of ~1 µs for rows
-    /// in time order).
+    /// knots (which differ from it by ≤ 1 cm for the Sun, ~8 cm for the Moon). For rows in
+    /// time order the knots are ~40× faster for the Sun; for rows hours apart in random order
+    /// each row needs four knots, and `--direct` is faster.
     #[arg(long)]
     pub direct: bool,
 }
@@ -180,9 +182,10 @@ impl Input {
     fn next_line(&mut self) -> Result<bool> {
         loop {
             self.line.clear();
-            let got = self.src.read_line(&mut self.line).map_err(|e| {
-                anyhow!("{}:{}: cannot read the line: {e}", self.file, self.n + 1)
-            })?;
+            let got = self
+                .src
+                .read_line(&mut self.line)
+                .map_err(|e| anyhow!("{}:{}: cannot read the line: {e}", self.file, self.n + 1))?;
             if got == 0 {
                 return Ok(false);
             }

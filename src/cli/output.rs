@@ -78,7 +78,11 @@ impl CsvOut {
                     .create_new(true)
                     .open(&tmp)
                     .with_context(|| {
-                        format!("cannot create {} (written as {})", shown(&path), shown(&tmp))
+                        format!(
+                            "cannot create {} (written as {})",
+                            shown(&path),
+                            shown(&tmp)
+                        )
                     })?;
                 Dest::File { file, tmp, path }
             }

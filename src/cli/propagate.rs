@@ -21,6 +21,8 @@
 //!     --f107 70 --f107a 70 --ap 4 --out eph.csv
 //! ```
 
+use super::output::CsvOut;
+use super::signal;
 use adcs_hil::config::{Config, ForcesConfig, GravityModelConfig};
 use adcs_hil::dynamics::orbit::{EarthEnvironment, OrbitPropagator};
 use adcs_hil::dynamics::surface_forces::{
@@ -29,8 +31,6 @@ use adcs_hil::dynamics::surface_forces::{
 use adcs_hil::dynamics::surfaces::SurfaceModel;
 use adcs_hil::env::space_weather::SpaceWeatherSource;
 use adcs_hil::scenario;
-use super::output::CsvOut;
-use super::signal;
 use anyhow::{anyhow, bail, Result};
 use nalgebra::UnitQuaternion;
 use std::io::Write;
@@ -347,7 +347,11 @@ pub fn run(a: Args) -> Result<()> {
     signal::install();
     let mut inputs: Vec<&std::path::Path> = Vec::new();
     inputs.extend(a.config.as_deref());
-    let mut w = CsvOut::create(a.out.as_deref(), &inputs, "t_s,x_m,y_m,z_m,vx_mps,vy_mps,vz_mps")?;
+    let mut w = CsvOut::create(
+        a.out.as_deref(),
+        &inputs,
+        "t_s,x_m,y_m,z_m,vx_mps,vy_mps,vz_mps",
+    )?;
     let row = |w: &mut CsvOut, t: f64, r: &nalgebra::Vector3<f64>, v: &nalgebra::Vector3<f64>| {
         w.row(|w| write!(w, "{t},{},{},{},{},{},{}", r.x, r.y, r.z, v.x, v.y, v.z))
     };

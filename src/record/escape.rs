@@ -12,7 +12,9 @@ pub struct Escaped<'a>(pub &'a str);
 /// Whether `c` must not reach a terminal raw: C0/C1 controls and the bidirectional
 /// embedding, override and isolate characters (U+202A–U+202E, U+2066–U+2069).
 fn hidden(c: char) -> bool {
-    c.is_control() || ('\u{202a}'..='\u{202e}').contains(&c) || ('\u{2066}'..='\u{2069}').contains(&c)
+    c.is_control()
+        || ('\u{202a}'..='\u{202e}').contains(&c)
+        || ('\u{2066}'..='\u{2069}').contains(&c)
 }
 
 impl fmt::Display for Escaped<'_> {

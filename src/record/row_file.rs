@@ -139,7 +139,10 @@ mod tests {
         let msg = e.to_string();
         assert!(msg.starts_with("writing /dev/full: "), "{msg}");
         assert_eq!(msg.matches("No space left on device").count(), 1, "{msg}");
-        assert!(std::error::Error::source(&e).is_none(), "the cause is in the message only");
+        assert!(
+            std::error::Error::source(&e).is_none(),
+            "the cause is in the message only"
+        );
     }
 
     #[test]

@@ -19,13 +19,12 @@ pub enum FolderError {
     NotAFolder { path: String },
     #[error("--out {path}: holds a previous run ({names}); pass --force to replace it, or choose another folder")]
     PreviousRun { path: String, names: String },
-    #[error("--out {path}: holds files that are not a run's ({names}); choose an empty or new folder")]
+    #[error(
+        "--out {path}: holds files that are not a run's ({names}); choose an empty or new folder"
+    )]
     Foreign { path: String, names: String },
     #[error("preparing {path}: {error}")]
-    Io {
-        path: String,
-        error: std::io::Error,
-    },
+    Io { path: String, error: std::io::Error },
 }
 
 fn io(path: &Path, error: std::io::Error) -> FolderError {
@@ -103,7 +102,8 @@ pub fn prepare(dir: &Path, files: &[&str], force: bool) -> Result<PathBuf, Folde
         }
     }
     let marker = dir.join(MARKER);
-    let mut text = String::from("# adcs-hil run folder: this run's files (`--force` replaces them)\n");
+    let mut text =
+        String::from("# adcs-hil run folder: this run's files (`--force` replaces them)\n");
     for f in files {
         text.push_str(f);
         text.push('\n');
@@ -144,7 +144,10 @@ mod tests {
                 "{e}"
             );
         }
-        assert_eq!(std::fs::read_to_string(d.join("notes.txt")).unwrap(), "mine");
+        assert_eq!(
+            std::fs::read_to_string(d.join("notes.txt")).unwrap(),
+            "mine"
+        );
         // a file is not a folder
         let f = d.join("notes.txt");
         let e = prepare(&f, &files, true).unwrap_err();
