@@ -166,9 +166,15 @@ fn stop_with(sig: i32, code: i32, name: &str) {
         truth.len()
     );
     let t_last: f64 = truth.last().unwrap()[0].parse().unwrap();
-    assert_eq!(
-        t_last, t_stop,
-        "the last truth row is the state the run stopped at"
+    // (the summary's time is SimTime::as_seconds, the row's t_ns × 1e-9: equal to rounding)
+    assert!(
+        (t_last - t_stop).abs() < 1e-6,
+        "the last truth row ({t_last} s) is the state the run stopped at ({t_stop} s)"
+    );
+    // a step boundary (0.1 s steps)
+    assert!(
+        (t_last * 10.0 - (t_last * 10.0).round()).abs() < 1e-6,
+        "{t_last}"
     );
     assert!(events.is_empty());
     let rows = |k: usize| so.contains(&format!("({k} rows)"));

@@ -190,8 +190,10 @@ pub fn run(a: Args) -> Result<()> {
             "mean over the last 10 % of the run {:.4}",
             (stats.tail_sum / stats.tail_n as f64).to_degrees()
         )
-    } else {
+    } else if stopped.is_some() {
         "stopped before the last 10 % of the run".to_string()
+    } else {
+        "no step in the last 10 % of the run".to_string()
     };
     println!(
         "  body rate        |ω| {:.4} → {:.4} deg/s ({tail})",
