@@ -4,7 +4,8 @@
 //!
 //! Input: a header line naming the columns (any order, extra columns ignored), then one row per
 //! point; empty lines and lines starting with `#` are skipped; fields are plain (no quoting).
-//! `utc` is ISO 8601 (`2018-01-22T00:00:00Z`). A malformed row is an error naming its line.
+//! `utc` is ISO 8601 (`2018-01-22T00:00:00Z`). A malformed row is an error naming its line;
+//! a UTF-8 byte-order mark before the header is skipped; a column named twice is refused.
 //!
 //! | model | reads | writes (after the inputs) |
 //! |---|---|---|
