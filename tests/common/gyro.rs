@@ -6,6 +6,8 @@ use adcs_hil::devices::config::GyroConfig;
 use adcs_hil::devices::gyro::GyroOutput;
 use nalgebra::Vector3;
 
+use super::check::amax;
+
 /// Peak Allan deviation of a unit-variance first-order Gauss-Markov process (literature value
 /// 0.437 q_c √T with σ² = q_c² T / 2); the configured bias instability is that peak, so
 /// σ_b = B / 0.6174.
@@ -50,7 +52,10 @@ pub fn assert_gyro_matches_twin(got: &[GyroOutput], twin: &[GyroOutput], tol: f6
     assert_eq!(got.len(), twin.len(), "as many frames as the twin");
     for (o, w) in got.iter().zip(twin) {
         assert_eq!((o.seq, o.t_meas), (w.seq, w.t_meas));
-        let d = (o.value.omega_g_radps - w.value.omega_g_radps).amax();
+        let d = amax(
+            "gyro vs twin (rad/s)",
+            &(o.value.omega_g_radps - w.value.omega_g_radps),
+        );
         assert!(
             d <= tol,
             "{:?} vs twin {:?} (diff {d}, tolerance {tol})",

@@ -1,5 +1,18 @@
+//! Support shared by the integration tests (each test file is its own crate and includes this
+//! module with `mod common;`): NaN-safe maxima (`check`), the CSV reader that checks row
+//! counts (`csv`), the reference files (`data`, `orekit`, `frames`), the counting allocator
+//! (`alloc`), and the device-statistics helpers (`allan`, `gyro`).
 #![allow(dead_code)]
+pub mod alloc;
 // Index loops over several arrays at once (the users that include only `gyro` lint it too).
 #[allow(clippy::needless_range_loop)]
 pub mod allan;
+pub mod check;
+pub mod csv;
+pub mod data;
+pub mod exe;
+pub mod frames;
 pub mod gyro;
+pub mod msis;
+pub mod orekit;
+pub mod series;
