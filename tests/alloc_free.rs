@@ -1,8 +1,7 @@
 //! The step-thread calls of the environment and disturbance models allocate nothing
 //! (DESIGN.md: "the step thread does not allocate after start-up; measure it").
 
-use std::alloc::{GlobalAlloc, Layout, System};
-use std::cell::Cell;
+mod common;
 
 use adcs_hil::dynamics::disturbances::{DisturbanceModel, DisturbancesConfig, TorqueInputs};
 use adcs_hil::dynamics::surface_forces::{
@@ -11,45 +10,12 @@ use adcs_hil::dynamics::surface_forces::{
 use adcs_hil::dynamics::surfaces::{SolarPressure, SurfaceModel};
 use adcs_hil::env::eclipse::{sunlit_fraction, Occulter};
 use adcs_hil::env::magnetic::{decimal_year, Ellipsoid, Igrf};
+use common::alloc::allocations;
 use hifitime::Epoch;
 use nalgebra::{Rotation3, UnitQuaternion, Vector3};
 
-struct Counting;
-
-thread_local! {
-    static ARMED: Cell<bool> = const { Cell::new(false) };
-    static COUNT: Cell<usize> = const { Cell::new(0) };
-}
-
-unsafe impl GlobalAlloc for Counting {
-    unsafe fn alloc(&self, layout: Layout) -> *mut u8 {
-        if ARMED.with(Cell::get) {
-            COUNT.with(|c| c.set(c.get() + 1));
-        }
-        unsafe { System.alloc(layout) }
-    }
-    unsafe fn dealloc(&self, ptr: *mut u8, layout: Layout) {
-        unsafe { System.dealloc(ptr, layout) }
-    }
-    unsafe fn realloc(&self, ptr: *mut u8, layout: Layout, new_size: usize) -> *mut u8 {
-        if ARMED.with(Cell::get) {
-            COUNT.with(|c| c.set(c.get() + 1));
-        }
-        unsafe { System.realloc(ptr, layout, new_size) }
-    }
-}
-
 #[global_allocator]
-static GLOBAL: Counting = Counting;
-
-/// Allocations made by `f` on this thread.
-fn allocations(f: impl FnOnce()) -> usize {
-    COUNT.with(|c| c.set(0));
-    ARMED.with(|a| a.set(true));
-    f();
-    ARMED.with(|a| a.set(false));
-    COUNT.with(Cell::get)
-}
+static GLOBAL: common::alloc::Counting = common::alloc::Counting;
 
 #[test]
 fn step_thread_calls_do_not_allocate() {

@@ -2,8 +2,8 @@
 //! evaluation — NRLMSISE-00, the exponential model, the space-weather lookup in a file table and
 //! the cache — must not allocate. Measured with a counting global allocator (per thread).
 
-use std::alloc::{GlobalAlloc, Layout, System};
-use std::cell::Cell;
+mod common;
+
 use std::path::Path;
 
 use adcs_hil::env::atmosphere::{
@@ -11,34 +11,12 @@ use adcs_hil::env::atmosphere::{
     DensityCache, MsisInput, Switches,
 };
 use adcs_hil::env::space_weather::SpaceWeatherSource;
+use common::alloc::allocations;
+use common::msis::case1_input;
 use hifitime::Epoch;
 
-struct Counting;
-
-thread_local! {
-    static ALLOCS: Cell<u64> = const { Cell::new(0) };
-}
-
-unsafe impl GlobalAlloc for Counting {
-    unsafe fn alloc(&self, layout: Layout) -> *mut u8 {
-        ALLOCS.with(|c| c.set(c.get() + 1));
-        unsafe { System.alloc(layout) }
-    }
-    unsafe fn dealloc(&self, ptr: *mut u8, layout: Layout) {
-        unsafe { System.dealloc(ptr, layout) }
-    }
-    unsafe fn realloc(&self, ptr: *mut u8, layout: Layout, new_size: usize) -> *mut u8 {
-        ALLOCS.with(|c| c.set(c.get() + 1));
-        unsafe { System.realloc(ptr, layout, new_size) }
-    }
-}
-
 #[global_allocator]
-static GLOBAL: Counting = Counting;
-
-fn allocs() -> u64 {
-    ALLOCS.with(Cell::get)
-}
+static GLOBAL: common::alloc::Counting = common::alloc::Counting;
 
 #[test]
 fn density_evaluation_does_not_allocate() {
@@ -47,46 +25,36 @@ fn density_evaluation_does_not_allocate() {
     cfg.space_weather.source = SpaceWeatherSource::CelestrakCsv;
     cfg.space_weather.file = Some("tests/data/space_weather/SW-All_2017-2019.csv".into());
     let atm = Atmosphere::from_config(&cfg, Path::new(env!("CARGO_MANIFEST_DIR"))).unwrap();
-    let input = MsisInput {
-        doy: 172,
-        ut_s: 29000.0,
-        alt_km: 400.0,
-        lat_deg: 60.0,
-        lon_deg: -70.0,
-        lst_h: 16.0,
-        f107a_sfu: 150.0,
-        f107_sfu: 150.0,
-        ap: [4.0; 7],
-    };
+    let input = case1_input();
     let mut cache = DensityCache::new();
     let t0 = Epoch::from_gregorian_utc(2018, 1, 22, 0, 0, 0, 0);
 
-    let before = allocs();
     let mut sum = 0.0;
-    for k in 0..200_i32 {
-        let alt = 5.0 * f64::from(k);
-        let i = MsisInput {
-            alt_km: alt,
-            ..input
-        };
-        sum += gtd7d(&i, &Switches::all_on()).unwrap().rho_kgm3;
-        sum += gtd7(&i, &Switches::storm()).unwrap().t_alt_k;
-        sum += exponential_density_kgm3(alt).unwrap();
-        let p = AtmospherePoint {
-            epoch: t0 + hifitime::Unit::Minute * i64::from(k),
-            lat_rad: 0.3,
-            lon_rad: 1.0,
-            h_m: 505e3,
-            lon_sun_rad: 2.0,
-            ut1_minus_utc_s: 0.0,
-        };
-        let rho = atm.density_kgm3(&p).unwrap();
-        cache.push(i64::from(k) * 10_000_000_000, rho).unwrap();
-        sum += cache
-            .density_at(i64::from(k) * 10_000_000_000 - 5_000_000_000)
-            .unwrap();
-    }
-    let n = allocs() - before;
+    let n = allocations(|| {
+        for k in 0..200_i32 {
+            let alt = 5.0 * f64::from(k);
+            let i = MsisInput {
+                alt_km: alt,
+                ..input
+            };
+            sum += gtd7d(&i, &Switches::all_on()).unwrap().rho_kgm3;
+            sum += gtd7(&i, &Switches::storm()).unwrap().t_alt_k;
+            sum += exponential_density_kgm3(alt).unwrap();
+            let p = AtmospherePoint {
+                epoch: t0 + hifitime::Unit::Minute * i64::from(k),
+                lat_rad: 0.3,
+                lon_rad: 1.0,
+                h_m: 505e3,
+                lon_sun_rad: 2.0,
+                ut1_minus_utc_s: 0.0,
+            };
+            let rho = atm.density_kgm3(&p).unwrap();
+            cache.push(i64::from(k) * 10_000_000_000, rho).unwrap();
+            sum += cache
+                .density_at(i64::from(k) * 10_000_000_000 - 5_000_000_000)
+                .unwrap();
+        }
+    });
     assert!(sum.is_finite());
     assert_eq!(n, 0, "{n} allocations in 200 evaluations");
 }

@@ -2,9 +2,10 @@
 //! counting global allocator sees no allocation on this thread while every device samples,
 //! steps, takes faults and the schedule runs.
 
+mod common;
+
 use adcs_hil::time::SimTime;
-use std::alloc::{GlobalAlloc, Layout, System};
-use std::cell::Cell;
+use common::alloc::allocations;
 
 use adcs_hil::devices::config::DevicesConfig;
 use adcs_hil::devices::faults::{BitFlipper, FaultKind, FaultTag, ScheduledFault};
@@ -15,37 +16,9 @@ use adcs_hil::devices::star_tracker::StTruth;
 use adcs_hil::devices::{DeviceId, Devices};
 use nalgebra::{UnitQuaternion, Vector3};
 
-struct Counting;
 // Per thread: the tests of this file run in parallel, each counts its own allocations.
-thread_local! {
-    static WATCH: Cell<bool> = const { Cell::new(false) };
-    static ALLOCS: Cell<usize> = const { Cell::new(0) };
-}
-
-fn allocations() -> usize {
-    ALLOCS.with(Cell::get)
-}
-
-unsafe impl GlobalAlloc for Counting {
-    unsafe fn alloc(&self, layout: Layout) -> *mut u8 {
-        if WATCH.with(|w| w.get()) {
-            ALLOCS.with(|a| a.set(a.get() + 1));
-        }
-        unsafe { System.alloc(layout) }
-    }
-    unsafe fn dealloc(&self, ptr: *mut u8, layout: Layout) {
-        unsafe { System.dealloc(ptr, layout) }
-    }
-    unsafe fn realloc(&self, ptr: *mut u8, layout: Layout, new_size: usize) -> *mut u8 {
-        if WATCH.with(|w| w.get()) {
-            ALLOCS.with(|a| a.set(a.get() + 1));
-        }
-        unsafe { System.realloc(ptr, layout, new_size) }
-    }
-}
-
 #[global_allocator]
-static GLOBAL: Counting = Counting;
+static GLOBAL: common::alloc::Counting = common::alloc::Counting;
 
 #[test]
 fn sampling_stepping_and_faults_do_not_allocate() {
@@ -72,67 +45,67 @@ fn sampling_stepping_and_faults_do_not_allocate() {
     let mut h = [0.0f64; 3];
     let dt = 10_000_000i64;
 
-    WATCH.with(|w| w.set(true));
-    for (i, w) in d.wheels.iter_mut().enumerate() {
-        w.command(WheelCommand::Speed {
-            radps: 50.0 * (i as f64 + 1.0),
-        });
-    }
-    for k in 0..4000i64 {
-        let t = k * dt;
-        d.apply_schedule(SimTime::from_ns(t));
-        if k == 100 {
-            d.inject(
-                DeviceId::StarTracker,
-                FaultKind::ExtraLatency { latency_s: 1.0 },
-            )
-            .unwrap();
-            d.inject(
-                DeviceId::Magnetometer,
-                FaultKind::BitFlips {
-                    bit_error_rate: 1e-3,
-                },
-            )
-            .unwrap();
-            d.inject(DeviceId::Gyro2, FaultKind::Stuck).unwrap();
-        }
-        if k == 1500 {
-            d.clear_all(DeviceId::Unit);
-            d.clear(DeviceId::Gyro1, FaultTag::Frozen);
-        }
-        let omega = Vector3::new(0.001, 0.002, -0.001);
-        let g = GyroTruth {
-            omega_a_radps: omega,
-        };
-        d.gyro1.sample(&g, SimTime::from_ns(t));
-        d.gyro2.sample(&g, SimTime::from_ns(t));
-        let b = Vector3::new(2e-5, 1e-5, -3e-5);
-        let m = d.magnetometer.sample(
-            &MagTruth {
-                b_a_t: b,
-                m_mtq_s_am2: d.mtq.dipole_s_am2(),
-            },
-            SimTime::from_ns(t),
-        );
-        flipper.apply(&mut wire, m.bit_error_rate);
-        d.star_tracker.sample(
-            &StTruth {
-                q_a_i: UnitQuaternion::identity(),
-                omega_a_radps: omega,
-                r_sc_gcrf_m: Vector3::new(6_878_000.0, 0.0, 0.0),
-                sun_gcrf_m: Vector3::new(0.0, 1.496e11, 0.0),
-                moon_gcrf_m: Vector3::new(0.0, -3.844e8, 0.0),
-            },
-            SimTime::from_ns(t),
-        );
-        d.mtq.step(&[0.1, -0.05, 0.02], &b, dt);
+    let n = allocations(|| {
         for (i, w) in d.wheels.iter_mut().enumerate() {
-            let o = w.step(h[i], dt);
-            h[i] += o.tau_nm * 0.01;
+            w.command(WheelCommand::Speed {
+                radps: 50.0 * (i as f64 + 1.0),
+            });
         }
-    }
-    WATCH.with(|w| w.set(false));
-    assert_eq!(allocations(), 0, "allocations in the step loop");
+        for k in 0..4000i64 {
+            let t = k * dt;
+            d.apply_schedule(SimTime::from_ns(t));
+            if k == 100 {
+                d.inject(
+                    DeviceId::StarTracker,
+                    FaultKind::ExtraLatency { latency_s: 1.0 },
+                )
+                .unwrap();
+                d.inject(
+                    DeviceId::Magnetometer,
+                    FaultKind::BitFlips {
+                        bit_error_rate: 1e-3,
+                    },
+                )
+                .unwrap();
+                d.inject(DeviceId::Gyro2, FaultKind::Stuck).unwrap();
+            }
+            if k == 1500 {
+                d.clear_all(DeviceId::Unit);
+                d.clear(DeviceId::Gyro1, FaultTag::Frozen);
+            }
+            let omega = Vector3::new(0.001, 0.002, -0.001);
+            let g = GyroTruth {
+                omega_a_radps: omega,
+            };
+            d.gyro1.sample(&g, SimTime::from_ns(t));
+            d.gyro2.sample(&g, SimTime::from_ns(t));
+            let b = Vector3::new(2e-5, 1e-5, -3e-5);
+            let m = d.magnetometer.sample(
+                &MagTruth {
+                    b_a_t: b,
+                    m_mtq_s_am2: d.mtq.dipole_s_am2(),
+                },
+                SimTime::from_ns(t),
+            );
+            flipper.apply(&mut wire, m.bit_error_rate);
+            d.star_tracker.sample(
+                &StTruth {
+                    q_a_i: UnitQuaternion::identity(),
+                    omega_a_radps: omega,
+                    r_sc_gcrf_m: Vector3::new(6_878_000.0, 0.0, 0.0),
+                    sun_gcrf_m: Vector3::new(0.0, 1.496e11, 0.0),
+                    moon_gcrf_m: Vector3::new(0.0, -3.844e8, 0.0),
+                },
+                SimTime::from_ns(t),
+            );
+            d.mtq.step(&[0.1, -0.05, 0.02], &b, dt);
+            for (i, w) in d.wheels.iter_mut().enumerate() {
+                let o = w.step(h[i], dt);
+                h[i] += o.tau_nm * 0.01;
+            }
+        }
+    });
+    assert_eq!(n, 0, "allocations in the step loop");
 }
 
 /// The whole simulation step (plant with its environment and disturbances, every device, the
@@ -180,25 +153,20 @@ fn simulation_step_and_fault_control_do_not_allocate() {
     let clear = sim::Message::Request(Command::ClearFault(FaultHandle { id: 1 }));
     s.step().unwrap(); // first-step lazy initialisation outside the count
     let mut sink = 0.0;
-    WATCH.with(|w| w.set(true));
-    for k in 0..400 {
-        if k == 10 || k == 300 {
-            let now = s.time();
-            let (ctl, dev) = s.fault_control();
-            let msg = if k == 10 { &inject } else { &clear };
-            sink += ctl.handle(msg, dev, now).is_some() as u8 as f64;
+    let n = allocations(|| {
+        for k in 0..400 {
+            if k == 10 || k == 300 {
+                let now = s.time();
+                let (ctl, dev) = s.fault_control();
+                let msg = if k == 10 { &inject } else { &clear };
+                sink += ctl.handle(msg, dev, now).is_some() as u8 as f64;
+            }
+            let d = s.step().unwrap();
+            sink += d.mtq.torque_a_nm.norm() + d.wheels[1].tau_nm;
         }
-        let d = s.step().unwrap();
-        sink += d.mtq.torque_a_nm.norm() + d.wheels[1].tau_nm;
-    }
-    WATCH.with(|w| w.set(false));
+    });
     assert!(sink.is_finite());
     // the counter counts (so the zero below means something)
-    let before = allocations();
-    WATCH.with(|w| w.set(true));
-    drop(std::hint::black_box(vec![0u8; 32]));
-    WATCH.with(|w| w.set(false));
-    assert_eq!(allocations(), before + 1);
-    ALLOCS.with(|a| a.set(before));
-    assert_eq!(allocations(), 0, "allocations in the simulation step");
+    assert_eq!(allocations(|| drop(std::hint::black_box(vec![0u8; 32]))), 1);
+    assert_eq!(n, 0, "allocations in the simulation step");
 }

@@ -1,37 +1,16 @@
 //! The interpolated Earth orientation and the Sun/Moon cache do not allocate after
 //! construction — including when they compute new knots — so the step thread can call them.
 
-use std::alloc::{GlobalAlloc, Layout, System};
-use std::cell::Cell;
+mod common;
 
 use adcs_hil::env::ephemeris::Ephemeris;
 use adcs_hil::frames::{EarthOrientation, EarthRotationModel};
 use adcs_hil::time::{Duration, Eop, Epoch};
+use common::alloc::allocations;
 use nalgebra::Vector3;
 
-struct Counting;
-
-thread_local! {
-    // Per thread, so that the test harness's own threads do not count.
-    static ALLOCS: Cell<usize> = const { Cell::new(0) };
-}
-
-fn allocs() -> usize {
-    ALLOCS.with(|c| c.get())
-}
-
-unsafe impl GlobalAlloc for Counting {
-    unsafe fn alloc(&self, layout: Layout) -> *mut u8 {
-        let _ = ALLOCS.try_with(|c| c.set(c.get() + 1));
-        unsafe { System.alloc(layout) }
-    }
-    unsafe fn dealloc(&self, ptr: *mut u8, layout: Layout) {
-        unsafe { System.dealloc(ptr, layout) }
-    }
-}
-
 #[global_allocator]
-static GLOBAL: Counting = Counting;
+static GLOBAL: common::alloc::Counting = common::alloc::Counting;
 
 #[test]
 fn no_allocation_in_the_hot_calls() {
@@ -43,21 +22,19 @@ fn no_allocation_in_the_hot_calls() {
     // Warm-up call (the vendored table is parsed once per process, on first use).
     let _ = eo.frame(e0);
     let _ = eph.sun_moon_gcrf_m(e0);
-    let before = allocs();
     let mut acc = 0.0;
     // Six hours at 10 s: crosses several knots of both caches.
-    for i in 0..2160 {
-        let e = e0 + Duration::from_seconds(i as f64 * 10.0);
-        let f = eo.frame(e);
-        let (ri, vi) = f.pv_itrf_from_gcrf(&r, &v);
-        let (s, m) = eph.sun_moon_gcrf_m(e);
-        acc += ri.x + vi.y + s.z + m.x + eo.r_itrf_gcrf(e)[(0, 0)];
-    }
-    let after = allocs();
+    let n = allocations(|| {
+        for i in 0..2160 {
+            let e = e0 + Duration::from_seconds(i as f64 * 10.0);
+            let f = eo.frame(e);
+            let (ri, vi) = f.pv_itrf_from_gcrf(&r, &v);
+            let (s, m) = eph.sun_moon_gcrf_m(e);
+            acc += ri.x + vi.y + s.z + m.x + eo.r_itrf_gcrf(e)[(0, 0)];
+        }
+    });
     assert!(acc.is_finite());
     // The counter works: one allocation is seen.
-    let b = allocs();
-    std::hint::black_box(vec![1u8; 16]);
-    assert!(allocs() > b);
-    assert_eq!(after - before, 0, "allocations in the hot calls");
+    assert_eq!(allocations(|| drop(std::hint::black_box(vec![1u8; 16]))), 1);
+    assert_eq!(n, 0, "allocations in the hot calls");
 }

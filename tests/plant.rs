@@ -2,42 +2,19 @@
 //! propagation that stops there; steps that do not nest are refused; and stepping allocates
 //! nothing after construction (counting global allocator).
 
+mod common;
+
 use adcs_hil::config::Config;
 use adcs_hil::dynamics::attitude::AttitudeInputs;
 use adcs_hil::dynamics::orbit::OrbitState;
 use adcs_hil::dynamics::plant::{Plant, PlantError};
 use adcs_hil::scenario;
-use std::alloc::{GlobalAlloc, Layout, System};
+use common::alloc::allocations;
+use common::check::Worst;
 use std::path::Path;
-use std::sync::atomic::{AtomicBool, AtomicUsize, Ordering};
-
-struct Counting;
-static COUNT: AtomicUsize = AtomicUsize::new(0);
-static ARMED: AtomicBool = AtomicBool::new(false);
-thread_local! {
-    static MINE: std::cell::Cell<bool> = const { std::cell::Cell::new(false) };
-}
-
-unsafe impl GlobalAlloc for Counting {
-    unsafe fn alloc(&self, l: Layout) -> *mut u8 {
-        if ARMED.load(Ordering::Relaxed) && MINE.with(|m| m.get()) {
-            COUNT.fetch_add(1, Ordering::Relaxed);
-        }
-        unsafe { System.alloc(l) }
-    }
-    unsafe fn dealloc(&self, p: *mut u8, l: Layout) {
-        unsafe { System.dealloc(p, l) }
-    }
-    unsafe fn realloc(&self, p: *mut u8, l: Layout, n: usize) -> *mut u8 {
-        if ARMED.load(Ordering::Relaxed) && MINE.with(|m| m.get()) {
-            COUNT.fetch_add(1, Ordering::Relaxed);
-        }
-        unsafe { System.realloc(p, l, n) }
-    }
-}
 
 #[global_allocator]
-static GLOBAL: Counting = Counting;
+static GLOBAL: common::alloc::Counting = common::alloc::Counting;
 
 #[test]
 fn plant_step_does_not_allocate() {
@@ -55,20 +32,18 @@ fn plant_step_does_not_allocate() {
     for _ in 0..10 {
         plant.step(&inputs);
     }
-    MINE.with(|m| m.set(true));
-    ARMED.store(true, Ordering::SeqCst);
-    for _ in 0..20_000 {
-        // 2000 s: 200 orbit steps, crossing several ephemeris knots
-        plant.step(&inputs);
-    }
-    let mut tau = [0.0; 4];
-    tau[0] = 1e-5;
-    for _ in 0..100 {
-        plant.step_with_torque(&tau, |o, _s| o.r_gcrf_m.normalize() * 1e-9);
-    }
-    ARMED.store(false, Ordering::SeqCst);
-    MINE.with(|m| m.set(false));
-    assert_eq!(COUNT.load(Ordering::SeqCst), 0, "allocations in the step");
+    let n = allocations(|| {
+        for _ in 0..20_000 {
+            // 2000 s: 200 orbit steps, crossing several ephemeris knots
+            plant.step(&inputs);
+        }
+        let mut tau = [0.0; 4];
+        tau[0] = 1e-5;
+        for _ in 0..100 {
+            plant.step_with_torque(&tau, |o, _s| o.r_gcrf_m.normalize() * 1e-9);
+        }
+    });
+    assert_eq!(n, 0, "allocations in the step");
     assert!(plant.fault().is_none());
     let e = plant.env().unwrap();
     assert!(e.rho_kgm3 > 0.0 && e.b_a_t.norm() > 1e-5 && e.torques.total_a_nm.norm() > 0.0);
@@ -93,16 +68,18 @@ fn interpolated_orbit_matches_a_direct_propagation() {
         adcs_hil::dynamics::orbit::OrbitPropagator::new(epoch, state, 0.1, accels, env, 3.5)
             .unwrap();
     let inputs = AttitudeInputs::default();
-    let (mut max_r, mut max_v) = (0.0f64, 0.0f64);
+    let mut max_r = Worst::new("Hermite vs direct |dr| (m)");
+    let mut max_v = Worst::new("Hermite vs direct |dv| (m/s)");
     for _ in 0..3000 {
         plant.step(&inputs);
         fine.step();
         assert_eq!(plant.time_ns(), fine.time_ns());
         let t = plant.truth();
         let s: OrbitState = fine.state();
-        max_r = max_r.max((t.r_gcrf_m - s.r_gcrf_m).norm());
-        max_v = max_v.max((t.v_gcrf_mps - s.v_gcrf_mps).norm());
+        max_r.push((t.r_gcrf_m - s.r_gcrf_m).norm());
+        max_v.push((t.v_gcrf_mps - s.v_gcrf_mps).norm());
     }
+    let (max_r, max_v) = (max_r.max(), max_v.max());
     println!("Hermite orbit at 0.1 s sub-steps of 10 s DOP853 vs 0.1 s DOP853: max |Δr| {max_r:.2e} m, |Δv| {max_v:.2e} m/s");
     assert!(max_r < 1e-3 && max_v < 1e-6);
 }
