@@ -1,25 +1,14 @@
 //! The command line: `propagate` (good runs and bad arguments), `check-config`, `simulate`.
 
-mod plant_support;
+mod common;
 use adcs_hil::dynamics::kepler::propagate_two_body;
+use common::check::{zip_exact, Worst};
+use common::csv::Table;
+use common::exe::{run, stderr};
+use common::orekit::*;
 use nalgebra::Vector3;
-use plant_support::*;
-use std::process::{Command, Output};
 
-const EXE: &str = env!("CARGO_BIN_EXE_adcs-hil");
 const PICSAT: &str = concat!(env!("CARGO_MANIFEST_DIR"), "/hil-config/picsat.toml");
-
-fn run(args: &[&str]) -> Output {
-    Command::new(EXE)
-        .args(args)
-        .env("RUST_LOG", "warn")
-        .output()
-        .expect("run adcs-hil")
-}
-
-fn stderr(o: &Output) -> String {
-    String::from_utf8_lossy(&o.stderr).into_owned()
-}
 
 const R0: &str = "-1195244.1966818217,6778566.6826451905,0.0";
 const V0: &str = "971.7092081185328,171.3385507941543,7545.603390701487";
@@ -125,22 +114,21 @@ fn propagate_with_cannonball_drag_and_srp_reproduces_orekit_d() {
         out.to_str().unwrap(),
     ]);
     assert!(o.status.success(), "{}", stderr(&o));
-    let text = std::fs::read_to_string(&out).unwrap();
-    let ours: Vec<Vec<f64>> = text
-        .lines()
-        .skip(1)
-        .map(|l| l.split(',').map(|x| x.parse().unwrap()).collect())
-        .collect();
     let d = read_orekit("orekit/orekit_d_egm2008_70_sun_moon_drag_srp.csv");
     let c = read_orekit("orekit/orekit_c_egm2008_70_sun_moon.csv");
-    assert_eq!(ours.len(), d.len());
-    let (mut max_d, mut end_c) = (0.0f64, 0.0);
-    for ((o, rd), rc) in ours.iter().zip(&d).zip(&c) {
-        assert_eq!(o[0], rd.t_s);
-        let r = Vector3::new(o[1], o[2], o[3]);
-        max_d = max_d.max((r - rd.r_gcrf_m).norm());
+    let out = Table::read_path(&out, d.len());
+    let ours: Vec<_> = out.rows().collect();
+    let [it, ix, iy, iz] = ["t_s", "x_m", "y_m", "z_m"].map(|n| out.col(n));
+    let mut max_d = Worst::new("propagate vs Orekit (d) |dr| (m)");
+    let mut end_c = 0.0;
+    assert_eq!(c.len(), d.len(), "Orekit (c) and (d) rows");
+    for ((o, rd), rc) in zip_exact("propagate rows vs Orekit (d)", &ours, &d).zip(&c) {
+        assert_eq!(o.f(it), rd.t_s);
+        let r = Vector3::new(o.f(ix), o.f(iy), o.f(iz));
+        max_d.push((r - rd.r_gcrf_m).norm());
         end_c = (r - rc.r_gcrf_m).norm();
     }
+    let max_d = max_d.max();
     println!("propagate drag+srp vs Orekit (d): max {max_d:.2e} m over 1 day; vs (c, no drag/SRP) {end_c:.1} m at the end");
     assert!(max_d < 0.05, "{max_d} m");
     assert!(

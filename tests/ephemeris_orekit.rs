@@ -2,12 +2,14 @@
 //! `orekit_egm2008_summary.json`, and what the differences imply for the third-body
 //! acceleration on the PicSat-like 505 km orbit over one day.
 
-mod time_frames_support;
+mod common;
 
 use adcs_hil::env::ephemeris::{self, Ephemeris, GM_MOON_M3S2, GM_SUN_M3S2};
 use adcs_hil::time::{Duration, Epoch};
+use common::check::Worst;
+use common::data::json;
+use common::frames::{orekit_aux, utc, vec3};
 use nalgebra::Vector3;
-use time_frames_support::*;
 
 type V3 = Vector3<f64>;
 
@@ -32,9 +34,7 @@ struct Check {
 fn checks() -> (Epoch, Vec<Check>) {
     let summary = json("orekit/orekit_egm2008_summary.json");
     let epoch0 = utc(summary["epoch_utc"].as_str().expect("epoch"));
-    let aux = summary["aux_frames_eop_ephemerides"]
-        .as_array()
-        .expect("aux");
+    let aux = orekit_aux(&summary);
     let v = aux
         .iter()
         .map(|a| Check {
@@ -113,7 +113,7 @@ fn third_body_error_over_one_day_is_small() {
     let v0 = vec3(&summary["initial_state_gcrf"]["v_mps"]);
     let mu = summary["mu_m3s2"].as_f64().expect("mu");
 
-    let mut max_da: f64 = 0.0;
+    let mut max_da = Worst::new("third-body acceleration change (m/s^2)");
     let mut run = |corrected: bool| -> V3 {
         let mut eph = Ephemeris::new();
         let mut accel = |t: f64, r: &V3| -> V3 {
@@ -126,7 +126,7 @@ fn third_body_error_over_one_day_is_small() {
             }
             let a3 = third_body(r, &s, GM_SUN_M3S2) + third_body(r, &m, GM_MOON_M3S2);
             if corrected {
-                max_da = max_da.max((a3 - a_series).norm());
+                max_da.push((a3 - a_series).norm());
             }
             -mu * r / r.norm().powi(3) + a3
         };
@@ -150,6 +150,7 @@ fn third_body_error_over_one_day_is_small() {
     let r_series = run(false);
     let r_de440 = run(true);
     let d = (r_series - r_de440).norm();
+    let max_da = max_da.max();
     println!(
         "third-body acceleration error (series - DE-440-like): max {max_da:.2e} m/s^2; \
          position difference after 1 day: {:.3} m",

@@ -2,12 +2,16 @@
 //! the four check matrices of `orekit_egm2008_summary.json` and the 1441 GCRF/ITRF position
 //! pairs of `orekit_c_egm2008_70_sun_moon.csv`. Data: tests/data/orekit/ (see README there).
 
-mod time_frames_support;
+mod common;
 
 use adcs_hil::frames::{EarthOrientation, EarthRotationModel};
 use adcs_hil::time::{Duration, Eop};
+use common::check::Worst;
+use common::csv::Table;
+use common::data::json;
+use common::frames::{angle_between, mat3, orekit_aux, rot, utc};
+use common::orekit::OREKIT_ROWS;
 use nalgebra::Vector3;
-use time_frames_support::*;
 
 /// Target of the issue: ≲ 1e-8 rad. What remains is Orekit's IERS-2010 diurnal tidal and
 /// libration corrections to UT1 and the pole (≲ 30 µs, ≲ 0.5 mas), which we do not apply.
@@ -16,9 +20,7 @@ const ROTATION_TOL_RAD: f64 = 1e-8;
 #[test]
 fn check_matrices_and_eop_match_orekit() {
     let summary = json("orekit/orekit_egm2008_summary.json");
-    let aux = summary["aux_frames_eop_ephemerides"]
-        .as_array()
-        .expect("aux array");
+    let aux = orekit_aux(&summary);
     let mut eo = EarthOrientation::new(Eop::vendored(), EarthRotationModel::Iau2006Cio);
     let eop = Eop::vendored();
     for a in aux {
@@ -58,34 +60,30 @@ fn check_matrices_and_eop_match_orekit() {
 fn dense_positions_match_orekit_itrf() {
     let summary = json("orekit/orekit_egm2008_summary.json");
     let epoch0 = utc(summary["epoch_utc"].as_str().expect("epoch"));
-    let (h, rows) = csv("orekit/orekit_c_egm2008_70_sun_moon.csv");
-    let (it, ix, iy, iz) = (
-        col(&h, "t_s"),
-        col(&h, "x_gcrf_m"),
-        col(&h, "y_gcrf_m"),
-        col(&h, "z_gcrf_m"),
-    );
-    let (jx, jy, jz) = (
-        col(&h, "x_itrf_m"),
-        col(&h, "y_itrf_m"),
-        col(&h, "z_itrf_m"),
-    );
-    assert_eq!(rows.len(), 1441);
+    let rows = Table::read("orekit/orekit_c_egm2008_70_sun_moon.csv", OREKIT_ROWS);
+    let [it, ix, iy, iz, jx, jy, jz] = [
+        "t_s", "x_gcrf_m", "y_gcrf_m", "z_gcrf_m", "x_itrf_m", "y_itrf_m", "z_itrf_m",
+    ]
+    .map(|c| rows.col(c));
     let mut eo = EarthOrientation::new(Eop::vendored(), EarthRotationModel::Iau2006Cio);
-    let (mut worst, mut worst_m, mut worst_back_m, mut sum) = (0.0_f64, 0.0_f64, 0.0_f64, 0.0);
-    for r in &rows {
-        let e = epoch0 + Duration::from_seconds(r[it]);
-        let r_gcrf = Vector3::new(r[ix], r[iy], r[iz]);
-        let r_itrf_ref = Vector3::new(r[jx], r[jy], r[jz]);
+    let mut worst = Worst::new("GCRF->ITRF rotation error (rad)");
+    let mut worst_m = Worst::new("GCRF->ITRF position error (m)");
+    let mut worst_back_m = Worst::new("ITRF->GCRF position error (m)");
+    let mut sum = 0.0;
+    for r in rows.rows() {
+        let e = epoch0 + Duration::from_seconds(r.f(it));
+        let r_gcrf = Vector3::new(r.f(ix), r.f(iy), r.f(iz));
+        let r_itrf_ref = Vector3::new(r.f(jx), r.f(jy), r.f(jz));
         let r_itrf = eo.itrf_from_gcrf(e, &r_gcrf);
         let d = (r_itrf - r_itrf_ref).norm();
         let ang = d / r_gcrf.norm();
-        worst = worst.max(ang);
-        worst_m = worst_m.max(d);
+        worst.push(ang);
+        worst_m.push(d);
         sum += ang;
         let back = eo.gcrf_from_itrf(e, &r_itrf_ref);
-        worst_back_m = worst_back_m.max((back - r_gcrf).norm());
+        worst_back_m.push((back - r_gcrf).norm());
     }
+    let (worst, worst_m, worst_back_m) = (worst.max(), worst_m.max(), worst_back_m.max());
     println!(
         "1441 points over 1 day: max rotation error {:.3e} rad ({:.2} mm at {:.0} km), mean {:.3e} rad; \
          ITRF->GCRF max {:.2} mm",

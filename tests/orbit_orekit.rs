@@ -2,11 +2,12 @@
 //! (oracle README §4: same epoch, initial GCRF state, μ, R, gravity file; DE-440 Sun/Moon; full
 //! IERS 2010 frames with EOP). Target: ≤ 5 m after one day.
 
-mod plant_support;
+mod common;
 use adcs_hil::config::ForcesConfig;
 use adcs_hil::dynamics::orbit::OrbitState;
 use adcs_hil::scenario;
-use plant_support::*;
+use common::check::Worst;
+use common::orekit::*;
 use std::path::Path;
 
 fn max_error(file: &str, sun_moon: bool, step_s: f64) -> (f64, f64, f64) {
@@ -30,17 +31,22 @@ fn max_error(file: &str, sun_moon: bool, step_s: f64) -> (f64, f64, f64) {
         3.5,
     )
     .unwrap();
-    let (mut max_r, mut max_v) = (0.0f64, 0.0f64);
+    let mut max_r = Worst::new(format!("{file} |dr| (m)"));
+    let mut max_v = Worst::new(format!("{file} |dv| (m/s)"));
     for row in &reference {
         while (p.time_ns() as f64) * 1e-9 < row.t_s - 1e-6 {
             p.step();
         }
         let s = p.state();
-        max_r = max_r.max((s.r_gcrf_m - row.r_gcrf_m).norm());
-        max_v = max_v.max((s.v_gcrf_mps - row.v_gcrf_mps).norm());
+        max_r.push((s.r_gcrf_m - row.r_gcrf_m).norm());
+        max_v.push((s.v_gcrf_mps - row.v_gcrf_mps).norm());
     }
     let last = reference.last().unwrap();
-    ((p.state().r_gcrf_m - last.r_gcrf_m).norm(), max_r, max_v)
+    (
+        (p.state().r_gcrf_m - last.r_gcrf_m).norm(),
+        max_r.max(),
+        max_v.max(),
+    )
 }
 
 #[test]

@@ -6,7 +6,7 @@
 //! which difference dominates what remains, and checks our local-solar-time sensitivity against
 //! the one Orekit itself measured (4.67 m, oracle README §4 "Convention sensitivities").
 
-mod plant_support;
+mod common;
 use adcs_hil::config::{Config, StateVectorConfig};
 use adcs_hil::dynamics::orbit::{OrbitPropagator, OrbitState};
 use adcs_hil::dynamics::spacecraft::Spacecraft;
@@ -15,8 +15,9 @@ use adcs_hil::env::atmosphere::{LocalSolarTimeMode, MsisTimeScale};
 use adcs_hil::env::eclipse::EarthShape;
 use adcs_hil::env::space_weather::SpaceWeatherSource;
 use adcs_hil::scenario;
+use common::check::{max_of, zip_exact};
+use common::orekit::*;
 use nalgebra::Vector3;
-use plant_support::*;
 use std::path::Path;
 
 /// The Orekit (d) scenario as our config.
@@ -81,11 +82,11 @@ fn errors(ours: &[OrbitState], reference: &[EphRow]) -> (Vector3<f64>, f64) {
     let last = reference.last().unwrap();
     let o = ours.last().unwrap();
     let d = o.r_gcrf_m - last.r_gcrf_m;
-    let max = ours
-        .iter()
-        .zip(reference)
-        .map(|(o, r)| (o.r_gcrf_m - r.r_gcrf_m).norm())
-        .fold(0.0, f64::max);
+    let max = max_of(
+        "|r - Orekit| (m)",
+        zip_exact("states at the reference rows", ours, reference)
+            .map(|(o, r)| (o.r_gcrf_m - r.r_gcrf_m).norm()),
+    );
     (ric(&last.r_gcrf_m, &last.v_gcrf_mps, &d), max)
 }
 

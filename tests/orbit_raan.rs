@@ -1,20 +1,12 @@
 //! J2-only nodal regression against the analytic secular rate (Vallado 4th ed. eq. 9-41):
 //! Ω̇ = −3/2 n J2 (R/p)² cos i, within 1 %.
 
-mod plant_support;
+mod common;
 use adcs_hil::dynamics::kepler::{elements_from_state, state_from_elements, KeplerElements};
 use adcs_hil::dynamics::orbit::{EarthGravity, InertialEnvironment, OrbitPropagator, OrbitState};
 use adcs_hil::env::gravity::{GravityCoefficients, GravityField, GravityKind};
-use plant_support::*;
-
-/// Least-squares slope of y(t).
-fn slope(t: &[f64], y: &[f64]) -> f64 {
-    let n = t.len() as f64;
-    let (mt, my) = (t.iter().sum::<f64>() / n, y.iter().sum::<f64>() / n);
-    let num: f64 = t.iter().zip(y).map(|(a, b)| (a - mt) * (b - my)).sum();
-    let den: f64 = t.iter().map(|a| (a - mt) * (a - mt)).sum();
-    num / den
-}
+use common::orekit::{orekit_epoch, MU};
+use common::series::{slope, AngleUnwrap};
 
 /// Propagates `days` with `field` and returns (fitted RAAN rate rad/s, mean a, mean e, mean i).
 fn raan_rate(el: KeplerElements, days: f64) -> (f64, f64, f64, f64, GravityField) {
@@ -37,23 +29,14 @@ fn raan_rate(el: KeplerElements, days: f64) -> (f64, f64, f64, f64, GravityField
     )
     .unwrap();
     let (mut t, mut raan, mut a, mut e, mut i) = (vec![], vec![], 0.0, 0.0, 0.0);
-    let mut unwrap = 0.0;
-    let mut last: Option<f64> = None;
+    let mut node = AngleUnwrap::default();
     let end_ns = (days * 86400e9) as i64;
     while p.time_ns() <= end_ns {
         if p.time_ns() % 60_000_000_000 == 0 {
             let s = p.state();
             let k = elements_from_state(&s.r_gcrf_m, &s.v_gcrf_mps, MU);
-            if let Some(l) = last {
-                if k.raan_rad - l > 3.0 {
-                    unwrap -= std::f64::consts::TAU;
-                } else if k.raan_rad - l < -3.0 {
-                    unwrap += std::f64::consts::TAU;
-                }
-            }
-            last = Some(k.raan_rad);
             t.push(p.time_ns() as f64 * 1e-9);
-            raan.push(k.raan_rad + unwrap);
+            raan.push(node.next(k.raan_rad));
             a += k.a_m;
             e += k.e;
             i += k.i_rad;

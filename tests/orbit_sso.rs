@@ -2,19 +2,20 @@
 //! default force model (EGM2008 70×70 + Sun + Moon, full frames): fitted RAAN rate within 2 % of
 //! the Sun's mean motion 0.9856 deg/day (360° per tropical year).
 
+mod common;
 use adcs_hil::config;
 use adcs_hil::dynamics::kepler::elements_from_state;
 use adcs_hil::scenario::{self, MU_EARTH_M3S2};
+use common::data::repo_path;
+use common::series::{slope, AngleUnwrap};
 use std::path::Path;
 
 /// Fitted GCRF RAAN rate (deg/day) of the PicSat orbit over 3 days, with the initial RAAN
 /// replaced by `raan_deg` if given.
 fn fitted_raan_rate_deg_day(raan_deg: Option<f64>) -> f64 {
-    let file = Path::new(concat!(
-        env!("CARGO_MANIFEST_DIR"),
-        "/hil-config/picsat.toml"
-    ));
-    let mut c = config::load(file).unwrap().config;
+    let mut c = config::load(&repo_path("hil-config/picsat.toml"))
+        .unwrap()
+        .config;
     if let Some(r) = raan_deg {
         c.orbit
             .keplerian
@@ -32,33 +33,17 @@ fn fitted_raan_rate_deg_day(raan_deg: Option<f64>) -> f64 {
     let (mut t, mut raan) = (Vec::new(), Vec::new());
     // RAAN comes in [0, 2π): unwrap (as tests/orbit_raan.rs does) so that the fit holds for a
     // node near 0/360° too, not only for this scenario's 100°.
-    let (mut unwrap, mut last) = (0.0, None::<f64>);
+    let mut node = AngleUnwrap::default();
     let days = 3.0;
     while p.time_ns() as f64 <= days * 86400e9 {
         let s = p.state();
         // GCRF node (the J2000 equinox frame, ≈ the "inertial" node of the SSO condition).
         let k = elements_from_state(&s.r_gcrf_m, &s.v_gcrf_mps, MU_EARTH_M3S2);
-        if let Some(l) = last {
-            if k.raan_rad - l > 3.0 {
-                unwrap -= std::f64::consts::TAU;
-            } else if k.raan_rad - l < -3.0 {
-                unwrap += std::f64::consts::TAU;
-            }
-        }
-        last = Some(k.raan_rad);
         t.push(p.time_ns() as f64 * 1e-9);
-        raan.push(k.raan_rad + unwrap);
+        raan.push(node.next(k.raan_rad));
         p.step();
     }
-    let n = t.len() as f64;
-    let (mt, my) = (t.iter().sum::<f64>() / n, raan.iter().sum::<f64>() / n);
-    let slope = t
-        .iter()
-        .zip(&raan)
-        .map(|(a, b)| (a - mt) * (b - my))
-        .sum::<f64>()
-        / t.iter().map(|a| (a - mt).powi(2)).sum::<f64>();
-    slope.to_degrees() * 86400.0
+    slope(&t, &raan).to_degrees() * 86400.0
 }
 
 const SUN_RATE_DEG_DAY: f64 = 360.0 / 365.242_19;

@@ -1,11 +1,12 @@
 //! Two-body Cowell propagation: ≤ 1 cm after one day against the exact Kepler solution and
 //! against Orekit 13.1.9 (whose own error is ≤ 2.6 mm), plus the 8th-order convergence of DOP853.
 
-mod plant_support;
+mod common;
 use adcs_hil::dynamics::kepler::propagate_two_body;
 use adcs_hil::dynamics::orbit::{EarthGravity, InertialEnvironment, OrbitPropagator, OrbitState};
 use adcs_hil::env::gravity::GravityField;
-use plant_support::*;
+use common::check::Worst;
+use common::orekit::*;
 
 fn propagator(step_s: f64) -> OrbitPropagator<InertialEnvironment> {
     OrbitPropagator::new(
@@ -26,16 +27,18 @@ fn propagator(step_s: f64) -> OrbitPropagator<InertialEnvironment> {
 fn two_body_one_day_within_1cm_of_kepler_and_orekit() {
     let reference = read_orekit("orekit/orekit_a_two_body.csv");
     let mut p = propagator(10.0);
-    let (mut max_kepler, mut max_orekit) = (0.0f64, 0.0f64);
+    let mut max_kepler = Worst::new("|r - Kepler| (m)");
+    let mut max_orekit = Worst::new("|r - Orekit| (m)");
     for row in reference.iter().skip(1) {
         while (p.time_ns() as f64) * 1e-9 < row.t_s - 1e-6 {
             p.step();
         }
         let s = p.state();
         let (rk, _) = propagate_two_body(&orekit_r0(), &orekit_v0(), row.t_s, MU);
-        max_kepler = max_kepler.max((s.r_gcrf_m - rk).norm());
-        max_orekit = max_orekit.max((s.r_gcrf_m - row.r_gcrf_m).norm());
+        max_kepler.push((s.r_gcrf_m - rk).norm());
+        max_orekit.push((s.r_gcrf_m - row.r_gcrf_m).norm());
     }
+    let (max_kepler, max_orekit) = (max_kepler.max(), max_orekit.max());
     let s = p.state();
     let (rk, vk) = propagate_two_body(&orekit_r0(), &orekit_v0(), 86400.0, MU);
     let end_kepler = (s.r_gcrf_m - rk).norm();

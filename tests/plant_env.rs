@@ -4,7 +4,7 @@
 //! space weather that does not cover the run, bad IGRF coefficient files) end in a clear error
 //! or a documented clamp, never a panic or a NaN in the state.
 
-mod plant_support;
+mod common;
 use adcs_hil::config::{self, Config, StateVectorConfig};
 use adcs_hil::dynamics::attitude::AttitudeInputs;
 use adcs_hil::dynamics::orbit::OrbitFault;
@@ -15,8 +15,9 @@ use adcs_hil::env::magnetic::{decimal_year, Igrf};
 use adcs_hil::env::space_weather::SpaceWeatherSource;
 use adcs_hil::frames::geodetic_from_itrf;
 use adcs_hil::scenario::{self, ScenarioError};
+use common::check::Worst;
+use common::data::{data_path, repo_path};
 use nalgebra::Vector3;
-use plant_support::*;
 use std::path::{Path, PathBuf};
 
 fn tmp_dir(name: &str) -> PathBuf {
@@ -33,7 +34,10 @@ fn sample_matches_the_models_evaluated_at_the_truth_state() {
     let igrf = Igrf::igrf14();
     let atm = scenario::atmosphere(&c.atmosphere, Path::new(".")).unwrap();
     let inputs = AttitudeInputs::default();
-    let (mut max_db, mut max_drho, mut max_dsun, mut max_dnu) = (0.0f64, 0.0f64, 0.0f64, 0.0f64);
+    let mut max_db = Worst::new("|dB| (T)");
+    let mut max_drho = Worst::new("drho/rho");
+    let mut max_dsun = Worst::new("dsun/sun");
+    let mut max_dnu = Worst::new("d sunlit fraction");
     let (mut eclipsed, mut sunlit) = (0, 0);
     for k in 0..60_000 {
         // 6000 s: one orbit, 600 orbit steps and their density knots, eclipse and sunlight
@@ -48,16 +52,16 @@ fn sample_matches_the_models_evaluated_at_the_truth_state() {
             let b_gcrf = f
                 .r_itrf_gcrf
                 .inverse_transform_vector(&igrf.b_itrf_t(decimal_year(epoch), &r_itrf));
-            max_db = max_db.max((e.b_gcrf_t - b_gcrf).norm());
+            max_db.push((e.b_gcrf_t - b_gcrf).norm());
             assert!((e.b_a_t - t.q_a_i * e.b_gcrf_t).norm() < 1e-15);
             let sun = sun_gcrf_m(epoch);
-            max_dsun = max_dsun.max((e.sun_gcrf_m - sun).norm() / sun.norm());
+            max_dsun.push((e.sun_gcrf_m - sun).norm() / sun.norm());
             assert!((e.moon_gcrf_m - moon_gcrf_m(epoch)).norm() < 10.0);
             let s_a = t.q_a_i * (sun - t.r_gcrf_m).normalize();
             assert!((e.sun_a_unit - s_a).norm() < 1e-9);
             let pole = f.r_itrf_gcrf.matrix().row(2).transpose();
             let nu = sunlit_fraction(&t.r_gcrf_m, &sun, &Occulter::wgs84_ellipsoid(pole));
-            max_dnu = max_dnu.max((e.sunlit_fraction - nu).abs());
+            max_dnu.push((e.sunlit_fraction - nu).abs());
             if e.sunlit_fraction == 0.0 {
                 eclipsed += 1;
             } else if e.sunlit_fraction == 1.0 {
@@ -76,7 +80,7 @@ fn sample_matches_the_models_evaluated_at_the_truth_state() {
                 ut1_minus_utc_s: earth.eop().at(epoch).dut1_s,
             };
             let rho = atm.density_kgm3(&p).unwrap();
-            max_drho = max_drho.max((e.rho_kgm3 / rho - 1.0).abs());
+            max_drho.push((e.rho_kgm3 / rho - 1.0).abs());
             assert!((e.h_m - g.h_m).abs() < 1e-3);
             // co-rotating relative velocity
             let v_rel = t.v_gcrf_mps - f.omega_gcrf_radps().cross(&t.r_gcrf_m);
@@ -100,6 +104,8 @@ fn sample_matches_the_models_evaluated_at_the_truth_state() {
         plant.step(&inputs);
     }
     assert!(eclipsed > 10 && sunlit > 10);
+    let (max_db, max_drho, max_dsun, max_dnu) =
+        (max_db.max(), max_drho.max(), max_dsun.max(), max_dnu.max());
     println!(
         "plant env sample vs direct models over one orbit: |ΔB| {max_db:.2e} T, Δρ/ρ {max_drho:.2e}, \
          Δsun/sun {max_dsun:.2e}, Δν {max_dnu:.2e} ({eclipsed} umbra / {sunlit} sunlit samples)"
@@ -262,11 +268,7 @@ fn above_1000_km_the_density_is_continued_exponentially() {
 fn scenario_with_file(dir: &str, name: &str, text: &str, toml_tail: &str) -> config::LoadedConfig {
     let d = tmp_dir(dir);
     std::fs::write(d.join(name), text).unwrap();
-    let base = std::fs::read_to_string(concat!(
-        env!("CARGO_MANIFEST_DIR"),
-        "/hil-config/picsat.toml"
-    ))
-    .unwrap();
+    let base = std::fs::read_to_string(repo_path("hil-config/picsat.toml")).unwrap();
     let cfg = d.join("scenario.toml");
     std::fs::write(&cfg, format!("{base}\n{toml_tail}")).unwrap();
     config::load(&cfg).unwrap()
@@ -343,16 +345,13 @@ fn bad_igrf_coefficient_files_are_refused_naming_the_key_and_line() {
     assert!(issue.message.contains("truncated"), "{issue}");
     // a degree-10 file, with the config asking for 13: the key is `degree`, on its line
     let deg10 = degree_10_file(shc);
-    let text = std::fs::read_to_string(concat!(
-        env!("CARGO_MANIFEST_DIR"),
-        "/hil-config/picsat.toml"
-    ))
-    .unwrap()
-    .replacen(
-        "# coefficients_file = \"my-model.shc\"",
-        "coefficients_file = \"deg10.shc\"",
-        1,
-    );
+    let text = std::fs::read_to_string(repo_path("hil-config/picsat.toml"))
+        .unwrap()
+        .replacen(
+            "# coefficients_file = \"my-model.shc\"",
+            "coefficients_file = \"deg10.shc\"",
+            1,
+        );
     let d = tmp_dir("shc-deg");
     std::fs::write(d.join("deg10.shc"), deg10).unwrap();
     std::fs::write(d.join("scenario.toml"), &text).unwrap();

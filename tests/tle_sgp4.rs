@@ -2,13 +2,18 @@
 //! astropy 8.0.3 (GMST82 + polar motion, then IAU 2006/2000A) and Orekit (FK5/IAU-1980 TEME).
 //! PicSat (NORAD 43132), 16 orbits every 60 s. Data: tests/data/sgp4/.
 
-mod time_frames_support;
+mod common;
 
 use adcs_hil::frames::{EarthOrientation, EarthRotationModel};
 use adcs_hil::time::{Duration, Eop};
 use adcs_hil::tle::Tle;
+use common::check::Worst;
+use common::csv::Table;
+use common::data::json;
 use nalgebra::Vector3;
-use time_frames_support::*;
+
+/// Rows of each SGP4 reference: 16 orbits every 60 s.
+const SGP4_ROWS: usize = 1515;
 
 fn picsat() -> Tle {
     let s = json("sgp4/sgp4_summary.json");
@@ -27,29 +32,29 @@ struct Stats {
 fn compare(file: &str, frame: &str, use_gcrf: bool) -> Stats {
     let tle = picsat();
     let eo = EarthOrientation::new(Eop::vendored(), EarthRotationModel::Iau2006Cio);
-    let (h, rows) = csv(file);
-    assert_eq!(rows.len(), 1515);
-    let c = |n: &str| col(&h, &format!("{n}_{frame}_km"));
-    let cv = |n: &str| col(&h, &format!("v{n}_{frame}_kms"));
+    let rows = Table::read(file, SGP4_ROWS);
+    let c = |n: &str| rows.col(&format!("{n}_{frame}_km"));
+    let cv = |n: &str| rows.col(&format!("v{n}_{frame}_kms"));
     let (ix, iy, iz, jx, jy, jz) = (c("x"), c("y"), c("z"), cv("x"), cv("y"), cv("z"));
-    let it = col(&h, "t_since_epoch_s");
-    let mut st = Stats {
-        max_r: 0.0,
-        max_v: 0.0,
-    };
-    for r in &rows {
-        let e = tle.epoch() + Duration::from_seconds(r[it]);
+    let it = rows.col("t_since_epoch_s");
+    let mut max_r = Worst::new(format!("{file} {frame} |dr| (m)"));
+    let mut max_v = Worst::new(format!("{file} {frame} |dv| (m/s)"));
+    for r in rows.rows() {
+        let e = tle.epoch() + Duration::from_seconds(r.f(it));
         let (p, v) = if use_gcrf {
             tle.state_gcrf(e, &eo).expect("propagates")
         } else {
             tle.state_teme(e).expect("propagates")
         };
-        let p_ref = Vector3::new(r[ix], r[iy], r[iz]) * 1e3;
-        let v_ref = Vector3::new(r[jx], r[jy], r[jz]) * 1e3;
-        st.max_r = st.max_r.max((p - p_ref).norm());
-        st.max_v = st.max_v.max((v - v_ref).norm());
+        let p_ref = Vector3::new(r.f(ix), r.f(iy), r.f(iz)) * 1e3;
+        let v_ref = Vector3::new(r.f(jx), r.f(jy), r.f(jz)) * 1e3;
+        max_r.push((p - p_ref).norm());
+        max_v.push((v - v_ref).norm());
     }
-    st
+    Stats {
+        max_r: max_r.max(),
+        max_v: max_v.max(),
+    }
 }
 
 #[test]
