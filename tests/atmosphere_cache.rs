@@ -1,7 +1,10 @@
 //! The density cache: log-linear interpolation between orbit-rate knots, holding outside them,
 //! refusing bad knots without changing state.
 
+mod common;
+
 use adcs_hil::env::atmosphere::{gtd7d, DensityCache, DensityCacheError, MsisInput, Switches};
+use common::check::Worst;
 
 const S: i64 = 1_000_000_000; // ns per second
 
@@ -91,7 +94,7 @@ fn along_an_orbit_the_interpolation_error_is_small() {
         gtd7d(&input, &Switches::all_on()).unwrap().rho_kgm3
     };
     let mut c = DensityCache::new();
-    let mut worst: f64 = 0.0;
+    let mut worst = Worst::new("density cache rel err");
     for k in 0..60 {
         let t0 = 10 * k;
         c.push(i64::from(t0) * S, at(f64::from(t0))).unwrap();
@@ -103,9 +106,10 @@ fn along_an_orbit_the_interpolation_error_is_small() {
             let t_ns = j * 10_000_000;
             let got = c.density_at(t_ns).unwrap();
             let want = at(t_ns as f64 * 1e-9);
-            worst = worst.max((got / want - 1.0).abs());
+            worst.push((got / want - 1.0).abs());
         }
     }
+    let worst = worst.max();
     println!("density cache, 10 s knots along an arc: max rel err {worst:.3e}");
     assert!(worst < 1e-4, "{worst}");
 }

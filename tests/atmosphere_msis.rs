@@ -2,46 +2,24 @@
 //! the 17 classic test cases of the C release (gtd7, cgs) and 200 random points (C gtd7/gtd7d in
 //! SI, and NRL's Fortran through pymsis in float32), daily and storm-time ap modes.
 
+mod common;
+
 use adcs_hil::env::atmosphere::{gtd7, gtd7d, MsisError, MsisInput, MsisOutput, Switches};
+use common::check::Worst;
+use common::csv::{Row, Table};
+use common::msis::case1_input;
 
 const CASES: &str = include_str!("data/nrlmsise00/nrlmsise00_17_testcases.csv");
 const POINTS: &str = include_str!("data/nrlmsise00/nrlmsise00_points.csv");
 
-/// Rows of a one-header CSV as (header, rows of fields).
-fn csv(text: &str) -> (Vec<&str>, Vec<Vec<&str>>) {
-    let mut lines = text.lines().filter(|l| !l.trim().is_empty());
-    let header = lines.next().expect("header").split(',').collect();
-    let rows = lines.map(|l| l.split(',').collect()).collect();
-    (header, rows)
-}
-
-struct Row<'a> {
-    header: &'a [&'a str],
-    fields: &'a [&'a str],
-}
-
-impl Row<'_> {
-    fn s(&self, name: &str) -> &str {
-        let i = self
-            .header
-            .iter()
-            .position(|h| *h == name)
-            .unwrap_or_else(|| panic!("no column {name}"));
-        self.fields[i]
+/// The `ap_array` cell: seven `;`-separated values, or empty.
+fn ap_array(r: &Row, name: &str) -> Option<[f64; 7]> {
+    let s = r.s(name);
+    if s.is_empty() {
+        return None;
     }
-    fn f(&self, name: &str) -> f64 {
-        self.s(name)
-            .parse()
-            .unwrap_or_else(|_| panic!("{name}: {:?}", self.s(name)))
-    }
-    fn ap_array(&self, name: &str) -> Option<[f64; 7]> {
-        let s = self.s(name);
-        if s.is_empty() {
-            return None;
-        }
-        let v: Vec<f64> = s.split(';').map(|x| x.parse().expect("ap")).collect();
-        Some(v.try_into().expect("7 ap values"))
-    }
+    let v: Vec<f64> = s.split(';').map(|x| x.parse().expect("ap")).collect();
+    Some(v.try_into().expect("7 ap values"))
 }
 
 /// Relative error; values that are zero (or the model's 1e-42-style underflow floor) in the
@@ -59,26 +37,33 @@ fn rel_err(got: f64, want: f64, floor: f64) -> f64 {
     }
 }
 
-#[derive(Default)]
+/// Largest relative errors of one comparison: density, temperatures, number densities, and
+/// the label of the last new maximum of the density or a number density.
 struct MaxErr {
-    rho: f64,
-    t: f64,
-    n: f64,
+    rho: Worst,
+    t: Worst,
+    n: Worst,
     worst: String,
 }
 
 impl MaxErr {
+    fn new(what: &str) -> Self {
+        Self {
+            rho: Worst::new(format!("{what}: rho rel err")),
+            t: Worst::new(format!("{what}: T rel err")),
+            n: Worst::new(format!("{what}: number density rel err")),
+            worst: String::new(),
+        }
+    }
     fn add(&mut self, kind: &str, e: f64, what: String) {
         let slot = match kind {
             "rho" => &mut self.rho,
             "t" => &mut self.t,
             _ => &mut self.n,
         };
-        if e > *slot {
-            *slot = e;
-            if kind != "t" {
-                self.worst = what;
-            }
+        slot.push_labelled(e, || what.clone());
+        if slot.at() + 1 == slot.count() && kind != "t" {
+            self.worst = what;
         }
     }
 }
@@ -97,91 +82,87 @@ const SPECIES_CGS: [(&str, usize); 8] = [
 
 #[test]
 fn classic_17_test_cases_match_the_c_release() {
-    let (header, rows) = csv(CASES);
-    assert_eq!(rows.len(), 17);
-    let mut max = MaxErr::default();
-    let mut max_doc: f64 = 0.0;
-    for fields in &rows {
-        let r = Row {
-            header: &header,
-            fields,
-        };
+    let rows = Table::parse("nrlmsise00/nrlmsise00_17_testcases.csv", CASES, 17);
+    let mut max = MaxErr::new("17 cases vs C gtd7");
+    let mut max_doc = Worst::new("17 cases vs DOCUMENTATION: rel err");
+    for r in rows.rows() {
         let case = r.s("case");
-        let switches = if r.f("switch9") == -1.0 {
+        let switches = if r.get("switch9") == -1.0 {
             Switches::storm()
         } else {
             Switches::all_on()
         };
         let input = MsisInput {
-            doy: r.f("doy") as u16,
-            ut_s: r.f("sec"),
-            alt_km: r.f("alt"),
-            lat_deg: r.f("g_lat"),
-            lon_deg: r.f("g_long"),
-            lst_h: r.f("lst"),
-            f107a_sfu: r.f("f107A"),
-            f107_sfu: r.f("f107"),
-            ap: r.ap_array("ap_array").unwrap_or([r.f("ap"); 7]),
+            doy: r.get("doy") as u16,
+            ut_s: r.get("sec"),
+            alt_km: r.get("alt"),
+            lat_deg: r.get("g_lat"),
+            lon_deg: r.get("g_long"),
+            lst_h: r.get("lst"),
+            f107a_sfu: r.get("f107A"),
+            f107_sfu: r.get("f107"),
+            ap: ap_array(&r, "ap_array").unwrap_or([r.get("ap"); 7]),
         };
         // gtd7: the classic total without anomalous oxygen
         let out: MsisOutput = gtd7(&input, &switches).expect("in domain");
         let d = out.d_si();
         for (col, i) in SPECIES_CGS {
-            let want = r.f(&format!("got_{col}")) * 1e6;
+            let want = r.get(&format!("got_{col}")) * 1e6;
             let e = rel_err(d[i], want, 1e-30);
             max.add("n", e, format!("case {case} {col}"));
             // and the DOCUMENTATION's printed values (7 significant figures)
-            let doc = r.f(&format!("exp_{col}")) * 1e6;
-            max_doc = max_doc.max(rel_err(d[i], doc, 1e-30));
+            let doc = r.get(&format!("exp_{col}")) * 1e6;
+            max_doc.push(rel_err(d[i], doc, 1e-30));
         }
-        let want_rho = r.f("got_rho_gcm3") * 1e3;
+        let want_rho = r.get("got_rho_gcm3") * 1e3;
         max.add(
             "rho",
             rel_err(out.rho_kgm3, want_rho, 0.0),
             format!("case {case} rho"),
         );
-        max_doc = max_doc.max(rel_err(out.rho_kgm3, r.f("exp_rho_gcm3") * 1e3, 0.0));
+        max_doc.push(rel_err(out.rho_kgm3, r.get("exp_rho_gcm3") * 1e3, 0.0));
         max.add(
             "t",
-            rel_err(out.t_alt_k, r.f("got_Talt_K"), 0.0),
+            rel_err(out.t_alt_k, r.get("got_Talt_K"), 0.0),
             String::new(),
         );
         max.add(
             "t",
-            rel_err(out.t_exo_k, r.f("got_Tinf_K"), 0.0),
+            rel_err(out.t_exo_k, r.get("got_Tinf_K"), 0.0),
             String::new(),
         );
-        max_doc = max_doc.max(rel_err(out.t_alt_k, r.f("exp_Talt_K"), 0.0));
-        max_doc = max_doc.max(rel_err(out.t_exo_k, r.f("exp_Tinf_K"), 0.0));
+        max_doc.push(rel_err(out.t_alt_k, r.get("exp_Talt_K"), 0.0));
+        max_doc.push(rel_err(out.t_exo_k, r.get("exp_Tinf_K"), 0.0));
     }
+    let (rho, t, n, max_doc) = (max.rho.max(), max.t.max(), max.n.max(), max_doc.max());
     println!(
         "17 classic cases vs C gtd7: max rel err rho {:.3e}, T {:.3e}, number densities {:.3e} ({}); \
          vs DOCUMENTATION (7 digits) {:.3e}",
-        max.rho, max.t, max.n, max.worst, max_doc
+        rho, t, n, max.worst, max_doc
     );
     // Requirement 1e-5; a faithful double-precision port is ~1e-12.
-    assert!(max.rho <= 1e-9, "rho {}", max.rho);
-    assert!(max.t <= 1e-9, "T {}", max.t);
-    assert!(max.n <= 1e-9, "n {} at {}", max.n, max.worst);
+    assert!(rho <= 1e-9, "rho {rho}");
+    assert!(t <= 1e-9, "T {t}");
+    assert!(n <= 1e-9, "n {n} at {}", max.worst);
     assert!(max_doc <= 6e-7, "documentation {max_doc}");
 }
 
 fn point_input(r: &Row) -> (MsisInput, Switches) {
     let storm = r.s("ap_mode").starts_with("storm");
-    let ap = r.ap_array("ap_array").expect("ap_array");
+    let ap = ap_array(r, "ap_array").expect("ap_array");
     let mut input = MsisInput {
-        doy: r.f("doy") as u16,
-        ut_s: r.f("ut_sec"),
-        alt_km: r.f("alt_km"),
-        lat_deg: r.f("lat_gd_deg"),
-        lon_deg: r.f("lon_deg"),
-        lst_h: r.f("lst_h"),
-        f107a_sfu: r.f("f107a_81d"),
-        f107_sfu: r.f("f107_prev_day"),
+        doy: r.get("doy") as u16,
+        ut_s: r.get("ut_sec"),
+        alt_km: r.get("alt_km"),
+        lat_deg: r.get("lat_gd_deg"),
+        lon_deg: r.get("lon_deg"),
+        lst_h: r.get("lst_h"),
+        f107a_sfu: r.get("f107a_81d"),
+        f107_sfu: r.get("f107_prev_day"),
         ap,
     };
     if !storm {
-        input.ap = [r.f("ap_daily"); 7];
+        input.ap = [r.get("ap_daily"); 7];
     }
     (
         input,
@@ -195,8 +176,7 @@ fn point_input(r: &Row) -> (MsisInput, Switches) {
 
 #[test]
 fn two_hundred_points_match_the_c_release_gtd7d() {
-    let (header, rows) = csv(POINTS);
-    assert_eq!(rows.len(), 200);
+    let rows = Table::parse("nrlmsise00/nrlmsise00_points.csv", POINTS, 200);
     let species = [
         ("He", 0),
         ("O", 1),
@@ -207,15 +187,12 @@ fn two_hundred_points_match_the_c_release_gtd7d() {
         ("N", 7),
         ("anomO", 8),
     ];
-    let (mut daily, mut storm) = (MaxErr::default(), MaxErr::default());
-    let mut max_gtd7: f64 = 0.0;
-    let (mut py_rho, mut py_t): (f64, f64) = (0.0, 0.0);
+    let (mut daily, mut storm) = (MaxErr::new("daily ap"), MaxErr::new("storm ap"));
+    let mut max_gtd7 = Worst::new("gtd7 rho vs C: rel err");
+    let mut py_rho = Worst::new("rho vs pymsis: rel err");
+    let mut py_t = Worst::new("T vs pymsis: rel err");
     let mut n_storm = 0;
-    for fields in &rows {
-        let r = Row {
-            header: &header,
-            fields,
-        };
+    for r in rows.rows() {
         let id = r.s("id");
         let (input, switches) = point_input(&r);
         let max = if switches.uses_ap_array() {
@@ -227,44 +204,41 @@ fn two_hundred_points_match_the_c_release_gtd7d() {
         let out = gtd7d(&input, &switches).expect("in domain");
         max.add(
             "rho",
-            rel_err(out.rho_kgm3, r.f("c_gtd7d_rho_kgm3"), 0.0),
+            rel_err(out.rho_kgm3, r.get("c_gtd7d_rho_kgm3"), 0.0),
             format!("id {id} rho"),
         );
         max.add(
             "t",
-            rel_err(out.t_alt_k, r.f("c_Talt_K"), 0.0),
+            rel_err(out.t_alt_k, r.get("c_Talt_K"), 0.0),
             String::new(),
         );
         max.add(
             "t",
-            rel_err(out.t_exo_k, r.f("c_Tinf_K"), 0.0),
+            rel_err(out.t_exo_k, r.get("c_Tinf_K"), 0.0),
             String::new(),
         );
         let d = out.d_si();
         for (name, i) in species {
-            let e = rel_err(d[i], r.f(&format!("c_{name}_m3")), 1e-24);
+            let e = rel_err(d[i], r.get(&format!("c_{name}_m3")), 1e-24);
             max.add("n", e, format!("id {id} {name}"));
         }
         let classic = gtd7(&input, &switches).expect("in domain");
-        max_gtd7 = max_gtd7.max(rel_err(classic.rho_kgm3, r.f("c_gtd7_rho_kgm3"), 0.0));
+        max_gtd7.push(rel_err(classic.rho_kgm3, r.get("c_gtd7_rho_kgm3"), 0.0));
         // second oracle: NRL's Fortran (float32) through pymsis
-        py_rho = py_rho.max(rel_err(out.rho_kgm3, r.f("pymsis00_rho_kgm3"), 0.0));
-        py_t = py_t.max(rel_err(out.t_alt_k, r.f("pymsis00_T_K"), 0.0));
+        py_rho.push(rel_err(out.rho_kgm3, r.get("pymsis00_rho_kgm3"), 0.0));
+        py_t.push(rel_err(out.t_alt_k, r.get("pymsis00_T_K"), 0.0));
     }
     assert_eq!(n_storm, 50);
     for (mode, m) in [("daily", &daily), ("storm", &storm)] {
+        let (rho, t, n) = (m.rho.max(), m.t.max(), m.n.max());
         println!(
             "200 points, {mode} ap: max rel err vs C gtd7d rho {:.3e}, T {:.3e}, number densities {:.3e} ({})",
-            m.rho, m.t, m.n, m.worst
+            rho, t, n, m.worst
         );
-        assert!(
-            m.rho <= 1e-9 && m.t <= 1e-9,
-            "{mode}: rho {} T {}",
-            m.rho,
-            m.t
-        );
-        assert!(m.n <= 1e-9, "{mode}: n {} at {}", m.n, m.worst);
+        assert!(rho <= 1e-9 && t <= 1e-9, "{mode}: rho {rho} T {t}");
+        assert!(n <= 1e-9, "{mode}: n {n} at {}", m.worst);
     }
+    let (max_gtd7, py_rho, py_t) = (max_gtd7.max(), py_rho.max(), py_t.max());
     println!(
         "200 points: gtd7 (no anomalous O) rho vs C {max_gtd7:.3e}; vs pymsis (float32 Fortran) rho {py_rho:.3e}, T {py_t:.3e}"
     );
@@ -277,17 +251,7 @@ fn two_hundred_points_match_the_c_release_gtd7d() {
 
 #[test]
 fn altitude_outside_0_to_1000_km_is_an_error() {
-    let base = MsisInput {
-        doy: 172,
-        ut_s: 29000.0,
-        alt_km: 400.0,
-        lat_deg: 60.0,
-        lon_deg: -70.0,
-        lst_h: 16.0,
-        f107a_sfu: 150.0,
-        f107_sfu: 150.0,
-        ap: [4.0; 7],
-    };
+    let base = case1_input();
     for alt in [
         -1e-9,
         -10.0,
@@ -369,15 +333,8 @@ fn physical_domain_is_always_finite() {
     }
     let at = |alt_km: f64| {
         let input = MsisInput {
-            doy: 172,
-            ut_s: 29000.0,
             alt_km,
-            lat_deg: 60.0,
-            lon_deg: -70.0,
-            lst_h: 16.0,
-            f107a_sfu: 150.0,
-            f107_sfu: 150.0,
-            ap: [4.0; 7],
+            ..case1_input()
         };
         gtd7d(&input, &Switches::all_on()).unwrap()
     };

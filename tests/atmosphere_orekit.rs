@@ -3,21 +3,19 @@
 //! default APPARENT local solar time (from the DE-440 Sun in ITRF) and with the MEAN one.
 //! Orekit takes day of year and seconds of day in UT1.
 
+mod common;
+
 use adcs_hil::env::atmosphere::{
     apparent_local_solar_time_h, gtd7d, mean_local_solar_time_h, MsisInput, Switches,
 };
+use common::csv::Table;
 
 #[test]
 fn density_at_the_orekit_reference_epoch() {
-    let text = include_str!("data/nrlmsise00/orekit_t0_density.csv");
-    let mut lines = text.lines();
-    let header: Vec<&str> = lines.next().unwrap().split(',').collect();
-    let fields: Vec<&str> = lines.next().unwrap().split(',').collect();
-    let f = |name: &str| -> f64 {
-        let i = header.iter().position(|h| *h == name).unwrap();
-        fields[i].parse().unwrap()
-    };
-    assert!(fields[0].starts_with("2018-01-22T00:00:00")); // day 22
+    let table = Table::read("nrlmsise00/orekit_t0_density.csv", 1);
+    let row = table.row(0);
+    let f = |name: &str| row.get(name);
+    assert!(row.s("utc").starts_with("2018-01-22T00:00:00")); // day 22
     let ut1_s = f("ut1_minus_utc_s"); // seconds of the UT1 day at 00:00:00 UTC
     let lon_deg = f("lon_deg");
     let base = MsisInput {

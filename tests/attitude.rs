@@ -2,7 +2,10 @@
 //! conserved to 1e-9 relative over one orbit at 0.1 s RK4 steps; with spinning wheels the total
 //! angular momentum in ECI is conserved likewise.
 
+mod common;
+
 use adcs_hil::dynamics::attitude::{AttitudeInputs, AttitudeState, RigidBody, MAX_WHEELS};
+use common::check::Worst;
 use nalgebra::{Matrix3, UnitQuaternion, Vector3};
 
 /// One orbit of the 505 km PicSat orbit (2π √(a³/μ)).
@@ -34,14 +37,17 @@ fn torque_free_energy_and_momentum_conserved_over_one_orbit() {
     };
     let (e0, h0) = (b.kinetic_energy_j(&s), b.angular_momentum_i_nms(&s));
     let n = (ORBIT_S / DT).round() as usize;
-    let (mut de, mut dh, mut dhv) = (0.0f64, 0.0f64, 0.0f64);
+    let mut de = Worst::new("energy rel err");
+    let mut dh = Worst::new("|H| rel err");
+    let mut dhv = Worst::new("H_eci rel err");
     for _ in 0..n {
         b.step(&mut s, &AttitudeInputs::default(), DT);
         let h = b.angular_momentum_i_nms(&s);
-        de = de.max(rel(b.kinetic_energy_j(&s), e0));
-        dh = dh.max(rel(h.norm(), h0.norm()));
-        dhv = dhv.max((h - h0).norm() / h0.norm());
+        de.push(rel(b.kinetic_energy_j(&s), e0));
+        dh.push(rel(h.norm(), h0.norm()));
+        dhv.push((h - h0).norm() / h0.norm());
     }
+    let (de, dh, dhv) = (de.max(), dh.max(), dhv.max());
     println!("torque-free, RK4 dt = {DT} s, {n} steps: max rel. error energy {de:.3e}, |H| {dh:.3e}, H_eci vector {dhv:.3e}");
     assert!(de < 1e-9 && dh < 1e-9 && dhv < 1e-9);
     // It really tumbled: ω moved in the body frame.
@@ -62,12 +68,14 @@ fn spinning_wheels_keep_total_eci_momentum() {
     };
     let (e0, h0) = (b.kinetic_energy_j(&s), b.angular_momentum_i_nms(&s));
     let n = (ORBIT_S / DT).round() as usize;
-    let (mut de, mut dhv) = (0.0f64, 0.0f64);
+    let mut de = Worst::new("energy rel err");
+    let mut dhv = Worst::new("H_eci rel err");
     for _ in 0..n {
         b.step(&mut s, &AttitudeInputs::default(), DT);
-        de = de.max(rel(b.kinetic_energy_j(&s), e0));
-        dhv = dhv.max((b.angular_momentum_i_nms(&s) - h0).norm() / h0.norm());
+        de.push(rel(b.kinetic_energy_j(&s), e0));
+        dhv.push((b.angular_momentum_i_nms(&s) - h0).norm() / h0.norm());
     }
+    let (de, dhv) = (de.max(), dhv.max());
     println!(
         "wheels spinning, torque-free: max rel. error H_eci vector {dhv:.3e}, body energy {de:.3e}"
     );

@@ -3,18 +3,15 @@
 //! Sun/Moon of the Orekit summary) and compare the output columns with the references; malformed
 //! rows are errors naming the line.
 
-use std::collections::HashMap;
-use std::path::{Path, PathBuf};
+mod common;
+
+use common::check::{zip_exact, Worst};
+use common::csv::{Row, Table};
+use common::data::json;
+use common::exe::EXE;
+use common::frames::orekit_aux;
+use std::path::PathBuf;
 use std::process::Command;
-
-const EXE: &str = env!("CARGO_BIN_EXE_adcs-hil");
-
-fn data(rel: &str) -> String {
-    let p = Path::new(env!("CARGO_MANIFEST_DIR"))
-        .join("tests/data")
-        .join(rel);
-    std::fs::read_to_string(&p).unwrap_or_else(|e| panic!("{}: {e}", p.display()))
-}
 
 fn tmp(name: &str) -> PathBuf {
     let d = std::env::temp_dir().join(format!("adcs-hil-cli-env-{}", std::process::id()));
@@ -22,36 +19,13 @@ fn tmp(name: &str) -> PathBuf {
     d.join(name)
 }
 
-/// A CSV as rows of column → text.
-fn parse(text: &str) -> Vec<HashMap<String, String>> {
-    let mut lines = text.lines().filter(|l| !l.trim().is_empty());
-    let header: Vec<String> = lines
-        .next()
-        .unwrap()
-        .split(',')
-        .map(str::to_string)
-        .collect();
-    lines
-        .map(|l| {
-            header
-                .iter()
-                .cloned()
-                .zip(l.split(',').map(str::to_string))
-                .collect()
-        })
-        .collect()
-}
-
-fn f(row: &HashMap<String, String>, k: &str) -> f64 {
+fn f(row: &Row, k: &str) -> f64 {
     row.get(k)
-        .unwrap_or_else(|| panic!("no column {k}"))
-        .parse()
-        .unwrap()
 }
 
 /// Runs `adcs-hil env MODEL --csv IN --out OUT [extra]` and returns the output rows, or the
 /// error text.
-fn env(model: &str, input: &str, extra: &[&str]) -> Result<Vec<HashMap<String, String>>, String> {
+fn env(model: &str, input: &str, extra: &[&str]) -> Result<Table, String> {
     let inp = tmp(&format!("{model}-{}-in.csv", input.len()));
     let out = tmp(&format!("{model}-{}-out.csv", input.len()));
     std::fs::write(&inp, input).unwrap();
@@ -64,35 +38,41 @@ fn env(model: &str, input: &str, extra: &[&str]) -> Result<Vec<HashMap<String, S
     if !o.status.success() {
         return Err(String::from_utf8_lossy(&o.stderr).into_owned());
     }
-    Ok(parse(&std::fs::read_to_string(&out).unwrap()))
+    let text = std::fs::read_to_string(&out).unwrap();
+    Ok(Table::parse_unchecked(&out.display().to_string(), &text))
 }
 
 #[test]
 fn igrf_matches_the_official_program_at_200_points() {
-    let refs = parse(&data("igrf/igrf14_points.csv"));
+    let refs = Table::read("igrf/igrf14_points.csv", 200);
     let mut input = String::from("utc,lat_deg,lon_deg,alt_km,id\n");
-    for r in &refs {
+    for r in refs.rows() {
         input += &format!(
             "{},{},{},{},{}\n",
-            r["utc"], r["lat_gd_deg"], r["lon_deg"], r["h_km"], r["id"]
+            r.s("utc"),
+            r.s("lat_gd_deg"),
+            r.s("lon_deg"),
+            r.s("h_km"),
+            r.s("id")
         );
     }
     for (ellipsoid, tol) in [("igrf-fortran", 0.01), ("wgs84", 0.02)] {
         let out = env("igrf", &input, &["--ellipsoid", ellipsoid]).unwrap();
-        assert_eq!(out.len(), refs.len());
-        let mut max = 0.0f64;
-        for (o, r) in out.iter().zip(&refs) {
-            assert_eq!(o["utc"], r["utc"]);
+        let (out, refs): (Vec<_>, Vec<_>) = (out.rows().collect(), refs.rows().collect());
+        let mut max = Worst::new(format!("env igrf ({ellipsoid}) |dB| (nT)"));
+        for (o, r) in zip_exact("env igrf rows", &out, &refs) {
+            assert_eq!(o.s("utc"), r.s("utc"));
             for (ours, theirs) in [
                 ("b_north_nt", "pyigrf14_gd_N_nT"),
                 ("b_east_nt", "pyigrf14_gd_E_nT"),
                 ("b_down_nt", "pyigrf14_gd_D_nT"),
                 ("b_total_nt", "pyigrf14_F_nT"),
             ] {
-                max = max.max((f(o, ours) - f(r, theirs)).abs());
+                max.push((f(o, ours) - f(r, theirs)).abs());
             }
             assert!((f(o, "decimal_year") - f(r, "decimal_year")).abs() < 1e-12);
         }
+        let max = max.max();
         println!("env igrf ({ellipsoid}) vs pyIGRF14 (official program), 200 points: max |ΔB| {max:.2e} nT");
         assert!(max <= tol, "{ellipsoid}: {max} nT");
     }
@@ -100,41 +80,44 @@ fn igrf_matches_the_official_program_at_200_points() {
 
 #[test]
 fn msis_matches_the_nrl_c_release_at_200_points() {
-    let refs = parse(&data("nrlmsise00/nrlmsise00_points.csv"));
-    let (daily, storm): (Vec<_>, Vec<_>) = refs.iter().partition(|r| r["ap_mode"] == "daily(1)");
+    let refs = Table::read("nrlmsise00/nrlmsise00_points.csv", 200);
+    let (daily, storm): (Vec<_>, Vec<_>) = refs.rows().partition(|r| r.s("ap_mode") == "daily(1)");
     assert_eq!((daily.len(), storm.len()), (150, 50));
-    let mut worst = (0.0f64, 0.0f64);
+    let mut worst_rho = Worst::new("env msis rho rel err");
+    let mut worst_t = Worst::new("env msis T rel err");
     for (rows, with_array) in [(&daily, false), (&storm, true)] {
         let mut input = String::from("utc,lat_deg,lon_deg,alt_km,f107,f107a,ap");
         input += if with_array { ",ap_array\n" } else { "\n" };
         for r in rows.iter() {
             input += &format!(
                 "{},{},{},{},{},{},{}",
-                r["utc"],
-                r["lat_gd_deg"],
-                r["lon_deg"],
-                r["alt_km"],
-                r["f107_prev_day"],
-                r["f107a_81d"],
-                r["ap_daily"]
+                r.s("utc"),
+                r.s("lat_gd_deg"),
+                r.s("lon_deg"),
+                r.s("alt_km"),
+                r.s("f107_prev_day"),
+                r.s("f107a_81d"),
+                r.s("ap_daily")
             );
             if with_array {
-                input += &format!(",{}", r["ap_array"]);
+                input += &format!(",{}", r.s("ap_array"));
             }
             input += "\n";
         }
         let out = env("msis", &input, &[]).unwrap();
-        assert_eq!(out.len(), rows.len());
-        for (o, r) in out.iter().zip(rows.iter()) {
+        let out: Vec<_> = out.rows().collect();
+        for (o, r) in zip_exact("env msis rows", &out, rows) {
             assert_eq!(f(o, "doy"), f(r, "doy"));
             assert_eq!(f(o, "ut_s"), f(r, "ut_sec"));
             assert!((f(o, "lst_h") - f(r, "lst_h")).abs() < 1e-12);
             let drho = (f(o, "rho_kgm3") / f(r, "c_gtd7d_rho_kgm3") - 1.0).abs();
             let dt = (f(o, "t_k") / f(r, "c_Talt_K") - 1.0).abs();
             assert!((f(o, "t_exo_k") / f(r, "c_Tinf_K") - 1.0).abs() < 1e-9);
-            worst = (worst.0.max(drho), worst.1.max(dt));
+            worst_rho.push(drho);
+            worst_t.push(dt);
         }
     }
+    let worst = (worst_rho.max(), worst_t.max());
     println!(
         "env msis vs the C release (gtd7d), 150 daily + 50 storm points: max relative Δρ {:.2e}, ΔT {:.2e}",
         worst.0, worst.1
@@ -144,9 +127,8 @@ fn msis_matches_the_nrl_c_release_at_200_points() {
 
 #[test]
 fn sun_and_moon_match_de440_at_the_orekit_check_epochs() {
-    let summary: serde_json::Value =
-        serde_json::from_str(&data("orekit/orekit_egm2008_summary.json")).unwrap();
-    let aux = summary["aux_frames_eop_ephemerides"].as_array().unwrap();
+    let summary = json("orekit/orekit_egm2008_summary.json");
+    let aux = orekit_aux(&summary);
     let mut input = String::from("utc\n");
     for a in aux {
         input += a["utc"].as_str().unwrap();
@@ -154,9 +136,9 @@ fn sun_and_moon_match_de440_at_the_orekit_check_epochs() {
     }
     for (body, key, tol) in [("sun", "sun_gcrf_m", 1e3), ("moon", "moon_gcrf_m", 6e3)] {
         let out = env(body, &input, &[]).unwrap();
-        assert_eq!(out.len(), aux.len());
-        let mut max = 0.0f64;
-        for (o, a) in out.iter().zip(aux) {
+        let out: Vec<_> = out.rows().collect();
+        let mut max = Worst::new(format!("env {body} |dr| (m)"));
+        for (o, a) in zip_exact("env sun/moon rows", &out, aux) {
             let r: Vec<f64> = a[key]
                 .as_array()
                 .unwrap()
@@ -167,8 +149,9 @@ fn sun_and_moon_match_de440_at_the_orekit_check_epochs() {
                 + (f(o, "y_m") - r[1]).powi(2)
                 + (f(o, "z_m") - r[2]).powi(2))
             .sqrt();
-            max = max.max(d);
+            max.push(d);
         }
+        let max = max.max();
         println!(
             "env {body} vs DE-440 (Orekit), 4 epochs: max {:.3} km",
             max / 1e3

@@ -17,6 +17,7 @@ use adcs_hil::devices::reaction_wheel::{WheelCommand, WheelMode, WheelOutput};
 use adcs_hil::devices::star_tracker::{StMode, StOutput, StTruth};
 use adcs_hil::devices::{ns_from_s, DeviceId, Devices};
 use adcs_hil::time::SimTime;
+use common::check::amax;
 use common::gyro::{assert_gyro_matches_twin, assert_gyro_tracks_truth, one_count_radps};
 use iadcs_protocol::sim::{
     self, Command, DeviceKind, FaultHandle, FaultKind as Wire, FaultSpec, Response, ALL_FAULTS,
@@ -354,7 +355,10 @@ fn bias_step_shifts_the_magnetometer_by_the_step() {
         if a.mag.fresh {
             let d = a.mag.value.b_m_t - b.mag.value.b_m_t;
             let want = Vector3::new(1e-6f32 as f64, 0.0, -2e-6f32 as f64);
-            assert!((d - want).amax() <= q * 1.01, "{d:?}");
+            assert!(
+                amax("magnetometer bias step (T)", &(d - want)) <= q * 1.01,
+                "{d:?}"
+            );
             n += 1;
         }
     }

@@ -4,9 +4,12 @@
 //! environment and disturbances (IGRF, PicSat's identified residual dipole, gravity gradient,
 //! drag, SRP) and the devices' noise, lag, remanence and MTQ → magnetometer interference.
 
+mod common;
+
 use adcs_hil::config::{self, Config};
 use adcs_hil::controller::{ControllerMode, DetumblePhase};
 use adcs_hil::simulation::Simulation;
+use common::check::Worst;
 use std::path::Path;
 
 const PICSAT: &str = concat!(env!("CARGO_MANIFEST_DIR"), "/hil-config/picsat.toml");
@@ -95,7 +98,8 @@ fn torquers_are_off_when_the_magnetometer_is_read() {
     let relax_ns = (c.controller.mtq_relax_time_s * 1e9).round() as i64;
     let period_ns = (c.controller.control_period_s * 1e9).round() as i64;
     let r_m_a = *s.devices().magnetometer.r_m_a();
-    let (mut read_err, mut on_err) = (0.0f64, 0.0f64);
+    let mut read_err = Worst::new("magnetometer error in the read frames (T)");
+    let mut on_err = Worst::new("magnetometer error while actuating (T)");
     let (mut actuated, mut relaxing, mut read) = (0, 0, 0);
     for _ in 0..600 {
         let b_true_m = r_m_a * s.plant().env().unwrap().b_a_t;
@@ -112,13 +116,14 @@ fn torquers_are_off_when_the_magnetometer_is_read() {
         if in_cycle == relax_ns && d.magnetometer.fresh {
             // the frame B-dot reads: coils decayed for the relax time
             read += 1;
-            read_err = read_err.max(err);
+            read_err.push(err);
             assert_eq!(s.detumble().unwrap().phase(), DetumblePhase::Actuate);
         } else if d.magnetometer.fresh && in_cycle > relax_ns + 100_000_000 {
-            on_err = on_err.max(err);
+            on_err.push(err);
             actuated += usize::from(d.mtq_cmd_am2.iter().any(|m| m.abs() > 0.05));
         }
     }
+    let (read_err, on_err) = (read_err.max(), on_err.max());
     println!(
         "magnetometer error: {read} read frames {read_err:.2e} T, while actuating {on_err:.2e} T"
     );

@@ -14,6 +14,7 @@ use adcs_hil::devices::reaction_wheel::{WheelCommand, WheelMode};
 use adcs_hil::devices::star_tracker::{StMode, StOutput, StTruth};
 use adcs_hil::devices::{ns_from_s, DeviceId, Devices};
 use adcs_hil::time::SimTime;
+use common::check::{max_of, zip_exact};
 use common::gyro::{assert_gyro_matches_twin, one_count_radps};
 use nalgebra::{UnitQuaternion, Vector3};
 
@@ -175,9 +176,10 @@ fn bias_step_shifts_output_by_exactly_the_step() {
     // The integrating output carries the step exactly on average (quantization residues
     // stay in the angle register): mean difference over 100 frames within LSB/100.
     let n = fa.len() as f64;
-    let mean_diff: Vector3<f64> = fa.iter().zip(&fb).fold(Vector3::zeros(), |acc, (x, y)| {
-        acc + (y.value.omega_g_radps - x.value.omega_g_radps)
-    }) / n;
+    let mean_diff: Vector3<f64> =
+        zip_exact("gyro frames", &fa, &fb).fold(Vector3::zeros(), |acc, (x, y)| {
+            acc + (y.value.omega_g_radps - x.value.omega_g_radps)
+        }) / n;
     assert!(
         (mean_diff - Vector3::from(step)).norm() < 2e-6,
         "{mean_diff:?}"
@@ -192,11 +194,11 @@ fn bias_step_shifts_output_by_exactly_the_step() {
         ga.len(),
         gb.len()
     );
-    let diff = ga
-        .iter()
-        .zip(&gb)
-        .map(|(x, y)| (y.value.omega_g_radps - x.value.omega_g_radps).norm())
-        .fold(0.0, f64::max);
+    let diff = max_of(
+        "gyro |diff| after clear (rad/s)",
+        zip_exact("gyro frames", &ga, &gb)
+            .map(|(x, y)| (y.value.omega_g_radps - x.value.omega_g_radps).norm()),
+    );
     // Back to the twin's output within one angle quantum per frame.
     assert!(diff <= 1.6e-4 * 1.01 + 1e-12, "max diff after clear {diff}");
     assert!(gb.iter().all(|o| o.faults.is_empty()));

@@ -2,6 +2,8 @@
 //! cone and above the rate limit and valid outside; the magnetorquer torque is m × B exactly
 //! (eq. A13); a wheel never exceeds its torque or momentum limit in a saturating manoeuvre.
 
+mod common;
+
 use adcs_hil::devices::config::{
     MagnetorquerConfig, ReactionWheelConfig, StarTrackerConfig, DEG_RAD,
 };
@@ -12,6 +14,7 @@ use adcs_hil::devices::star_tracker::{
 };
 use adcs_hil::devices::{ns_from_s, DeviceId};
 use adcs_hil::time::SimTime;
+use common::check::Worst;
 use nalgebra::{Unit, UnitQuaternion, Vector3};
 
 const R_SC: f64 = 6_878_000.0; // 500 km altitude
@@ -283,7 +286,7 @@ fn wheel_never_exceeds_torque_or_momentum_limit() {
     let dt_s = 0.01;
     let dt = ns_from_s(dt_s);
     let mut h = 0.0f64;
-    let mut reached = 0.0f64;
+    let mut reached = Worst::new("|h| (N m s)");
     let phases = [
         (WheelCommand::Torque { nm: 1.0 }, 90.0),
         (WheelCommand::Torque { nm: -1.0 }, 150.0),
@@ -305,10 +308,11 @@ fn wheel_never_exceeds_torque_or_momentum_limit() {
                 h.abs() <= cfg.max_momentum_nms * (1.0 + 1e-12),
                 "{cmd:?}: h {h}"
             );
-            reached = reached.max(h.abs());
+            reached.push(h.abs());
         }
     }
     // The manoeuvre really saturated (reached the momentum limit).
+    let reached = reached.max();
     assert!(reached > 0.999 * cfg.max_momentum_nms, "reached {reached}");
 }
 

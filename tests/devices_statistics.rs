@@ -15,6 +15,7 @@ use adcs_hil::devices::star_tracker::{StTruth, StarTracker};
 use adcs_hil::devices::{ns_from_s, DeviceId};
 use adcs_hil::time::SimTime;
 use common::allan::{fit_avar, log_cluster_sizes, overlapping_avar};
+use common::check::{finite, max_of, Worst};
 use nalgebra::{UnitQuaternion, Vector3};
 
 const SEED: u64 = 20180112; // PicSat launch date
@@ -142,21 +143,25 @@ fn gyro_allan_deviation_recovers_arw_and_bias_instability() {
             .find(|(tau, _)| (tau - 1.0).abs() < 1e-9)
             .map(|(_, v)| v.sqrt())
             .expect("tau = 1 s in the grid");
-        let b_peak = avar
-            .iter()
-            .filter(|(tau, _)| (10.0..=3000.0).contains(tau))
-            .map(|(_, v)| v.sqrt())
-            .fold(0.0, f64::max);
+        let b_peak = max_of(
+            "ADEV on the plateau",
+            avar.iter()
+                .filter(|(tau, _)| (10.0..=3000.0).contains(tau))
+                .map(|(_, v)| v.sqrt()),
+        );
         // The same with the configured white-noise terms taken out.
         let q2 = cfg.angle_quantization_rad.powi(2) / 12.0;
-        let (b_rest, tau_rest) = avar
+        let plateau: Vec<(f64, f64)> = avar
             .iter()
             .filter(|(tau, _)| (10.0..=3000.0).contains(tau))
             .map(|(tau, v)| {
                 let rest = v - n_cfg * n_cfg / tau - 3.0 * q2 / (tau * tau);
-                (rest.max(0.0).sqrt(), *tau)
+                (finite("AVAR less N²/τ and Q", rest).max(0.0).sqrt(), *tau)
             })
-            .fold((0.0, 0.0), |m, p| if p.0 > m.0 { p } else { m });
+            .collect();
+        let mut rest = Worst::new("ADEV less N²/τ and Q on the plateau");
+        plateau.iter().for_each(|p| rest.push(p.0));
+        let (b_rest, tau_rest) = plateau[rest.at()];
 
         println!(
             "axis {axis}: N cfg {n_cfg:.4e} fit {n_fit:.4e} ({:+.2} %) adev(1 s) {adev_1s:.4e} ({:+.2} %); \

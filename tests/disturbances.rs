@@ -1,6 +1,8 @@
 //! Analytic checks of the panel loads, the disturbance torques (eq. 13, A16–A23) and the orbital
 //! surface accelerations (A24–A25, cannonball).
 
+mod common;
+
 use adcs_hil::dynamics::disturbances::{
     gravity_gradient_torque_a, residual_dipole_torque, DisturbanceModel, DisturbancesConfig,
     TorqueInputs, MU_EARTH_M3S2,
@@ -12,6 +14,7 @@ use adcs_hil::dynamics::surface_forces::{
 use adcs_hil::dynamics::surfaces::{
     PanelConfig, SolarPressure, SurfaceModel, SurfacesConfig, SRP_D_REF_M, SRP_P_REF_NPM2,
 };
+use common::check::Worst;
 use nalgebra::{UnitQuaternion, Vector3};
 
 /// Deterministic pseudo-random unit vectors (no RNG dependency).
@@ -88,15 +91,15 @@ fn gravity_gradient_vanishes_on_principal_axes_and_peaks_at_45_degrees() {
 #[test]
 fn drag_and_srp_torques_vanish_for_a_symmetric_box_about_its_centre() {
     let model = uniform_box([0.0; 3], (0.6, 0.25, 0.15));
-    let mut worst = 0.0f64;
+    let mut worst = Worst::new("|T| / (|F| half-length)");
     for d in directions(500) {
         let drag = model.drag(3e-13, &(d * 7600.0));
         let srp = model.srp(SRP_P_REF_NPM2, &d);
         assert!(drag.force_s_n.norm() > 0.0 && srp.force_s_n.norm() > 0.0);
-        worst = worst
-            .max(drag.torque_s_nm.norm() / (drag.force_s_n.norm() * 0.17))
-            .max(srp.torque_s_nm.norm() / (srp.force_s_n.norm() * 0.17));
+        worst.push(drag.torque_s_nm.norm() / (drag.force_s_n.norm() * 0.17));
+        worst.push(srp.torque_s_nm.norm() / (srp.force_s_n.norm() * 0.17));
     }
+    let worst = worst.max();
     println!("symmetric box: max |T| / (|F| · half-length) = {worst:.2e}");
     assert!(worst < 1e-14, "{worst}");
 }

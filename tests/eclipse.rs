@@ -1,10 +1,13 @@
 //! Conical shadow: limits, the penumbra duration of a 505 km orbit against the analytic value,
 //! and the visible fraction against brute-force ray tracing of the solar disk.
 
+mod common;
+
 use adcs_hil::env::eclipse::{
     disk_visible_fraction, sunlit_fraction, EarthShape, EclipseConfig, Occulter, SUN_RADIUS_M,
     WGS84_A_M, WGS84_B_M,
 };
+use common::check::Worst;
 use nalgebra::Vector3;
 
 const AU_M: f64 = 1.495_978_707e11;
@@ -121,14 +124,15 @@ fn sphere_fraction_matches_ray_tracing_through_the_penumbra() {
     let b = (WGS84_A_M / R_ORBIT_M).asin();
     // Satellite angle u where the separation c = π − u equals b + a … b − a.
     let a = (SUN_RADIUS_M / AU_M).asin();
-    let mut worst = 0.0f64;
+    let mut worst = Worst::new("|nu - ray traced|, sphere");
     for k in 0..=10 {
         let c = b + a - 2.0 * a * (k as f64 / 10.0);
         let r = circular(std::f64::consts::PI - c, false);
         let f = sunlit_fraction(&r, &sun_x(), &occ);
         let truth = ray_traced_fraction(&r, &sun_x(), WGS84_A_M, WGS84_A_M);
-        worst = worst.max((f - truth).abs());
+        worst.push((f - truth).abs());
     }
+    let worst = worst.max();
     println!("sphere: max |ν − ray traced| = {worst:.2e} (ω = {omega:.3e} rad/s)");
     assert!(worst < 2e-3, "{worst}");
 }
@@ -159,12 +163,13 @@ fn ellipsoid_fraction_matches_ray_tracing_over_the_pole() {
     }
     // Twelve points spread evenly through the entry penumbra.
     let checked = 12;
-    let mut worst = 0.0f64;
+    let mut worst = Worst::new("|nu - ray traced|, ellipsoid");
     for k in 0..checked {
         let (r, f) = penumbra[k * (penumbra.len() - 1) / (checked - 1)];
         let truth = ray_traced_fraction(&r, &sun_x(), WGS84_A_M, WGS84_B_M);
-        worst = worst.max((f - truth).abs());
+        worst.push((f - truth).abs());
     }
+    let worst = worst.max();
     let (ue, us) = (entry_ell.expect("entry"), entry_sph.expect("entry"));
     let omega = (MU_EARTH / R_ORBIT_M.powi(3)).sqrt();
     println!(

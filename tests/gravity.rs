@@ -1,7 +1,10 @@
 //! EGM2008 70×70 gravity against satkit 0.24.2, the coefficient loader's error paths, and the
 //! acceleration as the gradient of the potential.
 
+mod common;
+
 use adcs_hil::env::gravity::{GravityCoefficients, GravityError, GravityField, GravityKind};
+use common::check::amax;
 use nalgebra::Vector3;
 
 fn egm() -> GravityCoefficients {
@@ -32,10 +35,10 @@ fn egm2008_70x70_matches_satkit() {
         (nrad * (1.0 - e2) + h) * lat.sin(),
     );
     assert!(
-        (r - Vector3::new(4797140.643, 845865.326, 4840901.799))
-            .abs()
-            .max()
-            < 5e-4
+        amax(
+            "geodetic -> ITRF (m)",
+            &(r - Vector3::new(4797140.643, 845865.326, 4840901.799))
+        ) < 5e-4
     );
     let a = g.accel_itrf_mps2(&r);
     let want = Vector3::new(-5.891576253679628, -1.0388951264474915, -5.96199332417921);

@@ -2,42 +2,19 @@
 //! IAGA Fortran) and ppigrf 2.1.0: `tests/data/igrf/igrf14_points.csv` (origin in
 //! `tests/data/README.md`).
 
-use std::collections::HashMap;
+mod common;
 
 use adcs_hil::env::magnetic::{decimal_year, ned_from_itrf, Ellipsoid, Igrf, IgrfError};
+use common::check::{amax, Worst};
+use common::csv::{Row, Table};
 use hifitime::Epoch;
 use nalgebra::{Rotation3, Vector3};
 
 const CSV: &str = include_str!("data/igrf/igrf14_points.csv");
 
-struct Rows {
-    header: HashMap<String, usize>,
-    rows: Vec<Vec<String>>,
-}
-
-impl Rows {
-    fn load() -> Rows {
-        let mut lines = CSV.lines();
-        let header = lines
-            .next()
-            .expect("csv header")
-            .split(',')
-            .enumerate()
-            .map(|(i, h)| (h.to_string(), i))
-            .collect();
-        let rows: Vec<Vec<String>> = lines
-            .filter(|l| !l.trim().is_empty())
-            .map(|l| l.split(',').map(str::to_string).collect())
-            .collect();
-        assert_eq!(rows.len(), 200, "expected the 200 reference points");
-        Rows { header, rows }
-    }
-    fn f(&self, row: &[String], col: &str) -> f64 {
-        row[self.header[col]].parse().expect(col)
-    }
-    fn s<'a>(&self, row: &'a [String], col: &str) -> &'a str {
-        &row[self.header[col]]
-    }
+/// The 200 reference points.
+fn load() -> Table {
+    Table::parse("igrf/igrf14_points.csv", CSV, 200)
 }
 
 /// "2016-01-13T07:55:12Z" → UTC epoch.
@@ -49,30 +26,27 @@ fn parse_utc(s: &str) -> Epoch {
     Epoch::from_gregorian_utc_hms(d[0], d[1] as u8, d[2] as u8, t[0], t[1], t[2])
 }
 
-fn max_abs_diff(
-    rows: &Rows,
-    prefix: &str,
-    f: impl Fn(&Rows, &[String]) -> Vector3<f64>,
-) -> [f64; 3] {
-    let mut m = [0.0f64; 3];
-    for row in &rows.rows {
-        let b_nt = f(rows, row) * 1e9;
+fn max_abs_diff(rows: &Table, prefix: &str, f: impl Fn(&Row) -> Vector3<f64>) -> [f64; 3] {
+    let mut m = ["N", "E", "D"].map(|c| Worst::new(format!("{prefix}_{c} |dB| (nT)")));
+    for row in rows.rows() {
+        let b_nt = f(&row) * 1e9;
         for (i, c) in ["N", "E", "D"].iter().enumerate() {
-            let reference = rows.f(row, &format!("{prefix}_{c}_nT"));
-            m[i] = m[i].max((b_nt[i] - reference).abs());
+            let reference = row.get(&format!("{prefix}_{c}_nT"));
+            m[i].push((b_nt[i] - reference).abs());
         }
     }
-    m
+    m.map(|w| w.max())
 }
 
 #[test]
 fn decimal_year_matches_the_official_convention_on_all_points() {
-    let rows = Rows::load();
-    let mut worst = 0.0f64;
-    for row in &rows.rows {
-        let dy = decimal_year(parse_utc(rows.s(row, "utc")));
-        worst = worst.max((dy - rows.f(row, "decimal_year")).abs());
+    let rows = load();
+    let mut worst = Worst::new("|decimal year - reference| (yr)");
+    for row in rows.rows() {
+        let dy = decimal_year(parse_utc(row.s("utc")));
+        worst.push((dy - row.get("decimal_year")).abs());
     }
+    let worst = worst.max();
     println!("max |decimal year - reference| = {worst:.3e} yr");
     // 1e-10 yr = 3 ms: the UTC strings are whole seconds, so any convention slip is ≥ 1 day.
     assert!(worst < 1e-10, "decimal year differs by {worst} yr");
@@ -93,15 +67,15 @@ fn decimal_year_examples() {
 
 #[test]
 fn geodetic_ned_matches_pyigrf14_with_fortran_constants() {
-    let rows = Rows::load();
+    let rows = load();
     let igrf = Igrf::igrf14();
-    let m = max_abs_diff(&rows, "pyigrf14_gd", |r, row| {
-        let dy = decimal_year(parse_utc(r.s(row, "utc")));
+    let m = max_abs_diff(&rows, "pyigrf14_gd", |row| {
+        let dy = decimal_year(parse_utc(row.s("utc")));
         igrf.b_ned_geodetic_t(
             dy,
-            r.f(row, "lat_gd_deg").to_radians(),
-            r.f(row, "lon_deg").to_radians(),
-            r.f(row, "h_km") * 1e3,
+            row.get("lat_gd_deg").to_radians(),
+            row.get("lon_deg").to_radians(),
+            row.get("h_km") * 1e3,
             &Ellipsoid::IGRF_FORTRAN,
         )
     });
@@ -116,15 +90,15 @@ fn geodetic_ned_matches_pyigrf14_with_fortran_constants() {
 
 #[test]
 fn geocentric_ned_matches_pyigrf14() {
-    let rows = Rows::load();
+    let rows = load();
     let igrf = Igrf::igrf14();
-    let m = max_abs_diff(&rows, "pyigrf14_gc", |r, row| {
-        let dy = decimal_year(parse_utc(r.s(row, "utc")));
+    let m = max_abs_diff(&rows, "pyigrf14_gc", |row| {
+        let dy = decimal_year(parse_utc(row.s("utc")));
         igrf.b_ned_geocentric_t(
             dy,
-            r.f(row, "lat_gc_deg").to_radians(),
-            r.f(row, "lon_deg").to_radians(),
-            r.f(row, "r_km") * 1e3,
+            row.get("lat_gc_deg").to_radians(),
+            row.get("lon_deg").to_radians(),
+            row.get("r_km") * 1e3,
         )
     });
     println!(
@@ -142,14 +116,14 @@ fn exact_wgs84_geodetic_matches_ppigrf_at_its_equivalent_time() {
     // decimal year where both time conventions agree, our exact-WGS84 path must reproduce it.
     // E agrees to ~1e-11 nT; N and D to ~4e-4 nT, because ppigrf rotates NED by an angle ψ
     // computed as sin ψ and used as ψ (an O(ψ³) slip, ψ ≈ 0.19°).
-    let rows = Rows::load();
+    let rows = load();
     let igrf = Igrf::igrf14();
-    let m = max_abs_diff(&rows, "ppigrf_gd", |r, row| {
+    let m = max_abs_diff(&rows, "ppigrf_gd", |row| {
         igrf.b_ned_geodetic_t(
-            r.f(row, "time_equiv_decimal_year"),
-            r.f(row, "lat_gd_deg").to_radians(),
-            r.f(row, "lon_deg").to_radians(),
-            r.f(row, "h_km") * 1e3,
+            row.get("time_equiv_decimal_year"),
+            row.get("lat_gd_deg").to_radians(),
+            row.get("lon_deg").to_radians(),
+            row.get("h_km") * 1e3,
             &Ellipsoid::WGS84,
         )
     });
@@ -166,15 +140,15 @@ fn exact_wgs84_geodetic_matches_ppigrf_at_its_equivalent_time() {
 fn exact_wgs84_against_pyigrf14_is_within_the_b2_rounding() {
     // With the exact WGS84 b instead of the Fortran's rounded b², the oracle README predicts up
     // to about 0.01 nT; a larger value would mean a geodetic-conversion error.
-    let rows = Rows::load();
+    let rows = load();
     let igrf = Igrf::igrf14();
-    let m = max_abs_diff(&rows, "pyigrf14_gd", |r, row| {
-        let dy = decimal_year(parse_utc(r.s(row, "utc")));
+    let m = max_abs_diff(&rows, "pyigrf14_gd", |row| {
+        let dy = decimal_year(parse_utc(row.s("utc")));
         igrf.b_ned_geodetic_t(
             dy,
-            r.f(row, "lat_gd_deg").to_radians(),
-            r.f(row, "lon_deg").to_radians(),
-            r.f(row, "h_km") * 1e3,
+            row.get("lat_gd_deg").to_radians(),
+            row.get("lon_deg").to_radians(),
+            row.get("h_km") * 1e3,
             &Ellipsoid::WGS84,
         )
     });
@@ -202,27 +176,28 @@ fn itrf_from_geodetic(lat: f64, lon: f64, h: f64) -> Vector3<f64> {
 
 #[test]
 fn itrf_and_gcrf_outputs_agree_with_ned() {
-    let rows = Rows::load();
+    let rows = load();
     let igrf = Igrf::igrf14();
     let rot = Rotation3::from_euler_angles(0.3, -1.1, 2.7);
-    let mut worst_ned = 0.0f64;
-    let mut worst_gcrf = 0.0f64;
-    for row in &rows.rows {
-        let dy = rows.f(row, "decimal_year");
+    let mut worst_ned = Worst::new("ITRF->NED vs NED (nT)");
+    let mut worst_gcrf = Worst::new("GCRF round trip (nT)");
+    for row in rows.rows() {
+        let dy = row.get("decimal_year");
         let (lat, lon, h) = (
-            rows.f(row, "lat_gd_deg").to_radians(),
-            rows.f(row, "lon_deg").to_radians(),
-            rows.f(row, "h_km") * 1e3,
+            row.get("lat_gd_deg").to_radians(),
+            row.get("lon_deg").to_radians(),
+            row.get("h_km") * 1e3,
         );
         let r_itrf = itrf_from_geodetic(lat, lon, h);
         let b_itrf = igrf.b_itrf_t(dy, &r_itrf);
         let b_ned = igrf.b_ned_geodetic_t(dy, lat, lon, h, &Ellipsoid::WGS84);
-        worst_ned = worst_ned.max(((ned_from_itrf(lat, lon) * b_itrf) - b_ned).amax() * 1e9);
+        worst_ned.push(amax("dB NED", &((ned_from_itrf(lat, lon) * b_itrf) - b_ned)) * 1e9);
         // r_itrf_gcrf maps GCRF → ITRF; the GCRF position is its inverse image.
         let r_gcrf = rot.inverse_transform_vector(&r_itrf);
         let b_gcrf = igrf.b_gcrf_t(dy, &r_gcrf, &rot);
-        worst_gcrf = worst_gcrf.max((rot * b_gcrf - b_itrf).amax() * 1e9);
+        worst_gcrf.push(amax("dB ITRF", &(rot * b_gcrf - b_itrf)) * 1e9);
     }
+    let (worst_ned, worst_gcrf) = (worst_ned.max(), worst_gcrf.max());
     println!("ITRF→NED vs NED: {worst_ned:.3e} nT; GCRF round trip: {worst_gcrf:.3e} nT");
     assert!(worst_ned < 1e-6, "{worst_ned}");
     assert!(worst_gcrf < 1e-6, "{worst_gcrf}");
@@ -237,7 +212,7 @@ fn field_is_continuous_through_the_geographic_poles() {
         for lon in [0.0f64, 1.0, 2.5, -2.0] {
             let eps = 1e-7 * z.abs(); // 1e-7 rad off the pole
             let near = igrf.b_itrf_t(2020.0, &Vector3::new(eps * lon.cos(), eps * lon.sin(), z));
-            let d = (near - at_pole).amax() * 1e9;
+            let d = amax("dB near the pole", &(near - at_pole)) * 1e9;
             assert!(
                 d < 0.05,
                 "discontinuity {d} nT at the pole (z = {z}, lon = {lon})"
@@ -253,12 +228,17 @@ fn degree_truncation() {
     assert_eq!(d10.degree(), 10);
     let r = Vector3::new(4.1e6, -3.3e6, 4.2e6);
     // Before 2000 IGRF has no terms above degree 10: truncation changes nothing.
-    let diff_1990 = (full.b_itrf_t(1990.5, &r) - d10.b_itrf_t(1990.5, &r)).amax() * 1e9;
+    let diff_1990 = amax(
+        "dB 1990",
+        &(full.b_itrf_t(1990.5, &r) - d10.b_itrf_t(1990.5, &r)),
+    ) * 1e9;
     assert!(diff_1990 < 1e-9, "{diff_1990}");
     // In 2020 degrees 11-13 matter at the nT level on the ground.
     let r_ground = Vector3::new(3.2e6, 2.1e6, 5.0e6).normalize() * 6.3712e6;
-    let diff_2020 =
-        (full.b_itrf_t(2020.0, &r_ground) - d10.b_itrf_t(2020.0, &r_ground)).amax() * 1e9;
+    let diff_2020 = amax(
+        "dB 2020",
+        &(full.b_itrf_t(2020.0, &r_ground) - d10.b_itrf_t(2020.0, &r_ground)),
+    ) * 1e9;
     assert!(diff_2020 > 0.1, "{diff_2020}");
     assert!(matches!(
         Igrf::igrf14().with_degree(0),
@@ -289,11 +269,11 @@ fn behaviour_outside_1900_2030() {
     let b30 = igrf.b_itrf_t(2030.0, &r);
     let b32 = igrf.b_itrf_t(2032.0, &r);
     let predicted = b25 + (b30 - b25) * (7.0 / 5.0);
-    assert!((b32 - predicted).amax() * 1e9 < 1e-8);
+    assert!(amax("dB 2032", &(b32 - predicted)) * 1e9 < 1e-8);
     // Inside the table the interpolation is continuous at an epoch.
     let below = igrf.b_itrf_t(2020.0 - 1e-9, &r);
     let above = igrf.b_itrf_t(2020.0 + 1e-9, &r);
-    assert!((below - above).amax() * 1e9 < 1e-3);
+    assert!(amax("dB at 2020", &(below - above)) * 1e9 < 1e-3);
     // At the centre of the Earth: documented zero, not NaN.
     assert_eq!(igrf.b_itrf_t(2020.0, &Vector3::zeros()), Vector3::zeros());
 }

@@ -4,11 +4,14 @@
 //! recover after the clear. A write error is an error (not a silent drop), and a run that stops
 //! midway keeps the rows written so far.
 
+mod common;
+
+use common::check::zip_exact;
+use common::csv::{Row, Table};
+use common::exe::run;
 use std::collections::HashMap;
 use std::path::{Path, PathBuf};
-use std::process::{Command, Output};
 
-const EXE: &str = env!("CARGO_BIN_EXE_adcs-hil");
 const PICSAT: &str = concat!(env!("CARGO_MANIFEST_DIR"), "/hil-config/picsat.toml");
 
 fn tmp(name: &str) -> PathBuf {
@@ -18,12 +21,9 @@ fn tmp(name: &str) -> PathBuf {
     d
 }
 
-fn run(args: &[&str]) -> Output {
-    Command::new(EXE)
-        .args(args)
-        .env("RUST_LOG", "warn")
-        .output()
-        .expect("run adcs-hil")
+/// The time column of a recorded row.
+fn t_s(r: &Row) -> f64 {
+    r.get("t_s")
 }
 
 /// picsat.toml with `faults = []` replaced and every telemetry row recorded (0.1 s).
@@ -36,40 +36,6 @@ fn config_with(dir: &Path, faults: &str) -> PathBuf {
     let p = dir.join("faults.toml");
     std::fs::write(&p, text).unwrap();
     p
-}
-
-struct Csv {
-    cols: HashMap<String, usize>,
-    rows: Vec<Vec<String>>,
-}
-
-impl Csv {
-    fn read(path: &Path) -> Self {
-        let text = std::fs::read_to_string(path).unwrap();
-        let mut lines = text.lines();
-        let header: Vec<&str> = lines.next().unwrap().split(',').collect();
-        let cols = header
-            .iter()
-            .enumerate()
-            .map(|(i, c)| (c.to_string(), i))
-            .collect();
-        let rows: Vec<Vec<String>> = lines
-            .map(|l| l.split(',').map(str::to_string).collect())
-            .collect();
-        for r in &rows {
-            assert_eq!(r.len(), header.len(), "complete rows");
-        }
-        Self { cols, rows }
-    }
-    fn s<'a>(&self, r: &'a [String], c: &str) -> &'a str {
-        &r[*self.cols.get(c).unwrap_or_else(|| panic!("no column {c}"))]
-    }
-    fn f(&self, r: &[String], c: &str) -> f64 {
-        self.s(r, c).parse().unwrap()
-    }
-    fn t(&self, r: &[String]) -> f64 {
-        self.f(r, "t_s")
-    }
 }
 
 fn has(flags: &str, f: &str) -> bool {
@@ -109,11 +75,10 @@ fn every_scheduled_fault_is_in_the_recorded_telemetry_with_recovery() {
     );
 
     // fault_events.csv: every edge at its time
-    let ev = Csv::read(&out.join("fault_events.csv"));
+    let ev = Table::read_path_unchecked(&out.join("fault_events.csv"));
     let events: Vec<(f64, &str, &str, &str)> = ev
-        .rows
-        .iter()
-        .map(|r| (ev.t(r), r[1].as_str(), r[2].as_str(), r[3].as_str()))
+        .rows()
+        .map(|r| (t_s(&r), r.cell(1), r.cell(2), r.cell(3)))
         .collect();
     let expect = |t: f64, d: &str, f: &str, e: &str| {
         assert!(
@@ -153,30 +118,36 @@ fn every_scheduled_fault_is_in_the_recorded_telemetry_with_recovery() {
         .any(|e| e.1 == "magnetometer" && e.2 == "noise_scale" && e.3 == "cleared"));
 
     // devices.csv: flags exactly while active, the values as the fault specifies, recovery
-    let dv = Csv::read(&out.join("devices.csv"));
-    let tr = Csv::read(&out.join("truth.csv"));
-    assert_eq!(dv.rows.len(), 60);
+    let dv = Table::read_path(&out.join("devices.csv"), 60);
+    let tr = Table::read_path_unchecked(&out.join("truth.csv"));
+    let (dv, tr): (Vec<_>, Vec<_>) = (dv.rows().collect(), tr.rows().collect());
+    // truth.csv ends with the final state (t = 6 s), which has no device sample: one row more
+    let (tr, end) = tr.split_at(tr.len() - 1);
+    assert!(
+        (t_s(&end[0]) - 6.0).abs() < 1e-9,
+        "truth.csv ends at the run's end"
+    );
     let mut seen = HashMap::<&str, usize>::new();
-    for (r, truth) in dv.rows.iter().zip(tr.rows.iter()) {
-        let t = dv.t(r);
-        assert!((t - tr.t(truth)).abs() < 1e-9);
+    for (r, truth) in zip_exact("devices.csv rows vs truth.csv", &dv, tr) {
+        let t = t_s(r);
+        assert!((t - t_s(truth)).abs() < 1e-9);
         let powered_off = within(t, 4.0, 4.5);
         // gyro 1: a bias step of 0.02 rad/s on its X axis, seen against gyro 2 (same part, same
         // turn-on bias, sensor frame S; the truth columns are in A)
-        let g1 = dv.s(r, "g1_faults");
+        let g1 = r.s("g1_faults");
         assert_eq!(has(g1, "bias_step"), within(t, 2.0, 3.5), "t = {t}: {g1}");
-        if dv.f(r, "g1_fresh") == 1.0 && dv.f(r, "g1_t_meas_s") == t {
-            let d = dv.f(r, "g1_wx_radps") - dv.f(r, "g2_wx_radps");
+        if r.get("g1_fresh") == 1.0 && r.get("g1_t_meas_s") == t {
+            let d = r.get("g1_wx_radps") - r.get("g2_wx_radps");
             let want = if within(t, 2.0, 3.5) { 0.02 } else { 0.0 };
             assert!((d - want).abs() < 2e-3, "t = {t}: gyro 1 − gyro 2 = {d}");
             let w1 = ["g1_wx_radps", "g1_wy_radps", "g1_wz_radps"]
                 .iter()
-                .map(|c| dv.f(r, c).powi(2))
+                .map(|c| r.get(c).powi(2))
                 .sum::<f64>()
                 .sqrt();
             let w = ["wx_radps", "wy_radps", "wz_radps"]
                 .iter()
-                .map(|c| tr.f(truth, c).powi(2))
+                .map(|c| truth.get(c).powi(2))
                 .sum::<f64>()
                 .sqrt();
             if !within(t, 2.0, 3.5) {
@@ -185,19 +156,15 @@ fn every_scheduled_fault_is_in_the_recorded_telemetry_with_recovery() {
             *seen.entry("g1 frames").or_default() += 1;
         }
         // magnetometer: noise ×3 from 0.5 s to the end
-        assert_eq!(
-            has(dv.s(r, "mag_faults"), "noise_scale"),
-            t > 0.45,
-            "t = {t}"
-        );
+        assert_eq!(has(r.s("mag_faults"), "noise_scale"), t > 0.45, "t = {t}");
         // star tracker: no frames during the dropout (after the 0.2 s latency line empties)
-        let st = dv.s(r, "st_faults");
+        let st = r.s("st_faults");
         assert_eq!(has(st, "dropout"), within(t, 1.0, 1.5), "t = {t}: {st}");
         if within(t, 1.25, 1.5) || within(t, 4.05, 4.5) {
-            assert_eq!(dv.f(r, "st_fresh"), 0.0, "t = {t}");
+            assert_eq!(r.get("st_fresh"), 0.0, "t = {t}");
         }
         // wheel Y held, the others idle (rows record the wheel mode)
-        let mode = dv.s(r, "rw_y_mode");
+        let mode = r.s("rw_y_mode");
         let want = if powered_off {
             "off"
         } else if within(t, 1.5, 2.5) {
@@ -206,15 +173,12 @@ fn every_scheduled_fault_is_in_the_recorded_telemetry_with_recovery() {
             "idle"
         };
         assert_eq!(mode, want, "t = {t}");
-        assert_eq!(
-            has(dv.s(r, "rw_y_faults"), "wheel_held"),
-            within(t, 1.5, 2.5)
-        );
+        assert_eq!(has(r.s("rw_y_faults"), "wheel_held"), within(t, 1.5, 2.5));
         // MTQ X stuck on at half its 0.2 A·m² while commanded 0, then back to the remanence
-        let m = dv.f(r, "mtq_x_dipole_am2");
-        assert_eq!(dv.f(r, "mtq_x_cmd_am2"), 0.0);
+        let m = r.get("mtq_x_dipole_am2");
+        assert_eq!(r.get("mtq_x_cmd_am2"), 0.0);
         assert_eq!(
-            has(dv.s(r, "mtq_x_faults"), "mtq_stuck_on"),
+            has(r.s("mtq_x_faults"), "mtq_stuck_on"),
             within(t, 2.5, 3.5)
         );
         if within(t, 2.6, 3.5) {
@@ -230,20 +194,20 @@ fn every_scheduled_fault_is_in_the_recorded_telemetry_with_recovery() {
             "g1", "g2", "mag", "st", "mtq_x", "mtq_y", "mtq_z", "rw_x", "rw_y", "rw_z",
         ] {
             assert_eq!(
-                has(dv.s(r, &format!("{p}_faults")), "power_cycle"),
+                has(r.s(&format!("{p}_faults")), "power_cycle"),
                 powered_off,
                 "t = {t} {p}"
             );
         }
         if powered_off && t > 4.05 {
             for p in ["g1", "g2", "mag"] {
-                assert_eq!(dv.f(r, &format!("{p}_fresh")), 0.0, "t = {t} {p}");
+                assert_eq!(r.get(&format!("{p}_fresh")), 0.0, "t = {t} {p}");
             }
             *seen.entry("off rows").or_default() += 1;
         }
         if t > 4.75 {
-            assert_eq!(dv.f(r, "g1_fresh"), 1.0, "t = {t}: gyro 1 booted");
-            assert_eq!(dv.f(r, "mag_fresh"), 1.0, "t = {t}: magnetometer booted");
+            assert_eq!(r.get("g1_fresh"), 1.0, "t = {t}: gyro 1 booted");
+            assert_eq!(r.get("mag_fresh"), 1.0, "t = {t}: magnetometer booted");
         }
     }
     assert!(seen["g1 frames"] > 50 && seen["off rows"] >= 4, "{seen:?}");
@@ -301,14 +265,14 @@ fn a_run_that_stops_midway_keeps_its_rows() {
     assert!(!o.status.success());
     let e = String::from_utf8_lossy(&o.stderr);
     assert!(e.contains("plant stopped"), "{e}");
-    let truth = Csv::read(&out.join("truth.csv"));
-    let devices = Csv::read(&out.join("devices.csv"));
-    let last = truth.t(truth.rows.last().unwrap());
-    println!("stopped after {last} s, {} truth rows", truth.rows.len());
-    assert!(truth.rows.len() > 10 && last < 3600.0);
+    let truth = Table::read_path_unchecked(&out.join("truth.csv"));
+    let devices = Table::read_path_unchecked(&out.join("devices.csv"));
+    let last = t_s(&truth.row(truth.len() - 1));
+    println!("stopped after {last} s, {} truth rows", truth.len());
+    assert!(truth.len() > 10 && last < 3600.0);
     // every row up to the stop is there: 1 s rows, and the truth the plant stopped at (a row
     // of its own unless the stop fell on a row time)
-    let ts: Vec<f64> = truth.rows.iter().map(|r| truth.t(r)).collect();
+    let ts: Vec<f64> = truth.column("t_s");
     let stop = ts[ts.len() - 1];
     let whole = stop.floor() as usize + 1;
     assert!(
@@ -320,7 +284,7 @@ fn a_run_that_stops_midway_keeps_its_rows() {
         assert!((t - k as f64).abs() < 1e-9, "row {k} at {t} s");
     }
     // and the device sample of the step that stopped it (0.1 s steps)
-    let dev_last = devices.t(devices.rows.last().unwrap());
+    let dev_last = t_s(&devices.row(devices.len() - 1));
     println!("last devices row at {dev_last} s");
     assert!(
         dev_last <= stop && stop - dev_last <= 0.1 + 1e-9,

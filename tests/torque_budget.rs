@@ -3,10 +3,13 @@
 //! worst-case ‖I⁻¹ T_dst‖ is of the order of the paper's 4.15e-5 s⁻²; the total is the sum of
 //! the terms sample by sample; and the CLI prints the numbers of the same library run.
 
+mod common;
+
 use adcs_hil::config::{self, Config};
 use adcs_hil::dynamics::attitude::AttitudeInputs;
 use adcs_hil::dynamics::torque_budget::{self, TorqueBudget, TERM_NAMES};
 use adcs_hil::scenario;
+use common::check::amax;
 use std::path::Path;
 use std::process::Command;
 
@@ -60,7 +63,7 @@ fn check_total_is_the_sum_per_sample(c: &Config, b: &TorqueBudget) {
         ];
         let sum = terms.iter().sum::<nalgebra::Vector3<f64>>();
         let scale: f64 = terms.iter().map(|v| v.norm()).sum();
-        let d = (t.total_s_nm - sum).amax();
+        let d = amax("total - sum of terms (N m)", &(t.total_s_nm - sum));
         assert!(
             d <= 1e-12 * scale,
             "t = {} ns: total {:?} vs Σ terms {sum:?} (diff {d})",
