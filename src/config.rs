@@ -12,10 +12,11 @@
 //! name and maps every path to its line through the TOML spans ([`locate`]), so a section written
 //! in another module gets file/line/key errors without further code.
 
+use crate::constants::WGS84_A_M;
 use crate::controller::ControllerConfig;
 use crate::devices::DevicesConfig;
 use crate::dynamics::disturbances::DisturbancesConfig;
-use crate::dynamics::surface_forces::{SurfaceForceGeometry, SurfaceForcesConfig};
+use crate::dynamics::forces::{SurfaceForceGeometry, SurfaceForcesConfig};
 use crate::dynamics::surfaces::{SolarPressure, SurfacesConfig, PICSAT_COM_S_M};
 use crate::env::atmosphere::AtmosphereConfig;
 use crate::env::eclipse::EclipseConfig;
@@ -319,9 +320,6 @@ pub struct KeplerianConfig {
     pub arg_perigee_deg: f64,
     pub true_anomaly_deg: f64,
 }
-
-/// WGS84 equatorial radius, the reference of `altitude_m`.
-pub const WGS84_A_M: f64 = 6378137.0;
 
 impl Default for KeplerianConfig {
     fn default() -> Self {

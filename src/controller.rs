@@ -19,7 +19,8 @@ use nalgebra::{Matrix3, Vector3};
 use serde::Deserialize;
 
 use crate::devices::magnetometer::MagOutput;
-use crate::devices::{ns_from_s, unit_quaternion_wxyz, DevicesConfig, SimTime};
+use crate::devices::{unit_quaternion_wxyz, DevicesConfig, SimTime};
+use crate::time::ns_from_s;
 
 /// Which in-process controller runs.
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Deserialize, Default)]

@@ -69,15 +69,11 @@ use hifitime::Epoch;
 use nalgebra::{Matrix3, Rotation3, SymmetricEigen, UnitQuaternion, Vector3};
 use thiserror::Error;
 
+use crate::constants::{ARCSEC_TO_RAD, WGS84_A_M, WGS84_F};
 use crate::time::{self, Eop, KnotCache, KnotGrid};
 
 /// Default spacing of the precession-nutation knots (s); see the module docs for the error.
 pub const DEFAULT_CIP_KNOT_STEP_S: f64 = 3_600.0;
-
-/// WGS84 semi-major axis (m).
-pub const WGS84_A_M: f64 = 6_378_137.0;
-/// WGS84 flattening.
-pub const WGS84_F: f64 = 1.0 / 298.257_223_563;
 
 /// Errors of this module.
 #[derive(Debug, Error, Clone, PartialEq)]
@@ -177,7 +173,7 @@ fn polar_motion_t(xp: f64, yp: f64, sp: f64) -> Matrix3<f64> {
 
 /// TIO locator s′ (TN36 eq. 5.13), rad, from TT Julian centuries since J2000.
 fn tio_locator(t_tt_centuries: f64) -> f64 {
-    -47e-6 * time::ARCSEC_TO_RAD * t_tt_centuries
+    -47e-6 * ARCSEC_TO_RAD * t_tt_centuries
 }
 
 // ------------------------------------------------------------------------------------------

@@ -6,6 +6,7 @@
 //! hardware reports; links only move bytes.
 
 pub mod config;
+pub mod constants;
 pub mod controller;
 pub mod devices;
 pub mod dynamics;

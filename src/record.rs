@@ -28,6 +28,7 @@ use crate::devices::DeviceId;
 use crate::dynamics::plant::Truth;
 use crate::frames::quat_to_wire;
 use crate::simulation::{DeviceSample, N_WHEELS};
+use crate::time::s_from_ns;
 
 /// A write to one of the recorder's files failed.
 #[derive(Debug, thiserror::Error)]
@@ -243,7 +244,7 @@ impl Recorder {
             write!(
                 w,
                 "{},{},{},{},{},{},{},{},{},{},{},{},{},{}",
-                t.t_ns as f64 * 1e-9,
+                s_from_ns(t.t_ns),
                 t.r_gcrf_m.x,
                 t.r_gcrf_m.y,
                 t.r_gcrf_m.z,

@@ -10,22 +10,23 @@
 //! naming the config key (with file and line through [`build_loaded`]).
 
 use crate::config::{
-    Config, ConfigIssue, ForcesConfig, FramesConfig, GravityModelConfig, LoadedConfig, WGS84_A_M,
+    Config, ConfigIssue, ForcesConfig, FramesConfig, GravityModelConfig, LoadedConfig,
 };
 use crate::dynamics::attitude::{AttitudeState, MAX_WHEELS};
 use crate::dynamics::disturbances::DisturbanceModel;
 use crate::dynamics::environment::SpacecraftEnvironment;
 use crate::dynamics::kepler::{state_from_elements, KeplerElements};
+use crate::dynamics::forces::{
+    Body, EarthGravity, SurfaceForceAcceleration, SurfaceForces, ThirdBody,
+};
 use crate::dynamics::orbit::{
-    Acceleration, Body, EarthEnvironment, EarthGravity, OrbitError, OrbitPropagator, OrbitState,
-    ThirdBody,
+    Acceleration, EarthEnvironment, OrbitError, OrbitPropagator, OrbitState,
 };
 use crate::dynamics::plant::{Plant, PlantError};
 use crate::dynamics::spacecraft::{Spacecraft, SpacecraftError};
-use crate::dynamics::surface_forces::{SurfaceForceAcceleration, SurfaceForces};
 use crate::dynamics::surfaces::SurfaceModel;
 use crate::env::atmosphere::{Atmosphere, AtmosphereConfig, AtmosphereError};
-use crate::env::ephemeris::{GM_MOON_M3S2, GM_SUN_M3S2};
+use crate::constants::{GM_EARTH_EGM2008_M3S2, GM_MOON_M3S2, GM_SUN_M3S2, WGS84_A_M};
 use crate::env::gravity::{GravityCoefficients, GravityError, GravityField, GravityKind};
 use crate::env::magnetic::{Igrf, MagneticFieldConfig};
 use crate::frames::{EarthOrientation, EarthRotationModel};
@@ -34,9 +35,6 @@ use crate::tle::Tle;
 use hifitime::Epoch;
 use nalgebra::{Quaternion, UnitQuaternion, Vector3};
 use std::path::Path;
-
-/// μ used for Keplerian elements ↔ state (the EGM2008 / Orekit-reference value), m³/s².
-pub const MU_EARTH_M3S2: f64 = 3.986004415e14;
 
 /// Errors building a scenario.
 #[derive(Debug, thiserror::Error)]
@@ -161,7 +159,7 @@ pub fn initial_orbit(
             argp_rad: k.arg_perigee_deg.to_radians(),
             nu_rad: k.true_anomaly_deg.to_radians(),
         };
-        let (r, v) = state_from_elements(&el, MU_EARTH_M3S2);
+        let (r, v) = state_from_elements(&el, GM_EARTH_EGM2008_M3S2);
         return Ok(OrbitState {
             r_gcrf_m: r,
             v_gcrf_mps: v,

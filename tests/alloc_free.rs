@@ -5,7 +5,7 @@ use std::alloc::{GlobalAlloc, Layout, System};
 use std::cell::Cell;
 
 use adcs_hil::dynamics::disturbances::{DisturbanceModel, DisturbancesConfig, TorqueInputs};
-use adcs_hil::dynamics::surface_forces::{
+use adcs_hil::dynamics::forces::{
     SurfaceForceGeometry, SurfaceForceInputs, SurfaceForces, SurfaceForcesConfig,
 };
 use adcs_hil::dynamics::surfaces::{SolarPressure, SurfaceModel};

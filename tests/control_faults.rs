@@ -15,7 +15,8 @@ use adcs_hil::devices::magnetometer::{MagOutput, MagTruth};
 use adcs_hil::devices::magnetorquer::MtqSetOutput;
 use adcs_hil::devices::reaction_wheel::{WheelCommand, WheelMode, WheelOutput};
 use adcs_hil::devices::star_tracker::{StMode, StOutput, StTruth};
-use adcs_hil::devices::{ns_from_s, DeviceId, Devices};
+use adcs_hil::devices::{DeviceId, Devices};
+use adcs_hil::time::ns_from_s;
 use adcs_hil::time::SimTime;
 use common::gyro::{assert_gyro_matches_twin, assert_gyro_tracks_truth, one_count_radps};
 use iadcs_protocol::sim::{

@@ -7,10 +7,10 @@ use adcs_hil::devices::config::{
 };
 use adcs_hil::devices::magnetorquer::MagnetorquerSet;
 use adcs_hil::devices::reaction_wheel::{ReactionWheel, WheelCommand};
-use adcs_hil::devices::star_tracker::{
-    blocked, StTruth, StarTracker, EARTH_RADIUS_M, MOON_RADIUS_M,
-};
-use adcs_hil::devices::{ns_from_s, DeviceId};
+use adcs_hil::constants::{MOON_RADIUS_M, WGS84_A_M as EARTH_RADIUS_M};
+use adcs_hil::devices::star_tracker::{blocked, StTruth, StarTracker};
+use adcs_hil::devices::DeviceId;
+use adcs_hil::time::ns_from_s;
 use adcs_hil::time::SimTime;
 use nalgebra::{Unit, UnitQuaternion, Vector3};
 

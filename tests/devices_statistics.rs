@@ -12,7 +12,8 @@ use adcs_hil::devices::config::{GyroConfig, MagnetometerConfig, StarTrackerConfi
 use adcs_hil::devices::gyro::{gm_allan_variance_shape, Gyro, GyroTruth, GM_ADEV_PEAK_FACTOR};
 use adcs_hil::devices::magnetometer::{MagTruth, Magnetometer};
 use adcs_hil::devices::star_tracker::{StTruth, StarTracker};
-use adcs_hil::devices::{ns_from_s, DeviceId};
+use adcs_hil::devices::DeviceId;
+use adcs_hil::time::ns_from_s;
 use adcs_hil::time::SimTime;
 use common::allan::{fit_avar, log_cluster_sizes, overlapping_avar};
 use nalgebra::{UnitQuaternion, Vector3};

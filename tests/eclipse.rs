@@ -1,9 +1,9 @@
 //! Conical shadow: limits, the penumbra duration of a 505 km orbit against the analytic value,
 //! and the visible fraction against brute-force ray tracing of the solar disk.
 
+use adcs_hil::constants::{SUN_RADIUS_M, WGS84_A_M, WGS84_B_M};
 use adcs_hil::env::eclipse::{
-    disk_visible_fraction, sunlit_fraction, EarthShape, EclipseConfig, Occulter, SUN_RADIUS_M,
-    WGS84_A_M, WGS84_B_M,
+    disk_visible_fraction, sunlit_fraction, EarthShape, EclipseConfig, Occulter,
 };
 use nalgebra::Vector3;
 

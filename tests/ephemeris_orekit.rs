@@ -4,7 +4,8 @@
 
 mod time_frames_support;
 
-use adcs_hil::env::ephemeris::{self, Ephemeris, GM_MOON_M3S2, GM_SUN_M3S2};
+use adcs_hil::constants::{GM_MOON_M3S2, GM_SUN_M3S2};
+use adcs_hil::env::ephemeris::{self, Ephemeris};
 use adcs_hil::time::{Duration, Epoch};
 use nalgebra::Vector3;
 use time_frames_support::*;

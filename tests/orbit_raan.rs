@@ -3,7 +3,8 @@
 
 mod plant_support;
 use adcs_hil::dynamics::kepler::{elements_from_state, state_from_elements, KeplerElements};
-use adcs_hil::dynamics::orbit::{EarthGravity, InertialEnvironment, OrbitPropagator, OrbitState};
+use adcs_hil::dynamics::forces::EarthGravity;
+use adcs_hil::dynamics::orbit::{InertialEnvironment, OrbitPropagator, OrbitState};
 use adcs_hil::env::gravity::{GravityCoefficients, GravityField, GravityKind};
 use plant_support::*;
 

@@ -4,7 +4,8 @@
 
 use adcs_hil::config;
 use adcs_hil::dynamics::kepler::elements_from_state;
-use adcs_hil::scenario::{self, MU_EARTH_M3S2};
+use adcs_hil::constants::GM_EARTH_EGM2008_M3S2 as MU_EARTH_M3S2;
+use adcs_hil::scenario;
 use std::path::Path;
 
 /// Fitted GCRF RAAN rate (deg/day) of the PicSat orbit over 3 days, with the initial RAAN

@@ -3,7 +3,8 @@
 
 mod plant_support;
 use adcs_hil::dynamics::kepler::propagate_two_body;
-use adcs_hil::dynamics::orbit::{EarthGravity, InertialEnvironment, OrbitPropagator, OrbitState};
+use adcs_hil::dynamics::forces::EarthGravity;
+use adcs_hil::dynamics::orbit::{InertialEnvironment, OrbitPropagator, OrbitState};
 use adcs_hil::env::gravity::GravityField;
 use plant_support::*;
 

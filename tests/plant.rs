@@ -80,7 +80,7 @@ fn interpolated_orbit_matches_a_direct_propagation() {
     // forces do not depend on the attitude held over the orbit step.
     let mut c = Config::default();
     c.surface_forces.geometry =
-        adcs_hil::dynamics::surface_forces::SurfaceForceGeometry::Cannonball;
+        adcs_hil::dynamics::forces::SurfaceForceGeometry::Cannonball;
     let (sc, mut plant) = scenario::build_plant(&c, Path::new(".")).unwrap();
     let epoch = c.scenario.epoch().unwrap();
     let earth = scenario::earth_orientation(None).unwrap();

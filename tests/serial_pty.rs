@@ -347,7 +347,8 @@ fn the_bit_flip_fault_damages_frames_on_the_wire_until_cleared() {
     use adcs_hil::devices::config::DevicesConfig;
     use adcs_hil::devices::faults::{BitFlipper, FaultKind, FaultTag};
     use adcs_hil::devices::gyro::GyroTruth;
-    use adcs_hil::devices::{ns_from_s, DeviceId, Devices};
+    use adcs_hil::devices::{DeviceId, Devices};
+    use adcs_hil::time::ns_from_s;
     use adcs_hil::time::SimTime;
     use nalgebra::{UnitQuaternion, Vector3};
 

@@ -3,7 +3,7 @@
 //! names the bad key.
 
 use adcs_hil::dynamics::disturbances::{DisturbanceModel, DisturbancesConfig};
-use adcs_hil::dynamics::surface_forces::SurfaceForcesConfig;
+use adcs_hil::dynamics::forces::SurfaceForcesConfig;
 use adcs_hil::dynamics::surfaces::{PanelConfig, SolarPressure, SurfaceModel, SurfacesConfig};
 use adcs_hil::env::eclipse::EclipseConfig;
 use adcs_hil::env::magnetic::MagneticFieldConfig;

@@ -23,7 +23,7 @@
 
 use adcs_hil::config::{Config, ForcesConfig, GravityModelConfig};
 use adcs_hil::dynamics::orbit::{EarthEnvironment, OrbitPropagator};
-use adcs_hil::dynamics::surface_forces::{
+use adcs_hil::dynamics::forces::{
     SurfaceForceAcceleration, SurfaceForceGeometry, SurfaceForces,
 };
 use adcs_hil::dynamics::surfaces::SurfaceModel;

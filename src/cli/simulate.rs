@@ -8,6 +8,7 @@ use adcs_hil::controller::ControllerMode;
 use adcs_hil::record::Recorder;
 use adcs_hil::scenario;
 use adcs_hil::simulation::Simulation;
+use adcs_hil::time::ns_from_s;
 use anyhow::Result;
 use std::path::PathBuf;
 use std::time::Instant;
@@ -53,10 +54,10 @@ pub fn run(a: Args) -> Result<()> {
     let mut rec = Recorder::create(&a.out)?;
 
     let dt_ns = sim.plant().attitude_step_ns();
-    let every = |s: f64| ((s * 1e9).round() as i64 / dt_ns).max(1);
+    let every = |s: f64| (ns_from_s(s) / dt_ns).max(1);
     let (truth_every, dev_every) = (every(c.output.truth_step_s), every(c.output.devices_step_s));
     // (duration ≤ MAX_DURATION_S = 3.2e17 ns: no overflow)
-    let n_steps = ((duration_s * 1e9).round() as i64 + dt_ns - 1) / dt_ns;
+    let n_steps = (ns_from_s(duration_s) + dt_ns - 1) / dt_ns;
     let body = sim.plant().body().clone();
     let s0 = *sim.plant().attitude();
     let (h0, e0) = (body.angular_momentum_i_nms(&s0), body.kinetic_energy_j(&s0));
@@ -73,7 +74,7 @@ pub fn run(a: Args) -> Result<()> {
                 let t = sim.truth();
                 rec.truth(&t)?;
                 last_truth_ns = Some(t.t_ns);
-                stats.altitude(t.r_gcrf_m.norm() - adcs_hil::config::WGS84_A_M);
+                stats.altitude(t.r_gcrf_m.norm() - adcs_hil::constants::WGS84_A_M);
             }
             if k < n_steps {
                 let s = match sim.step() {

@@ -61,7 +61,8 @@ use iadcs_protocol::{ErrorCode, ErrorReply};
 use thiserror::Error;
 
 use super::faults::FaultKind;
-use super::{ns_from_s, DeviceId, Devices, SimTime};
+use super::{DeviceId, Devices, SimTime};
+use crate::time::ns_from_s;
 
 /// Live faults held at once (each `InjectFault` that has not ended holds one slot).
 pub const MAX_LIVE_FAULTS: usize = 32;

@@ -20,7 +20,8 @@ use serde::{Deserialize, Serialize};
 use thiserror::Error;
 
 use super::rng::{DeviceRng, Stream};
-use super::{ns_from_s, DeviceId, SimTime};
+use super::{DeviceId, SimTime};
+use crate::time::ns_from_s;
 
 /// A fault to inject, with its parameters (SI units, named in each key). In TOML an inline
 /// table `{ kind = "<snake_case name>", <parameters> }`; a parameter that the kind does not

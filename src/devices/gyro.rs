@@ -21,7 +21,8 @@ use super::config::GyroConfig;
 use super::faults::{FaultError, FaultFlags, FaultKind, FaultState, FaultTag, SENSOR_FAULTS};
 use super::rng::{DeviceRng, Stream};
 use super::sampling::{SampleClock, SensorFrontEnd, SensorOutput};
-use super::{error_matrix, ns_from_s, r_sensor_a, s_from_ns, DeviceId, SimTime};
+use super::{error_matrix, r_sensor_a, DeviceId, SimTime};
+use crate::time::{ns_from_s, s_from_ns};
 
 /// Faults a gyro accepts.
 pub const SUPPORTED_FAULTS: FaultFlags =

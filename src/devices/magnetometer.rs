@@ -13,7 +13,8 @@ use super::config::MagnetometerConfig;
 use super::faults::{FaultError, FaultFlags, FaultKind, FaultState, FaultTag, SENSOR_FAULTS};
 use super::rng::{DeviceRng, Stream};
 use super::sampling::{SampleClock, SensorFrontEnd, SensorOutput};
-use super::{error_matrix, ns_from_s, r_sensor_a, DeviceId, SimTime};
+use super::{error_matrix, r_sensor_a, DeviceId, SimTime};
+use crate::time::ns_from_s;
 
 /// Faults the magnetometer accepts.
 pub const SUPPORTED_FAULTS: FaultFlags = SENSOR_FAULTS;

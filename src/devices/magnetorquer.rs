@@ -17,7 +17,8 @@ use nalgebra::{Matrix3, UnitQuaternion, Vector3};
 
 use super::config::MagnetorquerConfig;
 use super::faults::{FaultError, FaultFlags, FaultKind, FaultState, FaultTag};
-use super::{s_from_ns, DeviceId};
+use super::DeviceId;
+use crate::time::s_from_ns;
 
 /// Faults a magnetorquer accepts.
 pub const SUPPORTED_FAULTS: FaultFlags = FaultFlags::of(&[

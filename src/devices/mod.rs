@@ -59,19 +59,6 @@ use star_tracker::StarTracker;
 
 pub use crate::time::SimTime;
 
-/// Nanoseconds per second.
-pub const NS_PER_S: i64 = 1_000_000_000;
-
-/// Seconds → nanoseconds, rounded to the nearest ns (saturating).
-pub fn ns_from_s(s: f64) -> i64 {
-    (s * 1e9).round() as i64
-}
-
-/// Nanoseconds → seconds.
-pub fn s_from_ns(ns: i64) -> f64 {
-    ns as f64 * 1e-9
-}
-
 /// The devices of the iADCS-100 (paper Tables 1-2), by their configuration/telemetry names.
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Hash, Serialize, Deserialize)]
 #[serde(rename_all = "snake_case")]

@@ -17,7 +17,8 @@
 
 use super::config::ReactionWheelConfig;
 use super::faults::{FaultError, FaultFlags, FaultKind, FaultState, FaultTag};
-use super::{s_from_ns, DeviceId};
+use super::DeviceId;
+use crate::time::s_from_ns;
 
 /// Faults a wheel accepts.
 pub const SUPPORTED_FAULTS: FaultFlags = FaultFlags::of(&[

@@ -16,10 +16,12 @@
 use nalgebra::{UnitQuaternion, Vector3};
 
 use super::config::StarTrackerConfig;
+use crate::constants::{MOON_RADIUS_M, WGS84_A_M};
 use super::faults::{FaultError, FaultFlags, FaultKind, FaultState, FaultTag, SENSOR_FAULTS};
 use super::rng::{DeviceRng, Stream};
 use super::sampling::{SampleClock, SensorFrontEnd, SensorOutput};
-use super::{ns_from_s, unit_quaternion_wxyz, DeviceId, SimTime};
+use super::{unit_quaternion_wxyz, DeviceId, SimTime};
+use crate::time::ns_from_s;
 
 /// Faults the star tracker accepts.
 pub const SUPPORTED_FAULTS: FaultFlags = FaultFlags(
@@ -29,10 +31,6 @@ pub const SUPPORTED_FAULTS: FaultFlags = FaultFlags(
         | FaultTag::StWrongSolution.bit(),
 );
 
-/// Earth equatorial radius, m (WGS84), for the limb angle.
-pub const EARTH_RADIUS_M: f64 = 6_378_137.0;
-/// Mean lunar radius, m (IAU), for the Moon limb angle.
-pub const MOON_RADIUS_M: f64 = 1_737_400.0;
 
 /// Why a frame has no solution (bits of [`StReading::blocked`]).
 pub mod blocked {
@@ -186,8 +184,8 @@ impl StarTracker {
             b |= blocked::SUN;
         }
         let rn = r.norm();
-        if rn > EARTH_RADIUS_M {
-            let limb = (EARTH_RADIUS_M / rn).asin();
+        if rn > WGS84_A_M {
+            let limb = (WGS84_A_M / rn).asin();
             let nadir_cos = -bs_i.dot(&r) / rn;
             if nadir_cos > (limb + self.earth_excl).min(std::f64::consts::PI).cos() {
                 b |= blocked::EARTH;

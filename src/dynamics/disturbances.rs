@@ -18,10 +18,8 @@
 use nalgebra::{UnitQuaternion, Vector3};
 use serde::{Deserialize, Serialize};
 
+use crate::constants::GM_EARTH_EGM2008_M3S2;
 use crate::dynamics::surfaces::{SolarPressure, SurfaceModel};
-
-/// Earth's gravitational parameter (m³ s⁻²), EGM2008 (also the Orekit reference's).
-pub const MU_EARTH_M3S2: f64 = 3.986_004_415e14;
 
 /// `[disturbances]`: switches and the identified PicSat parameters.
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
@@ -166,7 +164,7 @@ impl DisturbanceModel {
             k_dst: Vector3::from(cfg.k_dst),
             i_a_kgm2,
             q_a_s,
-            mu_m3s2: MU_EARTH_M3S2,
+            mu_m3s2: GM_EARTH_EGM2008_M3S2,
         })
     }
 

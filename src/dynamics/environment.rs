@@ -31,6 +31,7 @@ use crate::env::eclipse::{sunlit_fraction, EclipseConfig};
 use crate::env::ephemeris::Ephemeris;
 use crate::env::magnetic::{decimal_year, Igrf};
 use crate::frames::{geodetic_from_itrf, EarthOrientation};
+use crate::time::s_from_ns;
 
 /// The environment at the spacecraft at one instant (the plant's time after a step), SI.
 #[derive(Debug, Clone, Copy, PartialEq, Default)]
@@ -162,7 +163,7 @@ impl SpacecraftEnvironment {
             Err(error) => {
                 if self.fault.is_none() {
                     self.fault = Some(OrbitFault::Atmosphere {
-                        t_s: t_ns as f64 * 1e-9,
+                        t_s: s_from_ns(t_ns),
                         error,
                     });
                 }

@@ -140,13 +140,13 @@ pub fn propagate_two_body(
 #[cfg(test)]
 mod tests {
     use super::*;
-    const MU: f64 = 3.986004415e14;
+    use crate::constants::{GM_EARTH_EGM2008_M3S2 as MU, WGS84_A_M};
 
     #[test]
     fn elements_roundtrip_and_reference_state() {
         // The Orekit reference's initial state (oracle README §4).
         let el = KeplerElements {
-            a_m: 6378137.0 + 505000.0,
+            a_m: WGS84_A_M + 505000.0,
             e: 0.0,
             i_rad: 97.45f64.to_radians(),
             raan_rad: 100f64.to_radians(),

@@ -4,11 +4,11 @@
 pub mod attitude;
 pub mod disturbances;
 pub mod environment;
+pub mod forces;
 pub mod integrator;
 pub mod kepler;
 pub mod orbit;
 pub mod plant;
 pub mod spacecraft;
-pub mod surface_forces;
 pub mod surfaces;
 pub mod torque_budget;

@@ -2,8 +2,8 @@
 //! GCRF, integrated by fixed-step DOP853 (`integrator.rs`) with every acceleration evaluated in
 //! every stage.
 //!
-//! Accelerations are pluggable: anything implementing [`Acceleration`] (Earth gravity and third
-//! bodies here; drag and SRP in `surface_forces.rs`). Each says what it [`Needs`] from the
+//! Accelerations are pluggable: anything implementing [`Acceleration`] (Earth gravity, third
+//! bodies, drag and SRP are in `forces.rs`). Each says what it [`Needs`] from the
 //! per-stage [`ForceContext`] (Earth orientation, Sun, Moon, density and co-rotating relative
 //! velocity, visible solar fraction); an [`Environment`] fills those fields once per stage from
 //! the stage state, so gravity, drag and SRP share one GCRF→ITRF rotation. The spacecraft
@@ -19,11 +19,12 @@
 //! [`OrbitPropagator::step`] allocates nothing (accelerations and environment are built once).
 
 use super::integrator::{dop853_step, HermiteSegment};
+use crate::constants::OMEGA_EARTH_NOMINAL_RADPS;
 use crate::env::atmosphere::{Atmosphere, AtmosphereError, AtmospherePoint};
 use crate::env::eclipse::{sunlit_fraction, EarthShape, EclipseConfig};
 use crate::env::ephemeris::Ephemeris;
-use crate::env::gravity::{GravityField, GravityKind};
 use crate::frames::EarthOrientation;
+use crate::time::{s_from_ns, SimTime};
 use hifitime::{Duration, Epoch};
 use nalgebra::{Rotation3, UnitQuaternion, Vector3, Vector6};
 
@@ -97,7 +98,7 @@ impl ForceContext {
             epoch,
             t_s: 0.0,
             r_itrf_gcrf: Rotation3::identity(),
-            omega_earth_itrf_radps: Vector3::new(0.0, 0.0, 7.292115146706979e-5),
+            omega_earth_itrf_radps: Vector3::new(0.0, 0.0, OMEGA_EARTH_NOMINAL_RADPS),
             sun_gcrf_m: Vector3::zeros(),
             moon_gcrf_m: Vector3::zeros(),
             q_a_i: UnitQuaternion::identity(),
@@ -310,92 +311,6 @@ impl Environment for EarthEnvironment {
     }
 }
 
-/// Earth gravity (central term + harmonics) evaluated in ITRF and rotated back to GCRF.
-pub struct EarthGravity {
-    field: GravityField,
-}
-
-impl EarthGravity {
-    pub fn new(field: GravityField) -> Self {
-        Self { field }
-    }
-    pub fn field(&self) -> &GravityField {
-        &self.field
-    }
-}
-
-impl Acceleration for EarthGravity {
-    fn name(&self) -> &'static str {
-        "earth-gravity"
-    }
-    fn needs(&self) -> Needs {
-        Needs {
-            earth_rotation: self.field.kind() != GravityKind::PointMass,
-            ..Needs::default()
-        }
-    }
-    #[inline]
-    fn accel_gcrf_mps2(
-        &mut self,
-        ctx: &ForceContext,
-        r: &Vector3<f64>,
-        _v: &Vector3<f64>,
-    ) -> Vector3<f64> {
-        if self.field.kind() == GravityKind::PointMass {
-            return self.field.accel_itrf_mps2(r);
-        }
-        let r_itrf = ctx.r_itrf_gcrf * r;
-        ctx.r_itrf_gcrf
-            .inverse_transform_vector(&self.field.accel_itrf_mps2(&r_itrf))
-    }
-}
-
-/// Which third body.
-#[derive(Debug, Clone, Copy, PartialEq, Eq)]
-pub enum Body {
-    Sun,
-    Moon,
-}
-
-/// Third-body point-mass perturbation with the indirect term (paper eq. A26; Montenbruck & Gill
-/// eq. 3.37).
-pub struct ThirdBody {
-    pub body: Body,
-    pub gm_m3s2: f64,
-}
-
-impl Acceleration for ThirdBody {
-    fn name(&self) -> &'static str {
-        match self.body {
-            Body::Sun => "sun",
-            Body::Moon => "moon",
-        }
-    }
-    fn needs(&self) -> Needs {
-        Needs {
-            sun: self.body == Body::Sun,
-            moon: self.body == Body::Moon,
-            ..Needs::default()
-        }
-    }
-    #[inline]
-    fn accel_gcrf_mps2(
-        &mut self,
-        ctx: &ForceContext,
-        r: &Vector3<f64>,
-        _v: &Vector3<f64>,
-    ) -> Vector3<f64> {
-        let rb = match self.body {
-            Body::Sun => ctx.sun_gcrf_m,
-            Body::Moon => ctx.moon_gcrf_m,
-        };
-        let d = rb - r; // body relative to spacecraft
-        let dn = d.norm();
-        let rbn = rb.norm();
-        self.gm_m3s2 * (d / (dn * dn * dn) - rb / (rbn * rbn * rbn))
-    }
-}
-
 /// Errors building a propagator.
 #[derive(Debug, thiserror::Error)]
 pub enum OrbitError {
@@ -419,7 +334,7 @@ pub struct OrbitState {
 /// Fixed-step Cowell propagator with a pluggable list of accelerations.
 pub struct OrbitPropagator<E: Environment> {
     epoch0: Epoch,
-    t_ns: i64,
+    t: SimTime,
     step_ns: i64,
     y: Vector6<f64>,
     f: Vector6<f64>,
@@ -503,7 +418,7 @@ impl<E: Environment> OrbitPropagator<E> {
         }
         let mut p = Self {
             epoch0,
-            t_ns: 0,
+            t: SimTime::ZERO,
             step_ns: step_ns as i64,
             y,
             f: Vector6::zeros(),
@@ -540,7 +455,7 @@ impl<E: Environment> OrbitPropagator<E> {
 
     /// Nanoseconds since the scenario epoch.
     pub fn time_ns(&self) -> i64 {
-        self.t_ns
+        self.t.as_ns()
     }
 
     /// Step in nanoseconds.
@@ -588,11 +503,11 @@ impl<E: Environment> OrbitPropagator<E> {
         match self.try_step() {
             Ok(seg) => seg,
             Err(_) => {
-                let t0_s = self.t_ns as f64 * 1e-9;
+                let t0_s = s_from_ns(self.t.as_ns());
                 let r = self.y.fixed_rows::<3>(0).into_owned();
                 HermiteSegment {
                     t0_s,
-                    h_s: self.step_ns as f64 * 1e-9,
+                    h_s: s_from_ns(self.step_ns),
                     r0: r,
                     v0: Vector3::zeros(),
                     a0: Vector3::zeros(),
@@ -611,9 +526,9 @@ impl<E: Environment> OrbitPropagator<E> {
         if let Some(f) = &self.fault {
             return Err(f.clone());
         }
-        let t0_s = self.t_ns as f64 * 1e-9;
-        let h = self.step_ns as f64 * 1e-9;
-        let epoch_base = self.epoch0 + Duration::from_total_nanoseconds(self.t_ns as i128);
+        let t0_s = s_from_ns(self.t.as_ns());
+        let h = s_from_ns(self.step_ns);
+        let epoch_base = self.t.to_epoch(self.epoch0);
         let (accels, env, ctx, needs) =
             (&mut self.accels, &mut self.env, &mut self.ctx, self.needs);
         let (y1, f1) = dop853_step(0.0, &self.y, &self.f, h, |t, y| {
@@ -664,7 +579,7 @@ impl<E: Environment> OrbitPropagator<E> {
         };
         self.y = y1;
         self.f = f1;
-        self.t_ns += self.step_ns;
+        self.t = SimTime::from_ns(self.t.as_ns() + self.step_ns);
         Ok(seg)
     }
 }

@@ -21,7 +21,8 @@ use super::attitude::{AttitudeInputs, AttitudeState, RigidBody, MAX_WHEELS};
 use super::environment::{EnvSample, SpacecraftEnvironment};
 use super::integrator::HermiteSegment;
 use super::orbit::{Environment, OrbitFault, OrbitPropagator};
-use hifitime::{Duration, Epoch};
+use crate::time::{ns_from_s, s_from_ns, SimTime};
+use hifitime::Epoch;
 use nalgebra::{UnitQuaternion, Vector3};
 
 /// Errors building a plant.
@@ -64,10 +65,10 @@ pub struct Truth {
 pub struct Plant<E: Environment> {
     orbit: OrbitPropagator<E>,
     seg: HermiteSegment,
-    seg_end_ns: i64,
+    seg_end: SimTime,
     body: RigidBody,
     att: AttitudeState,
-    t_ns: i64,
+    t: SimTime,
     att_step_ns: i64,
     mass_kg: f64,
     rejected_steps: u64,
@@ -91,7 +92,7 @@ impl<E: Environment> Plant<E> {
         attitude_step_s: f64,
         mass_kg: f64,
     ) -> Result<Self, PlantError> {
-        let att_step_ns = (attitude_step_s * 1e9).round() as i64;
+        let att_step_ns = ns_from_s(attitude_step_s);
         if attitude_step_s.is_nan() || attitude_step_s <= 0.0 || att_step_ns <= 0 {
             return Err(PlantError::BadAttitudeStep(attitude_step_s));
         }
@@ -101,17 +102,17 @@ impl<E: Environment> Plant<E> {
                 attitude_ns: att_step_ns,
             });
         }
-        let t_ns = orbit.time_ns();
+        let t = SimTime::from_ns(orbit.time_ns());
         orbit.set_attitude(attitude.q_a_i, mass_kg);
         let seg = orbit.try_step().map_err(PlantError::FirstStep)?;
-        let seg_end_ns = orbit.time_ns();
+        let seg_end = SimTime::from_ns(orbit.time_ns());
         Ok(Self {
             orbit,
             seg,
-            seg_end_ns,
+            seg_end,
             body,
             att: attitude,
-            t_ns,
+            t,
             att_step_ns,
             mass_kg,
             rejected_steps: 0,
@@ -125,11 +126,11 @@ impl<E: Environment> Plant<E> {
     pub fn with_environment(mut self, env: SpacecraftEnvironment) -> Result<Self, PlantError> {
         let mut env = Box::new(env);
         let e0 = self.epoch();
-        env.push_density_knot(self.t_ns, e0, &self.seg.r0);
-        let e1 = self.orbit.epoch0() + Duration::from_total_nanoseconds(self.seg_end_ns as i128);
-        env.push_density_knot(self.seg_end_ns, e1, &self.seg.r1);
+        env.push_density_knot(self.t.as_ns(), e0, &self.seg.r0);
+        let e1 = self.seg_end.to_epoch(self.orbit.epoch0());
+        env.push_density_knot(self.seg_end.as_ns(), e1, &self.seg.r1);
         let o = self.orbit_sample();
-        env.sample(self.t_ns, e0, &o.r_gcrf_m, &o.v_gcrf_mps, &self.att.q_a_i);
+        env.sample(self.t.as_ns(), e0, &o.r_gcrf_m, &o.v_gcrf_mps, &self.att.q_a_i);
         if let Some(f) = env.take_fault() {
             return Err(PlantError::Environment(f));
         }
@@ -144,16 +145,15 @@ impl<E: Environment> Plant<E> {
         if self.fault.is_some() {
             return false;
         }
-        if self.t_ns >= self.seg_end_ns {
+        if self.t >= self.seg_end {
             self.orbit.set_attitude(self.att.q_a_i, self.mass_kg);
             match self.orbit.try_step() {
                 Ok(seg) => {
                     self.seg = seg;
-                    self.seg_end_ns = self.orbit.time_ns();
+                    self.seg_end = SimTime::from_ns(self.orbit.time_ns());
                     if let Some(env) = &mut self.env {
-                        let e = self.orbit.epoch0()
-                            + Duration::from_total_nanoseconds(self.seg_end_ns as i128);
-                        env.push_density_knot(self.seg_end_ns, e, &seg.r1);
+                        let e = self.seg_end.to_epoch(self.orbit.epoch0());
+                        env.push_density_knot(self.seg_end.as_ns(), e, &seg.r1);
                         if let Some(f) = env.take_fault() {
                             self.fault = Some(f);
                             return false;
@@ -179,7 +179,7 @@ impl<E: Environment> Plant<E> {
         let epoch = self.epoch();
         if let Some(env) = &mut self.env {
             env.sample(
-                self.t_ns,
+                self.t.as_ns(),
                 epoch,
                 &o.r_gcrf_m,
                 &o.v_gcrf_mps,
@@ -197,7 +197,7 @@ impl<E: Environment> Plant<E> {
         if !self.ensure_segment() {
             return;
         }
-        let dt = self.att_step_ns as f64 * 1e-9;
+        let dt = s_from_ns(self.att_step_ns);
         let ok = inputs.torque_ext_a_nm.iter().all(|x| x.is_finite())
             && inputs.tau_wheels_nm.iter().all(|x| x.is_finite());
         let before = self.att;
@@ -215,17 +215,23 @@ impl<E: Environment> Plant<E> {
                 _ => self.body.step(&mut self.att, inputs, dt),
             }
         }
-        if !ok || !finite(&self.att) {
+        self.finish_step(before, !ok, dt);
+    }
+
+    /// Ends an attitude step: a rejected step (bad inputs, or a non-finite result) is taken
+    /// again from `before` with zero torques, or, if even that overflows (an absurd rate), the
+    /// state is held; then the clock advances and the environment is re-sampled.
+    fn finish_step(&mut self, before: AttitudeState, inputs_rejected: bool, dt: f64) {
+        if inputs_rejected || !finite(&self.att) {
             self.rejected_steps += 1;
             self.att = before;
             self.body
                 .step(&mut self.att, &AttitudeInputs::default(), dt);
             if !finite(&self.att) {
-                // even torque-free the step overflows (an absurd rate): hold the state
                 self.att = before;
             }
         }
-        self.t_ns += self.att_step_ns;
+        self.t = SimTime::from_ns(self.t.as_ns() + self.att_step_ns);
         self.update_env();
     }
 
@@ -261,13 +267,14 @@ impl<E: Environment> Plant<E> {
         if !self.ensure_segment() {
             return;
         }
-        let t0 = self.t_ns as f64 * 1e-9;
+        let t0 = s_from_ns(self.t.as_ns());
+        let dt = s_from_ns(self.att_step_ns);
         let seg = self.seg;
         let before = self.att;
         let env = self.env.as_deref().filter(|e| e.has_torques());
         self.body.step_with(
             &mut self.att,
-            self.att_step_ns as f64 * 1e-9,
+            dt,
             |dt, s| {
                 let t_s = t0 + dt;
                 let (r, v) = seg.sample(t_s);
@@ -284,26 +291,13 @@ impl<E: Environment> Plant<E> {
             },
             tau_wheels_nm,
         );
-        if !finite(&self.att) {
-            self.rejected_steps += 1;
-            self.att = before;
-            self.body.step(
-                &mut self.att,
-                &AttitudeInputs::default(),
-                self.att_step_ns as f64 * 1e-9,
-            );
-            if !finite(&self.att) {
-                self.att = before;
-            }
-        }
-        self.t_ns += self.att_step_ns;
-        self.update_env();
+        self.finish_step(before, false, dt);
     }
 
     /// Orbit at the current time (interpolated inside the current segment).
     pub fn orbit_sample(&self) -> OrbitSample {
-        let t_s = self.t_ns as f64 * 1e-9;
-        if self.t_ns == self.seg_end_ns {
+        let t_s = s_from_ns(self.t.as_ns());
+        if self.t == self.seg_end {
             return OrbitSample {
                 t_s,
                 r_gcrf_m: self.seg.r1,
@@ -322,7 +316,7 @@ impl<E: Environment> Plant<E> {
     pub fn truth(&self) -> Truth {
         let o = self.orbit_sample();
         Truth {
-            t_ns: self.t_ns,
+            t_ns: self.t.as_ns(),
             r_gcrf_m: o.r_gcrf_m,
             v_gcrf_mps: o.v_gcrf_mps,
             q_a_i: self.att.q_a_i,
@@ -333,12 +327,17 @@ impl<E: Environment> Plant<E> {
 
     /// Nanoseconds since the scenario epoch.
     pub fn time_ns(&self) -> i64 {
-        self.t_ns
+        self.t.as_ns()
+    }
+
+    /// Simulation time now.
+    pub fn time(&self) -> SimTime {
+        self.t
     }
 
     /// Absolute epoch now.
     pub fn epoch(&self) -> Epoch {
-        self.orbit.epoch0() + Duration::from_total_nanoseconds(self.t_ns as i128)
+        self.t.to_epoch(self.orbit.epoch0())
     }
 
     /// Attitude step, ns.

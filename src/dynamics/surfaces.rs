@@ -19,11 +19,7 @@ use serde::{Deserialize, Serialize};
 /// the estimate).
 pub const PICSAT_COM_S_M: [f64; 3] = [0.002, -0.001, -0.015];
 
-/// Solar radiation pressure at the reference distance (N m⁻²): 1367 W m⁻² / c, the Orekit
-/// value (`SolarRadiationPressure`, and the shared Orekit reference, oracles README §4).
-pub const SRP_P_REF_NPM2: f64 = 4.56e-6;
-/// Reference distance of [`SRP_P_REF_NPM2`] (m), the Orekit value (≈ 1 au).
-pub const SRP_D_REF_M: f64 = 1.495_978_7e11;
+use crate::constants::{SRP_D_REF_M, SRP_P_REF_NPM2};
 
 /// Solar radiation pressure scaling (`[environment.solar_pressure]`).
 #[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]

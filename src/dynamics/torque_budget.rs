@@ -17,6 +17,7 @@ use super::attitude::AttitudeInputs;
 use super::environment::EnvSample;
 use super::orbit::{Environment, OrbitFault};
 use super::plant::Plant;
+use crate::time::{ns_from_s, s_from_ns};
 
 /// Names of the four terms, in [`TorqueBudget::terms`] order (paper eq. 13 / Figure 13).
 pub const TERM_NAMES: [&str; 4] = [
@@ -141,7 +142,7 @@ impl BudgetAccumulator {
             terms,
             total: stats(4),
             samples: self.n,
-            duration_s: (self.t1_ns - self.t0_ns.unwrap_or(0)) as f64 * 1e-9,
+            duration_s: s_from_ns(self.t1_ns - self.t0_ns.unwrap_or(0)),
             shadow_fraction: self.shadow as f64 / n,
             min_altitude_m: self.h_min,
             max_altitude_m: self.h_max,
@@ -162,7 +163,7 @@ pub fn run<E: Environment>(
     let mut acc = BudgetAccumulator::new(d.k_dst(), d.i_a_kgm2(), d.q_a_s());
     acc.push(plant.env()?);
     let dt_ns = plant.attitude_step_ns();
-    let n = ((duration_s * 1e9).round() as i64 + dt_ns - 1) / dt_ns;
+    let n = (ns_from_s(duration_s) + dt_ns - 1) / dt_ns;
     let inputs = AttitudeInputs::default();
     for _ in 0..n {
         plant.step(&inputs);

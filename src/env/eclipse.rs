@@ -17,12 +17,7 @@
 use nalgebra::Vector3;
 use serde::{Deserialize, Serialize};
 
-/// Nominal solar radius (m), IAU 2015 Resolution B3 (the value of the Orekit reference).
-pub const SUN_RADIUS_M: f64 = 6.957e8;
-/// WGS84 equatorial radius (m).
-pub const WGS84_A_M: f64 = 6_378_137.0;
-/// WGS84 polar radius (m): a (1 − f), 1/f = 298.257223563.
-pub const WGS84_B_M: f64 = WGS84_A_M * (1.0 - 1.0 / 298.257_223_563);
+use crate::constants::{SUN_RADIUS_M, WGS84_A_M, WGS84_B_M};
 
 /// The occulting body (the Earth).
 #[derive(Debug, Clone, Copy, PartialEq)]

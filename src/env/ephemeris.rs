@@ -31,14 +31,9 @@ use hifitime::Epoch;
 use nalgebra::Vector3;
 use thiserror::Error;
 
+use crate::constants::AU_M;
 use crate::time::{self, KnotCache, KnotGrid, JD_J2000, SECONDS_PER_DAY};
 
-/// GM of the Sun (m³/s², DE-440 value used by the Orekit reference).
-pub const GM_SUN_M3S2: f64 = 1.327_124_400_412_794_6e20;
-/// GM of the Moon (m³/s², DE-440 value used by the Orekit reference).
-pub const GM_MOON_M3S2: f64 = 4.902_800_118_457_551e12;
-/// Astronomical unit (m, IAU 2012 Resolution B2).
-pub const AU_M: f64 = 149_597_870_700.0;
 /// Default knot spacing of [`Ephemeris`] (s).
 pub const DEFAULT_EPHEMERIS_KNOT_STEP_S: f64 = 3_600.0;
 

@@ -46,6 +46,8 @@ use hifitime::Epoch;
 use nalgebra::{Matrix3, Rotation3, Vector3};
 use serde::{Deserialize, Serialize};
 
+use crate::constants::{WGS84_A_M, WGS84_B_M};
+
 pub use shc::{parse_shc, tri, IgrfError, ShcTable, MAX_DEGREE, N_TRI};
 
 /// IGRF reference radius (m), IGRF-14 release notes.
@@ -69,10 +71,10 @@ pub struct Ellipsoid {
 }
 
 impl Ellipsoid {
-    /// WGS84: a = 6378137 m, 1/f = 298.257223563 (NIMA TR8350.2 §3).
+    /// WGS84 ([`WGS84_A_M`], [`WGS84_B_M`]).
     pub const WGS84: Ellipsoid = {
-        let a = 6_378_137.0_f64;
-        let b = a * (1.0 - 1.0 / 298.257_223_563);
+        let a = WGS84_A_M;
+        let b = WGS84_B_M;
         Ellipsoid {
             a2_m2: a * a,
             b2_m2: b * b,

@@ -1,21 +1,111 @@
-//! Orbital accelerations from surface forces: drag (paper A24) and solar radiation pressure
-//! (A25), either from the attitude-dependent panel model (the same panels as the torques) or
-//! from a cannonball.
+//! The orbital accelerations of eq. 3, each an [`Acceleration`] for the Cowell propagator
+//! (`orbit.rs`): Earth gravity (EGM2008 field, [`EarthGravity`]), third bodies (paper A26,
+//! [`ThirdBody`]), and the surface forces drag (A24) and solar radiation pressure (A25), either
+//! from the attitude-dependent panel model (the same panels as the torques) or from a
+//! cannonball ([`SurfaceForceAcceleration`]).
 //!
-//! Cannonball forms, as in the Orekit reference (shared oracles README §4 (d)):
+//! Cannonball forms, as in Orekit's `IsotropicDrag` and `IsotropicRadiationSingleCoefficient`
+//! (Montenbruck & Gill, *Satellite Orbits*, 2000, §3.5 drag and §3.4 SRP):
 //! * drag `a = −½ ρ (C_d A / m) |v_rel| v_rel`, v_rel relative to the co-rotating atmosphere;
 //! * SRP `a = ν · P_ref (D_ref/d)² · C_r A/m · û`, û the unit vector from the Sun to the
-//!   spacecraft and d their distance (Orekit `IsotropicRadiationSingleCoefficient`).
+//!   spacecraft and d their distance.
 //!
 //! Frames: inputs and outputs in GCRF; the panel forms need `q_s_i`, the rotation from GCRF to S
 //! (`v_s = q_s_i * v_i`; with the plant's `q_a_i` and `q_a_s`, `q_s_i = q_a_s⁻¹ ⊗ q_a_i`).
-//! Allocation-free. [`SurfaceForceAcceleration`] plugs them into the orbit integrator.
+//! Allocation-free.
 
 use nalgebra::{UnitQuaternion, Vector3};
 use serde::{Deserialize, Serialize};
 
 use crate::dynamics::orbit::{Acceleration, ForceContext, Needs};
+use crate::env::gravity::{GravityField, GravityKind};
 use crate::dynamics::surfaces::{SolarPressure, SurfaceModel};
+
+/// Earth gravity (central term + harmonics) evaluated in ITRF and rotated back to GCRF.
+pub struct EarthGravity {
+    field: GravityField,
+}
+
+impl EarthGravity {
+    pub fn new(field: GravityField) -> Self {
+        Self { field }
+    }
+    pub fn field(&self) -> &GravityField {
+        &self.field
+    }
+}
+
+impl Acceleration for EarthGravity {
+    fn name(&self) -> &'static str {
+        "earth-gravity"
+    }
+    fn needs(&self) -> Needs {
+        Needs {
+            earth_rotation: self.field.kind() != GravityKind::PointMass,
+            ..Needs::default()
+        }
+    }
+    #[inline]
+    fn accel_gcrf_mps2(
+        &mut self,
+        ctx: &ForceContext,
+        r: &Vector3<f64>,
+        _v: &Vector3<f64>,
+    ) -> Vector3<f64> {
+        if self.field.kind() == GravityKind::PointMass {
+            return self.field.accel_itrf_mps2(r);
+        }
+        let r_itrf = ctx.r_itrf_gcrf * r;
+        ctx.r_itrf_gcrf
+            .inverse_transform_vector(&self.field.accel_itrf_mps2(&r_itrf))
+    }
+}
+
+/// Which third body.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub enum Body {
+    Sun,
+    Moon,
+}
+
+/// Third-body point-mass perturbation with the indirect term (paper eq. A26; Montenbruck & Gill
+/// eq. 3.37).
+pub struct ThirdBody {
+    pub body: Body,
+    pub gm_m3s2: f64,
+}
+
+impl Acceleration for ThirdBody {
+    fn name(&self) -> &'static str {
+        match self.body {
+            Body::Sun => "sun",
+            Body::Moon => "moon",
+        }
+    }
+    fn needs(&self) -> Needs {
+        Needs {
+            sun: self.body == Body::Sun,
+            moon: self.body == Body::Moon,
+            ..Needs::default()
+        }
+    }
+    #[inline]
+    fn accel_gcrf_mps2(
+        &mut self,
+        ctx: &ForceContext,
+        r: &Vector3<f64>,
+        _v: &Vector3<f64>,
+    ) -> Vector3<f64> {
+        let rb = match self.body {
+            Body::Sun => ctx.sun_gcrf_m,
+            Body::Moon => ctx.moon_gcrf_m,
+        };
+        let d = rb - r; // body relative to spacecraft
+        let dn = d.norm();
+        let rbn = rb.norm();
+        self.gm_m3s2 * (d / (dn * dn * dn) - rb / (rbn * rbn * rbn))
+    }
+}
 
 /// Which geometry the orbital surface forces use.
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize, Deserialize)]
