@@ -53,7 +53,7 @@ fn orbit_step(c: &mut Criterion) {
 
 /// The plant of the config with gravity and third bodies only and no environment attached:
 /// orbit + attitude integration alone.
-fn bare_plant(cfg: &Config) -> Plant<adcs_hil::dynamics::orbit::EarthEnvironment> {
+fn bare_plant(cfg: &Config) -> Plant<adcs_hil::dynamics::orbit::EarthContext> {
     let epoch = cfg.scenario.epoch().unwrap();
     let earth = scenario::earth_orientation(None).unwrap();
     let state = scenario::initial_orbit(cfg, epoch, &earth).unwrap();

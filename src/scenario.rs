@@ -14,13 +14,13 @@ use crate::config::{
 };
 use crate::dynamics::attitude::{AttitudeState, MAX_WHEELS};
 use crate::dynamics::disturbances::DisturbanceModel;
-use crate::dynamics::environment::SpacecraftEnvironment;
+use crate::dynamics::ambient::AmbientModel;
 use crate::dynamics::kepler::{state_from_elements, KeplerElements};
 use crate::dynamics::forces::{
     Body, EarthGravity, SurfaceForceAcceleration, SurfaceForces, ThirdBody,
 };
 use crate::dynamics::orbit::{
-    Acceleration, EarthEnvironment, OrbitError, OrbitPropagator, OrbitState,
+    Acceleration, EarthContext, OrbitError, OrbitPropagator, OrbitState,
 };
 use crate::dynamics::plant::{Plant, PlantError};
 use crate::dynamics::spacecraft::{Spacecraft, SpacecraftError};
@@ -231,13 +231,13 @@ pub fn propagator(
     accels: Vec<Box<dyn Acceleration>>,
     earth: EarthOrientation,
     mass_kg: f64,
-) -> Result<OrbitPropagator<EarthEnvironment>, ScenarioError> {
+) -> Result<OrbitPropagator<EarthContext>, ScenarioError> {
     Ok(OrbitPropagator::new(
         epoch,
         state,
         step_s,
         accels,
-        EarthEnvironment::new(earth),
+        EarthContext::new(earth),
         mass_kg,
     )?)
 }
@@ -344,9 +344,9 @@ pub fn orbit_model(
     sc: &Spacecraft,
     earth: crate::frames::EarthOrientation,
     atm: &Atmosphere,
-) -> Result<(Vec<Box<dyn Acceleration>>, EarthEnvironment), ScenarioError> {
+) -> Result<(Vec<Box<dyn Acceleration>>, EarthContext), ScenarioError> {
     let mut accels = accelerations(&c.forces, base_dir)?;
-    let mut env = EarthEnvironment::new(earth).with_earth_shape(c.environment.eclipse.earth_shape);
+    let mut env = EarthContext::new(earth).with_earth_shape(c.environment.eclipse.earth_shape);
     if let Some(a) = surface_acceleration(c, sc)? {
         accels.push(Box::new(a));
     }
@@ -357,13 +357,13 @@ pub fn orbit_model(
 }
 
 /// The environment and disturbance models of the attitude step.
-pub fn spacecraft_environment(
+pub fn ambient_model(
     c: &Config,
     base_dir: &Path,
     sc: &Spacecraft,
     earth: crate::frames::EarthOrientation,
     atm: Atmosphere,
-) -> Result<SpacecraftEnvironment, ScenarioError> {
+) -> Result<AmbientModel, ScenarioError> {
     let igrf = magnetic_field(&c.environment.magnetic, base_dir)?;
     let dist = DisturbanceModel::new(
         &c.disturbances,
@@ -373,7 +373,7 @@ pub fn spacecraft_environment(
         sc.q_a_s,
     )
     .map_err(|e| ScenarioError::keys("disturbances", e))?;
-    Ok(SpacecraftEnvironment::new(
+    Ok(AmbientModel::new(
         earth,
         igrf,
         c.environment.eclipse.clone(),
@@ -387,7 +387,7 @@ pub fn spacecraft_environment(
 pub fn build_plant(
     c: &Config,
     base_dir: &Path,
-) -> Result<(Spacecraft, Plant<EarthEnvironment>), ScenarioError> {
+) -> Result<(Spacecraft, Plant<EarthContext>), ScenarioError> {
     build_plant_for(c, base_dir, c.scenario.duration_s)
 }
 
@@ -396,7 +396,7 @@ pub fn build_plant(
 pub fn build_loaded(
     l: &LoadedConfig,
     duration_s: f64,
-) -> Result<(Spacecraft, Plant<EarthEnvironment>), ScenarioError> {
+) -> Result<(Spacecraft, Plant<EarthContext>), ScenarioError> {
     build_plant_for(&l.config, &l.base_dir, duration_s).map_err(|e| l.locate_error(e))
 }
 
@@ -421,7 +421,7 @@ pub fn build_plant_for(
     c: &Config,
     base_dir: &Path,
     duration_s: f64,
-) -> Result<(Spacecraft, Plant<EarthEnvironment>), ScenarioError> {
+) -> Result<(Spacecraft, Plant<EarthContext>), ScenarioError> {
     let epoch = c
         .scenario
         .epoch()
@@ -441,7 +441,7 @@ pub fn build_plant_for(
         sc.mass_kg,
     )?;
     let body = sc.rigid_body().map_err(SpacecraftError::from)?;
-    let sc_env = spacecraft_environment(c, base_dir, &sc, earth, atm)?;
+    let ambient = ambient_model(c, base_dir, &sc, earth, atm)?;
     let plant = Plant::new(
         orbit,
         body,
@@ -449,6 +449,6 @@ pub fn build_plant_for(
         c.integration.attitude_step_s,
         sc.mass_kg,
     )?
-    .with_environment(sc_env)?;
+    .with_ambient(ambient)?;
     Ok((sc, plant))
 }

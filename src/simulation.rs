@@ -7,7 +7,7 @@
 //! 1. Faults due at t: the configured schedule ([`Devices::apply_schedule`]), then the live
 //!    table ([`FaultControl::tick`]).
 //! 2. Sensors sample the truth at t: gyros the body rate `omega_a`; the magnetometer the IGRF
-//!    field in A (`EnvSample::b_a_t`) plus the torquers' actual dipole now (interference); the
+//!    field in A (`AmbientSample::b_a_t`) plus the torquers' actual dipole now (interference); the
 //!    star tracker `q_a_i`, `omega_a`, the spacecraft position and the Sun and Moon (GCRF).
 //! 3. Commands: the controller's (if any) or the last ones set ([`Simulation::set_mtq_command`],
 //!    [`Simulation::set_wheel_command`]); idle by default.
@@ -35,7 +35,7 @@ use crate::devices::reaction_wheel::{WheelCommand, WheelOutput};
 use crate::devices::star_tracker::{StOutput, StTruth};
 use crate::devices::{DeviceError, DeviceId, Devices, SimTime};
 use crate::dynamics::attitude::MAX_WHEELS;
-use crate::dynamics::orbit::{EarthEnvironment, OrbitFault};
+use crate::dynamics::orbit::{EarthContext, OrbitFault};
 use crate::dynamics::plant::{Plant, Truth};
 use crate::dynamics::spacecraft::Spacecraft;
 use crate::scenario::{self, ScenarioError};
@@ -51,7 +51,7 @@ pub enum SimulationError {
     #[error(transparent)]
     Devices(#[from] DeviceError),
     #[error("the plant has no environment attached (the magnetometer and star tracker need it)")]
-    NoEnvironment,
+    NoAmbient,
     #[error("the plant stopped: {0}")]
     PlantStopped(OrbitFault),
 }
@@ -76,7 +76,7 @@ pub struct DeviceSample {
 
 /// The running scenario.
 pub struct Simulation {
-    plant: Plant<EarthEnvironment>,
+    plant: Plant<EarthContext>,
     spacecraft: Spacecraft,
     devices: Devices,
     live: FaultControl,
@@ -106,11 +106,11 @@ impl Simulation {
     pub fn from_parts(
         c: &Config,
         spacecraft: Spacecraft,
-        plant: Plant<EarthEnvironment>,
+        plant: Plant<EarthContext>,
         controller: Option<ControllerMode>,
     ) -> Result<Self, SimulationError> {
-        if plant.env().is_none() {
-            return Err(SimulationError::NoEnvironment);
+        if plant.ambient().is_none() {
+            return Err(SimulationError::NoAmbient);
         }
         let devices = Devices::new(&c.devices, &spacecraft.q_a_s, c.scenario.seed)?;
         let mode = controller.unwrap_or(c.controller.mode);
@@ -146,7 +146,7 @@ impl Simulation {
         self.live.tick(&mut self.devices, t);
 
         let truth = self.plant.truth();
-        let env = *self.plant.env().ok_or(SimulationError::NoEnvironment)?;
+        let env = *self.plant.ambient().ok_or(SimulationError::NoAmbient)?;
         let d = &mut self.devices;
         let g = GyroTruth {
             omega_a_radps: truth.omega_a_radps,
@@ -227,7 +227,7 @@ impl Simulation {
         self.plant.epoch()
     }
 
-    pub fn plant(&self) -> &Plant<EarthEnvironment> {
+    pub fn plant(&self) -> &Plant<EarthContext> {
         &self.plant
     }
 

@@ -98,7 +98,7 @@ fn torquers_are_off_when_the_magnetometer_is_read() {
     let (mut read_err, mut on_err) = (0.0f64, 0.0f64);
     let (mut actuated, mut relaxing, mut read) = (0, 0, 0);
     for _ in 0..600 {
-        let b_true_m = r_m_a * s.plant().env().unwrap().b_a_t;
+        let b_true_m = r_m_a * s.plant().ambient().unwrap().b_a_t;
         let d = *s.step().unwrap();
         let in_cycle = d.t.as_ns() % period_ns;
         let err = (d.magnetometer.value.b_m_t - b_true_m).norm();

@@ -4,7 +4,7 @@
 mod plant_support;
 use adcs_hil::dynamics::kepler::{elements_from_state, state_from_elements, KeplerElements};
 use adcs_hil::dynamics::forces::EarthGravity;
-use adcs_hil::dynamics::orbit::{InertialEnvironment, OrbitPropagator, OrbitState};
+use adcs_hil::dynamics::orbit::{InertialContext, OrbitPropagator, OrbitState};
 use adcs_hil::env::gravity::{GravityCoefficients, GravityField, GravityKind};
 use plant_support::*;
 
@@ -31,7 +31,7 @@ fn raan_rate(el: KeplerElements, days: f64) -> (f64, f64, f64, f64, GravityField
         },
         10.0,
         vec![Box::new(EarthGravity::new(field.clone()))],
-        InertialEnvironment {
+        InertialContext {
             assume_itrf_is_gcrf: true,
         },
         3.5,

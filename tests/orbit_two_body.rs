@@ -4,11 +4,11 @@
 mod plant_support;
 use adcs_hil::dynamics::kepler::propagate_two_body;
 use adcs_hil::dynamics::forces::EarthGravity;
-use adcs_hil::dynamics::orbit::{InertialEnvironment, OrbitPropagator, OrbitState};
+use adcs_hil::dynamics::orbit::{InertialContext, OrbitPropagator, OrbitState};
 use adcs_hil::env::gravity::GravityField;
 use plant_support::*;
 
-fn propagator(step_s: f64) -> OrbitPropagator<InertialEnvironment> {
+fn propagator(step_s: f64) -> OrbitPropagator<InertialContext> {
     OrbitPropagator::new(
         orekit_epoch(),
         OrbitState {
@@ -17,7 +17,7 @@ fn propagator(step_s: f64) -> OrbitPropagator<InertialEnvironment> {
         },
         step_s,
         vec![Box::new(EarthGravity::new(GravityField::point_mass(MU)))],
-        InertialEnvironment::default(),
+        InertialContext::default(),
         3.5,
     )
     .unwrap()

@@ -49,7 +49,7 @@ fn plant_step_does_not_allocate() {
     let d = &c.disturbances;
     assert!(d.drag && d.srp && d.gravity_gradient && d.residual_dipole);
     let (_, mut plant) = scenario::build_plant(&c, Path::new(".")).unwrap();
-    assert!(plant.env().is_some());
+    assert!(plant.ambient().is_some());
     let inputs = AttitudeInputs::default();
     // warm-up: the first steps fill the frames/ephemeris knot caches (fixed arrays)
     for _ in 0..10 {
@@ -70,7 +70,7 @@ fn plant_step_does_not_allocate() {
     MINE.with(|m| m.set(false));
     assert_eq!(COUNT.load(Ordering::SeqCst), 0, "allocations in the step");
     assert!(plant.fault().is_none());
-    let e = plant.env().unwrap();
+    let e = plant.ambient().unwrap();
     assert!(e.rho_kgm3 > 0.0 && e.b_a_t.norm() > 1e-5 && e.torques.total_a_nm.norm() > 0.0);
 }
 

@@ -1,4 +1,4 @@
-//! The environment at the spacecraft as the plant samples it (`Plant::env`), checked against
+//! The environment at the spacecraft as the plant samples it (`Plant::ambient`), checked against
 //! the library models evaluated directly at the truth state; the disturbance torques change the
 //! angular momentum exactly as ∫T dt; and the out-of-range physics (re-entry, high orbits,
 //! space weather that does not cover the run, bad IGRF coefficient files) end in a clear error
@@ -39,7 +39,7 @@ fn sample_matches_the_models_evaluated_at_the_truth_state() {
         // 6000 s: one orbit, 600 orbit steps and their density knots, eclipse and sunlight
         if k % 250 == 0 {
             let t = plant.truth();
-            let e = *plant.env().expect("environment attached");
+            let e = *plant.ambient().expect("environment attached");
             assert_eq!(e.t_ns, t.t_ns);
             let epoch = plant.epoch();
             // full-series Earth orientation, direct ephemerides: independent of the caches
@@ -84,7 +84,7 @@ fn sample_matches_the_models_evaluated_at_the_truth_state() {
             assert!((e.v_rel_a_mps - t.q_a_i * e.v_rel_gcrf_mps).norm() < 1e-9);
             // the torque terms: the model at this attitude
             let q_s_i = sc.q_a_s.inverse() * t.q_a_i;
-            let tq = plant.environment_models().unwrap().disturbances().torques(
+            let tq = plant.ambient_model().unwrap().disturbances().torques(
                 &adcs_hil::dynamics::disturbances::TorqueInputs {
                     rho_kgm3: e.rho_kgm3,
                     v_rel_s_mps: q_s_i * e.v_rel_gcrf_mps,
@@ -126,7 +126,7 @@ fn disturbance_torques_change_the_angular_momentum_by_their_integral() {
     let torque_i = |p: &adcs_hil::dynamics::plant::Plant<_>| {
         p.attitude()
             .q_a_i
-            .inverse_transform_vector(&p.env().unwrap().torques.total_a_nm)
+            .inverse_transform_vector(&p.ambient().unwrap().torques.total_a_nm)
     };
     let mut t_prev = torque_i(&plant);
     for _ in 0..20_000 {
@@ -165,7 +165,7 @@ fn switching_every_torque_off_gives_torque_free_motion() {
     let h1 = body.angular_momentum_i_nms(plant.attitude());
     assert!((h1 - h0).norm() / h0.norm() < 1e-9);
     // the sample is still there (devices need B) with zero torques
-    let e = plant.env().unwrap();
+    let e = plant.ambient().unwrap();
     assert!(e.b_a_t.norm() > 1e-5);
     assert_eq!(e.torques.total_a_nm, Vector3::zeros());
 }
@@ -213,7 +213,7 @@ fn reentry_stops_the_plant_with_a_clear_fault_and_a_finite_state() {
     let t0 = plant.time_ns();
     plant.step(&AttitudeInputs::default());
     assert_eq!(plant.time_ns(), t0);
-    assert!(plant.env().unwrap().rho_kgm3.is_finite());
+    assert!(plant.ambient().unwrap().rho_kgm3.is_finite());
 }
 
 #[test]
@@ -224,7 +224,7 @@ fn above_1000_km_the_density_is_continued_exponentially() {
         plant.step(&AttitudeInputs::default());
     }
     assert!(plant.fault().is_none());
-    let e = *plant.env().unwrap();
+    let e = *plant.ambient().unwrap();
     assert!(e.h_m > 1.0e6);
     // the continuation: ρ(1000 km, same place) · exp(−(h − 1000 km)/268 km)
     let atm = scenario::atmosphere(&c.atmosphere, Path::new(".")).unwrap();

@@ -48,9 +48,9 @@ fn picsat_one_orbit_budget_ranks_the_terms_as_the_paper() {
 /// RMS of exactly these per-sample vectors (relative 1e-12) and its sample count is theirs.
 fn check_total_is_the_sum_per_sample(c: &Config, b: &TorqueBudget) {
     let (_, mut plant) = scenario::build_plant(c, Path::new(".")).unwrap();
-    let k = plant.environment_models().unwrap().disturbances().k_dst();
+    let k = plant.ambient_model().unwrap().disturbances().k_dst();
     let (mut sum2, mut n) = ([0.0f64; 5], 0u64);
-    let mut check = |e: &adcs_hil::dynamics::environment::EnvSample| {
+    let mut check = |e: &adcs_hil::dynamics::ambient::AmbientSample| {
         let t = &e.torques;
         let terms = [
             k.component_mul(&t.residual_dipole_s_nm),
@@ -72,13 +72,13 @@ fn check_total_is_the_sum_per_sample(c: &Config, b: &TorqueBudget) {
         }
         n += 1;
     };
-    check(plant.env().unwrap());
+    check(plant.ambient().unwrap());
     let dt_ns = plant.attitude_step_ns();
     let steps = ((c.scenario.duration_s * 1e9).round() as i64 + dt_ns - 1) / dt_ns;
     for _ in 0..steps {
         plant.step(&AttitudeInputs::default());
         assert!(plant.fault().is_none());
-        check(plant.env().unwrap());
+        check(plant.ambient().unwrap());
     }
     assert_eq!(n, b.samples);
     let rms = |s2: f64| (s2 / n as f64).sqrt();

@@ -22,7 +22,7 @@
 //! ```
 
 use adcs_hil::config::{Config, ForcesConfig, GravityModelConfig};
-use adcs_hil::dynamics::orbit::{EarthEnvironment, OrbitPropagator};
+use adcs_hil::dynamics::orbit::{EarthContext, OrbitPropagator};
 use adcs_hil::dynamics::forces::{
     SurfaceForceAcceleration, SurfaceForceGeometry, SurfaceForces,
 };
@@ -306,7 +306,7 @@ pub fn run(a: Args) -> Result<()> {
         bail!("atmosphere.{k}: {m}");
     }
     let mut accels = scenario::accelerations(&forces, &base_dir)?;
-    let mut env = EarthEnvironment::new(frames).with_earth_shape(c.environment.eclipse.earth_shape);
+    let mut env = EarthContext::new(frames).with_earth_shape(c.environment.eclipse.earth_shape);
     if forces.drag || forces.srp {
         if forces.drag && c.surface_forces.cannonball_drag_area_m2 <= 0.0 {
             bail!("drag needs a cannonball area > 0 (--area or surface_forces.cannonball_drag_area_m2)");

@@ -5,18 +5,18 @@
 //! Accelerations are pluggable: anything implementing [`Acceleration`] (Earth gravity, third
 //! bodies, drag and SRP are in `forces.rs`). Each says what it [`Needs`] from the
 //! per-stage [`ForceContext`] (Earth orientation, Sun, Moon, density and co-rotating relative
-//! velocity, visible solar fraction); an [`Environment`] fills those fields once per stage from
+//! velocity, visible solar fraction); a [`ForceContextSource`] fills those fields once per stage from
 //! the stage state, so gravity, drag and SRP share one GCRF→ITRF rotation. The spacecraft
 //! attitude and mass in the context are set by the caller before a step and held over it (the
 //! orbit step is taken before the attitude sub-steps that use its interpolant).
 //!
 //! **Faults** ([`OrbitFault`]): a step whose result is not finite, that ends below the ground
-//! (geodetic altitude < 0: re-entry), or during which the environment failed (e.g. space weather
+//! (geodetic altitude < 0: re-entry), or during which the force-context source failed (e.g. space weather
 //! missing for the epoch) is rejected: the state stays at the last good step, [`OrbitPropagator::
 //! try_step`] returns the fault and every later call returns it again. Nothing non-finite ever
 //! reaches the state.
 //!
-//! [`OrbitPropagator::step`] allocates nothing (accelerations and environment are built once).
+//! [`OrbitPropagator::step`] allocates nothing (accelerations and context source are built once).
 
 use super::integrator::{dop853_step, HermiteSegment};
 use crate::constants::OMEGA_EARTH_NOMINAL_RADPS;
@@ -126,11 +126,11 @@ pub trait Acceleration: Send {
     ) -> Vector3<f64>;
 }
 
-/// Fills the environment fields of a [`ForceContext`] at `ctx.epoch` for the stage state
+/// Fills the geophysical fields of a [`ForceContext`] at `ctx.epoch` for the stage state
 /// `(r, v)` (Earth orientation, ephemerides, atmosphere, eclipse). Called once per integrator
 /// stage; must not allocate.
-pub trait Environment: Send {
-    /// What this environment can provide.
+pub trait ForceContextSource: Send {
+    /// What this source can provide.
     fn provides(&self) -> Needs;
     /// Fill the fields in `needs`.
     fn fill(
@@ -158,15 +158,15 @@ pub enum OrbitFault {
     Atmosphere { t_s: f64, error: AtmosphereError },
 }
 
-/// An environment with no Earth rotation and no ephemerides: enough for point-mass runs, and
+/// A force context with no Earth rotation and no ephemerides: enough for point-mass runs, and
 /// for zonal-only fields when the pole's precession/nutation (arcseconds) may be neglected.
 #[derive(Debug, Clone, Copy, Default)]
-pub struct InertialEnvironment {
+pub struct InertialContext {
     /// Pretend ITRF = GCRF (valid for zonal fields only).
     pub assume_itrf_is_gcrf: bool,
 }
 
-impl Environment for InertialEnvironment {
+impl ForceContextSource for InertialContext {
     fn provides(&self) -> Needs {
         Needs {
             earth_rotation: self.assume_itrf_is_gcrf,
@@ -184,7 +184,7 @@ impl Environment for InertialEnvironment {
     }
 }
 
-/// The standard environment: Earth orientation (`frames::EarthOrientation`, interpolated
+/// The standard force context: Earth orientation (`frames::EarthOrientation`, interpolated
 /// precession-nutation, exact ERA per stage), the interpolating Sun/Moon cache
 /// (`env::ephemeris::Ephemeris`), the eclipse fraction (`env::eclipse`, conical, sphere or WGS84
 /// ellipsoid attached to ITRF) and, when an [`Atmosphere`] is given, the density at the stage
@@ -198,12 +198,12 @@ impl Environment for InertialEnvironment {
 /// Outside the atmosphere model's 0-1000 km the density follows
 /// [`Atmosphere::density_extended_kgm3`] (documented clamps). Any other atmosphere failure
 /// (space weather missing at the epoch) holds the last good density for the stage and is
-/// reported once by [`Environment::take_fault`], which makes the propagator reject the step.
+/// reported once by [`ForceContextSource::take_fault`], which makes the propagator reject the step.
 #[derive(Debug, Clone)]
-pub struct EarthEnvironment {
+pub struct EarthContext {
     pub earth: EarthOrientation,
     pub ephemeris: Ephemeris,
-    /// Density model for drag; `None`: this environment provides no atmosphere.
+    /// Density model for drag; `None`: this source provides no atmosphere.
     pub atmosphere: Option<Atmosphere>,
     /// Occulting Earth for the eclipse fraction.
     pub eclipse: EclipseConfig,
@@ -211,7 +211,7 @@ pub struct EarthEnvironment {
     fault: Option<OrbitFault>,
 }
 
-impl EarthEnvironment {
+impl EarthContext {
     /// Earth orientation and ephemerides, WGS84-ellipsoid eclipse, no atmosphere.
     pub fn new(earth: EarthOrientation) -> Self {
         Self {
@@ -237,7 +237,7 @@ impl EarthEnvironment {
     }
 }
 
-impl Environment for EarthEnvironment {
+impl ForceContextSource for EarthContext {
     fn provides(&self) -> Needs {
         Needs {
             earth_rotation: true,
@@ -317,7 +317,7 @@ pub enum OrbitError {
     #[error("orbit step must be positive and a whole number of nanoseconds, got {0} s")]
     BadStep(f64),
     #[error("acceleration `{0}` needs {1} which the environment does not provide")]
-    MissingEnvironment(&'static str, &'static str),
+    MissingContext(&'static str, &'static str),
     #[error("initial state is not finite")]
     NonFinite,
     #[error("the forces cannot be evaluated at the initial state: {0}")]
@@ -332,22 +332,22 @@ pub struct OrbitState {
 }
 
 /// Fixed-step Cowell propagator with a pluggable list of accelerations.
-pub struct OrbitPropagator<E: Environment> {
+pub struct OrbitPropagator<E: ForceContextSource> {
     epoch0: Epoch,
     t: SimTime,
     step_ns: i64,
     y: Vector6<f64>,
     f: Vector6<f64>,
     accels: Vec<Box<dyn Acceleration>>,
-    env: E,
+    ctx_source: E,
     needs: Needs,
     ctx: ForceContext,
     fault: Option<OrbitFault>,
 }
 
-fn rhs<E: Environment>(
+fn rhs<E: ForceContextSource>(
     accels: &mut [Box<dyn Acceleration>],
-    env: &mut E,
+    ctx_source: &mut E,
     needs: Needs,
     ctx: &mut ForceContext,
     (epoch_base, t_base_s): (Epoch, f64),
@@ -358,7 +358,7 @@ fn rhs<E: Environment>(
     ctx.t_s = t_base_s + t_off_s;
     let r = y.fixed_rows::<3>(0).into_owned();
     let v = y.fixed_rows::<3>(3).into_owned();
-    env.fill(needs, ctx, &r, &v);
+    ctx_source.fill(needs, ctx, &r, &v);
     let mut a = Vector3::zeros();
     for acc in accels.iter_mut() {
         a += acc.accel_gcrf_mps2(ctx, &r, &v);
@@ -366,14 +366,14 @@ fn rhs<E: Environment>(
     Vector6::new(v.x, v.y, v.z, a.x, a.y, a.z)
 }
 
-impl<E: Environment> OrbitPropagator<E> {
+impl<E: ForceContextSource> OrbitPropagator<E> {
     /// A propagator from `(r, v)` at `epoch0` with a fixed step. Evaluates the forces once at t0.
     pub fn new(
         epoch0: Epoch,
         state: OrbitState,
         step_s: f64,
         accels: Vec<Box<dyn Acceleration>>,
-        env: E,
+        ctx_source: E,
         mass_kg: f64,
     ) -> Result<Self, OrbitError> {
         let step_ns = (step_s * 1e9).round();
@@ -388,8 +388,8 @@ impl<E: Environment> OrbitPropagator<E> {
         let mut needs = Needs::default();
         for a in &accels {
             let n = a.needs();
-            if !env.provides().covers(n) {
-                let p = env.provides();
+            if !ctx_source.provides().covers(n) {
+                let p = ctx_source.provides();
                 let what = if n.earth_rotation && !p.earth_rotation {
                     "Earth orientation"
                 } else if n.sun && !p.sun {
@@ -401,7 +401,7 @@ impl<E: Environment> OrbitPropagator<E> {
                 } else {
                     "the eclipse model"
                 };
-                return Err(OrbitError::MissingEnvironment(a.name(), what));
+                return Err(OrbitError::MissingContext(a.name(), what));
             }
             needs = needs.or(n);
         }
@@ -423,21 +423,21 @@ impl<E: Environment> OrbitPropagator<E> {
             y,
             f: Vector6::zeros(),
             accels,
-            env,
+            ctx_source: env,
             needs,
             ctx: ForceContext::new(epoch0, mass_kg),
             fault: None,
         };
         p.f = rhs(
             &mut p.accels,
-            &mut p.env,
+            &mut p.ctx_source,
             p.needs,
             &mut p.ctx,
             (epoch0, 0.0),
             0.0,
             &p.y,
         );
-        if let Some(f) = p.env.take_fault() {
+        if let Some(f) = p.ctx_source.take_fault() {
             return Err(OrbitError::Initial(f));
         }
         if !p.f.iter().all(|x| x.is_finite()) {
@@ -481,14 +481,14 @@ impl<E: Environment> OrbitPropagator<E> {
         self.f.fixed_rows::<3>(3).into_owned()
     }
 
-    /// The environment (e.g. to read its caches' statistics).
-    pub fn environment(&self) -> &E {
-        &self.env
+    /// The force-context source (e.g. to read its caches' statistics).
+    pub fn context_source(&self) -> &E {
+        &self.ctx_source
     }
 
-    /// The environment, mutably (e.g. to change a model between runs).
-    pub fn environment_mut(&mut self) -> &mut E {
-        &mut self.env
+    /// The force-context source, mutably (e.g. to change a model between runs).
+    pub fn context_source_mut(&mut self) -> &mut E {
+        &mut self.ctx_source
     }
 
     /// The fault that stopped the propagation, if any (see the module docs).
@@ -520,7 +520,7 @@ impl<E: Environment> OrbitPropagator<E> {
     }
 
     /// Advances one fixed step, or rejects it with the [`OrbitFault`] (non-finite result, below
-    /// the ground at its end, environment failure) and keeps the state; once faulted, every
+    /// the ground at its end, context-source failure) and keeps the state; once faulted, every
     /// later call returns the same fault.
     pub fn try_step(&mut self) -> Result<HermiteSegment, OrbitFault> {
         if let Some(f) = &self.fault {
@@ -529,15 +529,15 @@ impl<E: Environment> OrbitPropagator<E> {
         let t0_s = s_from_ns(self.t.as_ns());
         let h = s_from_ns(self.step_ns);
         let epoch_base = self.t.to_epoch(self.epoch0);
-        let (accels, env, ctx, needs) =
-            (&mut self.accels, &mut self.env, &mut self.ctx, self.needs);
+        let (accels, ctx_source, ctx, needs) =
+            (&mut self.accels, &mut self.ctx_source, &mut self.ctx, self.needs);
         let (y1, f1) = dop853_step(0.0, &self.y, &self.f, h, |t, y| {
-            rhs(accels, env, needs, ctx, (epoch_base, t0_s), t, y)
+            rhs(accels, ctx_source, needs, ctx, (epoch_base, t0_s), t, y)
         });
         let t1_s = t0_s + h;
-        let env_fault = self.env.take_fault();
+        let env_fault = self.ctx_source.take_fault();
         let fault = if !(y1.iter().all(|x| x.is_finite()) && f1.iter().all(|x| x.is_finite())) {
-            // (an environment fault then is a consequence: a non-finite stage position)
+            // (a context-source fault then is a consequence: a non-finite stage position)
             let r0 = self.y.fixed_rows::<3>(0).into_owned();
             Some(OrbitFault::NonFinite {
                 t_s: t1_s,

@@ -6,21 +6,21 @@
 //! for attitude-dependent forces), then the attitude steps through it. The orbit step must be a
 //! whole multiple of the attitude step. [`Plant::step`] allocates nothing.
 //!
-//! **Environment and disturbances.** With a [`SpacecraftEnvironment`]
-//! ([`Plant::with_environment`]) the plant evaluates the environment at the spacecraft after
-//! every attitude step (at the new time; [`Plant::env`] returns it as an [`EnvSample`]), pushes
+//! **Ambient and disturbances.** With an [`AmbientModel`]
+//! ([`Plant::with_ambient`]) the plant evaluates what the spacecraft sees after
+//! every attitude step (at the new time; [`Plant::ambient`] returns it as an [`AmbientSample`]), pushes
 //! a density knot at every orbit-step end, and adds the disturbance torque of eq. 13 to the
 //! external torque in every RK4 stage (attitude-dependent terms with the stage attitude,
-//! environment quantities held from the sample at the step start).
+//! ambient quantities held from the sample at the step start).
 //!
 //! **Faults.** If the orbit step is rejected ([`OrbitFault`]: re-entry, a non-finite result,
 //! the atmosphere failing) the plant stops: [`Plant::fault`] says why, and `step` no longer
 //! changes the state or the time. The state never holds a non-finite number.
 
 use super::attitude::{AttitudeInputs, AttitudeState, RigidBody, MAX_WHEELS};
-use super::environment::{EnvSample, SpacecraftEnvironment};
+use super::ambient::{AmbientSample, AmbientModel};
 use super::integrator::HermiteSegment;
-use super::orbit::{Environment, OrbitFault, OrbitPropagator};
+use super::orbit::{ForceContextSource, OrbitFault, OrbitPropagator};
 use crate::time::{ns_from_s, s_from_ns, SimTime};
 use hifitime::Epoch;
 use nalgebra::{UnitQuaternion, Vector3};
@@ -37,7 +37,7 @@ pub enum PlantError {
     #[error("the first orbit step failed: {0}")]
     FirstStep(OrbitFault),
     #[error("the environment cannot be evaluated at the start: {0}")]
-    Environment(OrbitFault),
+    Ambient(OrbitFault),
 }
 
 /// Orbit state where the attitude is being integrated.
@@ -62,7 +62,7 @@ pub struct Truth {
 }
 
 /// Orbit + attitude, stepped at the attitude rate.
-pub struct Plant<E: Environment> {
+pub struct Plant<E: ForceContextSource> {
     orbit: OrbitPropagator<E>,
     seg: HermiteSegment,
     seg_end: SimTime,
@@ -72,7 +72,7 @@ pub struct Plant<E: Environment> {
     att_step_ns: i64,
     mass_kg: f64,
     rejected_steps: u64,
-    env: Option<Box<SpacecraftEnvironment>>,
+    ambient: Option<Box<AmbientModel>>,
     fault: Option<OrbitFault>,
 }
 
@@ -82,7 +82,7 @@ fn finite(s: &AttitudeState) -> bool {
         && s.h_wheels_nms.iter().all(|x| x.is_finite())
 }
 
-impl<E: Environment> Plant<E> {
+impl<E: ForceContextSource> Plant<E> {
     /// Builds the plant at the propagator's current time (which must be 0) and takes the first
     /// orbit step.
     pub fn new(
@@ -116,14 +116,14 @@ impl<E: Environment> Plant<E> {
             att_step_ns,
             mass_kg,
             rejected_steps: 0,
-            env: None,
+            ambient: None,
             fault: None,
         })
     }
 
-    /// Attaches the environment and disturbance models (before the first step): density knots
+    /// Attaches the ambient and disturbance models (before the first step): density knots
     /// at the start and at the end of the first orbit step, and the first sample.
-    pub fn with_environment(mut self, env: SpacecraftEnvironment) -> Result<Self, PlantError> {
+    pub fn with_ambient(mut self, env: AmbientModel) -> Result<Self, PlantError> {
         let mut env = Box::new(env);
         let e0 = self.epoch();
         env.push_density_knot(self.t.as_ns(), e0, &self.seg.r0);
@@ -132,9 +132,9 @@ impl<E: Environment> Plant<E> {
         let o = self.orbit_sample();
         env.sample(self.t.as_ns(), e0, &o.r_gcrf_m, &o.v_gcrf_mps, &self.att.q_a_i);
         if let Some(f) = env.take_fault() {
-            return Err(PlantError::Environment(f));
+            return Err(PlantError::Ambient(f));
         }
-        self.env = Some(env);
+        self.ambient = Some(env);
         Ok(self)
     }
 
@@ -151,7 +151,7 @@ impl<E: Environment> Plant<E> {
                 Ok(seg) => {
                     self.seg = seg;
                     self.seg_end = SimTime::from_ns(self.orbit.time_ns());
-                    if let Some(env) = &mut self.env {
+                    if let Some(env) = &mut self.ambient {
                         let e = self.seg_end.to_epoch(self.orbit.epoch0());
                         env.push_density_knot(self.seg_end.as_ns(), e, &seg.r1);
                         if let Some(f) = env.take_fault() {
@@ -169,15 +169,15 @@ impl<E: Environment> Plant<E> {
         true
     }
 
-    /// Re-evaluates the environment at the current time and attitude.
+    /// Re-evaluates the ambient sample at the current time and attitude.
     #[inline]
-    fn update_env(&mut self) {
-        if self.env.is_none() {
+    fn update_ambient(&mut self) {
+        if self.ambient.is_none() {
             return;
         }
         let o = self.orbit_sample();
         let epoch = self.epoch();
-        if let Some(env) = &mut self.env {
+        if let Some(env) = &mut self.ambient {
             env.sample(
                 self.t.as_ns(),
                 epoch,
@@ -189,7 +189,7 @@ impl<E: Environment> Plant<E> {
     }
 
     /// One attitude step with the inputs held over it, plus the disturbance torques (if an
-    /// environment is attached). Non-finite inputs (or a non-finite result) never reach the
+    /// ambient model is attached). Non-finite inputs (or a non-finite result) never reach the
     /// state: the step is then taken with zero torques (or, if even that overflows, the state
     /// is held) and counted in [`Plant::rejected_steps`].
     /// A faulted plant does not move ([`Plant::fault`]).
@@ -202,7 +202,7 @@ impl<E: Environment> Plant<E> {
             && inputs.tau_wheels_nm.iter().all(|x| x.is_finite());
         let before = self.att;
         if ok {
-            match self.env.as_deref() {
+            match self.ambient.as_deref() {
                 Some(env) if env.has_torques() => {
                     let t_ext = inputs.torque_ext_a_nm;
                     self.body.step_with(
@@ -220,7 +220,7 @@ impl<E: Environment> Plant<E> {
 
     /// Ends an attitude step: a rejected step (bad inputs, or a non-finite result) is taken
     /// again from `before` with zero torques, or, if even that overflows (an absurd rate), the
-    /// state is held; then the clock advances and the environment is re-sampled.
+    /// state is held; then the clock advances and the ambient is re-sampled.
     fn finish_step(&mut self, before: AttitudeState, inputs_rejected: bool, dt: f64) {
         if inputs_rejected || !finite(&self.att) {
             self.rejected_steps += 1;
@@ -232,7 +232,7 @@ impl<E: Environment> Plant<E> {
             }
         }
         self.t = SimTime::from_ns(self.t.as_ns() + self.att_step_ns);
-        self.update_env();
+        self.update_ambient();
     }
 
     /// Why the plant stopped, if it did.
@@ -240,15 +240,15 @@ impl<E: Environment> Plant<E> {
         self.fault.as_ref()
     }
 
-    /// The environment at the spacecraft now (after the last step), if an environment is
-    /// attached ([`Plant::with_environment`]; `scenario::build_plant` always attaches one).
-    pub fn env(&self) -> Option<&EnvSample> {
-        self.env.as_deref().map(|e| e.latest())
+    /// What the spacecraft sees now (after the last step), if an ambient model is
+    /// attached ([`Plant::with_ambient`]; `scenario::build_plant` always attaches one).
+    pub fn ambient(&self) -> Option<&AmbientSample> {
+        self.ambient.as_deref().map(|e| e.latest())
     }
 
-    /// The attached environment models.
-    pub fn environment_models(&self) -> Option<&SpacecraftEnvironment> {
-        self.env.as_deref()
+    /// The attached ambient model.
+    pub fn ambient_model(&self) -> Option<&AmbientModel> {
+        self.ambient.as_deref()
     }
 
     /// Attitude steps whose inputs (or result) were rejected as non-finite.
@@ -258,7 +258,7 @@ impl<E: Environment> Plant<E> {
 
     /// One attitude step where the external torque (in A) is evaluated in every RK4 stage from
     /// the interpolated orbit sample and the stage attitude; wheel torques are held. The
-    /// attached environment's disturbance torques are added as in [`Plant::step`].
+    /// attached ambient model's disturbance torques are added as in [`Plant::step`].
     pub fn step_with_torque<T: FnMut(&OrbitSample, &AttitudeState) -> Vector3<f64>>(
         &mut self,
         tau_wheels_nm: &[f64; MAX_WHEELS],
@@ -271,7 +271,7 @@ impl<E: Environment> Plant<E> {
         let dt = s_from_ns(self.att_step_ns);
         let seg = self.seg;
         let before = self.att;
-        let env = self.env.as_deref().filter(|e| e.has_torques());
+        let env = self.ambient.as_deref().filter(|e| e.has_torques());
         self.body.step_with(
             &mut self.att,
             dt,

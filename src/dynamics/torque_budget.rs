@@ -14,8 +14,8 @@ use std::fmt;
 use nalgebra::{UnitQuaternion, Vector3};
 
 use super::attitude::AttitudeInputs;
-use super::environment::EnvSample;
-use super::orbit::{Environment, OrbitFault};
+use super::ambient::AmbientSample;
+use super::orbit::{ForceContextSource, OrbitFault};
 use super::plant::Plant;
 use crate::time::{ns_from_s, s_from_ns};
 
@@ -58,7 +58,7 @@ pub struct TorqueBudget {
     pub mean_density_kgm3: f64,
 }
 
-/// Accumulates [`EnvSample`]s into a [`TorqueBudget`].
+/// Accumulates [`AmbientSample`]s into a [`TorqueBudget`].
 #[derive(Debug, Clone)]
 pub struct BudgetAccumulator {
     k_dst: Vector3<f64>,
@@ -98,7 +98,7 @@ impl BudgetAccumulator {
         }
     }
 
-    pub fn push(&mut self, e: &EnvSample) {
+    pub fn push(&mut self, e: &AmbientSample) {
         let t = &e.torques;
         let k = self.k_dst;
         let terms = [
@@ -154,14 +154,14 @@ impl BudgetAccumulator {
 /// Runs `plant` for `duration_s` with actuators idle (open loop: torquers off, wheels stopped,
 /// as the paper's identification data), sampling the environment after every attitude step.
 /// `None` if the plant has no environment attached; the plant's fault if it stops.
-pub fn run<E: Environment>(
+pub fn run<E: ForceContextSource>(
     plant: &mut Plant<E>,
     duration_s: f64,
 ) -> Option<Result<TorqueBudget, OrbitFault>> {
-    let models = plant.environment_models()?;
+    let models = plant.ambient_model()?;
     let d = models.disturbances();
     let mut acc = BudgetAccumulator::new(d.k_dst(), d.i_a_kgm2(), d.q_a_s());
-    acc.push(plant.env()?);
+    acc.push(plant.ambient()?);
     let dt_ns = plant.attitude_step_ns();
     let n = (ns_from_s(duration_s) + dt_ns - 1) / dt_ns;
     let inputs = AttitudeInputs::default();
@@ -170,7 +170,7 @@ pub fn run<E: Environment>(
         if let Some(f) = plant.fault() {
             return Some(Err(f.clone()));
         }
-        acc.push(plant.env()?);
+        acc.push(plant.ambient()?);
     }
     Some(Ok(acc.finish()))
 }

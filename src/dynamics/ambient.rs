@@ -1,21 +1,22 @@
-//! The environment at the spacecraft for the attitude step, and the disturbance torques it
+//! The ambient of the attitude step (what the spacecraft sees: field, Sun, Moon, density,
+//! eclipse), and the disturbance torques it
 //! produces (paper eq. 2 / 13 in eq. 1 / A15).
 //!
 //! Once per attitude step the plant evaluates, at the orbit state interpolated to the step
-//! time ([`SpacecraftEnvironment::sample`]):
+//! time ([`AmbientModel::sample`]):
 //! * the Earth orientation (`frames::EarthOrientation`, interpolated precession-nutation);
 //! * Sun and Moon (the interpolating `env::ephemeris::Ephemeris` cache);
 //! * the geomagnetic field, IGRF in ITRF rotated to GCRF and A (`env::magnetic`, eq. A23);
 //! * the visible solar fraction (`env::eclipse`, conical; sphere or WGS84 ellipsoid);
 //! * the density, **interpolated** by the log-linear [`DensityCache`] between knots evaluated
-//!   at the orbit-step ends ([`SpacecraftEnvironment::push_density_knot`], NRLMSISE-00 with the
+//!   at the orbit-step ends ([`AmbientModel::push_density_knot`], NRLMSISE-00 with the
 //!   same inputs as the orbit's drag: geodetic WGS84, UT1 day/seconds, apparent local time);
 //! * the velocity relative to the atmosphere co-rotating with ITRF.
 //!
 //! These are held over the step; inside RK4 the attitude-dependent terms (every quantity
 //! rotated into S with the stage attitude, and the gravity gradient's r̂ in A) are re-evaluated
-//! in every stage ([`SpacecraftEnvironment::stage_torque_a`]). The result of each evaluation is
-//! an [`EnvSample`]: the typed per-step sample the devices read their truth from (magnetometer:
+//! in every stage ([`AmbientModel::stage_torque_a`]). The result of each evaluation is
+//! an [`AmbientSample`]: the typed per-step sample the devices read their truth from (magnetometer:
 //! `b_a_t`; star tracker: `sun_gcrf_m`, `moon_gcrf_m`).
 //!
 //! Frames: `q_a_i` GCRF → A (the attitude), `q_a_s` S → A (eq. A5), so GCRF → S is
@@ -33,9 +34,9 @@ use crate::env::magnetic::{decimal_year, Igrf};
 use crate::frames::{geodetic_from_itrf, EarthOrientation};
 use crate::time::s_from_ns;
 
-/// The environment at the spacecraft at one instant (the plant's time after a step), SI.
+/// The ambient at the spacecraft at one instant (the plant's time after a step), SI.
 #[derive(Debug, Clone, Copy, PartialEq, Default)]
-pub struct EnvSample {
+pub struct AmbientSample {
     /// Nanoseconds since the scenario epoch.
     pub t_ns: i64,
     /// Geodetic WGS84 latitude, longitude (rad) and height (m) of the spacecraft.
@@ -63,7 +64,7 @@ pub struct EnvSample {
     pub torques: DisturbanceTorques,
 }
 
-/// Environment quantities held over one attitude step (GCRF).
+/// Ambient quantities held over one attitude step (GCRF).
 #[derive(Debug, Clone, Copy, Default)]
 struct Held {
     r_gcrf_m: Vector3<f64>,
@@ -77,7 +78,7 @@ struct Held {
 
 /// The models evaluated at the attitude rate (see the module docs).
 #[derive(Debug, Clone)]
-pub struct SpacecraftEnvironment {
+pub struct AmbientModel {
     earth: EarthOrientation,
     ephemeris: Ephemeris,
     igrf: Igrf,
@@ -88,14 +89,14 @@ pub struct SpacecraftEnvironment {
     any_torque: bool,
     q_s_a: UnitQuaternion<f64>,
     held: Held,
-    sample: EnvSample,
+    sample: AmbientSample,
     fault: Option<OrbitFault>,
 }
 
 /// The smallest density kept by the cache (an exponential tail far above 1000 km underflows).
 const RHO_FLOOR_KGM3: f64 = 1e-300;
 
-impl SpacecraftEnvironment {
+impl AmbientModel {
     /// `q_a_s`: S → A (eq. A5); `disturbances` already built with the same `q_a_s`.
     pub fn new(
         earth: EarthOrientation,
@@ -117,7 +118,7 @@ impl SpacecraftEnvironment {
             any_torque,
             q_s_a: q_a_s.inverse(),
             held: Held::default(),
-            sample: EnvSample::default(),
+            sample: AmbientSample::default(),
             fault: None,
         }
     }
@@ -133,7 +134,7 @@ impl SpacecraftEnvironment {
     }
 
     /// The latest sample.
-    pub fn latest(&self) -> &EnvSample {
+    pub fn latest(&self) -> &AmbientSample {
         &self.sample
     }
 
@@ -178,7 +179,7 @@ impl SpacecraftEnvironment {
         let _ = self.cache.push(t_ns, rho);
     }
 
-    /// Evaluates the environment at `t_ns` (`epoch`) for the orbit state `(r, v)` and the
+    /// Evaluates the ambient at `t_ns` (`epoch`) for the orbit state `(r, v)` and the
     /// attitude `q_a_i`, holds it for the next attitude step and returns the sample.
     pub fn sample(
         &mut self,
@@ -187,7 +188,7 @@ impl SpacecraftEnvironment {
         r_gcrf_m: &Vector3<f64>,
         v_gcrf_mps: &Vector3<f64>,
         q_a_i: &UnitQuaternion<f64>,
-    ) -> &EnvSample {
+    ) -> &AmbientSample {
         let f = self.earth.frame(epoch);
         let (sun, moon) = self.ephemeris.sun_moon_gcrf_m(epoch);
         let r_itrf = f.r_itrf_gcrf * r_gcrf_m;
@@ -212,7 +213,7 @@ impl SpacecraftEnvironment {
         let torques = self.disturbances.torques(&self.torque_inputs(q_a_i));
         let sun_rel = sun - r_gcrf_m;
         let sun_n = sun_rel.norm();
-        self.sample = EnvSample {
+        self.sample = AmbientSample {
             t_ns,
             lat_rad: g.lat_rad,
             lon_rad: g.lon_rad,
@@ -250,8 +251,8 @@ impl SpacecraftEnvironment {
         }
     }
 
-    /// Gained disturbance torque in A (eq. 13) for a stage attitude, with the environment held
-    /// from the last [`SpacecraftEnvironment::sample`].
+    /// Gained disturbance torque in A (eq. 13) for a stage attitude, with the ambient held
+    /// from the last [`AmbientModel::sample`].
     #[inline]
     pub fn stage_torque_a(&self, q_a_i: &UnitQuaternion<f64>) -> Vector3<f64> {
         self.disturbances
