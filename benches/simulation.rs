@@ -3,7 +3,7 @@
 //! defaults. Compare with `plant`'s "full-model plant step" for the devices' share.
 
 use adcs_hil::config::Config;
-use adcs_hil::controller::ControllerMode;
+use adcs_hil::unit::ControllerMode;
 use adcs_hil::simulation::Simulation;
 use criterion::{criterion_group, criterion_main, Criterion};
 use std::path::Path;

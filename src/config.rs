@@ -13,7 +13,6 @@
 //! in another module gets file/line/key errors without further code.
 
 use crate::constants::WGS84_A_M;
-use crate::controller::ControllerConfig;
 use crate::devices::DevicesConfig;
 use crate::dynamics::disturbances::DisturbancesConfig;
 use crate::dynamics::forces::{SurfaceForceGeometry, SurfaceForcesConfig};
@@ -21,6 +20,7 @@ use crate::dynamics::surfaces::{SolarPressure, SurfacesConfig, PICSAT_COM_S_M};
 use crate::env::atmosphere::AtmosphereConfig;
 use crate::env::eclipse::EclipseConfig;
 use crate::env::magnetic::MagneticFieldConfig;
+use crate::unit::ControllerConfig;
 use nalgebra::{Matrix3, Vector3};
 use serde::Deserialize;
 use std::fmt;

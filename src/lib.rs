@@ -26,7 +26,6 @@
 
 pub mod config;
 pub mod constants;
-pub mod controller;
 pub mod devices;
 pub mod dynamics;
 pub mod env;
@@ -37,3 +36,4 @@ pub mod scenario;
 pub mod simulation;
 pub mod time;
 pub mod tle;
+pub mod unit;

@@ -25,7 +25,7 @@ use nalgebra::Vector3;
 use std::path::Path;
 
 use crate::config::Config;
-use crate::controller::{ControllerMode, Detumble};
+use crate::unit::{ControllerMode, Detumble};
 use crate::devices::control::FaultControl;
 use crate::devices::faults::FaultFlags;
 use crate::devices::gyro::{GyroOutput, GyroTruth};

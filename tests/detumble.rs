@@ -5,7 +5,7 @@
 //! drag, SRP) and the devices' noise, lag, remanence and MTQ → magnetometer interference.
 
 use adcs_hil::config::{self, Config};
-use adcs_hil::controller::{ControllerMode, DetumblePhase};
+use adcs_hil::unit::{ControllerMode, DetumblePhase};
 use adcs_hil::simulation::Simulation;
 use std::path::Path;
 

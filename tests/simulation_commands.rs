@@ -3,7 +3,7 @@
 //! a finite one is taken; while the in-process controller runs it owns the torquers.
 
 use adcs_hil::config;
-use adcs_hil::controller::ControllerMode;
+use adcs_hil::unit::ControllerMode;
 use adcs_hil::devices::reaction_wheel::WheelCommand;
 use adcs_hil::simulation::Simulation;
 use std::path::Path;

@@ -4,7 +4,7 @@
 //! `DIR/fault_events.csv` (see `adcs_hil::record`) and a summary. A write error, or the plant
 //! stopping midway, ends the run with an error after the rows so far are flushed.
 
-use adcs_hil::controller::ControllerMode;
+use adcs_hil::unit::ControllerMode;
 use adcs_hil::record::Recorder;
 use adcs_hil::scenario;
 use adcs_hil::simulation::Simulation;

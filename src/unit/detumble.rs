@@ -1,7 +1,7 @@
-//! In-process closed loop: flight software run inside the simulation step on the device
-//! outputs, for batch runs and tests without a link (OILS with the OBC in the same process).
+//! The unit's internal detumble, run inside the simulation step on the device outputs (OILS
+//! with the OBC in the same process).
 //!
-//! The one controller so far is the detumble of paper §6: `adcs_fsw::bdot` (eq. 14, in the
+//! It is the detumble of paper §6: `adcs_fsw::bdot` (eq. 14, in the
 //! proportional or maximum-gain configuration of the iADCS-100 ICD) on the magnetometer,
 //! commanding the magnetorquers with the unit's **MTQ relax-time duty cycle**. Each control
 //! cycle of `control_period_s` starts with the torquers commanded off for `mtq_relax_time_s`
@@ -16,116 +16,11 @@
 
 use adcs_fsw::bdot::{Bdot, BdotMode};
 use nalgebra::{Matrix3, Vector3};
-use serde::Deserialize;
 
+use super::{BdotLaw, ControllerConfig};
 use crate::devices::magnetometer::MagOutput;
 use crate::devices::{unit_quaternion_wxyz, DevicesConfig, SimTime};
 use crate::time::ns_from_s;
-
-/// Which in-process controller runs.
-#[derive(Debug, Clone, Copy, PartialEq, Eq, Deserialize, Default)]
-#[serde(rename_all = "snake_case")]
-pub enum ControllerMode {
-    /// No controller: the actuators stay idle (wheels idle, torquers off).
-    #[default]
-    None,
-    /// B-dot detumble on the magnetometer and the magnetorquers (paper eq. 14, §6).
-    Bdot,
-}
-
-impl std::str::FromStr for ControllerMode {
-    type Err = String;
-    fn from_str(s: &str) -> Result<Self, String> {
-        match s {
-            "none" => Ok(ControllerMode::None),
-            "bdot" => Ok(ControllerMode::Bdot),
-            _ => Err(format!("`{s}` is not a controller (none, bdot)")),
-        }
-    }
-}
-
-/// The two B-dot configurations of the iADCS-100 ICD (paper §6).
-#[derive(Debug, Clone, Copy, PartialEq, Eq, Deserialize)]
-#[serde(rename_all = "snake_case")]
-pub enum BdotLaw {
-    /// m_i = −k_i dB_i/dt, clipped at the rod's limit.
-    Proportional,
-    /// m_i = −m_max,i sign(dB_i/dt): "B-dot Max Control Loop", the unit's Detumble mode
-    /// (ESA OPS-SAT `IFineADCS.java`, anchors §5).
-    MaximumGain,
-}
-
-/// `[controller]`: the in-process closed loop.
-#[derive(Debug, Clone, PartialEq, Deserialize)]
-#[serde(deny_unknown_fields, default)]
-pub struct ControllerConfig {
-    /// `none` (actuators idle) or `bdot` (`adcs-hil simulate --controller` overrides it).
-    pub mode: ControllerMode,
-    /// `proportional` (paper eq. 14 with its gain k_det, the form the paper identifies PicSat's
-    /// detumbling with, §6.1) or `maximum_gain` (bang-bang, the unit's Detumble mode).
-    pub bdot_law: BdotLaw,
-    /// Proportional gain k_det per S axis, A·m²·s/T (paper eq. 14, which is written in the
-    /// principal frame A: a gain diagonal in A must be permuted onto S, A being a permutation
-    /// of S for PicSat; PicSat's identified value is not published). Default: 0.2 A·m² at dB/dt = 1e-6 T/s (a 30 µT field turning at
-    /// 2 deg/s), so the law saturates only above the tip-off rate.
-    pub bdot_gain_am2s_per_t: [f64; 3],
-    /// Control cycle, s (assumed 1 s; the unit's control update interval is configurable,
-    /// OPS-SAT ran its pointing loop at 0.2 s, anchors §5).
-    pub control_period_s: f64,
-    /// Torquers off at the start of each cycle before the magnetometer is read, s (the
-    /// iADCS "MTQ relax time", anchors §5; assumed 0.1 s = 5 coil time constants).
-    pub mtq_relax_time_s: f64,
-}
-
-impl Default for ControllerConfig {
-    fn default() -> Self {
-        Self {
-            mode: ControllerMode::None,
-            bdot_law: BdotLaw::Proportional,
-            bdot_gain_am2s_per_t: [2.0e5; 3],
-            control_period_s: 1.0,
-            mtq_relax_time_s: 0.1,
-        }
-    }
-}
-
-impl ControllerConfig {
-    pub fn validate(&self) -> Result<(), Vec<(String, String)>> {
-        let mut v = Vec::new();
-        for (i, k) in self.bdot_gain_am2s_per_t.iter().enumerate() {
-            if !(k.is_finite() && *k >= 0.0) {
-                v.push((
-                    format!("bdot_gain_am2s_per_t[{i}]"),
-                    format!("must be finite and >= 0, got {k}"),
-                ));
-            }
-        }
-        if !(self.control_period_s.is_finite() && (1e-3..=3600.0).contains(&self.control_period_s))
-        {
-            v.push((
-                "control_period_s".into(),
-                format!("must be in [1e-3, 3600] s, got {}", self.control_period_s),
-            ));
-        }
-        if !(self.mtq_relax_time_s.is_finite()
-            && self.mtq_relax_time_s >= 0.0
-            && self.mtq_relax_time_s < self.control_period_s)
-        {
-            v.push((
-                "mtq_relax_time_s".into(),
-                format!(
-                    "must be >= 0 and shorter than control_period_s = {} s, got {}",
-                    self.control_period_s, self.mtq_relax_time_s
-                ),
-            ));
-        }
-        if v.is_empty() {
-            Ok(())
-        } else {
-            Err(v)
-        }
-    }
-}
 
 /// Where the detumble cycle is.
 #[derive(Debug, Clone, Copy, PartialEq, Eq)]
