@@ -26,7 +26,7 @@ use std::path::Path;
 
 use crate::config::Config;
 use crate::unit::{ControllerMode, Detumble};
-use crate::devices::control::FaultControl;
+use crate::link::control::FaultControl;
 use crate::devices::faults::FaultFlags;
 use crate::devices::gyro::{GyroOutput, GyroTruth};
 use crate::devices::magnetometer::{MagOutput, MagTruth};

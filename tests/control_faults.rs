@@ -8,7 +8,7 @@
 mod common;
 
 use adcs_hil::devices::config::DevicesConfig;
-use adcs_hil::devices::control::{ControlError, FaultControl, MAX_LIVE_FAULTS};
+use adcs_hil::link::control::{ControlError, FaultControl, MAX_LIVE_FAULTS};
 use adcs_hil::devices::faults::{BitFlipper, FaultKind, FaultTag, ScheduledFault};
 use adcs_hil::devices::gyro::{GyroOutput, GyroTruth};
 use adcs_hil::devices::magnetometer::{MagOutput, MagTruth};
@@ -937,7 +937,7 @@ fn refusals_are_typed_and_become_error_replies() {
 
     // the typed errors themselves
     let d = Devices::new(&DevicesConfig::default(), &UnitQuaternion::identity(), 0).unwrap();
-    let e = adcs_hil::devices::control::map_fault(
+    let e = adcs_hil::link::control::map_fault(
         &spec(DeviceKind::Gyro, 5, Wire::Dropout, [0.0; 4]),
         &d,
     );

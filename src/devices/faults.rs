@@ -3,7 +3,7 @@
 //!
 //! The same [`FaultKind`] values arrive from two places: the scenario's `[[devices.faults]]`
 //! schedule (applied by [`super::Devices::apply_schedule`]) and the live simulator-control
-//! channel ([`super::control::FaultControl`] maps its wire faults onto
+//! channel ([`crate::link::control::FaultControl`] maps its wire faults onto
 //! [`super::Devices::inject`] / [`super::Devices::clear`]). A clear removes
 //! the fault kind whatever injected it. Every active fault sets a bit of [`FaultFlags`], and every
 //! device output carries the flags of the faults active when it was produced, so recorded
@@ -11,7 +11,7 @@
 //!
 //! Bit flips are not applied by the devices (they produce SI values, not bytes): a device output
 //! carries the active bit error rate, and the link layer flips bits of the frame it encodes with
-//! [`BitFlipper::apply`]: the UART link in [`crate::link::serial::SerialLink::send_with_bit_errors`]
+//! a [`BitFlipper`] (through the link's [`crate::link::BitErrors`] trait): the UART link in [`crate::link::serial::SerialLink::send_with_bit_errors`]
 //! (tested over a pty in `tests/serial_pty.rs`); the daemon's UDP and CAN links are to do the
 //! same.
 
@@ -722,6 +722,12 @@ impl BitFlipper {
             }
         }
         flips
+    }
+}
+
+impl crate::link::BitErrors for BitFlipper {
+    fn flip_bits(&mut self, buf: &mut [u8], bit_error_rate: f64) -> u32 {
+        self.apply(buf, bit_error_rate)
     }
 }
 

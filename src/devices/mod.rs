@@ -31,11 +31,11 @@
 //!   `dh_i/dt = tau_i` of the plant contract needs; the motor part alone is `tau_motor_nm`.
 //! - Faults: [`Devices::inject`]`(device, FaultKind)`, [`Devices::clear`]`(device, FaultTag)`,
 //!   [`Devices::clear_all`], [`Devices::active_faults`]; the simulator-control channel's
-//!   `InjectFault`/`ClearFault` messages reach them through [`control::FaultControl`];
-//!   bit flips on the wire: [`faults::BitFlipper::apply`] with the output's `bit_error_rate`.
+//!   `InjectFault`/`ClearFault` messages reach them through
+//!   [`crate::link::control::FaultControl`]; bit flips on the wire: [`faults::BitFlipper`]
+//!   (a [`crate::link::BitErrors`]) with the output's `bit_error_rate`.
 
 pub mod config;
-pub mod control;
 pub mod faults;
 pub mod gyro;
 pub mod magnetometer;

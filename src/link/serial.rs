@@ -24,7 +24,7 @@ use std::sync::{Arc, Mutex};
 use std::thread::JoinHandle;
 use std::time::{Duration, Instant};
 
-use crate::devices::faults::BitFlipper;
+use super::BitErrors;
 use iadcs_protocol::uart::{self, Deframer};
 use iadcs_protocol::unit::Message;
 use iadcs_protocol::{CommandId, Kind, MAX_PAYLOAD};
@@ -412,17 +412,17 @@ impl SerialLink {
 
     /// Queues `msg` as one UART frame whose wire bytes (COBS-stuffed, delimiter included) then
     /// suffer independent bit errors at `bit_error_rate` per bit: the wire bit-flip fault of a
-    /// device whose output carries that rate ([`crate::devices::faults::BitFlipper`]). Returns
+    /// device whose output carries that rate (drawn by a [`BitErrors`]). Returns
     /// the number of bits flipped; a rate of 0 (no fault) sends the frame unchanged. A send
     /// refused with [`SerialError::QueueFull`] has still drawn its flips from `flipper`.
     pub fn send_with_bit_errors(
         &self,
         msg: &Message,
-        flipper: &mut BitFlipper,
+        flipper: &mut impl BitErrors,
         bit_error_rate: f64,
     ) -> Result<u32, SerialError> {
         let mut item = Self::frame_item(msg)?;
-        let flips = flipper.apply(&mut item.buf[..item.len], bit_error_rate);
+        let flips = flipper.flip_bits(&mut item.buf[..item.len], bit_error_rate);
         self.queue(item)?;
         bump(&self.shared.counters.tx_bits_flipped, u64::from(flips));
         Ok(flips)

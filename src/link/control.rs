@@ -60,8 +60,8 @@ use iadcs_protocol::sim::{
 use iadcs_protocol::{ErrorCode, ErrorReply};
 use thiserror::Error;
 
-use super::faults::FaultKind;
-use super::{DeviceId, Devices, SimTime};
+use crate::devices::faults::FaultKind;
+use crate::devices::{DeviceId, Devices, SimTime};
 use crate::time::ns_from_s;
 
 /// Live faults held at once (each `InjectFault` that has not ended holds one slot).
