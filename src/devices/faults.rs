@@ -15,6 +15,7 @@
 //! (tested over a pty in `tests/serial_pty.rs`); the daemon's UDP and CAN links are to do the
 //! same.
 
+use iadcs_protocol::sim::FaultKind as WireKind;
 use nalgebra::Vector3;
 use serde::{Deserialize, Serialize};
 use thiserror::Error;
@@ -124,98 +125,60 @@ impl TryFrom<FaultKindRepr> for FaultKind {
             ("level", r.level.is_some()),
             ("rotation_rad", r.rotation_rad.is_some()),
         ];
-        let need = |v: Option<f64>, key: &str| {
-            v.ok_or_else(|| format!("fault {} needs `{key}`", r.kind.name()))
-        };
-        let need3 = |v: Option<[f64; 3]>, key: &str| {
-            v.ok_or_else(|| format!("fault {} needs `{key}`", r.kind.name()))
-        };
-        let (kind, takes) = match r.kind {
-            FaultTag::Stuck => (FaultKind::Stuck, ""),
-            FaultTag::StuckAt => (
-                FaultKind::StuckAt {
-                    value_si: need3(r.value_si, "value_si")?,
-                },
-                "value_si",
-            ),
-            FaultTag::Frozen => (FaultKind::Frozen, ""),
-            FaultTag::BiasStep => (
-                FaultKind::BiasStep {
-                    bias_si: need3(r.bias_si, "bias_si")?,
-                },
-                "bias_si",
-            ),
-            FaultTag::NoiseScale => (
-                FaultKind::NoiseScale {
-                    factor: need(r.factor, "factor")?,
-                },
-                "factor",
-            ),
-            FaultTag::Dropout => (FaultKind::Dropout, ""),
-            FaultTag::IntermittentDropout => (
-                FaultKind::IntermittentDropout {
-                    drop_probability: need(r.drop_probability, "drop_probability")?,
-                },
-                "drop_probability",
-            ),
-            FaultTag::BitFlips => (
-                FaultKind::BitFlips {
-                    bit_error_rate: need(r.bit_error_rate, "bit_error_rate")?,
-                },
-                "bit_error_rate",
-            ),
-            FaultTag::ExtraLatency => (
-                FaultKind::ExtraLatency {
-                    latency_s: need(r.latency_s, "latency_s")?,
-                },
-                "latency_s",
-            ),
-            FaultTag::GyroSaturation => (FaultKind::GyroSaturation, ""),
-            FaultTag::GyroRangeLimit => (
-                FaultKind::GyroRangeLimit {
-                    range_radps: need(r.range_radps, "range_radps")?,
-                },
-                "range_radps",
-            ),
-            FaultTag::WheelHeld => (FaultKind::WheelHeld, ""),
-            FaultTag::WheelStuck => (FaultKind::WheelStuck, ""),
-            FaultTag::TorqueLoss => (
-                FaultKind::TorqueLoss {
-                    remaining_fraction: need(r.remaining_fraction, "remaining_fraction")?,
-                },
-                "remaining_fraction",
-            ),
-            FaultTag::FrictionScale => (
-                FaultKind::FrictionScale {
-                    factor: need(r.factor, "factor")?,
-                },
-                "factor",
-            ),
-            FaultTag::WheelReset => (FaultKind::WheelReset, ""),
-            FaultTag::MtqStuckOn => (
-                FaultKind::MtqStuckOn {
-                    level: need(r.level, "level")?,
-                },
-                "level",
-            ),
-            FaultTag::MtqOpen => (FaultKind::MtqOpen, ""),
-            FaultTag::StNeverAcquires => (FaultKind::StNeverAcquires, ""),
-            FaultTag::StLosesTrack => (
-                FaultKind::StLosesTrack {
-                    reacquire_s: r.reacquire_s,
-                },
-                "reacquire_s",
-            ),
-            FaultTag::StWrongSolution => (
-                FaultKind::StWrongSolution {
-                    rotation_rad: need3(r.rotation_rad, "rotation_rad")?,
-                },
-                "rotation_rad",
-            ),
-            FaultTag::PowerCycle => (FaultKind::PowerCycle, ""),
+        let info = r.kind.info();
+        let needs = || format!("fault {} needs `{}`", info.name, info.param.unwrap_or(""));
+        let need = |v: Option<f64>| v.ok_or_else(needs);
+        let need3 = |v: Option<[f64; 3]>| v.ok_or_else(needs);
+        let kind = match r.kind {
+            FaultTag::Stuck => FaultKind::Stuck,
+            FaultTag::StuckAt => FaultKind::StuckAt {
+                value_si: need3(r.value_si)?,
+            },
+            FaultTag::Frozen => FaultKind::Frozen,
+            FaultTag::BiasStep => FaultKind::BiasStep {
+                bias_si: need3(r.bias_si)?,
+            },
+            FaultTag::NoiseScale => FaultKind::NoiseScale {
+                factor: need(r.factor)?,
+            },
+            FaultTag::Dropout => FaultKind::Dropout,
+            FaultTag::IntermittentDropout => FaultKind::IntermittentDropout {
+                drop_probability: need(r.drop_probability)?,
+            },
+            FaultTag::BitFlips => FaultKind::BitFlips {
+                bit_error_rate: need(r.bit_error_rate)?,
+            },
+            FaultTag::ExtraLatency => FaultKind::ExtraLatency {
+                latency_s: need(r.latency_s)?,
+            },
+            FaultTag::GyroSaturation => FaultKind::GyroSaturation,
+            FaultTag::GyroRangeLimit => FaultKind::GyroRangeLimit {
+                range_radps: need(r.range_radps)?,
+            },
+            FaultTag::WheelHeld => FaultKind::WheelHeld,
+            FaultTag::WheelStuck => FaultKind::WheelStuck,
+            FaultTag::TorqueLoss => FaultKind::TorqueLoss {
+                remaining_fraction: need(r.remaining_fraction)?,
+            },
+            FaultTag::FrictionScale => FaultKind::FrictionScale {
+                factor: need(r.factor)?,
+            },
+            FaultTag::WheelReset => FaultKind::WheelReset,
+            FaultTag::MtqStuckOn => FaultKind::MtqStuckOn {
+                level: need(r.level)?,
+            },
+            FaultTag::MtqOpen => FaultKind::MtqOpen,
+            FaultTag::StNeverAcquires => FaultKind::StNeverAcquires,
+            FaultTag::StLosesTrack => FaultKind::StLosesTrack {
+                reacquire_s: r.reacquire_s,
+            },
+            FaultTag::StWrongSolution => FaultKind::StWrongSolution {
+                rotation_rad: need3(r.rotation_rad)?,
+            },
+            FaultTag::PowerCycle => FaultKind::PowerCycle,
         };
         for (key, is) in present {
-            if is && key != takes {
+            if is && Some(key) != info.param {
                 return Err(format!("fault {} takes no `{key}`", r.kind.name()));
             }
         }
@@ -252,30 +215,21 @@ pub enum FaultTag {
 }
 
 impl FaultTag {
-    pub const ALL: [FaultTag; 22] = [
-        FaultTag::Stuck,
-        FaultTag::Frozen,
-        FaultTag::BiasStep,
-        FaultTag::NoiseScale,
-        FaultTag::Dropout,
-        FaultTag::IntermittentDropout,
-        FaultTag::BitFlips,
-        FaultTag::ExtraLatency,
-        FaultTag::GyroSaturation,
-        FaultTag::WheelStuck,
-        FaultTag::TorqueLoss,
-        FaultTag::FrictionScale,
-        FaultTag::WheelReset,
-        FaultTag::MtqStuckOn,
-        FaultTag::MtqOpen,
-        FaultTag::StNeverAcquires,
-        FaultTag::StLosesTrack,
-        FaultTag::StWrongSolution,
-        FaultTag::PowerCycle,
-        FaultTag::StuckAt,
-        FaultTag::GyroRangeLimit,
-        FaultTag::WheelHeld,
-    ];
+    /// Every tag, in discriminant order (the order of [`FAULT_KINDS`]).
+    pub const ALL: [FaultTag; 22] = {
+        let mut all = [FaultTag::Stuck; 22];
+        let mut i = 0;
+        while i < FAULT_KINDS.len() {
+            all[i] = FAULT_KINDS[i].tag;
+            i += 1;
+        }
+        all
+    };
+
+    /// This kind's row of [`FAULT_KINDS`].
+    pub const fn info(self) -> &'static FaultKindInfo {
+        &FAULT_KINDS[self as usize]
+    }
 
     /// The bit of this fault in [`FaultFlags`].
     pub const fn bit(self) -> u32 {
@@ -284,32 +238,134 @@ impl FaultTag {
 
     /// The snake_case name used in the configuration and in telemetry.
     pub const fn name(self) -> &'static str {
-        match self {
-            FaultTag::Stuck => "stuck",
-            FaultTag::Frozen => "frozen",
-            FaultTag::BiasStep => "bias_step",
-            FaultTag::NoiseScale => "noise_scale",
-            FaultTag::Dropout => "dropout",
-            FaultTag::IntermittentDropout => "intermittent_dropout",
-            FaultTag::BitFlips => "bit_flips",
-            FaultTag::ExtraLatency => "extra_latency",
-            FaultTag::GyroSaturation => "gyro_saturation",
-            FaultTag::WheelStuck => "wheel_stuck",
-            FaultTag::TorqueLoss => "torque_loss",
-            FaultTag::FrictionScale => "friction_scale",
-            FaultTag::WheelReset => "wheel_reset",
-            FaultTag::MtqStuckOn => "mtq_stuck_on",
-            FaultTag::MtqOpen => "mtq_open",
-            FaultTag::StNeverAcquires => "st_never_acquires",
-            FaultTag::StLosesTrack => "st_loses_track",
-            FaultTag::StWrongSolution => "st_wrong_solution",
-            FaultTag::PowerCycle => "power_cycle",
-            FaultTag::StuckAt => "stuck_at",
-            FaultTag::GyroRangeLimit => "gyro_range_limit",
-            FaultTag::WheelHeld => "wheel_held",
-        }
+        self.info().name
     }
 }
+
+/// One fault kind as the three places that name it see it: the model's [`FaultTag`], its
+/// configuration name (`kind = "…"` in `[[devices.faults]]`, also written in telemetry) with
+/// the one parameter key it takes there, and the simulator-control wire kinds that inject it
+/// (protocol SPEC §7; the control channel's typed decode is `link::control::WireFault`).
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub struct FaultKindInfo {
+    pub tag: FaultTag,
+    pub name: &'static str,
+    /// The configuration key of its parameter (`None`: it takes none).
+    pub param: Option<&'static str>,
+    /// The wire kinds that decode to it.
+    pub wire: &'static [WireKind],
+}
+
+const fn row(
+    tag: FaultTag,
+    name: &'static str,
+    param: Option<&'static str>,
+    wire: &'static [WireKind],
+) -> FaultKindInfo {
+    FaultKindInfo {
+        tag,
+        name,
+        param,
+        wire,
+    }
+}
+
+/// The fault-kind table, indexed by the [`FaultTag`] discriminant: the single mapping between
+/// wire kind, configuration name and model kind, read by the configuration parser (names,
+/// parameter keys) and by the control channel (which model kinds a wire kind may become).
+pub const FAULT_KINDS: [FaultKindInfo; 22] = {
+    use FaultTag as T;
+    use WireKind as W;
+    [
+        row(T::Stuck, "stuck", None, &[W::StuckOutput]),
+        row(T::Frozen, "frozen", None, &[W::FrozenFrame]),
+        row(T::BiasStep, "bias_step", Some("bias_si"), &[W::BiasStep]),
+        row(
+            T::NoiseScale,
+            "noise_scale",
+            Some("factor"),
+            &[W::NoiseScale],
+        ),
+        row(T::Dropout, "dropout", None, &[W::Dropout]),
+        row(
+            T::IntermittentDropout,
+            "intermittent_dropout",
+            Some("drop_probability"),
+            &[W::IntermittentDropout],
+        ),
+        row(
+            T::BitFlips,
+            "bit_flips",
+            Some("bit_error_rate"),
+            &[W::BitFlips],
+        ),
+        row(
+            T::ExtraLatency,
+            "extra_latency",
+            Some("latency_s"),
+            &[W::ExtraLatency],
+        ),
+        row(
+            T::GyroSaturation,
+            "gyro_saturation",
+            None,
+            &[W::GyroSaturation],
+        ),
+        row(T::WheelStuck, "wheel_stuck", None, &[W::WheelStuck]),
+        row(
+            T::TorqueLoss,
+            "torque_loss",
+            Some("remaining_fraction"),
+            &[W::WheelTorqueLoss],
+        ),
+        row(
+            T::FrictionScale,
+            "friction_scale",
+            Some("factor"),
+            &[W::WheelFrictionScale],
+        ),
+        row(
+            T::WheelReset,
+            "wheel_reset",
+            None,
+            &[W::WheelReset, W::UnitReset],
+        ),
+        row(
+            T::MtqStuckOn,
+            "mtq_stuck_on",
+            Some("level"),
+            &[W::MtqStuckOn],
+        ),
+        row(T::MtqOpen, "mtq_open", None, &[W::MtqOpen]),
+        row(
+            T::StNeverAcquires,
+            "st_never_acquires",
+            None,
+            &[W::StNeverAcquires],
+        ),
+        row(
+            T::StLosesTrack,
+            "st_loses_track",
+            Some("reacquire_s"),
+            &[W::StLosesTrack],
+        ),
+        row(
+            T::StWrongSolution,
+            "st_wrong_solution",
+            Some("rotation_rad"),
+            &[W::StWrongSolution],
+        ),
+        row(T::PowerCycle, "power_cycle", None, &[W::UnitPowerCycle]),
+        row(T::StuckAt, "stuck_at", Some("value_si"), &[W::StuckOutput]),
+        row(
+            T::GyroRangeLimit,
+            "gyro_range_limit",
+            Some("range_radps"),
+            &[W::GyroSaturation],
+        ),
+        row(T::WheelHeld, "wheel_held", None, &[W::WheelStuck]),
+    ]
+};
 
 impl FaultKind {
     pub const fn tag(&self) -> FaultTag {
@@ -734,6 +790,22 @@ impl crate::link::BitErrors for BitFlipper {
 #[cfg(test)]
 mod tests {
     use super::*;
+
+    #[test]
+    fn fault_table_is_indexed_by_tag_and_names_match_serde() {
+        #[derive(Deserialize)]
+        struct T {
+            kind: FaultTag,
+        }
+        for (i, info) in FAULT_KINDS.iter().enumerate() {
+            assert_eq!(info.tag as usize, i, "{}", info.name);
+            assert_eq!(FaultTag::ALL[i], info.tag);
+            let t: T = toml::from_str(&format!("kind = \"{}\"", info.name))
+                .unwrap_or_else(|e| panic!("{}: {e}", info.name));
+            assert_eq!(t.kind, info.tag);
+            assert!(!info.wire.is_empty(), "{} has no wire kind", info.name);
+        }
+    }
 
     #[test]
     fn tags_have_distinct_bits_and_names() {

@@ -159,13 +159,139 @@ const MDEGPS_RADPS: f64 = 1e-3 * std::f64::consts::PI / 180.0;
 /// µT → T.
 const UT_T: f64 = 1e-6;
 
+/// A wire fault's kind with its parameters named (SPEC §7): the one place that reads
+/// [`FaultSpec::params`] by position. Values are as sent (f32 widened to f64), not yet checked.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub enum WireFault {
+    /// p0…p2 the value in wire units; p3 = 1: stuck at the last output, 0: at the value.
+    StuckOutput {
+        value_wire: [f64; 3],
+        at_last: f64,
+    },
+    FrozenFrame,
+    /// p0…p2, SI.
+    BiasStep {
+        bias_si: [f64; 3],
+    },
+    NoiseScale {
+        factor: f64,
+    },
+    Dropout,
+    IntermittentDropout {
+        drop_probability: f64,
+    },
+    /// p0 = probability per byte.
+    BitFlips {
+        byte_error_rate: f64,
+    },
+    ExtraLatency {
+        latency_s: f64,
+    },
+    /// p0 = new limit (0: railed at the configured range).
+    GyroSaturation {
+        range_radps: f64,
+    },
+    /// p0 = 0: speed held, 1: seized bearing.
+    WheelStuck {
+        seized: f64,
+    },
+    WheelTorqueLoss {
+        fraction_lost: f64,
+    },
+    WheelFrictionScale {
+        factor: f64,
+    },
+    WheelReset,
+    MtqStuckOn {
+        dipole_am2: f64,
+    },
+    MtqOpen,
+    StNeverAcquires,
+    /// p0 = re-acquisition time (0: the configured one).
+    StLosesTrack {
+        reacquire_s: f64,
+    },
+    /// p0 = angle, p1…p3 = axis.
+    StWrongSolution {
+        angle_rad: f64,
+        axis: [f64; 3],
+    },
+    UnitReset,
+    /// p0 = time off (0: the fault's duration).
+    UnitPowerCycle {
+        off_s: f64,
+    },
+}
+
+/// Which wire parameter a field was read from (its `OutOfRange` offset is `PARAMS + 4 p`).
+mod param {
+    pub const P0: u8 = 0;
+    pub const P1: u8 = 1;
+    pub const P3: u8 = 3;
+}
+
+impl WireFault {
+    /// Names the parameters of `spec` by its kind.
+    pub fn decode(spec: &FaultSpec) -> WireFault {
+        let [p0, p1, p2, p3] = spec.params.map(f64::from);
+        match spec.kind {
+            WireKind::StuckOutput => WireFault::StuckOutput {
+                value_wire: [p0, p1, p2],
+                at_last: p3,
+            },
+            WireKind::FrozenFrame => WireFault::FrozenFrame,
+            WireKind::BiasStep => WireFault::BiasStep {
+                bias_si: [p0, p1, p2],
+            },
+            WireKind::NoiseScale => WireFault::NoiseScale { factor: p0 },
+            WireKind::Dropout => WireFault::Dropout,
+            WireKind::IntermittentDropout => WireFault::IntermittentDropout {
+                drop_probability: p0,
+            },
+            WireKind::BitFlips => WireFault::BitFlips {
+                byte_error_rate: p0,
+            },
+            WireKind::ExtraLatency => WireFault::ExtraLatency { latency_s: p0 },
+            WireKind::GyroSaturation => WireFault::GyroSaturation { range_radps: p0 },
+            WireKind::WheelStuck => WireFault::WheelStuck { seized: p0 },
+            WireKind::WheelTorqueLoss => WireFault::WheelTorqueLoss { fraction_lost: p0 },
+            WireKind::WheelFrictionScale => WireFault::WheelFrictionScale { factor: p0 },
+            WireKind::WheelReset => WireFault::WheelReset,
+            WireKind::MtqStuckOn => WireFault::MtqStuckOn { dipole_am2: p0 },
+            WireKind::MtqOpen => WireFault::MtqOpen,
+            WireKind::StNeverAcquires => WireFault::StNeverAcquires,
+            WireKind::StLosesTrack => WireFault::StLosesTrack { reacquire_s: p0 },
+            WireKind::StWrongSolution => WireFault::StWrongSolution {
+                angle_rad: p0,
+                axis: [p1, p2, p3],
+            },
+            WireKind::UnitReset => WireFault::UnitReset,
+            WireKind::UnitPowerCycle => WireFault::UnitPowerCycle { off_s: p0 },
+        }
+    }
+
+    /// Whether the kind makes sense for the whole unit (`Unit` 0).
+    pub fn applies_to_unit(&self) -> bool {
+        matches!(
+            self,
+            WireFault::Dropout
+                | WireFault::IntermittentDropout { .. }
+                | WireFault::BitFlips { .. }
+                | WireFault::ExtraLatency { .. }
+                | WireFault::UnitReset
+                | WireFault::UnitPowerCycle { .. }
+        )
+    }
+}
+
 /// Translates a fault spec (without its timing) into a devices fault, checking every
 /// parameter. `devices` supplies the limits the parameters are checked against (the rods'
 /// maximum dipoles, `max_extra_latency_s`).
 pub fn map_fault(spec: &FaultSpec, devices: &Devices) -> Result<MappedFault, ControlError> {
+    use param::{P0, P1, P3};
     let device = device_id(spec.device, spec.index)?;
     let kind = spec.kind;
-    let p = spec.params.map(f64::from);
+    let wire = WireFault::decode(spec);
     let bad = |param: u8, reason: &'static str| ControlError::BadParameter {
         kind,
         param,
@@ -176,44 +302,38 @@ pub fn map_fault(spec: &FaultSpec, devices: &Devices) -> Result<MappedFault, Con
         kind,
     };
     let unit = device == DeviceId::Unit;
-    let unit_ok = matches!(
-        kind,
-        WireKind::Dropout
-            | WireKind::IntermittentDropout
-            | WireKind::BitFlips
-            | WireKind::ExtraLatency
-            | WireKind::UnitReset
-            | WireKind::UnitPowerCycle
-    );
-    if unit && !unit_ok {
+    if unit && !wire.applies_to_unit() {
         return Err(not_applicable);
     }
-    let unit_interval = |i: u8| {
-        if (0.0..=1.0).contains(&p[i as usize]) {
-            Ok(p[i as usize])
+    let unit_interval = |x: f64, i: u8| {
+        if (0.0..=1.0).contains(&x) {
+            Ok(x)
         } else {
             Err(bad(i, "must be in [0, 1]"))
         }
     };
-    let non_negative = |i: u8| {
-        if p[i as usize] >= 0.0 {
-            Ok(p[i as usize])
+    let non_negative = |x: f64, i: u8| {
+        if x >= 0.0 {
+            Ok(x)
         } else {
             Err(bad(i, "must be >= 0"))
         }
     };
     let mut own_duration_ns = None;
-    let fk = match kind {
-        WireKind::StuckOutput => match p[3] {
+    let fk = match wire {
+        WireFault::StuckOutput {
+            value_wire,
+            at_last,
+        } => match at_last {
             1.0 => FaultKind::Stuck,
             0.0 => {
-                let v = [p[0], p[1], p[2]];
+                let v = value_wire;
                 let value_si = match device {
                     DeviceId::Gyro1 | DeviceId::Gyro2 => v.map(|x| x * MDEGPS_RADPS),
                     DeviceId::Magnetometer => v.map(|x| x * UT_T),
                     DeviceId::StarTracker => {
                         if v.iter().map(|x| x * x).sum::<f64>() > 1.0 + 1e-6 {
-                            return Err(bad(0, "quaternion vector part must have norm <= 1"));
+                            return Err(bad(P0, "quaternion vector part must have norm <= 1"));
                         }
                         v
                     }
@@ -223,57 +343,55 @@ pub fn map_fault(spec: &FaultSpec, devices: &Devices) -> Result<MappedFault, Con
             }
             _ => {
                 return Err(bad(
-                    3,
+                    P3,
                     "must be 0 (stuck at p0..p2) or 1 (stuck at the last output)",
                 ))
             }
         },
-        WireKind::FrozenFrame => FaultKind::Frozen,
-        WireKind::BiasStep => FaultKind::BiasStep {
-            bias_si: [p[0], p[1], p[2]],
+        WireFault::FrozenFrame => FaultKind::Frozen,
+        WireFault::BiasStep { bias_si } => FaultKind::BiasStep { bias_si },
+        WireFault::NoiseScale { factor } => FaultKind::NoiseScale {
+            factor: non_negative(factor, P0)?,
         },
-        WireKind::NoiseScale => FaultKind::NoiseScale {
-            factor: non_negative(0)?,
+        WireFault::Dropout => FaultKind::Dropout,
+        WireFault::IntermittentDropout { drop_probability } => FaultKind::IntermittentDropout {
+            drop_probability: unit_interval(drop_probability, P0)?,
         },
-        WireKind::Dropout => FaultKind::Dropout,
-        WireKind::IntermittentDropout => FaultKind::IntermittentDropout {
-            drop_probability: unit_interval(0)?,
-        },
-        WireKind::BitFlips => {
-            let per_byte = unit_interval(0)?;
+        WireFault::BitFlips { byte_error_rate } => {
+            let per_byte = unit_interval(byte_error_rate, P0)?;
             FaultKind::BitFlips {
                 // P(byte hit) = 1 − (1 − p_bit)^8 for independent bit errors.
                 bit_error_rate: 1.0 - (1.0 - per_byte).powf(0.125),
             }
         }
-        WireKind::ExtraLatency => {
+        WireFault::ExtraLatency { latency_s } => {
             let max = devices.max_extra_latency_s();
-            if !(0.0..=max).contains(&p[0]) {
-                return Err(bad(0, "must be in [0, devices.max_extra_latency_s]"));
+            if !(0.0..=max).contains(&latency_s) {
+                return Err(bad(P0, "must be in [0, devices.max_extra_latency_s]"));
             }
-            FaultKind::ExtraLatency { latency_s: p[0] }
+            FaultKind::ExtraLatency { latency_s }
         }
-        WireKind::GyroSaturation => {
-            let range_radps = non_negative(0)?;
+        WireFault::GyroSaturation { range_radps } => {
+            let range_radps = non_negative(range_radps, P0)?;
             if range_radps == 0.0 {
                 FaultKind::GyroSaturation
             } else {
                 FaultKind::GyroRangeLimit { range_radps }
             }
         }
-        WireKind::WheelStuck => match p[0] {
+        WireFault::WheelStuck { seized } => match seized {
             0.0 => FaultKind::WheelHeld,
             1.0 => FaultKind::WheelStuck,
-            _ => return Err(bad(0, "must be 0 (speed held) or 1 (seized bearing)")),
+            _ => return Err(bad(P0, "must be 0 (speed held) or 1 (seized bearing)")),
         },
-        WireKind::WheelTorqueLoss => FaultKind::TorqueLoss {
-            remaining_fraction: 1.0 - unit_interval(0)?,
+        WireFault::WheelTorqueLoss { fraction_lost } => FaultKind::TorqueLoss {
+            remaining_fraction: 1.0 - unit_interval(fraction_lost, P0)?,
         },
-        WireKind::WheelFrictionScale => FaultKind::FrictionScale {
-            factor: non_negative(0)?,
+        WireFault::WheelFrictionScale { factor } => FaultKind::FrictionScale {
+            factor: non_negative(factor, P0)?,
         },
-        WireKind::WheelReset => FaultKind::WheelReset,
-        WireKind::MtqStuckOn => {
+        WireFault::WheelReset => FaultKind::WheelReset,
+        WireFault::MtqStuckOn { dipole_am2 } => {
             let rod = match device {
                 DeviceId::MtqX => 0,
                 DeviceId::MtqY => 1,
@@ -282,45 +400,44 @@ pub fn map_fault(spec: &FaultSpec, devices: &Devices) -> Result<MappedFault, Con
             };
             let m_max = devices.mtq.rods()[rod].max_dipole_am2();
             // f32 on the wire: 0.2 arrives as 0.2000000030 (relative 1.5e-8).
-            if p[0].abs() > m_max * (1.0 + 1e-6) {
-                return Err(bad(0, "exceeds the rod's maximum dipole"));
+            if dipole_am2.abs() > m_max * (1.0 + 1e-6) {
+                return Err(bad(P0, "exceeds the rod's maximum dipole"));
             }
             FaultKind::MtqStuckOn {
-                level: (p[0] / m_max).clamp(-1.0, 1.0),
+                level: (dipole_am2 / m_max).clamp(-1.0, 1.0),
             }
         }
-        WireKind::MtqOpen => FaultKind::MtqOpen,
-        WireKind::StNeverAcquires => FaultKind::StNeverAcquires,
-        WireKind::StLosesTrack => {
-            let r = non_negative(0)?;
+        WireFault::MtqOpen => FaultKind::MtqOpen,
+        WireFault::StNeverAcquires => FaultKind::StNeverAcquires,
+        WireFault::StLosesTrack { reacquire_s } => {
+            let r = non_negative(reacquire_s, P0)?;
             FaultKind::StLosesTrack {
                 reacquire_s: (r > 0.0).then_some(r),
             }
         }
-        WireKind::StWrongSolution => {
-            let axis = [p[1], p[2], p[3]];
+        WireFault::StWrongSolution { angle_rad, axis } => {
             let n = axis.iter().map(|x| x * x).sum::<f64>().sqrt();
-            let rotation_rad = if p[0] == 0.0 {
+            let rotation_rad = if angle_rad == 0.0 {
                 [0.0; 3]
             } else if n > 0.0 {
-                axis.map(|x| p[0] * x / n)
+                axis.map(|x| angle_rad * x / n)
             } else {
-                return Err(bad(1, "the axis p1..p3 must be non-zero"));
+                return Err(bad(P1, "the axis p1..p3 must be non-zero"));
             };
             FaultKind::StWrongSolution { rotation_rad }
         }
-        WireKind::UnitReset => {
+        WireFault::UnitReset => {
             if !unit {
                 return Err(not_applicable);
             }
             FaultKind::WheelReset
         }
-        WireKind::UnitPowerCycle => {
-            let off_s = non_negative(0)?;
+        WireFault::UnitPowerCycle { off_s } => {
+            let off_s = non_negative(off_s, P0)?;
             if off_s > 0.0 {
                 let off_ns = ns_from_s(off_s);
                 if spec.duration_ns != 0 && i64::try_from(spec.duration_ns) != Ok(off_ns) {
-                    return Err(bad(0, "time off disagrees with duration_ns"));
+                    return Err(bad(P0, "time off disagrees with duration_ns"));
                 }
                 own_duration_ns = Some(off_ns);
             }
@@ -328,6 +445,10 @@ pub fn map_fault(spec: &FaultSpec, devices: &Devices) -> Result<MappedFault, Con
         }
     };
     let tag = fk.tag();
+    // The fault-kind table is the contract between the wire and the model kinds.
+    if !tag.info().wire.contains(&kind) {
+        return Err(not_applicable);
+    }
     let supported = match device.supported_faults() {
         Some(f) => f.contains(tag),
         None => DeviceId::DEVICES
