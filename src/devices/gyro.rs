@@ -1,5 +1,5 @@
 //! Rate gyro (paper eq. 5: ω = ω_actual + b_ω + σ_ω), with the error terms of 42's integrating
-//! gyro model (anchors §1.3) in Allan-variance parameters (IEEE Std 952-1997 Annex C):
+//! gyro model (NASA's 42, `Source/42sensors.c`) in Allan-variance parameters (IEEE Std 952-1997 Annex C):
 //!
 //! - bias = turn-on bias + first-order Gauss-Markov bias (bias instability) + rate random walk;
 //! - angle random walk (white rate noise), white angle (readout) noise;
@@ -20,7 +20,7 @@ use nalgebra::{Matrix3, UnitQuaternion, Vector3};
 use super::config::GyroConfig;
 use super::faults::{FaultError, FaultFlags, FaultKind, FaultState, FaultTag, SENSOR_FAULTS};
 use super::rng::{DeviceRng, Stream};
-use super::sampling::{SampleClock, SensorFrontEnd, SensorOutput};
+use super::sampling::{PowerStep, SampleClock, SensorFrontEnd, SensorOutput};
 use super::{error_matrix, r_sensor_a, DeviceId, SimTime};
 use crate::time::{ns_from_s, s_from_ns};
 
@@ -83,8 +83,6 @@ pub struct Gyro {
     last_out_t: i64,
     angle_res: Vector3<f64>,
     prev_readout_noise: Vector3<f64>,
-    powered: bool,
-    booting: bool,
     max_extra_latency_s: f64,
     rng: DeviceRng,
     faults: FaultState,
@@ -115,7 +113,8 @@ impl Gyro {
                 omega_g_radps: Vector3::zeros(),
             },
             DeviceRng::for_device(scenario_seed, id.name(), Stream::Fault),
-        );
+        )
+        .boot_at_first_sample();
         Self {
             id,
             r_g_a: r_sensor_a(&cfg.mount_q_sensor_s, q_a_s),
@@ -138,8 +137,6 @@ impl Gyro {
             last_out_t: 0,
             angle_res: Vector3::zeros(),
             prev_readout_noise: Vector3::zeros(),
-            powered: true,
-            booting: true,
             max_extra_latency_s,
             rng,
             faults: FaultState::new(SUPPORTED_FAULTS),
@@ -170,22 +167,23 @@ impl Gyro {
     pub fn sample(&mut self, truth: &GyroTruth, t: SimTime) -> GyroOutput {
         let t = t.as_ns();
         let omega_g = self.r_g_a * truth.omega_a_radps;
-        if !self.powered {
-            self.last_t = Some(t);
-            self.last_omega_g = omega_g;
-            return self.fe.output(t, &self.faults);
-        }
-        if self.booting {
-            self.booting = false;
-            self.theta_true_g = Vector3::zeros();
-            self.angle_res = Vector3::zeros();
-            self.prev_readout_noise = Vector3::zeros();
-            self.last_out_t = t;
-            self.fe.power_on(t);
-        } else if let Some(t0) = self.last_t {
-            if t > t0 {
-                // Trapezoidal integral of the true rate over the step.
-                self.theta_true_g += (self.last_omega_g + omega_g) * (0.5 * s_from_ns(t - t0));
+        match self.fe.power_step(t) {
+            PowerStep::Off => {
+                self.last_t = Some(t);
+                self.last_omega_g = omega_g;
+                return self.fe.output(t, &self.faults);
+            }
+            PowerStep::Booted => {
+                self.theta_true_g = Vector3::zeros();
+                self.angle_res = Vector3::zeros();
+                self.prev_readout_noise = Vector3::zeros();
+                self.last_out_t = t;
+            }
+            PowerStep::On => {
+                if let Some(t0) = self.last_t.filter(|&t0| t > t0) {
+                    // Trapezoidal integral of the true rate over the step.
+                    self.theta_true_g += (self.last_omega_g + omega_g) * (0.5 * s_from_ns(t - t0));
+                }
             }
         }
         self.last_t = Some(t);
@@ -261,19 +259,15 @@ impl Gyro {
         let rising = self
             .faults
             .inject(self.id, kind, self.max_extra_latency_s)?;
-        if rising && kind.tag() == FaultTag::PowerCycle {
-            self.powered = false;
-            self.fe.power_off();
-        }
+        self.fe.on_injected(rising, kind.tag());
         Ok(())
     }
 
     /// Clears a fault; clearing a power cycle boots the gyro (angle register reset, a new
     /// turn-on bias drawn when `initial_bias_sigma_radps` > 0).
     pub fn clear(&mut self, tag: FaultTag) {
-        if self.faults.clear(tag) && tag == FaultTag::PowerCycle {
-            self.powered = true;
-            self.booting = true;
+        let cleared = self.faults.clear(tag);
+        if self.fe.on_cleared(cleared, tag) {
             if self.bias_sigma.iter().any(|s| *s > 0.0) {
                 self.bias_turn_on =
                     self.bias_fixed + self.bias_sigma.map(|s| s * self.rng.normal());

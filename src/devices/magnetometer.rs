@@ -1,7 +1,7 @@
 //! Three-axis magnetometer (paper eq. 6: B = B_actual + b_B + σ_B) with scale-factor error,
-//! misalignment, saturation and quantization (42's model, anchors §1.3), plus the field of the
+//! misalignment, saturation and quantization (the model of NASA's 42, `Source/42sensors.c`), plus the field of the
 //! magnetorquer dipoles at the sensor through a configurable coupling matrix (S2E's MTQ →
-//! magnetometer interference, anchors §4.1). The interference uses the magnetorquers' actual
+//! magnetometer interference, `mtq_magnetometer_interference`). The interference uses the magnetorquers' actual
 //! (lagged) dipole, so sampling before the coils have decayed (the iADCS "MTQ relax time")
 //! corrupts the reading.
 //!
@@ -12,7 +12,7 @@ use nalgebra::{Matrix3, UnitQuaternion, Vector3};
 use super::config::MagnetometerConfig;
 use super::faults::{FaultError, FaultFlags, FaultKind, FaultState, FaultTag, SENSOR_FAULTS};
 use super::rng::{DeviceRng, Stream};
-use super::sampling::{SampleClock, SensorFrontEnd, SensorOutput};
+use super::sampling::{PowerStep, SampleClock, SensorFrontEnd, SensorOutput};
 use super::{error_matrix, r_sensor_a, DeviceId, SimTime};
 use crate::time::ns_from_s;
 
@@ -45,8 +45,6 @@ pub struct Magnetometer {
     noise: Vector3<f64>,
     range: f64,
     quant: f64,
-    powered: bool,
-    booting: bool,
     max_extra_latency_s: f64,
     rng: DeviceRng,
     faults: FaultState,
@@ -76,8 +74,6 @@ impl Magnetometer {
             noise: Vector3::from(cfg.noise_sigma_t),
             range: cfg.range_t,
             quant: cfg.quantization_t,
-            powered: true,
-            booting: false,
             max_extra_latency_s,
             rng,
             faults: FaultState::new(SUPPORTED_FAULTS),
@@ -105,18 +101,12 @@ impl Magnetometer {
     /// Call every simulation step with the truth at `t`; returns the newest available output.
     pub fn sample(&mut self, truth: &MagTruth, t: SimTime) -> MagOutput {
         let t = t.as_ns();
-        if self.powered {
-            if self.booting {
-                self.booting = false;
-                self.fe.power_on(t);
+        if self.fe.power_step(t) != PowerStep::Off && self.fe.clock.due(t) {
+            let mut reading = self.measure(truth);
+            if self.faults.active(FaultTag::StuckAt) {
+                reading.b_m_t = self.faults.stuck_value;
             }
-            if self.fe.clock.due(t) {
-                let mut reading = self.measure(truth);
-                if self.faults.active(FaultTag::StuckAt) {
-                    reading.b_m_t = self.faults.stuck_value;
-                }
-                self.fe.emit(t, true, reading, &self.faults);
-            }
+            self.fe.emit(t, true, reading, &self.faults);
         }
         self.fe.output(t, &self.faults)
     }
@@ -139,17 +129,12 @@ impl Magnetometer {
         let rising = self
             .faults
             .inject(DeviceId::Magnetometer, kind, self.max_extra_latency_s)?;
-        if rising && kind.tag() == FaultTag::PowerCycle {
-            self.powered = false;
-            self.fe.power_off();
-        }
+        self.fe.on_injected(rising, kind.tag());
         Ok(())
     }
 
     pub fn clear(&mut self, tag: FaultTag) {
-        if self.faults.clear(tag) && tag == FaultTag::PowerCycle {
-            self.powered = true;
-            self.booting = true;
-        }
+        let cleared = self.faults.clear(tag);
+        self.fe.on_cleared(cleared, tag);
     }
 }

@@ -136,10 +136,23 @@ impl<T: Copy> DelayLine<T> {
     }
 }
 
-/// Frame handling common to all sensors.
+/// Where a sensor's power is at one sample call ([`SensorFrontEnd::power_step`]).
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub enum PowerStep {
+    /// Powered off (a `power_cycle` fault is active): no measurement.
+    Off,
+    /// First call after power-on: the sample clock restarted here; the sensor re-initialises.
+    Booted,
+    /// Running.
+    On,
+}
+
+/// Frame handling and power state common to all sensors.
 #[derive(Debug, Clone)]
 pub struct SensorFrontEnd<T: Copy> {
     pub clock: SampleClock,
+    powered: bool,
+    booting: bool,
     latency_ns: i64,
     line: DelayLine<T>,
     last_pushed: Option<Frame<T>>,
@@ -170,6 +183,8 @@ impl<T: Copy> SensorFrontEnd<T> {
         let capacity = (span / clock.period_ns().max(1)).saturating_add(3) as usize;
         Self {
             clock,
+            powered: true,
+            booting: false,
             latency_ns: latency_ns.max(0),
             line: DelayLine::new(capacity),
             last_pushed: None,
@@ -246,6 +261,49 @@ impl<T: Copy> SensorFrontEnd<T> {
         self.current.faults = faults.flags();
         self.current.bit_error_rate = faults.bit_error_rate;
         self.current
+    }
+
+    /// The device boots at its first sample call (its clock restarts there), as after a
+    /// power cycle.
+    pub fn boot_at_first_sample(mut self) -> Self {
+        self.booting = true;
+        self
+    }
+
+    /// The power part of every sample call at `t`: off, just booted (the clock restarts at
+    /// `t`), or on.
+    pub fn power_step(&mut self, t: i64) -> PowerStep {
+        if !self.powered {
+            return PowerStep::Off;
+        }
+        if self.booting {
+            self.booting = false;
+            self.power_on(t);
+            return PowerStep::Booted;
+        }
+        PowerStep::On
+    }
+
+    /// The power part of a sensor's `inject`: the rising edge of a `power_cycle` fault switches
+    /// the sensor off. True if it did.
+    pub fn on_injected(&mut self, rising: bool, tag: FaultTag) -> bool {
+        if rising && tag == FaultTag::PowerCycle {
+            self.powered = false;
+            self.power_off();
+            return true;
+        }
+        false
+    }
+
+    /// The power part of a sensor's `clear`: clearing an active `power_cycle` powers the
+    /// sensor on, to boot at its next sample call. True if it did.
+    pub fn on_cleared(&mut self, cleared: bool, tag: FaultTag) -> bool {
+        if cleared && tag == FaultTag::PowerCycle {
+            self.powered = true;
+            self.booting = true;
+            return true;
+        }
+        false
     }
 
     /// Power off: frames in flight are lost and the held output becomes invalid.

@@ -1,6 +1,6 @@
 //! Hyperion ST200 star tracker: attitude quaternion at 5 Hz with cross-boresight and (worse)
 //! about-boresight noise, output latency, Sun / Earth-limb / Moon-limb exclusion (42's
-//! geometry, anchors §1.3), a rate limit for a valid solution (paper §6: 0.2 deg/s), a
+//! geometry, `Source/42sensors.c`), a rate limit for a valid solution (paper §6: 0.2 deg/s), a
 //! lost-in-space acquisition time before the first solution, valid flag and star count.
 //!
 //! ST frame: +Z is the boresight. The reported `q_st_i` maps ECI (GCRF) into the ST frame
@@ -16,11 +16,11 @@
 use nalgebra::{UnitQuaternion, Vector3};
 
 use super::config::StarTrackerConfig;
-use crate::constants::{MOON_RADIUS_M, WGS84_A_M};
 use super::faults::{FaultError, FaultFlags, FaultKind, FaultState, FaultTag, SENSOR_FAULTS};
 use super::rng::{DeviceRng, Stream};
-use super::sampling::{SampleClock, SensorFrontEnd, SensorOutput};
+use super::sampling::{PowerStep, SampleClock, SensorFrontEnd, SensorOutput};
 use super::{unit_quaternion_wxyz, DeviceId, SimTime};
+use crate::constants::{MOON_RADIUS_M, WGS84_A_M};
 use crate::time::ns_from_s;
 
 /// Faults the star tracker accepts.
@@ -30,7 +30,6 @@ pub const SUPPORTED_FAULTS: FaultFlags = FaultFlags(
         | FaultTag::StLosesTrack.bit()
         | FaultTag::StWrongSolution.bit(),
 );
-
 
 /// Why a frame has no solution (bits of [`StReading::blocked`]).
 pub mod blocked {
@@ -97,8 +96,6 @@ pub struct StarTracker {
     /// re-acquisition time, ns (consumed when tracking resumes).
     acq_override_ns: Option<i64>,
     last_solution: UnitQuaternion<f64>,
-    powered: bool,
-    booting: bool,
     max_extra_latency_s: f64,
     rng: DeviceRng,
     faults: FaultState,
@@ -139,8 +136,6 @@ impl StarTracker {
             acq_since: None,
             acq_override_ns: None,
             last_solution: UnitQuaternion::identity(),
-            powered: true,
-            booting: false,
             max_extra_latency_s,
             rng: DeviceRng::for_device(scenario_seed, name, Stream::Noise),
             faults: FaultState::new(SUPPORTED_FAULTS),
@@ -210,19 +205,13 @@ impl StarTracker {
     /// Call every simulation step with the truth at `t`; returns the newest available output.
     pub fn sample(&mut self, truth: &StTruth, t: SimTime) -> StOutput {
         let t = t.as_ns();
-        if self.powered {
-            if self.booting {
-                self.booting = false;
-                self.fe.power_on(t);
+        if self.fe.power_step(t) != PowerStep::Off && self.fe.clock.due(t) {
+            let (mut valid, mut reading) = self.measure(truth, t);
+            if self.faults.active(FaultTag::StuckAt) {
+                reading.q_st_i = stuck_quaternion(&self.faults.stuck_value);
+                valid = true;
             }
-            if self.fe.clock.due(t) {
-                let (mut valid, mut reading) = self.measure(truth, t);
-                if self.faults.active(FaultTag::StuckAt) {
-                    reading.q_st_i = stuck_quaternion(&self.faults.stuck_value);
-                    valid = true;
-                }
-                self.fe.emit(t, valid, reading, &self.faults);
-            }
+            self.fe.emit(t, valid, reading, &self.faults);
         }
         self.fe.output(t, &self.faults)
     }
@@ -297,9 +286,7 @@ impl StarTracker {
         let rising = self
             .faults
             .inject(DeviceId::StarTracker, kind, self.max_extra_latency_s)?;
-        if rising && kind.tag() == FaultTag::PowerCycle {
-            self.powered = false;
-            self.fe.power_off();
+        if self.fe.on_injected(rising, kind.tag()) {
             self.mode = StMode::Acquiring;
             self.acq_since = None;
         }
@@ -312,10 +299,8 @@ impl StarTracker {
         if tag == FaultTag::StLosesTrack && self.faults.active(tag) {
             self.acq_override_ns = self.faults.st_reacquire_ns.take();
         }
-        if self.faults.clear(tag) && tag == FaultTag::PowerCycle {
-            self.powered = true;
-            self.booting = true;
-        }
+        let cleared = self.faults.clear(tag);
+        self.fe.on_cleared(cleared, tag);
     }
 }
 
