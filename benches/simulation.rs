@@ -3,8 +3,8 @@
 //! defaults. Compare with `plant`'s "full-model plant step" for the devices' share.
 
 use adcs_hil::config::Config;
-use adcs_hil::unit::ControllerMode;
 use adcs_hil::simulation::Simulation;
+use adcs_hil::unit::ControllerMode;
 use criterion::{criterion_group, criterion_main, Criterion};
 use std::path::Path;
 

@@ -12,21 +12,19 @@
 use crate::config::{
     Config, ConfigIssue, ForcesConfig, FramesConfig, GravityModelConfig, LoadedConfig,
 };
+use crate::constants::{GM_EARTH_EGM2008_M3S2, GM_MOON_M3S2, GM_SUN_M3S2, WGS84_A_M};
+use crate::dynamics::ambient::AmbientModel;
 use crate::dynamics::attitude::{AttitudeState, MAX_WHEELS};
 use crate::dynamics::disturbances::DisturbanceModel;
-use crate::dynamics::ambient::AmbientModel;
-use crate::dynamics::kepler::{state_from_elements, KeplerElements};
 use crate::dynamics::forces::{
     Body, EarthGravity, SurfaceForceAcceleration, SurfaceForces, ThirdBody,
 };
-use crate::dynamics::orbit::{
-    Acceleration, EarthContext, OrbitError, OrbitPropagator, OrbitState,
-};
+use crate::dynamics::kepler::{state_from_elements, KeplerElements};
+use crate::dynamics::orbit::{Acceleration, EarthContext, OrbitError, OrbitPropagator, OrbitState};
 use crate::dynamics::plant::{Plant, PlantError};
 use crate::dynamics::spacecraft::{Spacecraft, SpacecraftError};
 use crate::dynamics::surfaces::SurfaceModel;
 use crate::env::atmosphere::{Atmosphere, AtmosphereConfig, AtmosphereError};
-use crate::constants::{GM_EARTH_EGM2008_M3S2, GM_MOON_M3S2, GM_SUN_M3S2, WGS84_A_M};
 use crate::env::gravity::{GravityCoefficients, GravityError, GravityField, GravityKind};
 use crate::env::magnetic::{Igrf, MagneticFieldConfig};
 use crate::frames::{EarthOrientation, EarthRotationModel};

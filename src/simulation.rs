@@ -25,8 +25,6 @@ use nalgebra::Vector3;
 use std::path::Path;
 
 use crate::config::Config;
-use crate::unit::{ControllerMode, Detumble};
-use crate::link::control::FaultControl;
 use crate::devices::faults::FaultFlags;
 use crate::devices::gyro::{GyroOutput, GyroTruth};
 use crate::devices::magnetometer::{MagOutput, MagTruth};
@@ -38,7 +36,9 @@ use crate::dynamics::attitude::MAX_WHEELS;
 use crate::dynamics::orbit::{EarthContext, OrbitFault};
 use crate::dynamics::plant::{Plant, Truth};
 use crate::dynamics::spacecraft::Spacecraft;
+use crate::link::control::FaultControl;
 use crate::scenario::{self, ScenarioError};
+use crate::unit::{ControllerMode, Detumble};
 
 /// The unit's wheels (RW X, Y, Z = plant wheels 0, 1, 2).
 pub const N_WHEELS: usize = 3;

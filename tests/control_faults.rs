@@ -8,7 +8,6 @@
 mod common;
 
 use adcs_hil::devices::config::DevicesConfig;
-use adcs_hil::link::control::{ControlError, FaultControl, MAX_LIVE_FAULTS};
 use adcs_hil::devices::faults::{BitFlipper, FaultKind, FaultTag, ScheduledFault};
 use adcs_hil::devices::gyro::{GyroOutput, GyroTruth};
 use adcs_hil::devices::magnetometer::{MagOutput, MagTruth};
@@ -16,6 +15,7 @@ use adcs_hil::devices::magnetorquer::MtqSetOutput;
 use adcs_hil::devices::reaction_wheel::{WheelCommand, WheelMode, WheelOutput};
 use adcs_hil::devices::star_tracker::{StMode, StOutput, StTruth};
 use adcs_hil::devices::{DeviceId, Devices};
+use adcs_hil::link::control::{ControlError, FaultControl, MAX_LIVE_FAULTS};
 use adcs_hil::time::ns_from_s;
 use adcs_hil::time::SimTime;
 use common::gyro::{assert_gyro_matches_twin, assert_gyro_tracks_truth, one_count_radps};
@@ -937,10 +937,8 @@ fn refusals_are_typed_and_become_error_replies() {
 
     // the typed errors themselves
     let d = Devices::new(&DevicesConfig::default(), &UnitQuaternion::identity(), 0).unwrap();
-    let e = adcs_hil::link::control::map_fault(
-        &spec(DeviceKind::Gyro, 5, Wire::Dropout, [0.0; 4]),
-        &d,
-    );
+    let e =
+        adcs_hil::link::control::map_fault(&spec(DeviceKind::Gyro, 5, Wire::Dropout, [0.0; 4]), &d);
     assert_eq!(
         e,
         Err(ControlError::UnknownIndex {

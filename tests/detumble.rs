@@ -5,8 +5,8 @@
 //! drag, SRP) and the devices' noise, lag, remanence and MTQ → magnetometer interference.
 
 use adcs_hil::config::{self, Config};
-use adcs_hil::unit::{ControllerMode, DetumblePhase};
 use adcs_hil::simulation::Simulation;
+use adcs_hil::unit::{ControllerMode, DetumblePhase};
 use std::path::Path;
 
 const PICSAT: &str = concat!(env!("CARGO_MANIFEST_DIR"), "/hil-config/picsat.toml");

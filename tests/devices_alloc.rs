@@ -140,8 +140,8 @@ fn sampling_stepping_and_faults_do_not_allocate() {
 /// control channel's fault handling.
 #[test]
 fn simulation_step_and_fault_control_do_not_allocate() {
-    use adcs_hil::unit::ControllerMode;
     use adcs_hil::simulation::Simulation;
+    use adcs_hil::unit::ControllerMode;
     use iadcs_protocol::sim::{
         self, Command, DeviceKind, FaultHandle, FaultKind as Wire, FaultSpec,
     };

@@ -2,12 +2,12 @@
 //! cone and above the rate limit and valid outside; the magnetorquer torque is m × B exactly
 //! (eq. A13); a wheel never exceeds its torque or momentum limit in a saturating manoeuvre.
 
+use adcs_hil::constants::{MOON_RADIUS_M, WGS84_A_M as EARTH_RADIUS_M};
 use adcs_hil::devices::config::{
     MagnetorquerConfig, ReactionWheelConfig, StarTrackerConfig, DEG_RAD,
 };
 use adcs_hil::devices::magnetorquer::MagnetorquerSet;
 use adcs_hil::devices::reaction_wheel::{ReactionWheel, WheelCommand};
-use adcs_hil::constants::{MOON_RADIUS_M, WGS84_A_M as EARTH_RADIUS_M};
 use adcs_hil::devices::star_tracker::{blocked, StTruth, StarTracker};
 use adcs_hil::devices::DeviceId;
 use adcs_hil::time::ns_from_s;

@@ -1,9 +1,7 @@
 //! Analytic checks of the panel loads, the disturbance torques (eq. 13, A16–A23) and the orbital
 //! surface accelerations (A24–A25, cannonball).
 
-use adcs_hil::constants::{
-    GM_EARTH_EGM2008_M3S2 as MU_EARTH_M3S2, SRP_D_REF_M, SRP_P_REF_NPM2,
-};
+use adcs_hil::constants::{GM_EARTH_EGM2008_M3S2 as MU_EARTH_M3S2, SRP_D_REF_M, SRP_P_REF_NPM2};
 use adcs_hil::dynamics::disturbances::{
     gravity_gradient_torque_a, residual_dipole_torque, DisturbanceModel, DisturbancesConfig,
     TorqueInputs,
@@ -12,9 +10,7 @@ use adcs_hil::dynamics::forces::{
     cannonball_drag_accel, cannonball_srp_accel, panel_drag_accel, panel_srp_accel,
     v_rel_corotating, SurfaceForceGeometry, SurfaceForceInputs, SurfaceForces, SurfaceForcesConfig,
 };
-use adcs_hil::dynamics::surfaces::{
-    PanelConfig, SolarPressure, SurfaceModel, SurfacesConfig,
-};
+use adcs_hil::dynamics::surfaces::{PanelConfig, SolarPressure, SurfaceModel, SurfacesConfig};
 use nalgebra::{UnitQuaternion, Vector3};
 
 /// Deterministic pseudo-random unit vectors (no RNG dependency).

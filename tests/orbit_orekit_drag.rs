@@ -8,9 +8,9 @@
 
 mod plant_support;
 use adcs_hil::config::{Config, StateVectorConfig};
+use adcs_hil::dynamics::forces::SurfaceForceGeometry;
 use adcs_hil::dynamics::orbit::{OrbitPropagator, OrbitState};
 use adcs_hil::dynamics::spacecraft::Spacecraft;
-use adcs_hil::dynamics::forces::SurfaceForceGeometry;
 use adcs_hil::env::atmosphere::{LocalSolarTimeMode, MsisTimeScale};
 use adcs_hil::env::eclipse::EarthShape;
 use adcs_hil::env::space_weather::SpaceWeatherSource;

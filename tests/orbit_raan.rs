@@ -2,8 +2,8 @@
 //! Ω̇ = −3/2 n J2 (R/p)² cos i, within 1 %.
 
 mod plant_support;
-use adcs_hil::dynamics::kepler::{elements_from_state, state_from_elements, KeplerElements};
 use adcs_hil::dynamics::forces::EarthGravity;
+use adcs_hil::dynamics::kepler::{elements_from_state, state_from_elements, KeplerElements};
 use adcs_hil::dynamics::orbit::{InertialContext, OrbitPropagator, OrbitState};
 use adcs_hil::env::gravity::{GravityCoefficients, GravityField, GravityKind};
 use plant_support::*;

@@ -3,8 +3,8 @@
 //! the Sun's mean motion 0.9856 deg/day (360° per tropical year).
 
 use adcs_hil::config;
-use adcs_hil::dynamics::kepler::elements_from_state;
 use adcs_hil::constants::GM_EARTH_EGM2008_M3S2 as MU_EARTH_M3S2;
+use adcs_hil::dynamics::kepler::elements_from_state;
 use adcs_hil::scenario;
 use std::path::Path;
 

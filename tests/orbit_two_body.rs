@@ -2,8 +2,8 @@
 //! against Orekit 13.1.9 (whose own error is ≤ 2.6 mm), plus the 8th-order convergence of DOP853.
 
 mod plant_support;
-use adcs_hil::dynamics::kepler::propagate_two_body;
 use adcs_hil::dynamics::forces::EarthGravity;
+use adcs_hil::dynamics::kepler::propagate_two_body;
 use adcs_hil::dynamics::orbit::{InertialContext, OrbitPropagator, OrbitState};
 use adcs_hil::env::gravity::GravityField;
 use plant_support::*;

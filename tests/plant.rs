@@ -79,8 +79,7 @@ fn interpolated_orbit_matches_a_direct_propagation() {
     // The full orbit model (70x70, Sun, Moon, drag, SRP) with the cannonball geometry, whose
     // forces do not depend on the attitude held over the orbit step.
     let mut c = Config::default();
-    c.surface_forces.geometry =
-        adcs_hil::dynamics::forces::SurfaceForceGeometry::Cannonball;
+    c.surface_forces.geometry = adcs_hil::dynamics::forces::SurfaceForceGeometry::Cannonball;
     let (sc, mut plant) = scenario::build_plant(&c, Path::new(".")).unwrap();
     let epoch = c.scenario.epoch().unwrap();
     let earth = scenario::earth_orientation(None).unwrap();

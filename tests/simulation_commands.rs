@@ -3,9 +3,9 @@
 //! a finite one is taken; while the in-process controller runs it owns the torquers.
 
 use adcs_hil::config;
-use adcs_hil::unit::ControllerMode;
 use adcs_hil::devices::reaction_wheel::WheelCommand;
 use adcs_hil::simulation::Simulation;
+use adcs_hil::unit::ControllerMode;
 use std::path::Path;
 
 const PICSAT: &str = concat!(env!("CARGO_MANIFEST_DIR"), "/hil-config/picsat.toml");

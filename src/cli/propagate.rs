@@ -22,10 +22,8 @@
 //! ```
 
 use adcs_hil::config::{Config, ForcesConfig, GravityModelConfig};
+use adcs_hil::dynamics::forces::{SurfaceForceAcceleration, SurfaceForceGeometry, SurfaceForces};
 use adcs_hil::dynamics::orbit::{EarthContext, OrbitPropagator};
-use adcs_hil::dynamics::forces::{
-    SurfaceForceAcceleration, SurfaceForceGeometry, SurfaceForces,
-};
 use adcs_hil::dynamics::surfaces::SurfaceModel;
 use adcs_hil::env::space_weather::SpaceWeatherSource;
 use adcs_hil::scenario;

@@ -4,11 +4,11 @@
 //! `DIR/fault_events.csv` (see `adcs_hil::record`) and a summary. A write error, or the plant
 //! stopping midway, ends the run with an error after the rows so far are flushed.
 
-use adcs_hil::unit::ControllerMode;
 use adcs_hil::record::Recorder;
 use adcs_hil::scenario;
 use adcs_hil::simulation::Simulation;
 use adcs_hil::time::ns_from_s;
+use adcs_hil::unit::ControllerMode;
 use anyhow::Result;
 use std::path::PathBuf;
 use std::time::Instant;

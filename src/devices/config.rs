@@ -2,7 +2,8 @@
 //!
 //! Keys carry their SI unit as a suffix (`_s`, `_radps`, `_t`, `_am2`, `_nm`, `_nms` …).
 //! `Default` is the PicSat / Hyperion iADCS-100 set; each default names its source: the paper
-//! (Tables 1-5, sections 5-6), a datasheet figure quoted in `shared/research/anchors.md` §5, an
+//! (Tables 1-5, sections 5-6), a datasheet figure (ST200: SSC11-IX-4; MM200: AAC Clyde Space datasheet), the unit's
+//! public command model (ESA NanoSat MO Framework `IFineADCS.java`), an
 //! anchor simulator's default (42, NOS3, OPS-SAT NMF), or "assumed" with the reasoning where no
 //! public figure exists. The `[devices]` sections of `hil-config/picsat.toml` hold the same
 //! values as TOML (a test checks they equal `Default`).
@@ -46,7 +47,7 @@ pub struct DevicesConfig {
     /// 10 ST frames).
     pub max_extra_latency_s: f64,
     /// First gyro of the iADCS-100 (Table 2; its gyro module carries gyro 1 and gyro 2,
-    /// anchors §5 GetSensorTelemetry).
+    /// `IFineADCS.java` GetSensorTelemetry).
     pub gyro1: GyroConfig,
     /// Second gyro: same part, independent noise (own RNG stream).
     pub gyro2: GyroConfig,
@@ -118,7 +119,7 @@ impl Default for DevicesConfig {
 #[serde(deny_unknown_fields, default)]
 pub struct GyroConfig {
     /// Output period, s. Assumed 10 Hz: the iADCS update interval is configurable in ms
-    /// (SetMemberUpdateInterval, anchors §5); OPS-SAT polled its sensors at 500 ms.
+    /// (SetMemberUpdateInterval, `IFineADCS.java`); OPS-SAT polled its sensors at 500 ms.
     pub sample_period_s: f64,
     /// Output latency, s (assumed 0: the unit timestamps and serves the latest sample).
     pub latency_s: f64,
@@ -185,7 +186,8 @@ impl Default for GyroConfig {
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
 #[serde(deny_unknown_fields, default)]
 pub struct MagnetometerConfig {
-    /// Output period, s (assumed 10 Hz; configurable on the unit, anchors §5).
+    /// Output period, s (assumed 10 Hz; configurable on the unit, `IFineADCS.java`
+    /// SetMemberUpdateInterval).
     pub sample_period_s: f64,
     /// Output latency, s (assumed 0).
     pub latency_s: f64,
@@ -196,9 +198,9 @@ pub struct MagnetometerConfig {
     /// Random part of the bias drawn at construction, 1σ, T (default 0).
     pub bias_sigma_t: [f64; 3],
     /// White noise, 1σ per sample per axis, T. OPS-SAT's iADCS-100 pointing config uses
-    /// σ = 1e-7 T (`BasePointingConfig.java`, anchors §4.2).
+    /// σ = 1e-7 T (ESA `nmf-mission-ops-sat` `iadcs/BasePointingConfig.java`).
     pub noise_sigma_t: [f64; 3],
-    /// Range (saturation), T: ±800 µT (Hyperion MM200, anchors §5).
+    /// Range (saturation), T: ±800 µT (Hyperion MM200, AAC Clyde Space datasheet).
     pub range_t: f64,
     /// Quantum, T: assumed 16 bit over ±800 µT.
     pub quantization_t: f64,
@@ -235,7 +237,7 @@ impl Default for MagnetometerConfig {
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
 #[serde(deny_unknown_fields, default)]
 pub struct StarTrackerConfig {
-    /// Output period, s: 5 Hz in tracking mode (ST200, SSC11-IX-4 and OPS-SAT, anchors §5).
+    /// Output period, s: 5 Hz in tracking mode (ST200: SSC11-IX-4; OPS-SAT `platform-service-impl/README.md`).
     pub sample_period_s: f64,
     /// Output latency (exposure to availability), s. Assumed one frame period; the frame
     /// carries the exposure time so flight software can compensate.
@@ -246,11 +248,11 @@ pub struct StarTrackerConfig {
     /// accuracy (SSC11-IX-4) and the paper's ADCS pointing figure (§3.2).
     pub cross_boresight_sigma_rad: f64,
     /// Noise about the boresight (roll, ST Z), 1σ, rad: 200 arcsec, assumed from the ST200
-    /// trade-study sweep/cross error ratio 5.9/0.9 ≈ 6.6 (anchors §5); 42's default ratio is 10.
+    /// trade-study sweep/cross error ratio 5.9/0.9 ≈ 6.6 (UTAT star-tracker selection study); 42's default ratio is 10.
     pub about_boresight_sigma_rad: f64,
     /// Fixed mounting error (rotation vector, ST axes), rad (0: not characterised).
     pub misalignment_rad: [f64; 3],
-    /// Sun exclusion half-angle from the boresight, rad (42 default 30°, anchors §1.3).
+    /// Sun exclusion half-angle from the boresight, rad (42 default 30°, `InOut/SC_Simple.txt`).
     pub sun_exclusion_rad: f64,
     /// Earth-limb exclusion beyond the limb, rad (42 default 10°).
     pub earth_limb_exclusion_rad: f64,
@@ -297,10 +299,10 @@ pub struct MagnetorquerConfig {
     pub axis_s: [f64; 3],
     /// Largest dipole, A·m²: MTQ200.20 0.2 (Table 3), MTQ200.10S 0.1 (Table 4).
     pub max_dipole_am2: f64,
-    /// Command quantum, A·m²: 1 mA·m² (the iADCS dipole command is I16 mA·m², anchors §5).
+    /// Command quantum, A·m²: 1 mA·m² (the iADCS dipole command is I16 mA·m², `IFineADCS.java`).
     pub command_quantization_am2: f64,
     /// RL time constant L/R of the coil current, s (assumed; the iADCS "MTQ relax time",
-    /// anchors §5, is the time to build up or destroy the field).
+    /// `IFineADCS.java`, is the time to build up or destroy the field).
     pub time_constant_s: f64,
     /// Core remanence when the coil is off, A·m², signed by the last drive polarity (assumed
     /// 0.5 % of the maximum dipole).
@@ -348,7 +350,7 @@ pub struct ReactionWheelConfig {
     /// Largest angular momentum, N·m·s: 6 mN·m·s (Table 5).
     pub max_momentum_nms: f64,
     /// Rotor inertia about the spin axis, kg·m²: derived, max momentum / max speed with the
-    /// 10 000 rpm limit of OPS-SAT's iADCS-100 adapter (anchors §4.2).
+    /// 10 000 rpm limit of OPS-SAT's iADCS-100 adapter (`AutonomousADCSOPSSATAdapter.java`).
     pub rotor_inertia_kgm2: f64,
     /// First-order motor (current loop) lag, s (assumed).
     pub motor_time_constant_s: f64,
@@ -359,7 +361,7 @@ pub struct ReactionWheelConfig {
     /// Speed band over which Coulomb friction ramps linearly through zero, rad/s (numerical
     /// regularisation, ≈ 5 rpm).
     pub coulomb_band_radps: f64,
-    /// Speed-measurement quantum, rad/s: 1 rpm (speed telemetry is I16 rpm, anchors §5).
+    /// Speed-measurement quantum, rad/s: 1 rpm (speed telemetry is I16 rpm, `IFineADCS.java` GetActuatorTelemetry).
     pub speed_quantization_radps: f64,
     /// Speed loop proportional gain, 1/s (assumed; with the integral gain below the loop is
     /// critically damped at 2.5 rad/s).

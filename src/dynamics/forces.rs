@@ -18,8 +18,8 @@ use nalgebra::{UnitQuaternion, Vector3};
 use serde::{Deserialize, Serialize};
 
 use crate::dynamics::orbit::{Acceleration, ForceContext, Needs};
-use crate::env::gravity::{GravityField, GravityKind};
 use crate::dynamics::surfaces::{SolarPressure, SurfaceModel};
+use crate::env::gravity::{GravityField, GravityKind};
 
 /// Earth gravity (central term + harmonics) evaluated in ITRF and rotated back to GCRF.
 pub struct EarthGravity {
@@ -139,7 +139,7 @@ impl Default for SurfaceForcesConfig {
         SurfaceForcesConfig {
             // PicSat: the same panels as the torques (paper A24-A25 use the A16-A20 forces).
             geometry: SurfaceForceGeometry::Panels,
-            // Cannonball values of the Orekit reference run (oracles README §4 (d)):
+            // Cannonball values of the Orekit reference run (`tests/data/README.md`, case (d)):
             // Cd = 2.2, A = 0.03 m², Cr = 1.5; 0.03 m² is a 3U's long side (0.1 × 0.3 m).
             cannonball_cd: 2.2,
             cannonball_drag_area_m2: 0.03,

@@ -144,7 +144,7 @@ mod tests {
 
     #[test]
     fn elements_roundtrip_and_reference_state() {
-        // The Orekit reference's initial state (oracle README §4).
+        // The Orekit reference's initial state (`tests/data/README.md`, the Orekit cases).
         let el = KeplerElements {
             a_m: WGS84_A_M + 505000.0,
             e: 0.0,

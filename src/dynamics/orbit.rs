@@ -423,7 +423,7 @@ impl<E: ForceContextSource> OrbitPropagator<E> {
             y,
             f: Vector6::zeros(),
             accels,
-            ctx_source: env,
+            ctx_source,
             needs,
             ctx: ForceContext::new(epoch0, mass_kg),
             fault: None,
@@ -529,8 +529,12 @@ impl<E: ForceContextSource> OrbitPropagator<E> {
         let t0_s = s_from_ns(self.t.as_ns());
         let h = s_from_ns(self.step_ns);
         let epoch_base = self.t.to_epoch(self.epoch0);
-        let (accels, ctx_source, ctx, needs) =
-            (&mut self.accels, &mut self.ctx_source, &mut self.ctx, self.needs);
+        let (accels, ctx_source, ctx, needs) = (
+            &mut self.accels,
+            &mut self.ctx_source,
+            &mut self.ctx,
+            self.needs,
+        );
         let (y1, f1) = dop853_step(0.0, &self.y, &self.f, h, |t, y| {
             rhs(accels, ctx_source, needs, ctx, (epoch_base, t0_s), t, y)
         });

@@ -17,8 +17,8 @@
 //! the atmosphere failing) the plant stops: [`Plant::fault`] says why, and `step` no longer
 //! changes the state or the time. The state never holds a non-finite number.
 
+use super::ambient::{AmbientModel, AmbientSample};
 use super::attitude::{AttitudeInputs, AttitudeState, RigidBody, MAX_WHEELS};
-use super::ambient::{AmbientSample, AmbientModel};
 use super::integrator::HermiteSegment;
 use super::orbit::{ForceContextSource, OrbitFault, OrbitPropagator};
 use crate::time::{ns_from_s, s_from_ns, SimTime};
@@ -130,7 +130,13 @@ impl<E: ForceContextSource> Plant<E> {
         let e1 = self.seg_end.to_epoch(self.orbit.epoch0());
         env.push_density_knot(self.seg_end.as_ns(), e1, &self.seg.r1);
         let o = self.orbit_sample();
-        env.sample(self.t.as_ns(), e0, &o.r_gcrf_m, &o.v_gcrf_mps, &self.att.q_a_i);
+        env.sample(
+            self.t.as_ns(),
+            e0,
+            &o.r_gcrf_m,
+            &o.v_gcrf_mps,
+            &self.att.q_a_i,
+        );
         if let Some(f) = env.take_fault() {
             return Err(PlantError::Ambient(f));
         }

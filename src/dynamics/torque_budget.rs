@@ -13,8 +13,8 @@ use std::fmt;
 
 use nalgebra::{UnitQuaternion, Vector3};
 
-use super::attitude::AttitudeInputs;
 use super::ambient::AmbientSample;
+use super::attitude::AttitudeInputs;
 use super::orbit::{ForceContextSource, OrbitFault};
 use super::plant::Plant;
 use crate::time::{ns_from_s, s_from_ns};

@@ -184,7 +184,7 @@ pub struct EclipseConfig {
 impl Default for EclipseConfig {
     fn default() -> Self {
         // The ellipsoid: the more faithful shape, and the Orekit reference's
-        // (shared oracles README §4, "(d) + SRP").
+        // (`tests/data/README.md`, Orekit case (d)).
         EclipseConfig {
             earth_shape: EarthShape::Wgs84Ellipsoid,
         }

@@ -27,10 +27,12 @@ use std::sync::{Arc, OnceLock};
 use hifitime::Epoch;
 use thiserror::Error;
 
-use super::interpolation::{lagrange4_derivative_weights, lagrange4_weights, uniform_cubic_weights};
+use super::interpolation::{
+    lagrange4_derivative_weights, lagrange4_weights, uniform_cubic_weights,
+};
 use super::{
-    epoch_from_tai_ns, jd_ut1_from_tai_ns, ns_to_seconds, tai_minus_utc_s, tai_ns_since_j2000,
-    tai_seconds_since_j2000, era_from_jd_ut1, SECONDS_PER_DAY,
+    epoch_from_tai_ns, era_from_jd_ut1, jd_ut1_from_tai_ns, ns_to_seconds, tai_minus_utc_s,
+    tai_ns_since_j2000, tai_seconds_since_j2000, SECONDS_PER_DAY,
 };
 use crate::constants::ARCSEC_TO_RAD;
 
@@ -724,5 +726,4 @@ mod tests {
         assert!(!eop.covers(utc(2029, 6, 1, 0, 0, 0)));
         assert!(eop.covers(utc(2020, 6, 1, 0, 0, 0)));
     }
-
 }

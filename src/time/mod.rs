@@ -20,14 +20,12 @@ mod eop;
 mod interpolation;
 
 pub use eop::{Eop, EopError, EopValues};
-pub(crate) use eop::EopSample;
 pub(crate) use interpolation::uniform_cubic_weights;
 pub use interpolation::{KnotCache, KnotGrid};
 
 pub use hifitime::{Duration, Epoch, TimeScale};
 
 use crate::constants::OMEGA_EARTH_NOMINAL_RADPS;
-
 
 /// Seconds in a day.
 pub const SECONDS_PER_DAY: f64 = 86_400.0;
@@ -48,12 +46,11 @@ pub fn s_from_ns(ns: i64) -> f64 {
     ns as f64 * 1e-9
 }
 
-
 // ------------------------------------------------------------------------------------------
 // Simulation time
 // ------------------------------------------------------------------------------------------
 
-/// Simulation time: integer nanoseconds since the scenario epoch (DESIGN.md "Conventions").
+/// Simulation time: integer nanoseconds since the scenario epoch.
 #[derive(Clone, Copy, Debug, Default, PartialEq, Eq, PartialOrd, Ord, Hash)]
 pub struct SimTime {
     ns: i64,
@@ -280,7 +277,7 @@ mod tests {
 
     #[test]
     fn era_matches_sofa_known_value() {
-        // crates.md: ERA at JD_UT1 2460828.0 = 1.2199762232 rad (sofars era00 agrees).
+        // ERA at JD_UT1 2460828.0 = 1.2199762232 rad (IERS TN36 eq. 5.15; SOFA era00 agrees).
         let era = era_from_jd_ut1(2_460_828.0, 0.0);
         assert!((era - 1.219_976_223_2).abs() < 1e-10, "{era}");
         let sofa = sofars::erst::era00(2_460_828.0, 0.0);
@@ -333,5 +330,4 @@ mod tests {
         assert!(SimTime::from_seconds(f64::NAN).is_none());
         assert!(SimTime::from_ns(i64::MAX).checked_add_ns(1).is_none());
     }
-
 }

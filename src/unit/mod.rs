@@ -61,10 +61,10 @@ pub struct ControllerConfig {
     /// 2 deg/s), so the law saturates only above the tip-off rate.
     pub bdot_gain_am2s_per_t: [f64; 3],
     /// Control cycle, s (assumed 1 s; the unit's control update interval is configurable,
-    /// OPS-SAT ran its pointing loop at 0.2 s, anchors §5).
+    /// OPS-SAT ran its pointing loop at 0.2 s, `iadcs/BasePointingConfig.java`).
     pub control_period_s: f64,
     /// Torquers off at the start of each cycle before the magnetometer is read, s (the
-    /// iADCS "MTQ relax time", anchors §5; assumed 0.1 s = 5 coil time constants).
+    /// iADCS "MTQ relax time", `IFineADCS.java`; assumed 0.1 s = 5 coil time constants).
     pub mtq_relax_time_s: f64,
 }
 
