@@ -167,7 +167,7 @@ fn c2i_from_xys(x: f64, y: f64, s: f64) -> Matrix3<f64> {
 }
 
 /// ITRS → TIRS transpose: `Wᵀ = R1(−y_p) R2(−x_p) R3(s′)` (TN36 eq. 5.3), i.e. TIRS → ITRS.
-fn polar_motion_t(xp: f64, yp: f64, sp: f64) -> Matrix3<f64> {
+fn polar_motion_matrix(xp: f64, yp: f64, sp: f64) -> Matrix3<f64> {
     r1(-yp) * r2(-xp) * r3(sp)
 }
 
@@ -434,7 +434,7 @@ impl EarthOrientation {
         let sp = tio_locator(t_cent);
         let (st, ct) = theta.sin_cos();
         let r_era = r3_sc(st, ct);
-        let w_t = polar_motion_t(e.xp_rad, e.yp_rad, sp);
+        let w_t = polar_motion_matrix(e.xp_rad, e.yp_rad, sp);
         let m = w_t * r_era * c2i_from_xys(cip.x, cip.y, cip.s);
         // ω of TIRS w.r.t. GCRS in TIRS: R3(θ)·ω_CIRS + θ̇ ẑ, with ω_CIRS ≈ (−Ẏ, Ẋ, 0) (the
         // CIO is a non-rotating origin); then to ITRS with Wᵀ.
@@ -709,7 +709,7 @@ mod tests {
 
     #[test]
     fn polar_motion_matches_sofa() {
-        let ours = polar_motion_t(1.4e-7, 1.3e-6, -2e-11);
+        let ours = polar_motion_matrix(1.4e-7, 1.3e-6, -2e-11);
         let sofa = to_m(sofars::pnp::pom00(1.4e-7, 1.3e-6, -2e-11));
         assert!((ours - sofa).amax() < 1e-18);
     }

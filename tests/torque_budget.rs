@@ -36,9 +36,9 @@ fn picsat_one_orbit_budget_ranks_the_terms_as_the_paper() {
     // some shadow in a 97° orbit in January (RAAN 100°)
     assert!(b.shadow_fraction > 0.2 && b.shadow_fraction < 0.5);
     // the worst case: within a factor 3 of the paper's datasheet-based 4.15e-5 s⁻²
-    let w = b.total.max_accel_s2;
+    let w = b.total.max_accel_radps2;
     assert!(w > 4.15e-5 / 3.0 && w < 4.15e-5 * 3.0, "{w}");
-    assert!(b.bound_accel_s2 >= w);
+    assert!(b.bound_accel_radps2 >= w);
 }
 
 /// Steps a second plant of the same configuration as [`torque_budget::run`] does (actuators
@@ -168,16 +168,16 @@ fn simulate_prints_the_budget_table() {
         assert_eq!(row.len(), 6, "{name}: {row:?}");
         assert_printed(row[0], t.rms_nm, &format!("{name} RMS"));
         assert_printed(row[1], t.max_nm, &format!("{name} max"));
-        assert_printed(row[5], t.max_accel_s2, &format!("{name} max |I⁻¹T|"));
+        assert_printed(row[5], t.max_accel_radps2, &format!("{name} max |I⁻¹T|"));
     }
     assert_printed(
         number_after(&out, "worst-case ‖I⁻¹ T_dst‖:"),
-        b.total.max_accel_s2,
+        b.total.max_accel_radps2,
         "worst case (instantaneous)",
     );
     assert_printed(
         number_after(&out, "(largest instantaneous),"),
-        b.bound_accel_s2,
+        b.bound_accel_radps2,
         "worst case (bound)",
     );
 }

@@ -9,7 +9,7 @@ use anyhow::{anyhow, Result};
 use std::time::Instant;
 
 /// Paper §5.1: ‖I⁻¹ T_dst,max‖ from datasheet values before identification.
-const PAPER_WORST_ACCEL_S2: f64 = 4.15e-5;
+const PAPER_WORST_ACCEL_RADPS2: f64 = 4.15e-5;
 
 pub fn run(loaded: &LoadedConfig, duration_s: f64) -> Result<()> {
     let c = &loaded.config;
@@ -31,8 +31,8 @@ pub fn run(loaded: &LoadedConfig, duration_s: f64) -> Result<()> {
     );
     println!(
         "  vs the paper's 4.15e-5 s⁻²: ×{:.2} (instantaneous), ×{:.2} (bound)",
-        budget.total.max_accel_s2 / PAPER_WORST_ACCEL_S2,
-        budget.bound_accel_s2 / PAPER_WORST_ACCEL_S2
+        budget.total.max_accel_radps2 / PAPER_WORST_ACCEL_RADPS2,
+        budget.bound_accel_radps2 / PAPER_WORST_ACCEL_RADPS2
     );
     Ok(())
 }

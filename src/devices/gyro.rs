@@ -64,23 +64,23 @@ pub struct Gyro {
     id: DeviceId,
     r_g_a: Matrix3<f64>,
     m_err: Matrix3<f64>,
-    bias_fixed: Vector3<f64>,
-    bias_sigma: Vector3<f64>,
-    bias_turn_on: Vector3<f64>,
-    gm_sigma: Vector3<f64>,
+    bias_fixed_radps: Vector3<f64>,
+    bias_sigma_radps: Vector3<f64>,
+    bias_turn_on_radps: Vector3<f64>,
+    gm_sigma_radps: Vector3<f64>,
     gm_tau_s: f64,
-    rrw: Vector3<f64>,
-    arw: Vector3<f64>,
-    angle_noise: Vector3<f64>,
-    quant: f64,
-    range: f64,
+    rrw_radps_per_sqrt_s: Vector3<f64>,
+    arw_rad_per_sqrt_s: Vector3<f64>,
+    angle_noise_rad: Vector3<f64>,
+    quant_rad: f64,
+    range_radps: f64,
     // state
-    b_gm: Vector3<f64>,
-    b_rrw: Vector3<f64>,
+    b_gm_radps: Vector3<f64>,
+    b_rrw_radps: Vector3<f64>,
     theta_true_g: Vector3<f64>,
-    last_t: Option<i64>,
+    last_ns: Option<i64>,
     last_omega_g: Vector3<f64>,
-    last_out_t: i64,
+    last_out_ns: i64,
     angle_res: Vector3<f64>,
     prev_readout_noise: Vector3<f64>,
     max_extra_latency_s: f64,
@@ -119,22 +119,22 @@ impl Gyro {
             id,
             r_g_a: r_sensor_a(&cfg.mount_q_sensor_s, q_a_s),
             m_err: error_matrix(&cfg.scale_factor_error_ppm, &cfg.misalignment_rad),
-            bias_fixed,
-            bias_sigma,
-            bias_turn_on,
-            gm_sigma,
+            bias_fixed_radps: bias_fixed,
+            bias_sigma_radps: bias_sigma,
+            bias_turn_on_radps: bias_turn_on,
+            gm_sigma_radps: gm_sigma,
             gm_tau_s: cfg.bias_correlation_time_s,
-            rrw: Vector3::from(cfg.rate_random_walk_radps_per_sqrt_s),
-            arw: Vector3::from(cfg.arw_rad_per_sqrt_s),
-            angle_noise: Vector3::from(cfg.angle_white_noise_rad),
-            quant: cfg.angle_quantization_rad,
-            range: cfg.range_radps,
-            b_gm,
-            b_rrw: Vector3::zeros(),
+            rrw_radps_per_sqrt_s: Vector3::from(cfg.rate_random_walk_radps_per_sqrt_s),
+            arw_rad_per_sqrt_s: Vector3::from(cfg.arw_rad_per_sqrt_s),
+            angle_noise_rad: Vector3::from(cfg.angle_white_noise_rad),
+            quant_rad: cfg.angle_quantization_rad,
+            range_radps: cfg.range_radps,
+            b_gm_radps: b_gm,
+            b_rrw_radps: Vector3::zeros(),
             theta_true_g: Vector3::zeros(),
-            last_t: None,
+            last_ns: None,
             last_omega_g: Vector3::zeros(),
-            last_out_t: 0,
+            last_out_ns: 0,
             angle_res: Vector3::zeros(),
             prev_readout_noise: Vector3::zeros(),
             max_extra_latency_s,
@@ -156,7 +156,7 @@ impl Gyro {
     /// The current total bias (turn-on + Gauss-Markov + random walk) in sensor axes, rad/s
     /// (truth, for recording and tests).
     pub fn true_bias_radps(&self) -> Vector3<f64> {
-        self.bias_turn_on + self.b_gm + self.b_rrw
+        self.bias_turn_on_radps + self.b_gm_radps + self.b_rrw_radps
     }
 
     pub fn faults(&self) -> FaultFlags {
@@ -169,7 +169,7 @@ impl Gyro {
         let omega_g = self.r_g_a * truth.omega_a_radps;
         match self.fe.power_step(t) {
             PowerStep::Off => {
-                self.last_t = Some(t);
+                self.last_ns = Some(t);
                 self.last_omega_g = omega_g;
                 return self.fe.output(t, &self.faults);
             }
@@ -177,25 +177,25 @@ impl Gyro {
                 self.theta_true_g = Vector3::zeros();
                 self.angle_res = Vector3::zeros();
                 self.prev_readout_noise = Vector3::zeros();
-                self.last_out_t = t;
+                self.last_out_ns = t;
             }
             PowerStep::On => {
-                if let Some(t0) = self.last_t.filter(|&t0| t > t0) {
+                if let Some(t0) = self.last_ns.filter(|&t0| t > t0) {
                     // Trapezoidal integral of the true rate over the step.
                     self.theta_true_g += (self.last_omega_g + omega_g) * (0.5 * s_from_ns(t - t0));
                 }
             }
         }
-        self.last_t = Some(t);
+        self.last_ns = Some(t);
         self.last_omega_g = omega_g;
 
-        if self.fe.clock.due(t) && t > self.last_out_t {
-            let dt = s_from_ns(t - self.last_out_t);
+        if self.fe.clock.due(t) && t > self.last_out_ns {
+            let dt = s_from_ns(t - self.last_out_ns);
             let mut reading = self.measure(dt);
             if self.faults.active(FaultTag::StuckAt) {
                 reading.omega_g_radps = self.faults.stuck_value;
             }
-            self.last_out_t = t;
+            self.last_out_ns = t;
             self.fe.emit(t, true, reading, &self.faults);
         }
         self.fe.output(t, &self.faults)
@@ -208,27 +208,29 @@ impl Gyro {
         let sqrt_dt = dt.sqrt();
         let mut bias_mean = Vector3::zeros();
         for i in 0..3 {
-            let b_old = self.b_gm[i];
-            self.b_gm[i] = phi * b_old + self.gm_sigma[i] * drive * self.rng.normal();
-            let r_old = self.b_rrw[i];
-            self.b_rrw[i] = r_old + self.rrw[i] * sqrt_dt * self.rng.normal();
+            let b_old = self.b_gm_radps[i];
+            self.b_gm_radps[i] = phi * b_old + self.gm_sigma_radps[i] * drive * self.rng.normal();
+            let r_old = self.b_rrw_radps[i];
+            self.b_rrw_radps[i] =
+                r_old + self.rrw_radps_per_sqrt_s[i] * sqrt_dt * self.rng.normal();
             // Mean bias over the interval (trapezoid of the end points).
-            bias_mean[i] =
-                self.bias_turn_on[i] + 0.5 * (b_old + self.b_gm[i]) + 0.5 * (r_old + self.b_rrw[i]);
+            bias_mean[i] = self.bias_turn_on_radps[i]
+                + 0.5 * (b_old + self.b_gm_radps[i])
+                + 0.5 * (r_old + self.b_rrw_radps[i]);
         }
         let mut rate = self.m_err * (self.theta_true_g / dt) + bias_mean + self.faults.bias_step;
         self.theta_true_g = Vector3::zeros();
         let saturate = self.faults.active(FaultTag::GyroSaturation);
-        let range = self.range.min(self.faults.gyro_range_radps);
+        let range = self.range_radps.min(self.faults.gyro_range_radps);
         for i in 0..3 {
             // Angle random walk: white rate noise, σ = N/√Δ over an interval Δ.
-            rate[i] += k * self.arw[i] / sqrt_dt * self.rng.normal();
+            rate[i] += k * self.arw_rad_per_sqrt_s[i] / sqrt_dt * self.rng.normal();
             rate[i] = rate[i].clamp(-range, range);
             if saturate {
                 rate[i] = if rate[i] < 0.0 {
-                    -self.range
+                    -self.range_radps
                 } else {
-                    self.range
+                    self.range_radps
                 };
             }
         }
@@ -237,10 +239,10 @@ impl Gyro {
         let mut out = Vector3::zeros();
         for i in 0..3 {
             self.angle_res[i] += rate[i] * dt;
-            let e = k * self.angle_noise[i] * self.rng.normal();
-            let d_angle = if self.quant > 0.0 {
-                let counts = ((self.angle_res[i] + e) / self.quant).round();
-                let a = counts * self.quant;
+            let e = k * self.angle_noise_rad[i] * self.rng.normal();
+            let d_angle = if self.quant_rad > 0.0 {
+                let counts = ((self.angle_res[i] + e) / self.quant_rad).round();
+                let a = counts * self.quant_rad;
                 self.angle_res[i] -= a;
                 a
             } else {
@@ -267,11 +269,9 @@ impl Gyro {
     /// turn-on bias drawn when `initial_bias_sigma_radps` > 0).
     pub fn clear(&mut self, tag: FaultTag) {
         let cleared = self.faults.clear(tag);
-        if self.fe.on_cleared(cleared, tag) {
-            if self.bias_sigma.iter().any(|s| *s > 0.0) {
-                self.bias_turn_on =
-                    self.bias_fixed + self.bias_sigma.map(|s| s * self.rng.normal());
-            }
+        if self.fe.on_cleared(cleared, tag) && self.bias_sigma_radps.iter().any(|s| *s > 0.0) {
+            self.bias_turn_on_radps =
+                self.bias_fixed_radps + self.bias_sigma_radps.map(|s| s * self.rng.normal());
         }
     }
 }

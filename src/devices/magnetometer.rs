@@ -41,10 +41,10 @@ pub struct Magnetometer {
     r_m_a: Matrix3<f64>,
     m_err: Matrix3<f64>,
     coupling: Matrix3<f64>,
-    bias: Vector3<f64>,
-    noise: Vector3<f64>,
-    range: f64,
-    quant: f64,
+    bias_t: Vector3<f64>,
+    noise_t: Vector3<f64>,
+    range_t: f64,
+    quant_t: f64,
     max_extra_latency_s: f64,
     rng: DeviceRng,
     faults: FaultState,
@@ -70,10 +70,10 @@ impl Magnetometer {
             coupling: Matrix3::new(
                 c[0][0], c[0][1], c[0][2], c[1][0], c[1][1], c[1][2], c[2][0], c[2][1], c[2][2],
             ),
-            bias,
-            noise: Vector3::from(cfg.noise_sigma_t),
-            range: cfg.range_t,
-            quant: cfg.quantization_t,
+            bias_t: bias,
+            noise_t: Vector3::from(cfg.noise_sigma_t),
+            range_t: cfg.range_t,
+            quant_t: cfg.quantization_t,
             max_extra_latency_s,
             rng,
             faults: FaultState::new(SUPPORTED_FAULTS),
@@ -114,12 +114,12 @@ impl Magnetometer {
     fn measure(&mut self, truth: &MagTruth) -> MagReading {
         let k = self.faults.noise_factor;
         let field = self.r_m_a * truth.b_a_t + self.coupling * truth.m_mtq_s_am2;
-        let mut b = self.m_err * field + self.bias + self.faults.bias_step;
+        let mut b = self.m_err * field + self.bias_t + self.faults.bias_step;
         for i in 0..3 {
-            b[i] += k * self.noise[i] * self.rng.normal();
-            b[i] = b[i].clamp(-self.range, self.range);
-            if self.quant > 0.0 {
-                b[i] = (b[i] / self.quant).round() * self.quant;
+            b[i] += k * self.noise_t[i] * self.rng.normal();
+            b[i] = b[i].clamp(-self.range_t, self.range_t);
+            if self.quant_t > 0.0 {
+                b[i] = (b[i] / self.quant_t).round() * self.quant_t;
             }
         }
         MagReading { b_m_t: b }

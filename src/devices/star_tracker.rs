@@ -81,11 +81,11 @@ pub type StOutput = SensorOutput<StReading>;
 pub struct StarTracker {
     q_st_a: UnitQuaternion<f64>,
     q_mis: UnitQuaternion<f64>,
-    sigma: Vector3<f64>,
+    sigma_rad: Vector3<f64>,
     cos_sun: f64,
-    earth_excl: f64,
-    moon_excl: f64,
-    max_rate: f64,
+    earth_excl_rad: f64,
+    moon_excl_rad: f64,
+    max_rate_radps: f64,
     acq_ns: i64,
     mean_stars: f64,
     min_stars: u32,
@@ -120,15 +120,15 @@ impl StarTracker {
         Self {
             q_st_a: unit_quaternion_wxyz(&cfg.mount_q_sensor_s) * q_a_s.inverse(),
             q_mis: UnitQuaternion::from_scaled_axis(Vector3::from(cfg.misalignment_rad)),
-            sigma: Vector3::new(
+            sigma_rad: Vector3::new(
                 cfg.cross_boresight_sigma_rad,
                 cfg.cross_boresight_sigma_rad,
                 cfg.about_boresight_sigma_rad,
             ),
             cos_sun: cfg.sun_exclusion_rad.cos(),
-            earth_excl: cfg.earth_limb_exclusion_rad,
-            moon_excl: cfg.moon_exclusion_rad,
-            max_rate: cfg.max_rate_radps,
+            earth_excl_rad: cfg.earth_limb_exclusion_rad,
+            moon_excl_rad: cfg.moon_exclusion_rad,
+            max_rate_radps: cfg.max_rate_radps,
             acq_ns: ns_from_s(cfg.acquisition_time_s),
             mean_stars: cfg.mean_star_count,
             min_stars: cfg.min_stars,
@@ -182,7 +182,7 @@ impl StarTracker {
         if rn > WGS84_A_M {
             let limb = (WGS84_A_M / rn).asin();
             let nadir_cos = -bs_i.dot(&r) / rn;
-            if nadir_cos > (limb + self.earth_excl).min(std::f64::consts::PI).cos() {
+            if nadir_cos > (limb + self.earth_excl_rad).min(std::f64::consts::PI).cos() {
                 b |= blocked::EARTH;
             }
         } else {
@@ -192,11 +192,11 @@ impl StarTracker {
         let mn = moon.norm();
         if mn > MOON_RADIUS_M {
             let limb = (MOON_RADIUS_M / mn).asin();
-            if bs_i.dot(&moon) / mn > (limb + self.moon_excl).min(std::f64::consts::PI).cos() {
+            if bs_i.dot(&moon) / mn > (limb + self.moon_excl_rad).min(std::f64::consts::PI).cos() {
                 b |= blocked::MOON;
             }
         }
-        if truth.omega_a_radps.norm() > self.max_rate {
+        if truth.omega_a_radps.norm() > self.max_rate_radps {
             b |= blocked::RATE;
         }
         b
@@ -260,7 +260,7 @@ impl StarTracker {
             let k = self.faults.noise_factor;
             let mut delta = Vector3::zeros();
             for i in 0..3 {
-                delta[i] = k * self.sigma[i] * self.rng.normal();
+                delta[i] = k * self.sigma_rad[i] * self.rng.normal();
             }
             delta += self.faults.bias_step;
             let mut q = UnitQuaternion::from_scaled_axis(delta)

@@ -37,7 +37,7 @@ pub struct TermStats {
     /// RMS of each S component of K ⊙ T, N·m.
     pub rms_s_nm: Vector3<f64>,
     /// Maximum of ‖I⁻¹ q_a_s (K ⊙ T)‖, s⁻².
-    pub max_accel_s2: f64,
+    pub max_accel_radps2: f64,
 }
 
 /// The budget of a run.
@@ -47,8 +47,8 @@ pub struct TorqueBudget {
     pub terms: [TermStats; 4],
     /// The total T_dst of eq. 13.
     pub total: TermStats,
-    /// Σ of the terms' `max_accel_s2`: every term at its own worst at once, s⁻².
-    pub bound_accel_s2: f64,
+    /// Σ of the terms' `max_accel_radps2`: every term at its own worst at once, s⁻².
+    pub bound_accel_radps2: f64,
     pub samples: u64,
     pub duration_s: f64,
     /// Fraction of the samples in full or partial shadow.
@@ -134,11 +134,11 @@ impl BudgetAccumulator {
             rms_nm: (self.sum2[i] / n).sqrt(),
             max_nm: self.max[i],
             rms_s_nm: (self.sum2_s[i] / n).map(f64::sqrt),
-            max_accel_s2: self.max_acc[i],
+            max_accel_radps2: self.max_acc[i],
         };
         let terms = [stats(0), stats(1), stats(2), stats(3)];
         TorqueBudget {
-            bound_accel_s2: terms.iter().map(|t| t.max_accel_s2).sum(),
+            bound_accel_radps2: terms.iter().map(|t| t.max_accel_radps2).sum(),
             terms,
             total: stats(4),
             samples: self.n,
@@ -206,7 +206,13 @@ impl fmt::Display for TorqueBudget {
             writeln!(
                 f,
                 "  {:<36} {:>11.3e} {:>11.3e}   {:>10.2e} {:>10.2e} {:>10.2e}   {:>12.3e}",
-                name, t.rms_nm, t.max_nm, t.rms_s_nm.x, t.rms_s_nm.y, t.rms_s_nm.z, t.max_accel_s2
+                name,
+                t.rms_nm,
+                t.max_nm,
+                t.rms_s_nm.x,
+                t.rms_s_nm.y,
+                t.rms_s_nm.z,
+                t.max_accel_radps2
             )
         };
         let mut order = [0usize, 1, 2, 3];
@@ -218,7 +224,7 @@ impl fmt::Display for TorqueBudget {
         writeln!(
             f,
             "  worst-case ‖I⁻¹ T_dst‖: {:.3e} s⁻² (largest instantaneous), {:.3e} s⁻² (every term at its worst at once); paper §5.1: 4.15e-5 s⁻²",
-            self.total.max_accel_s2, self.bound_accel_s2
+            self.total.max_accel_radps2, self.bound_accel_radps2
         )
     }
 }

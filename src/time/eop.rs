@@ -340,8 +340,6 @@ fn lerp_row(a: &EopRow, b: &EopRow, w: f64) -> EopRow {
     }
 }
 
-/// Cubic Lagrange weights and their time derivatives for nodes at −1, 0, 1, 2 steps of `h`,
-
 /// A row as read from the file, before unit conversion and gap filling.
 struct RawRow {
     line: usize,
@@ -692,10 +690,7 @@ fn build_table(raw: Vec<RawRow>) -> Result<EopTable, EopError> {
 #[cfg(test)]
 mod tests {
     use super::*;
-
-    fn utc(y: i32, mo: u8, d: u8, h: u8, mi: u8, s: u8) -> Epoch {
-        Epoch::from_gregorian_utc(y, mo, d, h, mi, s, 0)
-    }
+    use crate::time::tests::utc;
 
     #[test]
     fn vendored_table_values() {

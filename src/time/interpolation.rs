@@ -1,6 +1,7 @@
 //! Interpolation helpers: cubic Lagrange weights (EOP table, frames) and a uniform knot grid
 //! with a small deterministic cache (frames and ephemerides).
 
+/// Cubic Lagrange weights and their time derivatives for nodes at −1, 0, 1, 2 steps of `h`,
 /// evaluated at `u` steps past node 0.
 pub(crate) fn uniform_cubic_weights(u: f64, h: f64) -> ([f64; 4], [f64; 4]) {
     let w = [

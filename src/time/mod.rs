@@ -271,7 +271,7 @@ pub(super) fn tai_seconds_since_j2000(tai_since_j1900: Duration) -> f64 {
 mod tests {
     use super::*;
 
-    fn utc(y: i32, mo: u8, d: u8, h: u8, mi: u8, s: u8) -> Epoch {
+    pub(super) fn utc(y: i32, mo: u8, d: u8, h: u8, mi: u8, s: u8) -> Epoch {
         Epoch::from_gregorian_utc(y, mo, d, h, mi, s, 0)
     }
 
