@@ -35,11 +35,11 @@ const IDS: [DeviceId; 3] = [DeviceId::MtqX, DeviceId::MtqY, DeviceId::MtqZ];
 pub struct Magnetorquer {
     id: DeviceId,
     axis_s: Vector3<f64>,
-    m_max: f64,
-    quant: f64,
+    m_max_am2: f64,
+    quant_am2: f64,
     tau_s: f64,
-    residual: f64,
-    m: f64,
+    residual_am2: f64,
+    m_am2: f64,
     polarity: f64,
     faults: FaultState,
 }
@@ -62,11 +62,11 @@ impl Magnetorquer {
         Self {
             id,
             axis_s: if n > 0.0 { axis / n } else { axis },
-            m_max: cfg.max_dipole_am2,
-            quant: cfg.command_quantization_am2,
+            m_max_am2: cfg.max_dipole_am2,
+            quant_am2: cfg.command_quantization_am2,
             tau_s: cfg.time_constant_s,
-            residual: cfg.residual_dipole_am2,
-            m: 0.0,
+            residual_am2: cfg.residual_dipole_am2,
+            m_am2: 0.0,
             polarity: 0.0,
             faults: FaultState::new(SUPPORTED_FAULTS),
         }
@@ -76,7 +76,7 @@ impl Magnetorquer {
         &self.axis_s
     }
     pub fn max_dipole_am2(&self) -> f64 {
-        self.m_max
+        self.m_max_am2
     }
     pub fn faults(&self) -> FaultFlags {
         self.faults.flags()
@@ -84,18 +84,18 @@ impl Magnetorquer {
 
     /// The total dipole now (coil current + core remanence), A·m².
     pub fn dipole_am2(&self) -> f64 {
-        self.m
+        self.m_am2
     }
 
     /// The driver's target for a commanded dipole (quantized, clipped), before faults.
     pub fn accept(&self, cmd_am2: f64) -> f64 {
         let c = if cmd_am2.is_finite() { cmd_am2 } else { 0.0 };
-        let q = if self.quant > 0.0 {
-            (c / self.quant).round() * self.quant
+        let q = if self.quant_am2 > 0.0 {
+            (c / self.quant_am2).round() * self.quant_am2
         } else {
             c
         };
-        q.clamp(-self.m_max, self.m_max)
+        q.clamp(-self.m_max_am2, self.m_max_am2)
     }
 
     /// Advances the rod by `dt_ns` under the command `cmd_am2` (SI).
@@ -105,7 +105,7 @@ impl Magnetorquer {
         let target = if open {
             0.0
         } else if self.faults.active(FaultTag::MtqStuckOn) {
-            self.faults.mtq_level * self.m_max
+            self.faults.mtq_level * self.m_max_am2
         } else if self.faults.active(FaultTag::PowerCycle) {
             0.0
         } else {
@@ -116,16 +116,16 @@ impl Magnetorquer {
         }
         // Undriven, the core keeps its remanence.
         let target = if target == 0.0 {
-            self.polarity * self.residual
+            self.polarity * self.residual_am2
         } else {
             target
         };
         if open {
             // Open coil: the current is interrupted at once; only the remanence remains.
-            self.m = target;
+            self.m_am2 = target;
         }
         let dt = s_from_ns(dt_ns).max(0.0);
-        let m0 = self.m;
+        let m0 = self.m_am2;
         let (mean_coil, end_coil) = if self.tau_s > 0.0 && dt > 0.0 {
             let decay = (-dt / self.tau_s).exp();
             let mean = target + (m0 - target) * self.tau_s / dt * (1.0 - decay);
@@ -133,7 +133,7 @@ impl Magnetorquer {
         } else {
             (target, target)
         };
-        self.m = end_coil;
+        self.m_am2 = end_coil;
         MtqStep {
             target_am2: accepted,
             mean_am2: mean_coil,

@@ -93,23 +93,23 @@ pub struct WheelOutput {
 #[derive(Debug, Clone)]
 pub struct ReactionWheel {
     id: DeviceId,
-    j: f64,
-    t_max: f64,
-    h_max: f64,
-    w_max: f64,
+    j_kgm2: f64,
+    t_max_nm: f64,
+    h_max_nms: f64,
+    w_max_radps: f64,
     tau_m_s: f64,
-    c_visc: f64,
-    c_coul: f64,
-    band: f64,
-    quant: f64,
-    kp: f64,
-    ki: f64,
+    c_visc_nm_per_radps: f64,
+    c_coul_nm: f64,
+    band_radps: f64,
+    quant_radps: f64,
+    kp_per_s: f64,
+    ki_per_s2: f64,
     // state
     cmd: WheelCommand,
     ramp_ref: f64,
     ramp_started: bool,
     integ: f64,
-    tau_motor: f64,
+    tau_motor_nm: f64,
     faults: FaultState,
 }
 
@@ -117,22 +117,22 @@ impl ReactionWheel {
     pub fn new(id: DeviceId, cfg: &ReactionWheelConfig) -> Self {
         Self {
             id,
-            j: cfg.rotor_inertia_kgm2,
-            t_max: cfg.max_torque_nm,
-            h_max: cfg.max_momentum_nms,
-            w_max: cfg.max_momentum_nms / cfg.rotor_inertia_kgm2,
+            j_kgm2: cfg.rotor_inertia_kgm2,
+            t_max_nm: cfg.max_torque_nm,
+            h_max_nms: cfg.max_momentum_nms,
+            w_max_radps: cfg.max_momentum_nms / cfg.rotor_inertia_kgm2,
             tau_m_s: cfg.motor_time_constant_s,
-            c_visc: cfg.viscous_friction_nm_per_radps,
-            c_coul: cfg.coulomb_friction_nm,
-            band: cfg.coulomb_band_radps,
-            quant: cfg.speed_quantization_radps,
-            kp: cfg.speed_loop_kp_per_s,
-            ki: cfg.speed_loop_ki_per_s2,
+            c_visc_nm_per_radps: cfg.viscous_friction_nm_per_radps,
+            c_coul_nm: cfg.coulomb_friction_nm,
+            band_radps: cfg.coulomb_band_radps,
+            quant_radps: cfg.speed_quantization_radps,
+            kp_per_s: cfg.speed_loop_kp_per_s,
+            ki_per_s2: cfg.speed_loop_ki_per_s2,
             cmd: WheelCommand::Idle,
             ramp_ref: 0.0,
             ramp_started: false,
             integ: 0.0,
-            tau_motor: 0.0,
+            tau_motor_nm: 0.0,
             faults: FaultState::new(SUPPORTED_FAULTS),
         }
     }
@@ -141,13 +141,13 @@ impl ReactionWheel {
         self.id
     }
     pub fn rotor_inertia_kgm2(&self) -> f64 {
-        self.j
+        self.j_kgm2
     }
     pub fn max_torque_nm(&self) -> f64 {
-        self.t_max
+        self.t_max_nm
     }
     pub fn max_momentum_nms(&self) -> f64 {
-        self.h_max
+        self.h_max_nms
     }
     pub fn faults(&self) -> FaultFlags {
         self.faults.flags()
@@ -177,25 +177,25 @@ impl ReactionWheel {
 
     fn friction(&self, w: f64) -> f64 {
         let k = self.faults.friction_factor;
-        let coul = self.c_coul * (w / self.band).clamp(-1.0, 1.0);
-        -k * (coul + self.c_visc * w)
+        let coul = self.c_coul_nm * (w / self.band_radps).clamp(-1.0, 1.0);
+        -k * (coul + self.c_visc_nm_per_radps * w)
     }
 
     /// PI speed loop: motor torque demand to reach `w_ref` from `w`.
     fn speed_loop(&mut self, w_ref: f64, w: f64, dt: f64) -> f64 {
         let e = w_ref - w;
-        let trial = self.j * (self.kp * e + self.ki * (self.integ + e * dt));
-        if trial.abs() <= self.t_max {
+        let trial = self.j_kgm2 * (self.kp_per_s * e + self.ki_per_s2 * (self.integ + e * dt));
+        if trial.abs() <= self.t_max_nm {
             self.integ += e * dt;
         }
-        self.j * (self.kp * e + self.ki * self.integ)
+        self.j_kgm2 * (self.kp_per_s * e + self.ki_per_s2 * self.integ)
     }
 
     /// Advances the wheel by `dt_ns` given the plant's current wheel momentum `h_nms`.
     pub fn step(&mut self, h_nms: f64, dt_ns: i64) -> WheelOutput {
         let dt = s_from_ns(dt_ns);
         let h = if h_nms.is_finite() { h_nms } else { 0.0 };
-        let w = h / self.j;
+        let w = h / self.j_kgm2;
         let mut out = WheelOutput {
             tau_nm: 0.0,
             tau_motor_nm: 0.0,
@@ -211,7 +211,7 @@ impl ReactionWheel {
         }
         if self.faults.active(FaultTag::WheelStuck) {
             // Seized bearing: the rotor is brought to rest relative to the body in this step.
-            self.tau_motor = 0.0;
+            self.tau_motor_nm = 0.0;
             self.integ = 0.0;
             out.tau_friction_nm = -h / dt;
             out.tau_nm = out.tau_friction_nm;
@@ -224,7 +224,7 @@ impl ReactionWheel {
             // command (the command is kept for when the fault clears).
             let tau_f = self.friction(w);
             self.integ = 0.0;
-            self.tau_motor = -tau_f;
+            self.tau_motor_nm = -tau_f;
             out.tau_motor_nm = -tau_f;
             out.tau_friction_nm = tau_f;
             out.mode = WheelMode::Held;
@@ -241,14 +241,14 @@ impl ReactionWheel {
         let (tau_cmd, mode) = if self.electronics_off() {
             self.cmd = WheelCommand::Idle;
             self.integ = 0.0;
-            self.tau_motor = 0.0;
+            self.tau_motor_nm = 0.0;
             (0.0, WheelMode::Off)
         } else {
             match self.cmd {
                 WheelCommand::Idle => (0.0, WheelMode::Idle),
                 WheelCommand::Torque { nm } => (nm, WheelMode::Torque),
                 WheelCommand::Speed { radps } => {
-                    let w_ref = radps.clamp(-self.w_max, self.w_max);
+                    let w_ref = radps.clamp(-self.w_max_radps, self.w_max_radps);
                     (self.speed_loop(w_ref, w, dt), WheelMode::Speed)
                 }
                 WheelCommand::Acceleration { radps2 } => {
@@ -256,26 +256,27 @@ impl ReactionWheel {
                         self.ramp_started = true;
                         self.ramp_ref = w;
                     }
-                    self.ramp_ref = (self.ramp_ref + radps2 * dt).clamp(-self.w_max, self.w_max);
+                    self.ramp_ref =
+                        (self.ramp_ref + radps2 * dt).clamp(-self.w_max_radps, self.w_max_radps);
                     let w_ref = self.ramp_ref;
                     (self.speed_loop(w_ref, w, dt), WheelMode::Acceleration)
                 }
             }
         };
-        let tau_cmd = tau_cmd.clamp(-self.t_max, self.t_max);
+        let tau_cmd = tau_cmd.clamp(-self.t_max_nm, self.t_max_nm);
         if mode == WheelMode::Idle || mode == WheelMode::Off {
-            self.tau_motor = 0.0;
+            self.tau_motor_nm = 0.0;
         } else if self.tau_m_s > 0.0 {
             // First-order motor lag, exact for a command held over the step.
-            self.tau_motor += (tau_cmd - self.tau_motor) * (1.0 - (-dt / self.tau_m_s).exp());
+            self.tau_motor_nm += (tau_cmd - self.tau_motor_nm) * (1.0 - (-dt / self.tau_m_s).exp());
         } else {
-            self.tau_motor = tau_cmd;
+            self.tau_motor_nm = tau_cmd;
         }
-        let mut tau_m = self.tau_motor * self.faults.torque_fraction;
+        let mut tau_m = self.tau_motor_nm * self.faults.torque_fraction;
         // Momentum limit: keep h + (τ_m + τ_f) Δ within ±h_max.
-        let hi = (self.h_max - h) / dt - tau_f;
-        let lo = (-self.h_max - h) / dt - tau_f;
-        tau_m = tau_m.clamp(lo, hi).clamp(-self.t_max, self.t_max);
+        let hi = (self.h_max_nms - h) / dt - tau_f;
+        let lo = (-self.h_max_nms - h) / dt - tau_f;
+        tau_m = tau_m.clamp(lo, hi).clamp(-self.t_max_nm, self.t_max_nm);
 
         out.tau_motor_nm = tau_m;
         out.tau_friction_nm = tau_f;
@@ -285,8 +286,8 @@ impl ReactionWheel {
     }
 
     fn quantize(&self, w: f64) -> f64 {
-        if self.quant > 0.0 {
-            (w / self.quant).round() * self.quant
+        if self.quant_radps > 0.0 {
+            (w / self.quant_radps).round() * self.quant_radps
         } else {
             w
         }
