@@ -8,7 +8,7 @@
 //! # Vocabulary
 //! One word for one thing:
 //! * **environment** — the geophysical models, functions of position and time only: gravity
-//!   field, geomagnetic field, atmosphere, ephemerides, eclipse, space weather ([`env`]; their
+//!   field, geomagnetic field, atmosphere, ephemerides, eclipse, space weather ([`mod@env`]; their
 //!   `[environment]` / `[atmosphere]` configuration, [`config::EnvironmentConfig`]).
 //! * **force context** — what the orbit's accelerations read in one integrator stage
 //!   ([`dynamics::orbit::ForceContext`]: Earth orientation, Sun, Moon, density, sunlit fraction),

@@ -1,5 +1,6 @@
 //! Time: absolute epochs (hifitime), simulation time, Earth rotation angle and sidereal time;
-//! UT1 from Earth-orientation parameters in [`eop`], knot grids in [`interpolation`].
+//! UT1 from Earth-orientation parameters ([`Eop`], `eop.rs`), knot grids ([`KnotGrid`],
+//! `interpolation.rs`).
 //!
 //! # Scales
 //! Absolute instants are hifitime [`Epoch`]s (any scale; hifitime knows TAI, UTC with its
