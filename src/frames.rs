@@ -69,15 +69,11 @@ use hifitime::Epoch;
 use nalgebra::{Matrix3, Rotation3, SymmetricEigen, UnitQuaternion, Vector3};
 use thiserror::Error;
 
+use crate::constants::{ARCSEC_TO_RAD, WGS84_A_M, WGS84_F};
 use crate::time::{self, Eop, KnotCache, KnotGrid};
 
 /// Default spacing of the precession-nutation knots (s); see the module docs for the error.
 pub const DEFAULT_CIP_KNOT_STEP_S: f64 = 3_600.0;
-
-/// WGS84 semi-major axis (m).
-pub const WGS84_A_M: f64 = 6_378_137.0;
-/// WGS84 flattening.
-pub const WGS84_F: f64 = 1.0 / 298.257_223_563;
 
 /// Errors of this module.
 #[derive(Debug, Error, Clone, PartialEq)]
@@ -171,13 +167,13 @@ fn c2i_from_xys(x: f64, y: f64, s: f64) -> Matrix3<f64> {
 }
 
 /// ITRS → TIRS transpose: `Wᵀ = R1(−y_p) R2(−x_p) R3(s′)` (TN36 eq. 5.3), i.e. TIRS → ITRS.
-fn polar_motion_t(xp: f64, yp: f64, sp: f64) -> Matrix3<f64> {
+fn polar_motion_matrix(xp: f64, yp: f64, sp: f64) -> Matrix3<f64> {
     r1(-yp) * r2(-xp) * r3(sp)
 }
 
 /// TIO locator s′ (TN36 eq. 5.13), rad, from TT Julian centuries since J2000.
 fn tio_locator(t_tt_centuries: f64) -> f64 {
-    -47e-6 * time::ARCSEC_TO_RAD * t_tt_centuries
+    -47e-6 * ARCSEC_TO_RAD * t_tt_centuries
 }
 
 // ------------------------------------------------------------------------------------------
@@ -438,7 +434,7 @@ impl EarthOrientation {
         let sp = tio_locator(t_cent);
         let (st, ct) = theta.sin_cos();
         let r_era = r3_sc(st, ct);
-        let w_t = polar_motion_t(e.xp_rad, e.yp_rad, sp);
+        let w_t = polar_motion_matrix(e.xp_rad, e.yp_rad, sp);
         let m = w_t * r_era * c2i_from_xys(cip.x, cip.y, cip.s);
         // ω of TIRS w.r.t. GCRS in TIRS: R3(θ)·ω_CIRS + θ̇ ẑ, with ω_CIRS ≈ (−Ẏ, Ẋ, 0) (the
         // CIO is a non-rotating origin); then to ITRS with Wᵀ.
@@ -713,7 +709,7 @@ mod tests {
 
     #[test]
     fn polar_motion_matches_sofa() {
-        let ours = polar_motion_t(1.4e-7, 1.3e-6, -2e-11);
+        let ours = polar_motion_matrix(1.4e-7, 1.3e-6, -2e-11);
         let sofa = to_m(sofars::pnp::pom00(1.4e-7, 1.3e-6, -2e-11));
         assert!((ours - sofa).amax() < 1e-18);
     }

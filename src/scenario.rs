@@ -10,22 +10,21 @@
 //! naming the config key (with file and line through [`build_loaded`]).
 
 use crate::config::{
-    Config, ConfigIssue, ForcesConfig, FramesConfig, GravityModelConfig, LoadedConfig, WGS84_A_M,
+    Config, ConfigIssue, ForcesConfig, FramesConfig, GravityModelConfig, LoadedConfig,
 };
+use crate::constants::{GM_EARTH_EGM2008_M3S2, GM_MOON_M3S2, GM_SUN_M3S2, WGS84_A_M};
+use crate::dynamics::ambient::AmbientModel;
 use crate::dynamics::attitude::{AttitudeState, MAX_WHEELS};
 use crate::dynamics::disturbances::DisturbanceModel;
-use crate::dynamics::environment::SpacecraftEnvironment;
-use crate::dynamics::kepler::{state_from_elements, KeplerElements};
-use crate::dynamics::orbit::{
-    Acceleration, Body, EarthEnvironment, EarthGravity, OrbitError, OrbitPropagator, OrbitState,
-    ThirdBody,
+use crate::dynamics::forces::{
+    Body, EarthGravity, SurfaceForceAcceleration, SurfaceForces, ThirdBody,
 };
+use crate::dynamics::kepler::{state_from_elements, KeplerElements};
+use crate::dynamics::orbit::{Acceleration, EarthContext, OrbitError, OrbitPropagator, OrbitState};
 use crate::dynamics::plant::{Plant, PlantError};
 use crate::dynamics::spacecraft::{Spacecraft, SpacecraftError};
-use crate::dynamics::surface_forces::{SurfaceForceAcceleration, SurfaceForces};
 use crate::dynamics::surfaces::SurfaceModel;
 use crate::env::atmosphere::{Atmosphere, AtmosphereConfig, AtmosphereError};
-use crate::env::ephemeris::{GM_MOON_M3S2, GM_SUN_M3S2};
 use crate::env::gravity::{GravityCoefficients, GravityError, GravityField, GravityKind};
 use crate::env::magnetic::{Igrf, MagneticFieldConfig};
 use crate::frames::{EarthOrientation, EarthRotationModel};
@@ -34,9 +33,6 @@ use crate::tle::Tle;
 use hifitime::Epoch;
 use nalgebra::{Quaternion, UnitQuaternion, Vector3};
 use std::path::Path;
-
-/// μ used for Keplerian elements ↔ state (the EGM2008 / Orekit-reference value), m³/s².
-pub const MU_EARTH_M3S2: f64 = 3.986004415e14;
 
 /// Errors building a scenario.
 #[derive(Debug, thiserror::Error)]
@@ -161,7 +157,7 @@ pub fn initial_orbit(
             argp_rad: k.arg_perigee_deg.to_radians(),
             nu_rad: k.true_anomaly_deg.to_radians(),
         };
-        let (r, v) = state_from_elements(&el, MU_EARTH_M3S2);
+        let (r, v) = state_from_elements(&el, GM_EARTH_EGM2008_M3S2);
         return Ok(OrbitState {
             r_gcrf_m: r,
             v_gcrf_mps: v,
@@ -233,13 +229,13 @@ pub fn propagator(
     accels: Vec<Box<dyn Acceleration>>,
     earth: EarthOrientation,
     mass_kg: f64,
-) -> Result<OrbitPropagator<EarthEnvironment>, ScenarioError> {
+) -> Result<OrbitPropagator<EarthContext>, ScenarioError> {
     Ok(OrbitPropagator::new(
         epoch,
         state,
         step_s,
         accels,
-        EarthEnvironment::new(earth),
+        EarthContext::new(earth),
         mass_kg,
     )?)
 }
@@ -346,9 +342,9 @@ pub fn orbit_model(
     sc: &Spacecraft,
     earth: crate::frames::EarthOrientation,
     atm: &Atmosphere,
-) -> Result<(Vec<Box<dyn Acceleration>>, EarthEnvironment), ScenarioError> {
+) -> Result<(Vec<Box<dyn Acceleration>>, EarthContext), ScenarioError> {
     let mut accels = accelerations(&c.forces, base_dir)?;
-    let mut env = EarthEnvironment::new(earth).with_earth_shape(c.environment.eclipse.earth_shape);
+    let mut env = EarthContext::new(earth).with_earth_shape(c.environment.eclipse.earth_shape);
     if let Some(a) = surface_acceleration(c, sc)? {
         accels.push(Box::new(a));
     }
@@ -359,13 +355,13 @@ pub fn orbit_model(
 }
 
 /// The environment and disturbance models of the attitude step.
-pub fn spacecraft_environment(
+pub fn ambient_model(
     c: &Config,
     base_dir: &Path,
     sc: &Spacecraft,
     earth: crate::frames::EarthOrientation,
     atm: Atmosphere,
-) -> Result<SpacecraftEnvironment, ScenarioError> {
+) -> Result<AmbientModel, ScenarioError> {
     let igrf = magnetic_field(&c.environment.magnetic, base_dir)?;
     let dist = DisturbanceModel::new(
         &c.disturbances,
@@ -375,7 +371,7 @@ pub fn spacecraft_environment(
         sc.q_a_s,
     )
     .map_err(|e| ScenarioError::keys("disturbances", e))?;
-    Ok(SpacecraftEnvironment::new(
+    Ok(AmbientModel::new(
         earth,
         igrf,
         c.environment.eclipse.clone(),
@@ -389,7 +385,7 @@ pub fn spacecraft_environment(
 pub fn build_plant(
     c: &Config,
     base_dir: &Path,
-) -> Result<(Spacecraft, Plant<EarthEnvironment>), ScenarioError> {
+) -> Result<(Spacecraft, Plant<EarthContext>), ScenarioError> {
     build_plant_for(c, base_dir, c.scenario.duration_s)
 }
 
@@ -398,7 +394,7 @@ pub fn build_plant(
 pub fn build_loaded(
     l: &LoadedConfig,
     duration_s: f64,
-) -> Result<(Spacecraft, Plant<EarthEnvironment>), ScenarioError> {
+) -> Result<(Spacecraft, Plant<EarthContext>), ScenarioError> {
     build_plant_for(&l.config, &l.base_dir, duration_s).map_err(|e| l.locate_error(e))
 }
 
@@ -423,7 +419,7 @@ pub fn build_plant_for(
     c: &Config,
     base_dir: &Path,
     duration_s: f64,
-) -> Result<(Spacecraft, Plant<EarthEnvironment>), ScenarioError> {
+) -> Result<(Spacecraft, Plant<EarthContext>), ScenarioError> {
     let epoch = c
         .scenario
         .epoch()
@@ -443,7 +439,7 @@ pub fn build_plant_for(
         sc.mass_kg,
     )?;
     let body = sc.rigid_body().map_err(SpacecraftError::from)?;
-    let sc_env = spacecraft_environment(c, base_dir, &sc, earth, atm)?;
+    let ambient = ambient_model(c, base_dir, &sc, earth, atm)?;
     let plant = Plant::new(
         orbit,
         body,
@@ -451,6 +447,6 @@ pub fn build_plant_for(
         c.integration.attitude_step_s,
         sc.mass_kg,
     )?
-    .with_environment(sc_env)?;
+    .with_ambient(ambient)?;
     Ok((sc, plant))
 }

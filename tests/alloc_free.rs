@@ -4,7 +4,7 @@
 mod common;
 
 use adcs_hil::dynamics::disturbances::{DisturbanceModel, DisturbancesConfig, TorqueInputs};
-use adcs_hil::dynamics::surface_forces::{
+use adcs_hil::dynamics::forces::{
     SurfaceForceGeometry, SurfaceForceInputs, SurfaceForces, SurfaceForcesConfig,
 };
 use adcs_hil::dynamics::surfaces::{SolarPressure, SurfaceModel};

@@ -7,9 +7,9 @@
 mod common;
 
 use adcs_hil::config::{self, Config};
-use adcs_hil::controller::{ControllerMode, DetumblePhase};
 use adcs_hil::simulation::Simulation;
 use common::check::Worst;
+use adcs_hil::unit::{ControllerMode, DetumblePhase};
 use std::path::Path;
 
 const PICSAT: &str = concat!(env!("CARGO_MANIFEST_DIR"), "/hil-config/picsat.toml");
@@ -102,7 +102,7 @@ fn torquers_are_off_when_the_magnetometer_is_read() {
     let mut on_err = Worst::new("magnetometer error while actuating (T)");
     let (mut actuated, mut relaxing, mut read) = (0, 0, 0);
     for _ in 0..600 {
-        let b_true_m = r_m_a * s.plant().env().unwrap().b_a_t;
+        let b_true_m = r_m_a * s.plant().ambient().unwrap().b_a_t;
         let d = *s.step().unwrap();
         let in_cycle = d.t.as_ns() % period_ns;
         let err = (d.magnetometer.value.b_m_t - b_true_m).norm();

@@ -3,9 +3,9 @@
 
 mod common;
 
+use adcs_hil::constants::{SUN_RADIUS_M, WGS84_A_M, WGS84_B_M};
 use adcs_hil::env::eclipse::{
-    disk_visible_fraction, sunlit_fraction, EarthShape, EclipseConfig, Occulter, SUN_RADIUS_M,
-    WGS84_A_M, WGS84_B_M,
+    disk_visible_fraction, sunlit_fraction, EarthShape, EclipseConfig, Occulter,
 };
 use common::check::Worst;
 use nalgebra::Vector3;

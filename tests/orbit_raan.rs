@@ -2,8 +2,9 @@
 //! Ω̇ = −3/2 n J2 (R/p)² cos i, within 1 %.
 
 mod common;
+use adcs_hil::dynamics::forces::EarthGravity;
 use adcs_hil::dynamics::kepler::{elements_from_state, state_from_elements, KeplerElements};
-use adcs_hil::dynamics::orbit::{EarthGravity, InertialEnvironment, OrbitPropagator, OrbitState};
+use adcs_hil::dynamics::orbit::{InertialContext, OrbitPropagator, OrbitState};
 use adcs_hil::env::gravity::{GravityCoefficients, GravityField, GravityKind};
 use common::orekit::{orekit_epoch, MU};
 use common::series::{slope, AngleUnwrap};
@@ -22,7 +23,7 @@ fn raan_rate(el: KeplerElements, days: f64) -> (f64, f64, f64, f64, GravityField
         },
         10.0,
         vec![Box::new(EarthGravity::new(field.clone()))],
-        InertialEnvironment {
+        InertialContext {
             assume_itrf_is_gcrf: true,
         },
         3.5,

@@ -4,8 +4,9 @@
 
 mod common;
 use adcs_hil::config;
+use adcs_hil::constants::GM_EARTH_EGM2008_M3S2 as MU_EARTH_M3S2;
 use adcs_hil::dynamics::kepler::elements_from_state;
-use adcs_hil::scenario::{self, MU_EARTH_M3S2};
+use adcs_hil::scenario;
 use common::data::repo_path;
 use common::series::{slope, AngleUnwrap};
 use std::path::Path;

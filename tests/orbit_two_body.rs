@@ -2,13 +2,14 @@
 //! against Orekit 13.1.9 (whose own error is ≤ 2.6 mm), plus the 8th-order convergence of DOP853.
 
 mod common;
+use adcs_hil::dynamics::forces::EarthGravity;
 use adcs_hil::dynamics::kepler::propagate_two_body;
-use adcs_hil::dynamics::orbit::{EarthGravity, InertialEnvironment, OrbitPropagator, OrbitState};
+use adcs_hil::dynamics::orbit::{InertialContext, OrbitPropagator, OrbitState};
 use adcs_hil::env::gravity::GravityField;
 use common::check::Worst;
 use common::orekit::*;
 
-fn propagator(step_s: f64) -> OrbitPropagator<InertialEnvironment> {
+fn propagator(step_s: f64) -> OrbitPropagator<InertialContext> {
     OrbitPropagator::new(
         orekit_epoch(),
         OrbitState {
@@ -17,7 +18,7 @@ fn propagator(step_s: f64) -> OrbitPropagator<InertialEnvironment> {
         },
         step_s,
         vec![Box::new(EarthGravity::new(GravityField::point_mass(MU)))],
-        InertialEnvironment::default(),
+        InertialContext::default(),
         3.5,
     )
     .unwrap()

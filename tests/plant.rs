@@ -26,7 +26,7 @@ fn plant_step_does_not_allocate() {
     let d = &c.disturbances;
     assert!(d.drag && d.srp && d.gravity_gradient && d.residual_dipole);
     let (_, mut plant) = scenario::build_plant(&c, Path::new(".")).unwrap();
-    assert!(plant.env().is_some());
+    assert!(plant.ambient().is_some());
     let inputs = AttitudeInputs::default();
     // warm-up: the first steps fill the frames/ephemeris knot caches (fixed arrays)
     for _ in 0..10 {
@@ -45,7 +45,7 @@ fn plant_step_does_not_allocate() {
     });
     assert_eq!(n, 0, "allocations in the step");
     assert!(plant.fault().is_none());
-    let e = plant.env().unwrap();
+    let e = plant.ambient().unwrap();
     assert!(e.rho_kgm3 > 0.0 && e.b_a_t.norm() > 1e-5 && e.torques.total_a_nm.norm() > 0.0);
 }
 
@@ -54,8 +54,7 @@ fn interpolated_orbit_matches_a_direct_propagation() {
     // The full orbit model (70x70, Sun, Moon, drag, SRP) with the cannonball geometry, whose
     // forces do not depend on the attitude held over the orbit step.
     let mut c = Config::default();
-    c.surface_forces.geometry =
-        adcs_hil::dynamics::surface_forces::SurfaceForceGeometry::Cannonball;
+    c.surface_forces.geometry = adcs_hil::dynamics::forces::SurfaceForceGeometry::Cannonball;
     let (sc, mut plant) = scenario::build_plant(&c, Path::new(".")).unwrap();
     let epoch = c.scenario.epoch().unwrap();
     let earth = scenario::earth_orientation(None).unwrap();

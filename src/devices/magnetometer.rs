@@ -1,7 +1,7 @@
 //! Three-axis magnetometer (paper eq. 6: B = B_actual + b_B + σ_B) with scale-factor error,
-//! misalignment, saturation and quantization (42's model, anchors §1.3), plus the field of the
+//! misalignment, saturation and quantization (the model of NASA's 42, `Source/42sensors.c`), plus the field of the
 //! magnetorquer dipoles at the sensor through a configurable coupling matrix (S2E's MTQ →
-//! magnetometer interference, anchors §4.1). The interference uses the magnetorquers' actual
+//! magnetometer interference, `mtq_magnetometer_interference`). The interference uses the magnetorquers' actual
 //! (lagged) dipole, so sampling before the coils have decayed (the iADCS "MTQ relax time")
 //! corrupts the reading.
 //!
@@ -12,8 +12,9 @@ use nalgebra::{Matrix3, UnitQuaternion, Vector3};
 use super::config::MagnetometerConfig;
 use super::faults::{FaultError, FaultFlags, FaultKind, FaultState, FaultTag, SENSOR_FAULTS};
 use super::rng::{DeviceRng, Stream};
-use super::sampling::{SampleClock, SensorFrontEnd, SensorOutput};
-use super::{error_matrix, ns_from_s, r_sensor_a, DeviceId, SimTime};
+use super::sampling::{PowerStep, SampleClock, SensorFrontEnd, SensorOutput};
+use super::{error_matrix, r_sensor_a, DeviceId, SimTime};
+use crate::time::ns_from_s;
 
 /// Faults the magnetometer accepts.
 pub const SUPPORTED_FAULTS: FaultFlags = SENSOR_FAULTS;
@@ -40,12 +41,10 @@ pub struct Magnetometer {
     r_m_a: Matrix3<f64>,
     m_err: Matrix3<f64>,
     coupling: Matrix3<f64>,
-    bias: Vector3<f64>,
-    noise: Vector3<f64>,
-    range: f64,
-    quant: f64,
-    powered: bool,
-    booting: bool,
+    bias_t: Vector3<f64>,
+    noise_t: Vector3<f64>,
+    range_t: f64,
+    quant_t: f64,
     max_extra_latency_s: f64,
     rng: DeviceRng,
     faults: FaultState,
@@ -71,12 +70,10 @@ impl Magnetometer {
             coupling: Matrix3::new(
                 c[0][0], c[0][1], c[0][2], c[1][0], c[1][1], c[1][2], c[2][0], c[2][1], c[2][2],
             ),
-            bias,
-            noise: Vector3::from(cfg.noise_sigma_t),
-            range: cfg.range_t,
-            quant: cfg.quantization_t,
-            powered: true,
-            booting: false,
+            bias_t: bias,
+            noise_t: Vector3::from(cfg.noise_sigma_t),
+            range_t: cfg.range_t,
+            quant_t: cfg.quantization_t,
             max_extra_latency_s,
             rng,
             faults: FaultState::new(SUPPORTED_FAULTS),
@@ -104,18 +101,12 @@ impl Magnetometer {
     /// Call every simulation step with the truth at `t`; returns the newest available output.
     pub fn sample(&mut self, truth: &MagTruth, t: SimTime) -> MagOutput {
         let t = t.as_ns();
-        if self.powered {
-            if self.booting {
-                self.booting = false;
-                self.fe.power_on(t);
+        if self.fe.power_step(t) != PowerStep::Off && self.fe.clock.due(t) {
+            let mut reading = self.measure(truth);
+            if self.faults.active(FaultTag::StuckAt) {
+                reading.b_m_t = self.faults.stuck_value;
             }
-            if self.fe.clock.due(t) {
-                let mut reading = self.measure(truth);
-                if self.faults.active(FaultTag::StuckAt) {
-                    reading.b_m_t = self.faults.stuck_value;
-                }
-                self.fe.emit(t, true, reading, &self.faults);
-            }
+            self.fe.emit(t, true, reading, &self.faults);
         }
         self.fe.output(t, &self.faults)
     }
@@ -123,12 +114,12 @@ impl Magnetometer {
     fn measure(&mut self, truth: &MagTruth) -> MagReading {
         let k = self.faults.noise_factor;
         let field = self.r_m_a * truth.b_a_t + self.coupling * truth.m_mtq_s_am2;
-        let mut b = self.m_err * field + self.bias + self.faults.bias_step;
+        let mut b = self.m_err * field + self.bias_t + self.faults.bias_step;
         for i in 0..3 {
-            b[i] += k * self.noise[i] * self.rng.normal();
-            b[i] = b[i].clamp(-self.range, self.range);
-            if self.quant > 0.0 {
-                b[i] = (b[i] / self.quant).round() * self.quant;
+            b[i] += k * self.noise_t[i] * self.rng.normal();
+            b[i] = b[i].clamp(-self.range_t, self.range_t);
+            if self.quant_t > 0.0 {
+                b[i] = (b[i] / self.quant_t).round() * self.quant_t;
             }
         }
         MagReading { b_m_t: b }
@@ -138,17 +129,12 @@ impl Magnetometer {
         let rising = self
             .faults
             .inject(DeviceId::Magnetometer, kind, self.max_extra_latency_s)?;
-        if rising && kind.tag() == FaultTag::PowerCycle {
-            self.powered = false;
-            self.fe.power_off();
-        }
+        self.fe.on_injected(rising, kind.tag());
         Ok(())
     }
 
     pub fn clear(&mut self, tag: FaultTag) {
-        if self.faults.clear(tag) && tag == FaultTag::PowerCycle {
-            self.powered = true;
-            self.booting = true;
-        }
+        let cleared = self.faults.clear(tag);
+        self.fe.on_cleared(cleared, tag);
     }
 }
