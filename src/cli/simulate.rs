@@ -93,7 +93,7 @@ pub fn run(a: Args) -> Result<()> {
                 let t = sim.truth();
                 if last_truth_ns != Some(t.t_ns) {
                     rec.truth(&t)?;
-                    stats.altitude(t.r_gcrf_m.norm() - adcs_hil::config::WGS84_A_M);
+                    stats.altitude(t.r_gcrf_m.norm() - adcs_hil::constants::WGS84_A_M);
                 }
                 stopped = Some((sig, k));
                 break;
