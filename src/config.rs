@@ -26,6 +26,9 @@ use std::fmt;
 use std::ops::Range;
 use std::path::Path;
 
+pub mod plausible;
+pub use plausible::fmt_num;
+
 /// One problem found in a configuration file.
 #[derive(Debug, Clone, PartialEq)]
 pub struct ConfigIssue {
@@ -94,7 +97,12 @@ macro_rules! sections {
         }
 
         impl Config {
-            /// Validates every section; key paths are prefixed with the section name.
+            /// The top-level sections (table names) of the schema.
+            pub const SECTIONS: &'static [&'static str] = &[$(stringify!($name)),*];
+
+            /// Validates every section; key paths are prefixed with the section name. Then the
+            /// cross-section checks, then the plausible ranges ([`plausible`]) of every key that
+            /// has no other issue.
             pub fn validate(&self) -> Result<(), Issues> {
                 let mut all = Issues::new();
                 $(
@@ -103,6 +111,11 @@ macro_rules! sections {
                     }
                 )*
                 all.extend(self.cross_checks());
+                let extra: Issues = plausible::issues(self)
+                    .into_iter()
+                    .filter(|(k, _)| !all.iter().any(|(a, _)| a == k))
+                    .collect();
+                all.extend(extra);
                 done(all)
             }
         }
@@ -213,6 +226,37 @@ impl Config {
                 ));
             }
         }
+        // Output intervals and the duration in whole attitude steps (what the run does; a
+        // value between steps would silently be rounded to one).
+        let (_, att_ns) = self.integration.steps_ns();
+        if att_ns > 0 && self.integration.validate().is_ok() {
+            let att_s = self.integration.attitude_step_s;
+            for (key, x) in [
+                ("output.truth_step_s", self.output.truth_step_s),
+                ("output.devices_step_s", self.output.devices_step_s),
+            ] {
+                if let Some(m) = not_whole_steps(x, att_ns) {
+                    v.push((
+                        key.into(),
+                        format!(
+                            "{} s is not a whole multiple of integration.attitude_step_s = {} s ({m}): rows are written at attitude steps",
+                            fmt_num(x),
+                            fmt_num(att_s)
+                        ),
+                    ));
+                }
+            }
+            if let Some(m) = not_whole_steps(self.scenario.duration_s, att_ns) {
+                v.push((
+                    "scenario.duration_s".into(),
+                    format!(
+                        "{} s is not a whole number of attitude steps of {} s ({m}); give a multiple",
+                        fmt_num(self.scenario.duration_s),
+                        fmt_num(att_s)
+                    ),
+                ));
+            }
+        }
         if self.forces.drag
             && self.surface_forces.geometry == SurfaceForceGeometry::Cannonball
             && self.surface_forces.cannonball_drag_area_m2 <= 0.0
@@ -224,6 +268,24 @@ impl Config {
         }
         v
     }
+}
+
+/// `None` if `x_s` (finite, > 0) is a whole number of steps of `step_ns`, else a description
+/// of the nearest whole numbers (NaN and non-positive values are other checks' business).
+pub fn not_whole_steps(x_s: f64, step_ns: i64) -> Option<String> {
+    if !(x_s.is_finite() && x_s > 0.0 && x_s <= MAX_DURATION_S) || step_ns <= 0 {
+        return None;
+    }
+    let x_ns = (x_s * 1e9).round() as i64;
+    if x_ns % step_ns == 0 {
+        return None;
+    }
+    let lo = x_ns / step_ns * step_ns;
+    Some(format!(
+        "nearest: {} s or {} s",
+        fmt_num(lo as f64 * 1e-9),
+        fmt_num((lo + step_ns) as f64 * 1e-9)
+    ))
 }
 
 /// `[scenario]`
@@ -251,16 +313,43 @@ impl Default for ScenarioConfig {
     }
 }
 
+/// The epochs the simulator accepts, UTC (years): the models' common ground. IGRF-14 starts
+/// in 1900 (and is narrower at the end: see `env::domain`); the Sun/Moon series and the
+/// leap-second table are 20th/21st-century ones. Outside it an epoch is refused.
+pub const EPOCH_RANGE_UTC: (i32, i32) = (1900, 2100);
+
+/// Parses an ISO 8601 epoch that must be UTC (`Z`, ` UTC` or no suffix): an epoch written in
+/// another scale (` TT`, ` TAI`, ` GPST` …) is refused rather than silently converted, and the
+/// year must be in [`EPOCH_RANGE_UTC`] (1900-01-01 to 2100-01-01).
+pub fn parse_utc_epoch(s: &str) -> Result<hifitime::Epoch, String> {
+    use std::str::FromStr;
+    let e = hifitime::Epoch::from_str(s.trim())
+        .map_err(|e| format!("`{s}` is not an ISO 8601 UTC epoch: {e}"))?;
+    if e.time_scale != hifitime::TimeScale::UTC {
+        return Err(format!(
+            "`{s}` is in {:?}, not UTC: write the epoch in UTC (ending `Z`), the scale this key takes",
+            e.time_scale
+        ));
+    }
+    let (y0, y1) = EPOCH_RANGE_UTC;
+    let lo = hifitime::Epoch::from_gregorian_utc_at_midnight(y0, 1, 1);
+    let hi = hifitime::Epoch::from_gregorian_utc_at_midnight(y1, 1, 1);
+    if !(e >= lo && e <= hi) {
+        return Err(format!(
+            "`{s}` is outside the simulator's epochs {y0}-01-01 … {y1}-01-01 UTC (the span of its models)"
+        ));
+    }
+    Ok(e)
+}
+
 /// Longest batch run, s (10 years: well inside the ±292 years of i64 nanoseconds that
 /// [`crate::time::SimTime`] counts).
 pub const MAX_DURATION_S: f64 = 10.0 * 365.25 * 86_400.0;
 
 impl ScenarioConfig {
-    /// The parsed epoch.
+    /// The parsed epoch (UTC, within [`EPOCH_RANGE_UTC`]: see [`parse_utc_epoch`]).
     pub fn epoch(&self) -> Result<hifitime::Epoch, String> {
-        use std::str::FromStr;
-        hifitime::Epoch::from_str(self.epoch_utc.trim())
-            .map_err(|e| format!("`{}` is not an ISO 8601 UTC epoch: {e}", self.epoch_utc))
+        parse_utc_epoch(&self.epoch_utc)
     }
 
     pub fn validate(&self) -> Result<(), Issues> {
@@ -276,8 +365,9 @@ impl ScenarioConfig {
             "duration_s",
             || {
                 format!(
-                    "must be in (0, {MAX_DURATION_S}] s, got {}",
-                    self.duration_s
+                    "must be in (0, {}] s (10 years), got {}",
+                    fmt_num(MAX_DURATION_S),
+                    fmt_num(self.duration_s)
                 )
             },
         );
@@ -295,6 +385,11 @@ pub struct OrbitConfig {
     pub state: Option<StateVectorConfig>,
     #[serde(default)]
     pub tle: Option<TleConfig>,
+    /// Run a start whose osculating perigee is below [`MIN_PERIGEE_ALT_M`] (sub-orbital: it
+    /// re-enters) or that is not bound (e ≥ 1: it escapes). Off by default: such a state is
+    /// refused before the run. A start below the ground is refused whatever this says.
+    #[serde(default)]
+    pub allow_reentry_or_escape: bool,
 }
 
 impl Default for OrbitConfig {
@@ -303,8 +398,90 @@ impl Default for OrbitConfig {
             keplerian: Some(KeplerianConfig::default()),
             state: None,
             tle: None,
+            allow_reentry_or_escape: false,
         }
     }
+}
+
+/// Lowest osculating perigee altitude (above the WGS84 equatorial radius) of a start: below
+/// ~100 km (the Kármán line) drag brings a small satellite down within hours to one orbit.
+pub const MIN_PERIGEE_ALT_M: f64 = 100e3;
+/// Highest altitude of a start and apogee of its orbit (100 000 km, ~16 Earth radii): beyond,
+/// the Earth-centred models (IGRF main field, gravity field, the eclipse by the Earth) stop
+/// describing the environment (the Moon's pull rivals the Earth's at ~260 000 km).
+pub const MAX_APOGEE_ALT_M: f64 = 1e8;
+
+/// Checks an initial GCRF state against the orbit domain: finite; above the ground (geodetic
+/// altitude > 0, the GCRF z taken as ITRF's: the pole offset moves it by metres); at and below
+/// [`MAX_APOGEE_ALT_M`]; and, unless `allow_reentry_or_escape`, bound (specific energy < 0)
+/// with its osculating perigee (a(1 − e), Vallado 4th ed. eq. 2-82) above [`MIN_PERIGEE_ALT_M`].
+/// `mu_m3s2` is the Earth's GM. The message says what is wrong, with the numbers.
+pub fn check_orbit_state(
+    r_gcrf_m: &Vector3<f64>,
+    v_gcrf_mps: &Vector3<f64>,
+    mu_m3s2: f64,
+    allow_reentry_or_escape: bool,
+) -> Result<(), String> {
+    if !(r_gcrf_m.iter().all(|x| x.is_finite()) && v_gcrf_mps.iter().all(|x| x.is_finite())) {
+        return Err(format!(
+            "the state is not finite (r = {} m, v = {} m/s)",
+            plausible::fmt_nums(r_gcrf_m.as_slice()),
+            plausible::fmt_nums(v_gcrf_mps.as_slice())
+        ));
+    }
+    let r = r_gcrf_m.norm();
+    let h_m = crate::frames::geodetic_from_itrf(*r_gcrf_m).h_m;
+    if !(h_m > 0.0) || r < 1.0 {
+        return Err(format!(
+            "starts inside the Earth: {} km below the ground ({} km from the Earth's centre)",
+            fmt_num(((-h_m) / 1e3).round()),
+            fmt_num((r / 1e3).round())
+        ));
+    }
+    if h_m > MAX_APOGEE_ALT_M {
+        return Err(format!(
+            "starts at {} km altitude, beyond the models' {} km (Earth-centred environment)",
+            fmt_num((h_m / 1e3).round()),
+            fmt_num(MAX_APOGEE_ALT_M / 1e3)
+        ));
+    }
+    let v2 = v_gcrf_mps.norm_squared();
+    let energy = 0.5 * v2 - mu_m3s2 / r;
+    // eccentricity vector (Vallado 4th ed. eq. 2-78)
+    let e_vec = ((v2 - mu_m3s2 / r) * r_gcrf_m - r_gcrf_m.dot(v_gcrf_mps) * v_gcrf_mps) / mu_m3s2;
+    let e = e_vec.norm();
+    let allow = allow_reentry_or_escape;
+    if energy >= 0.0 {
+        if allow {
+            return Ok(());
+        }
+        return Err(format!(
+            "is not a bound orbit: |v| = {} m/s is at or above the escape speed {} m/s here (e = {}); set orbit.allow_reentry_or_escape = true (propagate: --allow-reentry-or-escape) to run it",
+            fmt_num(v2.sqrt().round()),
+            fmt_num((2.0 * mu_m3s2 / r).sqrt().round()),
+            fmt_num(e)
+        ));
+    }
+    let a = -mu_m3s2 / (2.0 * energy);
+    let perigee_alt = a * (1.0 - e) - WGS84_A_M;
+    let apogee_alt = a * (1.0 + e) - WGS84_A_M;
+    if !allow && perigee_alt < MIN_PERIGEE_ALT_M {
+        return Err(format!(
+            "is sub-orbital: its perigee is at {} km altitude (a = {} km, e = {}), below the {} km minimum, so it re-enters; set orbit.allow_reentry_or_escape = true (propagate: --allow-reentry-or-escape) to run it",
+            fmt_num((perigee_alt / 1e3).round()),
+            fmt_num((a / 1e3).round()),
+            fmt_num(e),
+            fmt_num(MIN_PERIGEE_ALT_M / 1e3)
+        ));
+    }
+    if apogee_alt > MAX_APOGEE_ALT_M && !allow {
+        return Err(format!(
+            "its apogee is at {} km altitude, beyond the models' {} km (Earth-centred environment)",
+            fmt_num((apogee_alt / 1e3).round()),
+            fmt_num(MAX_APOGEE_ALT_M / 1e3)
+        ));
+    }
+    Ok(())
 }
 
 /// Osculating Keplerian elements in GCRF at the scenario epoch.
@@ -375,12 +552,30 @@ impl OrbitConfig {
             );
             check(
                 &mut v,
-                k.altitude_m.is_finite() && a * (1.0 - k.eccentricity) - WGS84_A_M > 100e3,
+                k.altitude_m.is_finite()
+                    && (self.allow_reentry_or_escape
+                        || a * (1.0 - k.eccentricity) - WGS84_A_M > MIN_PERIGEE_ALT_M)
+                    && a * (1.0 - k.eccentricity) > WGS84_A_M,
                 "keplerian.altitude_m",
                 || {
                     format!(
                         "perigee must be above 100 km, got altitude_m = {} with e = {}",
-                        k.altitude_m, k.eccentricity
+                        fmt_num(k.altitude_m),
+                        fmt_num(k.eccentricity)
+                    )
+                },
+            );
+            check(
+                &mut v,
+                !(a * (1.0 + k.eccentricity) - WGS84_A_M > MAX_APOGEE_ALT_M),
+                "keplerian.altitude_m",
+                || {
+                    format!(
+                        "apogee at {} km altitude (altitude_m = {}, e = {}) is beyond the models' {} km (Earth-centred environment)",
+                        fmt_num(((a * (1.0 + k.eccentricity) - WGS84_A_M) / 1e3).round()),
+                        fmt_num(k.altitude_m),
+                        fmt_num(k.eccentricity),
+                        fmt_num(MAX_APOGEE_ALT_M / 1e3)
                     )
                 },
             );
@@ -404,7 +599,16 @@ impl OrbitConfig {
                 &mut v,
                 r.iter().all(|x| x.is_finite()) && r.norm() > WGS84_A_M,
                 "state.r_gcrf_m",
-                || format!("must be finite and outside the Earth, |r| = {} m", r.norm()),
+                || {
+                    if r.iter().all(|x| x.is_finite()) {
+                        format!(
+                            "is inside the Earth: |r| = {} km from the Earth's centre, within the WGS84 equatorial radius 6378.137 km",
+                            fmt_num(r.norm() / 1e3)
+                        )
+                    } else {
+                        format!("must be finite, got {}", plausible::fmt_nums(&s.r_gcrf_m))
+                    }
+                },
             );
             check(
                 &mut v,
@@ -412,20 +616,28 @@ impl OrbitConfig {
                 "state.v_gcrf_mps",
                 || "must be finite".into(),
             );
+            if v.is_empty() {
+                if let Err(m) = check_orbit_state(
+                    &r,
+                    &Vector3::from(s.v_gcrf_mps),
+                    crate::scenario::MU_EARTH_M3S2,
+                    self.allow_reentry_or_escape,
+                ) {
+                    v.push(("state.r_gcrf_m".into(), format!("the state {m}")));
+                }
+            }
         }
         if let Some(t) = &self.tle {
-            check(
-                &mut v,
-                t.line1.trim_start().starts_with('1'),
-                "tle.line1",
-                || "a TLE line 1 starts with `1`".into(),
-            );
-            check(
-                &mut v,
-                t.line2.trim_start().starts_with('2'),
-                "tle.line2",
-                || "a TLE line 2 starts with `2`".into(),
-            );
+            // The whole element set, as SGP4 will read it (columns, checksums, ranges).
+            if let Err(e) = crate::tle::Tle::parse(&t.line1, &t.line2) {
+                let key = match &e {
+                    crate::tle::TleError::Length { line: 2, .. }
+                    | crate::tle::TleError::Checksum { line: 2, .. }
+                    | crate::tle::TleError::Field { line: 2, .. } => "tle.line2",
+                    _ => "tle.line1",
+                };
+                v.push((key.into(), e.to_string()));
+            }
         }
         done(v)
     }
@@ -494,7 +706,7 @@ impl ForcesConfig {
             if self.gravity_file.is_empty() {
                 check(&mut v, self.gravity_degree <= 70, "gravity_degree", || {
                     format!(
-                        "the embedded EGM2008 file goes to degree 70, got {}",
+                        "the embedded EGM2008 file only goes to degree 70, got {}",
                         self.gravity_degree
                     )
                 });
@@ -581,13 +793,23 @@ impl IntegrationConfig {
             &mut v,
             self.orbit_step_s.is_finite() && (0.001..=60.0).contains(&self.orbit_step_s),
             "orbit_step_s",
-            || format!("must be in [0.001, 60] s, got {}", self.orbit_step_s),
+            || {
+                format!(
+                    "must be in [0.001, 60] s, got {}",
+                    fmt_num(self.orbit_step_s)
+                )
+            },
         );
         check(
             &mut v,
             self.attitude_step_s.is_finite() && (1e-4..=1.0).contains(&self.attitude_step_s),
             "attitude_step_s",
-            || format!("must be in [1e-4, 1] s, got {}", self.attitude_step_s),
+            || {
+                format!(
+                    "must be in [1e-4, 1] s, got {}",
+                    fmt_num(self.attitude_step_s)
+                )
+            },
         );
         if v.is_empty() {
             let (o, a) = self.steps_ns();
@@ -641,7 +863,7 @@ impl SpacecraftConfig {
             &mut v,
             self.mass_kg.is_finite() && self.mass_kg > 0.0,
             "mass_kg",
-            || format!("mass must be positive, got {} kg", self.mass_kg),
+            || format!("mass must be positive, got {} kg", fmt_num(self.mass_kg)),
         );
         if let Err(m) = check_inertia(&self.inertia_s()) {
             v.push(("inertia_s_kgm2".into(), m));
@@ -664,6 +886,15 @@ impl SpacecraftConfig {
 /// Symmetric, positive definite, and principal moments obeying the triangle inequality (a
 /// physical rigid body): the checks of `frames::principal_axes` (eq. A5). Returns the message.
 pub fn check_inertia(i: &Matrix3<f64>) -> Result<(), String> {
+    // Magnitudes first: an element of 1e308 overflows the eigen-solve into NaN moments.
+    let max = plausible::MAX_INERTIA_KGM2;
+    if let Some(x) = i.iter().find(|x| !(x.abs() <= max)) {
+        return Err(format!(
+            "element {} kg·m² is outside the plausible range |I_ij| ≤ {} kg·m² (a CubeSat-to-small-satellite simulator)",
+            fmt_num(*x),
+            fmt_num(max)
+        ));
+    }
     crate::frames::principal_axes(i)
         .map(|_| ())
         .map_err(|e| e.to_string())
@@ -798,6 +1029,52 @@ impl LoadedConfig {
             message: message.to_string(),
         }
     }
+}
+
+impl LoadedConfig {
+    /// The top-level sections the file does not write (taken from the built-in PicSat
+    /// defaults), in schema order; every section if the file sets nothing (or cannot be
+    /// re-read).
+    pub fn defaulted_sections(&self) -> Vec<&'static str> {
+        let text = std::fs::read_to_string(&self.file).unwrap_or_default();
+        defaulted_sections(&text)
+    }
+
+    /// A note naming what the file leaves to the defaults (`None` if it writes every section).
+    pub fn defaults_note(&self) -> Option<String> {
+        let d = self.defaulted_sections();
+        if d.is_empty() {
+            None
+        } else if d.len() == Config::SECTIONS.len() {
+            Some(format!(
+                "{} sets nothing: every section is the built-in default (the PicSat scenario of hil-config/picsat.toml)",
+                self.file
+            ))
+        } else {
+            Some(format!(
+                "{} leaves these sections to the built-in (PicSat) defaults: {}",
+                self.file,
+                d.join(", ")
+            ))
+        }
+    }
+}
+
+/// The top-level sections of [`Config::SECTIONS`] that `text` does not write.
+pub fn defaulted_sections(text: &str) -> Vec<&'static str> {
+    let present: Vec<String> = toml::de::DeTable::parse(text)
+        .map(|d| {
+            d.get_ref()
+                .iter()
+                .map(|(k, _)| k.get_ref().to_string())
+                .collect()
+        })
+        .unwrap_or_default();
+    Config::SECTIONS
+        .iter()
+        .copied()
+        .filter(|s| !present.iter().any(|p| p == s))
+        .collect()
 }
 
 /// Reads, parses and validates a config file.

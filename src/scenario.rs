@@ -86,10 +86,10 @@ impl ScenarioError {
     }
 }
 
-/// ISO 8601 UTC epoch.
+/// ISO 8601 UTC epoch (another time scale, or a year outside the simulator's span, is refused:
+/// [`crate::config::parse_utc_epoch`]).
 pub fn parse_epoch(s: &str) -> Result<Epoch, ScenarioError> {
-    use std::str::FromStr;
-    Epoch::from_str(s.trim()).map_err(|e| ScenarioError::Epoch(s.to_string(), e.to_string()))
+    crate::config::parse_utc_epoch(s).map_err(|e| ScenarioError::Epoch(s.to_string(), e))
 }
 
 /// The Earth orientation of a `[frames]` section (the default when `None`).
@@ -188,7 +188,8 @@ pub fn gravity_field(f: &ForcesConfig, base_dir: &Path) -> Result<GravityField, 
     let coeffs = if f.gravity_file.is_empty() {
         GravityCoefficients::egm2008_70()?
     } else {
-        GravityCoefficients::from_path(&base_dir.join(&f.gravity_file))?
+        GravityCoefficients::from_path(&base_dir.join(&f.gravity_file))
+            .map_err(|e| ScenarioError::key("forces.gravity_file", e))?
     };
     let kind = match f.gravity {
         GravityModelConfig::PointMass => GravityKind::PointMass,
@@ -453,4 +454,150 @@ pub fn build_plant_for(
     )?
     .with_environment(sc_env)?;
     Ok((sc, plant))
+}
+
+// ---------------------------------------------------------------------------------------------
+// Domains and the one build of `check-config`, `simulate` and `propagate`.
+
+/// The key naming the initial orbit of a config (where a problem with the start is reported).
+fn orbit_key(c: &Config) -> &'static str {
+    if c.orbit.state.is_some() {
+        "orbit.state.r_gcrf_m"
+    } else if c.orbit.tle.is_some() {
+        "orbit.tle.line2"
+    } else {
+        "orbit.keplerian.altitude_m"
+    }
+}
+
+/// Checks the start and the span `[epoch, epoch + duration_s]` against the models' domains
+/// (`env::domain`): the initial state (inside the Earth, sub-orbital, escaping, beyond the
+/// Earth-centred models: [`crate::config::check_orbit_state`]), SGP4 from the TLE epoch, IGRF's
+/// epochs (when `magnetic`), the EOP table. Errors name the key; the warnings (legitimate
+/// extrapolations) are returned for the run summary.
+pub fn check_domains(
+    c: &Config,
+    base_dir: &Path,
+    duration_s: f64,
+    state: &OrbitState,
+    earth: &EarthOrientation,
+    magnetic: bool,
+) -> Result<Vec<String>, ScenarioError> {
+    use crate::env::domain;
+    let mut warnings = Vec::new();
+    let epoch = c
+        .scenario
+        .epoch()
+        .map_err(|m| ScenarioError::key("scenario.epoch_utc", m))?;
+    crate::config::check_orbit_state(
+        &state.r_gcrf_m,
+        &state.v_gcrf_mps,
+        MU_EARTH_M3S2,
+        c.orbit.allow_reentry_or_escape,
+    )
+    .map_err(|m| ScenarioError::key(orbit_key(c), format!("the initial state {m}")))?;
+    if let Some(t) = &c.orbit.tle {
+        let tle = Tle::parse(&t.line1, &t.line2).map_err(|e| ScenarioError::Tle(e.to_string()))?;
+        if let Some(w) = domain::check_sgp4_span(tle.epoch(), epoch)
+            .map_err(|e| ScenarioError::key("orbit.tle.line1", e))?
+        {
+            warnings.push(w);
+        }
+    }
+    let end = epoch + hifitime::Duration::from_seconds(duration_s.max(0.0));
+    if magnetic {
+        let igrf = magnetic_field(&c.environment.magnetic, base_dir)?;
+        for (key, e) in [("scenario.epoch_utc", epoch), ("scenario.duration_s", end)] {
+            let dy = crate::env::magnetic::decimal_year(e);
+            match domain::check_igrf_year(dy, igrf.epoch_range()) {
+                Ok(Some(w)) => {
+                    if !warnings.contains(&w) && !warnings.iter().any(|x| x.starts_with("IGRF")) {
+                        warnings.push(w);
+                    }
+                }
+                Ok(None) => {}
+                Err(m) => {
+                    let at = if key == "scenario.epoch_utc" {
+                        format!("the start {epoch}")
+                    } else {
+                        format!("the end of the run {end}")
+                    };
+                    return Err(ScenarioError::key(key, format!("{at}: {m}")));
+                }
+            }
+        }
+    }
+    if let Some(w) = domain::eop_warning(earth.eop(), epoch, end) {
+        warnings.push(w);
+    }
+    Ok(warnings)
+}
+
+/// A plant built for a run, with the warnings of its build (models extrapolated).
+pub struct BuiltPlant {
+    pub spacecraft: Spacecraft,
+    pub plant: Plant<EarthEnvironment>,
+    /// One line per model used outside its core domain (see `env::domain`).
+    pub warnings: Vec<String>,
+}
+
+/// Everything `simulate` builds before its first step, for a loaded file: the domain checks
+/// ([`check_domains`]), the plant with its environment ([`build_plant_for`]; files read, the
+/// space weather checked) — errors about a key located in the file. `check-config` calls the
+/// same function (and the devices after it: `Simulation::from_parts`), so "ok" means the run
+/// starts.
+pub fn build_for_run(l: &LoadedConfig, duration_s: f64) -> Result<BuiltPlant, ScenarioError> {
+    let c = &l.config;
+    let run = || -> Result<BuiltPlant, ScenarioError> {
+        let epoch = c
+            .scenario
+            .epoch()
+            .map_err(|m| ScenarioError::key("scenario.epoch_utc", m))?;
+        let earth = earth_orientation(Some(&c.frames))?;
+        let state = initial_orbit(c, epoch, &earth).map_err(|e| match e {
+            ScenarioError::Tle(m) => ScenarioError::key(orbit_key(c), m),
+            e => e,
+        })?;
+        let warnings = check_domains(c, &l.base_dir, duration_s, &state, &earth, true)?;
+        let (spacecraft, plant) = build_plant_for(c, &l.base_dir, duration_s)?;
+        Ok(BuiltPlant {
+            spacecraft,
+            plant,
+            warnings,
+        })
+    };
+    run().map_err(|e| l.locate_error(e))
+}
+
+/// The orbit propagator of a config, as `propagate` runs it: the config's epoch, initial orbit,
+/// forces (drag/SRP on its `[surface_forces]` geometry and `[atmosphere]`) and orbit step, the
+/// start and span checked against the domains (IGRF is not used: not checked). Returns the
+/// propagator and the warnings.
+pub fn build_orbit(
+    c: &Config,
+    base_dir: &Path,
+    duration_s: f64,
+) -> Result<(OrbitPropagator<EarthEnvironment>, Vec<String>), ScenarioError> {
+    let epoch = c
+        .scenario
+        .epoch()
+        .map_err(|m| ScenarioError::Epoch(c.scenario.epoch_utc.clone(), m))?;
+    let earth = earth_orientation(Some(&c.frames))?;
+    let state = initial_orbit(c, epoch, &earth)?;
+    let warnings = check_domains(c, base_dir, duration_s, &state, &earth, false)?;
+    let sc = Spacecraft::from_config(&c.spacecraft, &c.devices)?;
+    let atm = atmosphere(&c.atmosphere, base_dir)?;
+    if c.forces.drag {
+        check_space_weather(&atm, epoch, duration_s)?;
+    }
+    let (accels, env) = orbit_model(c, base_dir, &sc, earth, &atm)?;
+    let orbit = OrbitPropagator::new(
+        epoch,
+        state,
+        c.integration.orbit_step_s,
+        accels,
+        env,
+        sc.mass_kg,
+    )?;
+    Ok((orbit, warnings))
 }

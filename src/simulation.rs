@@ -32,6 +32,7 @@ use crate::devices::gyro::{GyroOutput, GyroTruth};
 use crate::devices::magnetometer::{MagOutput, MagTruth};
 use crate::devices::magnetorquer::MtqSetOutput;
 use crate::devices::reaction_wheel::{WheelCommand, WheelOutput};
+use crate::devices::sampling::SensorOutput;
 use crate::devices::star_tracker::{StOutput, StTruth};
 use crate::devices::{DeviceError, DeviceId, Devices, SimTime};
 use crate::dynamics::attitude::MAX_WHEELS;
@@ -54,6 +55,34 @@ pub enum SimulationError {
     NoEnvironment,
     #[error("the plant stopped: {0}")]
     PlantStopped(OrbitFault),
+    /// Too many attitude steps rejected (non-finite torque or state): the physics ran away.
+    #[error("the run ran away at t = {t_s} s: {consecutive} consecutive attitude steps rejected ({total} of {steps} in all) for a non-finite torque or state; check the inertia, the gains and the actuator limits")]
+    Runaway {
+        t_s: f64,
+        consecutive: u64,
+        total: u64,
+        steps: u64,
+    },
+    /// The truth holds a non-finite number (the plant never lets one in: a defect).
+    #[error("the truth state became non-finite at t = {t_s} s")]
+    NonFiniteTruth { t_s: f64 },
+}
+
+/// A run ends ([`SimulationError::Runaway`]) after this many consecutive rejected attitude
+/// steps …
+pub const MAX_CONSECUTIVE_REJECTED_STEPS: u64 = 10;
+/// … or when more than this fraction of its steps so far were rejected (counted once at least
+/// [`MAX_CONSECUTIVE_REJECTED_STEPS`] were).
+pub const MAX_REJECTED_FRACTION: f64 = 0.01;
+
+/// A sensor output whose reading is not finite: flagged invalid, its value replaced by `zero`
+/// (never handed on as a number), counted.
+fn sanitize<T: Copy>(o: &mut SensorOutput<T>, finite: bool, zero: T, count: &mut u64) {
+    if !finite {
+        o.valid = false;
+        o.value = zero;
+        *count += 1;
+    }
 }
 
 /// Everything the devices produced in one step, and the commands they got (SI, sensor frames).
@@ -86,6 +115,11 @@ pub struct Simulation {
     sample: Option<DeviceSample>,
     schedule_errors: u64,
     rejected_commands: u64,
+    /// Sensor readings (and wheel speed telemetry) that were not finite: flagged invalid.
+    non_finite_readings: u64,
+    steps: u64,
+    consecutive_rejected: u64,
+    last_rejected: u64,
 }
 
 impl Simulation {
@@ -113,6 +147,7 @@ impl Simulation {
             return Err(SimulationError::NoEnvironment);
         }
         let devices = Devices::new(&c.devices, &spacecraft.q_a_s, c.scenario.seed)?;
+        let last_rejected = plant.rejected_steps();
         let mode = controller.unwrap_or(c.controller.mode);
         let detumble =
             (mode == ControllerMode::Bdot).then(|| Detumble::new(&c.controller, &c.devices));
@@ -127,6 +162,10 @@ impl Simulation {
             sample: None,
             schedule_errors: 0,
             rejected_commands: 0,
+            non_finite_readings: 0,
+            steps: 0,
+            consecutive_rejected: 0,
+            last_rejected,
         })
     }
 
@@ -171,6 +210,33 @@ impl Simulation {
             t,
         );
 
+        let (mut gyro1, mut gyro2, mut magnetometer, mut star_tracker) =
+            (gyro1, gyro2, magnetometer, star_tracker);
+        let n = &mut self.non_finite_readings;
+        let g_ok = |o: &GyroOutput| o.value.omega_g_radps.iter().all(|x| x.is_finite());
+        let (g1_ok, g2_ok) = (g_ok(&gyro1), g_ok(&gyro2));
+        let zero_g = crate::devices::gyro::GyroReading {
+            omega_g_radps: Vector3::zeros(),
+        };
+        sanitize(&mut gyro1, g1_ok, zero_g, n);
+        sanitize(&mut gyro2, g2_ok, zero_g, n);
+        let m_ok = magnetometer.value.b_m_t.iter().all(|x| x.is_finite());
+        let zero_m = crate::devices::magnetometer::MagReading {
+            b_m_t: Vector3::zeros(),
+        };
+        sanitize(&mut magnetometer, m_ok, zero_m, n);
+        let s_ok = star_tracker
+            .value
+            .q_st_i
+            .coords
+            .iter()
+            .all(|x| x.is_finite());
+        let zero_s = crate::devices::star_tracker::StReading {
+            q_st_i: nalgebra::UnitQuaternion::identity(),
+            ..star_tracker.value
+        };
+        sanitize(&mut star_tracker, s_ok, zero_s, n);
+
         if let Some(c) = &mut self.detumble {
             self.mtq_cmd_am2 = c.update(t, &magnetometer);
         }
@@ -179,6 +245,12 @@ impl Simulation {
         let mut wheels = [d.wheels[0].step(truth.h_wheels_nms[0], dt_ns); N_WHEELS];
         for (i, w) in wheels.iter_mut().enumerate().skip(1) {
             *w = d.wheels[i].step(truth.h_wheels_nms[i], dt_ns);
+        }
+        for w in wheels.iter_mut() {
+            if !w.speed_meas_radps.is_finite() {
+                w.speed_meas_radps = 0.0;
+                self.non_finite_readings += 1;
+            }
         }
         let mut tau_wheels_nm = [0.0; MAX_WHEELS];
         for (tau, w) in tau_wheels_nm.iter_mut().zip(wheels.iter()) {
@@ -209,7 +281,48 @@ impl Simulation {
         if let Some(f) = self.plant.fault() {
             return Err(SimulationError::PlantStopped(f.clone()));
         }
+        // Run-ending conditions: a runaway of rejected steps, a non-finite truth.
+        self.steps += 1;
+        let rejected = self.plant.rejected_steps();
+        if rejected > self.last_rejected {
+            self.consecutive_rejected += 1;
+        } else {
+            self.consecutive_rejected = 0;
+        }
+        self.last_rejected = rejected;
+        let t_s = self.plant.time_ns() as f64 * 1e-9;
+        if self.consecutive_rejected >= MAX_CONSECUTIVE_REJECTED_STEPS
+            || (rejected >= MAX_CONSECUTIVE_REJECTED_STEPS
+                && rejected as f64 > MAX_REJECTED_FRACTION * self.steps as f64)
+        {
+            return Err(SimulationError::Runaway {
+                t_s,
+                consecutive: self.consecutive_rejected,
+                total: rejected,
+                steps: self.steps,
+            });
+        }
+        let t = self.plant.truth();
+        if !(t.r_gcrf_m.iter().all(|x| x.is_finite())
+            && t.v_gcrf_mps.iter().all(|x| x.is_finite())
+            && t.q_a_i.coords.iter().all(|x| x.is_finite())
+            && t.omega_a_radps.iter().all(|x| x.is_finite())
+            && t.h_wheels_nms.iter().all(|x| x.is_finite()))
+        {
+            return Err(SimulationError::NonFiniteTruth { t_s });
+        }
         Ok(sample)
+    }
+
+    /// Sensor readings (gyro, magnetometer, star tracker) and wheel speed telemetry that came
+    /// out non-finite: each was flagged invalid and zeroed, never handed on as valid.
+    pub fn non_finite_readings(&self) -> u64 {
+        self.non_finite_readings
+    }
+
+    /// Attitude steps taken by [`Simulation::step`].
+    pub fn steps(&self) -> u64 {
+        self.steps
     }
 
     /// The truth now (after the last step).

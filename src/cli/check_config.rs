@@ -12,7 +12,18 @@ pub struct Args {
 pub fn run(a: Args) -> Result<()> {
     let loaded = adcs_hil::config::load(&a.file)?;
     let c = &loaded.config;
+    // "ok" means `simulate` starts: build everything it builds (domains, files, plant,
+    // environment, devices), without stepping.
+    let built = adcs_hil::scenario::build_for_run(&loaded, c.scenario.duration_s)?;
+    let warnings = built.warnings.clone();
+    adcs_hil::simulation::Simulation::from_parts(c, built.spacecraft, built.plant, None)?;
     println!("{}: ok", loaded.file);
+    if let Some(n) = loaded.defaults_note() {
+        println!("  note         {n}");
+    }
+    for w in &warnings {
+        println!("  warning      {w}");
+    }
     println!(
         "  scenario     {} from {} for {} s",
         c.scenario.name, c.scenario.epoch_utc, c.scenario.duration_s

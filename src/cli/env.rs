@@ -25,6 +25,7 @@
 //!   directly (no cache).
 
 use adcs_hil::env::atmosphere::{gtd7d, mean_local_solar_time_h, MsisInput, Switches};
+use adcs_hil::env::domain;
 use adcs_hil::env::ephemeris::{moon_gcrf_m, sun_gcrf_m};
 use adcs_hil::env::magnetic::{decimal_year, Ellipsoid, Igrf};
 use adcs_hil::env::space_weather::utc_day_doy_seconds;
@@ -200,6 +201,7 @@ fn igrf(a: IgrfArgs) -> Result<()> {
         w,
         "utc,lat_deg,lon_deg,alt_km,b_north_nt,b_east_nt,b_down_nt,b_total_nt,decimal_year"
     )?;
+    let mut warned = false;
     for (n, row) in &t.rows {
         let epoch = t.epoch(*n, row, c[0])?;
         let (lat, lon, alt) = (
@@ -207,16 +209,20 @@ fn igrf(a: IgrfArgs) -> Result<()> {
             t.num(*n, row, c[2])?,
             t.num(*n, row, c[3])?,
         );
-        if !(-90.0..=90.0).contains(&lat) {
-            bail!("{}:{n}: lat_deg {lat} is outside −90…90", t.file);
-        }
-        if alt <= -6000.0 {
-            bail!(
-                "{}:{n}: alt_km {alt} is at or below the Earth's centre",
-                t.file
-            );
-        }
+        // The models' input domain (env::domain): one rule for IGRF and NRLMSISE-00.
+        domain::check_lat_lon_deg(lat, lon).map_err(|e| anyhow!("{}:{n}: {e}", t.file))?;
+        domain::check_igrf_alt_km(lat, alt).map_err(|e| anyhow!("{}:{n}: {e}", t.file))?;
         let dy = decimal_year(epoch);
+        match domain::check_igrf_year(dy, model.epoch_range()) {
+            Ok(None) => {}
+            Ok(Some(w)) => {
+                if !warned {
+                    tracing::warn!("{}:{n}: {w}", t.file);
+                    warned = true;
+                }
+            }
+            Err(e) => bail!("{}:{n}: column `utc`: {e}", t.file),
+        }
         let b =
             model.b_ned_geodetic_t(dy, lat.to_radians(), lon.to_radians(), alt * 1e3, &ell) * 1e9;
         writeln!(
@@ -256,6 +262,7 @@ fn msis(io: Io) -> Result<()> {
             .map(|k| t.num(*n, row, c[k]))
             .collect::<Result<_>>()?;
         let (lat, lon, alt, f107, f107a, ap_daily) = (v[0], v[1], v[2], v[3], v[4], v[5]);
+        domain::check_lat_lon_deg(lat, lon).map_err(|e| anyhow!("{}:{n}: {e}", t.file))?;
         let (mut ap, mut switches) = ([ap_daily; 7], Switches::all_on());
         if let Some(k) = ap_array {
             let parts: Vec<&str> = row[k].split(';').map(str::trim).collect();

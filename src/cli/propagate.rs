@@ -21,16 +21,15 @@
 //!     --f107 70 --f107a 70 --ap 4 --out eph.csv
 //! ```
 
-use adcs_hil::config::{Config, ForcesConfig, GravityModelConfig};
-use adcs_hil::dynamics::orbit::{EarthEnvironment, OrbitPropagator};
-use adcs_hil::dynamics::surface_forces::{
-    SurfaceForceAcceleration, SurfaceForceGeometry, SurfaceForces,
+use adcs_hil::config::{
+    fmt_num, Config, ForcesConfig, GravityModelConfig, LoadedConfig, OrbitConfig,
+    StateVectorConfig, TleConfig,
 };
-use adcs_hil::dynamics::surfaces::SurfaceModel;
+use adcs_hil::dynamics::surface_forces::SurfaceForceGeometry;
 use adcs_hil::env::space_weather::SpaceWeatherSource;
-use adcs_hil::scenario;
+use adcs_hil::scenario::{self, ScenarioError};
+use adcs_hil::tle::Tle;
 use anyhow::{anyhow, bail, Context, Result};
-use nalgebra::UnitQuaternion;
 use std::io::Write;
 use std::path::PathBuf;
 
@@ -62,7 +61,7 @@ pub struct Args {
     /// Output interval, s.
     #[arg(long, default_value_t = 60.0)]
     pub output_step: f64,
-    /// Fixed DOP853 step, s (default 10, or the config's).
+    /// Fixed DOP853 step, s (0.001 … 60, as `integration.orbit_step_s`; default 10, or the config's).
     #[arg(long)]
     pub step: Option<f64>,
     /// Force model: `two-body`, or a comma list of `grav:NxM` | `grav:j2` | `grav:point-mass`,
@@ -93,6 +92,10 @@ pub struct Args {
     /// Output CSV (default: standard output).
     #[arg(long)]
     pub out: Option<PathBuf>,
+    /// Run a sub-orbital (perigee below 100 km) or escaping (e ≥ 1) start instead of refusing
+    /// it (`orbit.allow_reentry_or_escape`). A start below the ground is refused regardless.
+    #[arg(long)]
+    pub allow_reentry_or_escape: bool,
 }
 
 fn parse_vec3(s: &str) -> Result<[f64; 3], String> {
@@ -197,90 +200,112 @@ fn positive(name: &str, v: Option<f64>, allow_zero: bool) -> Result<()> {
     Ok(())
 }
 
-pub fn run(a: Args) -> Result<()> {
-    if !(a.duration.is_finite() && a.duration > 0.0) {
-        bail!("--duration must be > 0 s, got {}", a.duration);
-    }
-    if !(a.output_step.is_finite() && a.output_step > 0.0) {
-        bail!("--output-step must be > 0 s, got {}", a.output_step);
-    }
-    for (n, v, z) in [
-        ("mass", a.mass, false),
-        ("area", a.area, false),
-        ("cd", a.cd, true),
-        ("cr", a.cr, true),
-        ("f107", a.f107, false),
-        ("f107a", a.f107a, false),
-        ("ap", a.ap, true),
-    ] {
-        positive(n, v, z)?;
-    }
-    let loaded = match &a.config {
-        Some(p) => Some(adcs_hil::config::load(p)?),
-        None => None,
-    };
-    let mut forces = match (&a.forces, &loaded) {
-        (Some(s), _) => parse_forces(s).map_err(|e| anyhow!("--forces: {e}"))?,
-        (None, Some(l)) => l.config.forces.clone(),
-        (None, None) => ForcesConfig::default(),
-    };
-    if let Some(l) = &loaded {
-        if a.forces.is_some() {
-            forces.gravity_file = l.config.forces.gravity_file.clone();
-        }
-    }
-    if !(forces.drag || forces.srp)
-        && [a.area, a.cd, a.cr, a.f107, a.f107a, a.ap]
-            .iter()
-            .any(Option::is_some)
-    {
-        tracing::warn!(
-            "--area/--cd/--cr/--f107/--f107a/--ap only affect drag and SRP, which are not selected"
-        );
-    }
-    let step = a
-        .step
-        .or(loaded.as_ref().map(|l| l.config.integration.orbit_step_s))
-        .unwrap_or(10.0);
-    if !(step.is_finite() && step > 0.0 && step <= 600.0) {
-        bail!("--step must be in (0, 600] s, got {step}");
-    }
-    let base_dir = loaded
-        .as_ref()
-        .map(|l| l.base_dir.clone())
-        .unwrap_or_default();
+/// Most output rows of one run (about 10 GB of CSV): a longer or finer request is refused.
+pub const MAX_ROWS: f64 = 1e8;
+/// Finest output interval, s (the finest orbit step, `integration.orbit_step_s`).
+pub const MIN_OUTPUT_STEP_S: f64 = 1e-3;
+/// The attitude step set on the config: propagate has no attitude, and the finest allowed
+/// one lets any orbit step and duration of whole 0.1 ms pass the config's nesting rules.
+const NO_ATTITUDE_STEP_S: f64 = 1e-4;
 
-    let frames = scenario::earth_orientation(loaded.as_ref().map(|l| &l.config.frames))?;
-    let (epoch, state) = if let (Some(r), Some(v)) = (a.r_gcrf, a.v_gcrf) {
+/// The command-line flag that set a config key, if it was given.
+fn flag_for(a: &Args, key: &str) -> Option<&'static str> {
+    let given = |o: bool, f: &'static str| o.then_some(f);
+    match key {
+        "scenario.duration_s" => Some("--duration"),
+        "scenario.epoch_utc" => given(a.epoch.is_some() || a.tle1.is_some(), "--epoch"),
+        "integration.orbit_step_s" => given(a.step.is_some(), "--step"),
+        "spacecraft.mass_kg" => given(a.mass.is_some(), "--mass"),
+        "surface_forces.cannonball_drag_area_m2" | "surface_forces.cannonball_srp_area_m2" => {
+            given(a.area.is_some(), "--area")
+        }
+        "surface_forces.cannonball_cd" => given(a.cd.is_some(), "--cd"),
+        "surface_forces.cannonball_cr" => given(a.cr.is_some(), "--cr"),
+        "atmosphere.space_weather.f107_sfu" => given(a.f107.is_some(), "--f107"),
+        "atmosphere.space_weather.f107a_sfu" => given(a.f107a.is_some(), "--f107a"),
+        "atmosphere.space_weather.ap_daily" => given(a.ap.is_some(), "--ap"),
+        "orbit.state.r_gcrf_m" => given(a.r_gcrf.is_some(), "--r-gcrf"),
+        "orbit.state.v_gcrf_mps" => given(a.v_gcrf.is_some(), "--v-gcrf"),
+        "orbit.tle.line1" => given(a.tle1.is_some(), "--tle1"),
+        "orbit.tle.line2" => given(a.tle2.is_some(), "--tle2"),
+        k if k.starts_with("forces.") => given(a.forces.is_some(), "--forces"),
+        _ => None,
+    }
+}
+
+/// One problem with a key: named by its flag when a flag set it, else located in the config
+/// file (file:line:key), else by the key.
+fn explain(a: &Args, loaded: Option<&LoadedConfig>, key: &str, message: &str) -> String {
+    match (flag_for(a, key), loaded) {
+        (Some(flag), _) => format!("{flag} ({key}): {message}"),
+        (None, Some(l)) => l.issue(key, message).to_string(),
+        (None, None) => format!("{key}: {message}"),
+    }
+}
+
+/// The scenario `propagate` runs: the config (or the defaults) with the command-line flags
+/// applied onto it: source (state vector, TLE), epoch, duration, forces, step, mass, cannonball
+/// and space-weather values. Validated afterwards like any config.
+fn config_from_args(a: &Args, loaded: Option<&LoadedConfig>) -> Result<Config> {
+    let mut c = loaded.map(|l| l.config.clone()).unwrap_or_default();
+    if let (Some(r), Some(v)) = (a.r_gcrf, a.v_gcrf) {
         let e = a
             .epoch
             .as_deref()
             .ok_or_else(|| anyhow!("--r-gcrf/--v-gcrf need --epoch"))?;
-        (
-            scenario::parse_epoch(e)?,
-            scenario::state_from_vectors(r, v),
-        )
+        scenario::parse_epoch(e)?;
+        c.scenario.epoch_utc = e.to_string();
+        c.orbit = OrbitConfig {
+            keplerian: None,
+            state: Some(StateVectorConfig {
+                r_gcrf_m: r,
+                v_gcrf_mps: v,
+            }),
+            tle: None,
+            allow_reentry_or_escape: false,
+        };
     } else if let (Some(l1), Some(l2)) = (&a.tle1, &a.tle2) {
-        scenario::state_from_tle(l1, l2, a.epoch.as_deref(), &frames)?
-    } else if let Some(l) = &loaded {
-        let e = l
-            .config
-            .scenario
-            .epoch()
-            .map_err(|m| anyhow!("{}: scenario.epoch_utc: {m}", l.file))?;
-        (e, scenario::initial_orbit(&l.config, e, &frames)?)
-    } else {
+        let tle = Tle::parse(l1, l2).map_err(|e| anyhow!("TLE: {e}"))?;
+        c.scenario.epoch_utc = match a.epoch.as_deref() {
+            Some(e) => {
+                scenario::parse_epoch(e)?;
+                e.to_string()
+            }
+            None => format!("{}", tle.epoch()),
+        };
+        c.orbit = OrbitConfig {
+            keplerian: None,
+            state: None,
+            tle: Some(TleConfig {
+                line1: l1.clone(),
+                line2: l2.clone(),
+            }),
+            allow_reentry_or_escape: false,
+        };
+    } else if loaded.is_none() {
         bail!("give --r-gcrf/--v-gcrf, --tle1/--tle2 or --config");
-    };
-    let mass = a
-        .mass
-        .or(loaded.as_ref().map(|l| l.config.spacecraft.mass_kg))
-        .unwrap_or(3.5);
-    // The scenario's surface-force and atmosphere settings, with the command-line overrides.
-    let mut c = loaded
-        .as_ref()
-        .map(|l| l.config.clone())
-        .unwrap_or_else(Config::default);
+    }
+    c.orbit.allow_reentry_or_escape |= a.allow_reentry_or_escape;
+    c.scenario.duration_s = a.duration;
+    if let Some(s) = &a.forces {
+        let gravity_file = c.forces.gravity_file.clone();
+        c.forces = parse_forces(s).map_err(|e| anyhow!("--forces: {e}"))?;
+        c.forces.gravity_file = gravity_file;
+    } else if loaded.is_none() {
+        c.forces = ForcesConfig {
+            drag: false,
+            srp: false,
+            ..ForcesConfig::default()
+        };
+    }
+    if let Some(s) = a.step {
+        c.integration.orbit_step_s = s;
+    }
+    c.integration.attitude_step_s = NO_ATTITUDE_STEP_S;
+    if let Some(m) = a.mass {
+        c.spacecraft.mass_kg = m;
+    }
+    // drag and SRP act on the cannonball (no attitude here)
     let sf = &mut c.surface_forces;
     sf.geometry = SurfaceForceGeometry::Cannonball;
     if let Some(x) = a.area {
@@ -301,40 +326,86 @@ pub fn run(a: Args) -> Result<()> {
         sw.ap_daily = a.ap.unwrap_or(sw.ap_daily);
         sw.ap_history = None;
     }
-    if let Err(issues) = c.atmosphere.validate() {
-        let (k, m) = &issues[0];
-        bail!("atmosphere.{k}: {m}");
+    Ok(c)
+}
+
+pub fn run(a: Args) -> Result<()> {
+    if !(a.duration.is_finite() && a.duration > 0.0) {
+        bail!("--duration must be > 0 s, got {}", fmt_num(a.duration));
     }
-    let mut accels = scenario::accelerations(&forces, &base_dir)?;
-    let mut env = EarthEnvironment::new(frames).with_earth_shape(c.environment.eclipse.earth_shape);
-    if forces.drag || forces.srp {
-        if forces.drag && c.surface_forces.cannonball_drag_area_m2 <= 0.0 {
-            bail!("drag needs a cannonball area > 0 (--area or surface_forces.cannonball_drag_area_m2)");
-        }
-        let sfm = SurfaceForces::new(
-            &c.surface_forces,
-            SurfaceModel::picsat(), // unused by the cannonball geometry
-            c.environment.solar_pressure,
-        )
-        .map_err(|e| anyhow!("surface_forces.{}: {}", e[0].0, e[0].1))?
-        .with_terms(forces.drag, forces.srp);
-        accels.push(Box::new(SurfaceForceAcceleration::new(
-            sfm,
-            UnitQuaternion::identity(),
-        )));
+    if !(a.output_step.is_finite() && a.output_step > 0.0) {
+        bail!(
+            "--output-step must be > 0 s, got {}",
+            fmt_num(a.output_step)
+        );
     }
-    if forces.drag {
-        let atm = scenario::atmosphere(&c.atmosphere, &base_dir).map_err(|e| match &loaded {
-            Some(l) => l.locate_error(e),
-            None => e,
+    for (n, v, z) in [
+        ("mass", a.mass, false),
+        ("area", a.area, false),
+        ("cd", a.cd, true),
+        ("cr", a.cr, true),
+        ("f107", a.f107, false),
+        ("f107a", a.f107a, false),
+        ("ap", a.ap, true),
+    ] {
+        positive(n, v, z)?;
+    }
+    let loaded = match &a.config {
+        Some(p) => Some(adcs_hil::config::load(p)?),
+        None => None,
+    };
+    let c = config_from_args(&a, loaded.as_ref())?;
+    // One validation, the config's: its bounds (duration ≤ 10 years, orbit step 1 ms … 60 s,
+    // the plausible ranges, the orbit's domain) are simulate's.
+    if let Err(issues) = c.validate() {
+        let lines: Vec<String> = issues
+            .iter()
+            .map(|(k, m)| explain(&a, loaded.as_ref(), k, m))
+            .collect();
+        bail!("{}", lines.join("\n"));
+    }
+    if a.output_step < MIN_OUTPUT_STEP_S {
+        bail!(
+            "--output-step {} s is below the finest output interval {MIN_OUTPUT_STEP_S} s",
+            fmt_num(a.output_step)
+        );
+    }
+    let rows = a.duration / a.output_step;
+    if rows > MAX_ROWS {
+        bail!(
+            "--duration {} s every --output-step {} s is {} rows, more than the {} a run may write; use a coarser --output-step",
+            fmt_num(a.duration),
+            fmt_num(a.output_step),
+            fmt_num(rows.floor()),
+            fmt_num(MAX_ROWS)
+        );
+    }
+    let forces = &c.forces;
+    if !(forces.drag || forces.srp)
+        && [a.area, a.cd, a.cr, a.f107, a.f107a, a.ap]
+            .iter()
+            .any(Option::is_some)
+    {
+        tracing::warn!(
+            "--area/--cd/--cr/--f107/--f107a/--ap only affect drag and SRP, which are not selected"
+        );
+    }
+    let step = c.integration.orbit_step_s;
+    let base_dir = loaded
+        .as_ref()
+        .map(|l| l.base_dir.clone())
+        .unwrap_or_default();
+    // The same build as simulate's orbit (scenario.rs), with the domain checks.
+    let (mut prop, warnings) =
+        scenario::build_orbit(&c, &base_dir, a.duration).map_err(|e| match e {
+            ScenarioError::Key { key, message } => {
+                anyhow!("{}", explain(&a, loaded.as_ref(), &key, &message))
+            }
+            e => anyhow::Error::new(e),
         })?;
-        scenario::check_space_weather(&atm, epoch, a.duration).map_err(|e| match &loaded {
-            Some(l) => l.locate_error(e),
-            None => e,
-        })?;
-        env = env.with_atmosphere(atm);
+    for w in &warnings {
+        tracing::warn!("{w}");
     }
-    let mut prop = OrbitPropagator::new(epoch, state, step, accels, env, mass)?;
     tracing::info!(
         "propagating {} s at {step} s steps ({}), output every {} s",
         a.duration,

@@ -45,11 +45,30 @@ pub fn run(a: Args) -> Result<()> {
             adcs_hil::config::MAX_DURATION_S
         );
     }
+    if a.duration.is_some() {
+        // The run takes whole attitude steps: a duration between two is refused, not rounded.
+        let (_, att_ns) = c.integration.steps_ns();
+        if let Some(m) = adcs_hil::config::not_whole_steps(duration_s, att_ns) {
+            anyhow::bail!(
+                "--duration {} s is not a whole number of attitude steps of {} s (integration.attitude_step_s; {m})",
+                adcs_hil::config::fmt_num(duration_s),
+                c.integration.attitude_step_s
+            );
+        }
+    }
     if a.torque_budget {
         return super::torque_budget::run(&loaded, duration_s);
     }
-    let (sc, plant) = scenario::build_loaded(&loaded, duration_s)?;
-    let mut sim = Simulation::from_parts(c, sc, plant, a.controller)?;
+    let note = loaded.defaults_note();
+    if let Some(n) = &note {
+        tracing::warn!("{n}");
+    }
+    // The same build as check-config: domains, plant, environment, then the devices.
+    let built = scenario::build_for_run(&loaded, duration_s)?;
+    for w in &built.warnings {
+        tracing::warn!("{w}");
+    }
+    let mut sim = Simulation::from_parts(c, built.spacecraft, built.plant, a.controller)?;
     let mut rec = Recorder::create(&a.out)?;
 
     let dt_ns = sim.plant().attitude_step_ns();
@@ -90,7 +109,11 @@ pub fn run(a: Args) -> Result<()> {
                         if last_truth_ns != Some(t.t_ns) {
                             rec.truth(&t)?;
                         }
-                        return Err(e.into());
+                        return Err(anyhow::Error::new(e).context(format!(
+                            "the run ended at t = {} s (rows up to it are in {})",
+                            t.t_ns as f64 * 1e-9,
+                            a.out.display()
+                        )));
                     }
                 };
                 stats.edges += rec.fault_edges(&s)?;
@@ -182,6 +205,21 @@ pub fn run(a: Args) -> Result<()> {
             schedule_errors = sim.schedule_errors(),
             "the run had rejected steps or fault-schedule errors: check the inputs"
         );
+    }
+    println!(
+        "  non-finite       {} sensor readings (flagged invalid, zeroed)",
+        sim.non_finite_readings()
+    );
+    if let Some(n) = &note {
+        println!("  defaults         {n}");
+    }
+    if built.warnings.is_empty() {
+        println!("  warnings         none (every model inside its domain)");
+    } else {
+        println!("  warnings         {}", built.warnings.len());
+        for w in &built.warnings {
+            println!("    - {w}");
+        }
     }
     for (name, (path, rows)) in [
         ("truth", &files.truth),

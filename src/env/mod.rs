@@ -1,6 +1,7 @@
 //! Environment models: gravity, geomagnetic field, atmosphere, ephemerides, eclipse, space weather.
 
 pub mod atmosphere;
+pub mod domain;
 pub mod eclipse;
 pub mod ephemeris;
 pub mod gravity;

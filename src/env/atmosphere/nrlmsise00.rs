@@ -206,8 +206,13 @@ impl MsisInput {
                 max: 86_401.0,
             });
         }
-        check("lat_deg", self.lat_deg, -90.0, 90.0)?;
-        check("lon_deg", self.lon_deg, -360.0, 360.0)?;
+        // the geodetic rule every model shares (env::domain)
+        let (la, lo) = (
+            crate::env::domain::LAT_RANGE_DEG,
+            crate::env::domain::LON_RANGE_DEG,
+        );
+        check("lat_deg", self.lat_deg, la.0, la.1)?;
+        check("lon_deg", self.lon_deg, lo.0, lo.1)?;
         check("lst_h", self.lst_h, -48.0, 48.0)?;
         // Solar flux: physical values are ~60-400 sfu; the fit's terms stay finite well beyond.
         check("f107a_sfu", self.f107a_sfu, 0.0, 1000.0)?;
