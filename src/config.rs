@@ -459,7 +459,7 @@ pub fn check_orbit_state(
             "is not a bound orbit: |v| = {} m/s is at or above the escape speed {} m/s here (e = {}); set orbit.allow_reentry_or_escape = true (propagate: --allow-reentry-or-escape) to run it",
             fmt_num(v2.sqrt().round()),
             fmt_num((2.0 * mu_m3s2 / r).sqrt().round()),
-            fmt_num(e)
+            format!("{e:.4}")
         ));
     }
     let a = -mu_m3s2 / (2.0 * energy);
@@ -470,7 +470,7 @@ pub fn check_orbit_state(
             "is sub-orbital: its perigee is at {} km altitude (a = {} km, e = {}), below the {} km minimum, so it re-enters; set orbit.allow_reentry_or_escape = true (propagate: --allow-reentry-or-escape) to run it",
             fmt_num((perigee_alt / 1e3).round()),
             fmt_num((a / 1e3).round()),
-            fmt_num(e),
+            format!("{e:.4}"),
             fmt_num(MIN_PERIGEE_ALT_M / 1e3)
         ));
     }

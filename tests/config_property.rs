@@ -5,7 +5,7 @@
 //! * check-config ok ⇒ the simulation starts (its first step runs);
 //! * a run that ends without error ⇒ every recorded number is finite and the altitude > 0.
 //!
-//! A seeded Xoshiro256++ stream (the crate's own RNG dependency) picks the cases: the same 48
+//! A seeded Xoshiro256++ stream (the crate's own RNG dependency) picks the cases: the same 60
 //! cases every run; the seed and the case are printed on failure.
 
 use adcs_hil::config::{self, LoadedConfig};
@@ -17,7 +17,7 @@ use rand_xoshiro::Xoshiro256PlusPlus;
 use std::path::{Path, PathBuf};
 
 const PICSAT: &str = concat!(env!("CARGO_MANIFEST_DIR"), "/hil-config/picsat.toml");
-const CASES: usize = 48;
+const CASES: usize = 60;
 const SEED: u64 = 0x11_2026;
 
 /// Numeric keys (dotted paths with indices) the cases perturb.

@@ -273,7 +273,8 @@ fn a_failed_write_is_an_error() {
 
 #[test]
 fn a_run_that_stops_midway_keeps_its_rows() {
-    // 60 km: drag brings the spacecraft down within minutes; the plant then stops.
+    // 60 km: drag brings the spacecraft down within minutes; the plant then stops. (A start
+    // that low is sub-orbital: the key asks for it to run.)
     let dir = tmp("reentry");
     let r = 6_378_137.0 + 60e3;
     let v = (3.986004415e14f64 / r).sqrt();
@@ -281,12 +282,21 @@ fn a_run_that_stops_midway_keeps_its_rows() {
     let i = text.find("[orbit.keplerian]").unwrap();
     let j = text[i..].find("\n[").unwrap() + i + 1;
     let text = format!(
-        "{}[orbit.state]\nr_gcrf_m = [{r}, 0.0, 0.0]\nv_gcrf_mps = [0.0, {}, {}]\n\n{}",
+        "{}[orbit]\nallow_reentry_or_escape = true\n\n[orbit.state]\nr_gcrf_m = [{r}, 0.0, 0.0]\nv_gcrf_mps = [0.0, {}, {}]\n\n{}",
         &text[..i],
         v * 0.6,
         v * 0.8,
         &text[j..]
     );
+    // Without the drag torque: at 60 km it spins the 3U up until its attitude integration
+    // diverges, which `simulate` now ends as a runaway within seconds (tests/hostile_physics.rs);
+    // this test is about the orbit's re-entry.
+    let text = text.replacen(
+        "drag = true\nsrp = true\ngravity_gradient",
+        "drag = false\nsrp = true\ngravity_gradient",
+        1,
+    );
+    assert!(text.contains("drag = false\nsrp = true\ngravity_gradient"));
     let cfg = dir.join("reentry.toml");
     std::fs::write(&cfg, text).unwrap();
     let out = dir.join("out");

@@ -8,6 +8,12 @@
 //! SGP4 → GCRF at `--epoch` or the TLE epoch), or a scenario (`--config`, its orbit, epoch,
 //! forces and orbit step). Output: CSV `t_s,x_m,y_m,z_m,vx_mps,vy_mps,vz_mps` in GCRF.
 //!
+//! The flags are applied onto a [`Config`] (the file's, or the defaults), which is validated
+//! once like any scenario (its bounds are `simulate`'s: duration ≤ 10 years, orbit step
+//! 1 ms … 60 s, the plausible ranges, the initial orbit's domain) and built by
+//! `scenario::build_orbit`, as `simulate` builds its orbit. An error names the flag that set the
+//! value (or the file, line and key of the config).
+//!
 //! `drag` and `srp` act on a cannonball (there is no attitude here): `--mass --area --cd --cr`
 //! override the config's `spacecraft.mass_kg` and `[surface_forces]` cannonball values (the
 //! PicSat defaults without a config); the NRLMSISE-00 space weather is constant from
@@ -431,7 +437,14 @@ pub fn run(a: Args) -> Result<()> {
     let mut k = 1u64;
     while k <= n_out {
         let seg = match prop.try_step() {
-            Ok(seg) => seg,
+            // a step that dipped below the ground or blew up (plant.rs)
+            Ok(seg) => match adcs_hil::dynamics::plant::diverged(&seg) {
+                Some(f) => {
+                    w.flush()?;
+                    bail!("propagation stopped: {f}");
+                }
+                None => seg,
+            },
             Err(f) => {
                 w.flush()?;
                 bail!("propagation stopped: {f}");

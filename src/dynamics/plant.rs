@@ -75,6 +75,40 @@ pub struct Plant<E: Environment> {
     fault: Option<OrbitFault>,
 }
 
+/// Specific energy v²/2 − μ/r (point-mass μ of `scenario::MU_EARTH_M3S2`), J/kg.
+fn specific_energy(r: &Vector3<f64>, v: &Vector3<f64>) -> f64 {
+    0.5 * v.norm_squared() - crate::scenario::MU_EARTH_M3S2 / r.norm()
+}
+
+/// A run-ending orbit step the propagator's end-of-step check cannot see: the step dipped
+/// below the ground between its ends (the Hermite interpolant at its quarter points, geocentric
+/// radius below the WGS84 polar radius), or its specific energy jumped up by more than 1 % (at
+/// least 1e5 J/kg) — the signature of stages evaluated inside the Earth, where the spherical
+/// harmonics diverge (J2 moves the osculating energy by ~1e-5 per step; drag only lowers it).
+/// Either is a re-entry that a fixed step cannot follow.
+pub fn diverged(seg: &HermiteSegment) -> Option<OrbitFault> {
+    const POLAR_RADIUS_M: f64 = 6_356_752.314;
+    let t_end = seg.t0_s + seg.h_s;
+    for k in 1..4 {
+        let (r, _) = seg.sample(seg.t0_s + seg.h_s * f64::from(k) / 4.0);
+        if r.norm() < POLAR_RADIUS_M {
+            return Some(OrbitFault::Reentry {
+                t_s: t_end,
+                alt_m: crate::frames::geodetic_from_itrf(r).h_m,
+            });
+        }
+    }
+    let e0 = specific_energy(&seg.r0, &seg.v0);
+    let e1 = specific_energy(&seg.r1, &seg.v1);
+    if e1 - e0 > (0.01 * e0.abs()).max(1e5) {
+        return Some(OrbitFault::NonFinite {
+            t_s: t_end,
+            last_alt_m: crate::frames::geodetic_from_itrf(seg.r0).h_m,
+        });
+    }
+    None
+}
+
 fn finite(s: &AttitudeState) -> bool {
     s.q_a_i.coords.iter().all(|x| x.is_finite())
         && s.omega_a_radps.iter().all(|x| x.is_finite())
@@ -147,6 +181,10 @@ impl<E: Environment> Plant<E> {
         if self.t_ns >= self.seg_end_ns {
             self.orbit.set_attitude(self.att.q_a_i, self.mass_kg);
             match self.orbit.try_step() {
+                Ok(seg) if diverged(&seg).is_some() => {
+                    self.fault = diverged(&seg);
+                    return false;
+                }
                 Ok(seg) => {
                     self.seg = seg;
                     self.seg_end_ns = self.orbit.time_ns();

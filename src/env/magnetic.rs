@@ -24,6 +24,9 @@
 //! linearly (as the Fortran does up to 2035, with a warning). Both are documented clamps, not
 //! errors: the step thread never fails here. Callers that want to warn can test
 //! [`Igrf::is_within_epoch_range`]. A non-finite decimal year is treated like one before 1900.
+//! The model's stated domain is in `env::domain` (1900–2030, extrapolated with a warning to
+//! 2035, refused beyond; altitude −20…100 000 km; |lon| ≤ 360°): `scenario` and `env igrf`
+//! apply it before any evaluation, so the clamps are never reached from the command line.
 //!
 //! # Frames and outputs (all in tesla)
 //! * geocentric NED on the sphere of radius r: N = −B_θ, E = B_φ, D = −B_r;
