@@ -431,7 +431,7 @@ pub fn check_orbit_state(
     }
     let r = r_gcrf_m.norm();
     let h_m = crate::frames::geodetic_from_itrf(*r_gcrf_m).h_m;
-    if !(h_m > 0.0) || r < 1.0 {
+    if h_m.is_nan() || h_m <= 0.0 || r < 1.0 {
         return Err(format!(
             "starts inside the Earth: {} km below the ground ({} km from the Earth's centre)",
             fmt_num(((-h_m) / 1e3).round()),
@@ -456,10 +456,9 @@ pub fn check_orbit_state(
             return Ok(());
         }
         return Err(format!(
-            "is not a bound orbit: |v| = {} m/s is at or above the escape speed {} m/s here (e = {}); set orbit.allow_reentry_or_escape = true (propagate: --allow-reentry-or-escape) to run it",
+            "is not a bound orbit: |v| = {} m/s is at or above the escape speed {} m/s here (e = {e:.4}); set orbit.allow_reentry_or_escape = true (propagate: --allow-reentry-or-escape) to run it",
             fmt_num(v2.sqrt().round()),
             fmt_num((2.0 * mu_m3s2 / r).sqrt().round()),
-            format!("{e:.4}")
         ));
     }
     let a = -mu_m3s2 / (2.0 * energy);
@@ -467,10 +466,9 @@ pub fn check_orbit_state(
     let apogee_alt = a * (1.0 + e) - WGS84_A_M;
     if !allow && perigee_alt < MIN_PERIGEE_ALT_M {
         return Err(format!(
-            "is sub-orbital: its perigee is at {} km altitude (a = {} km, e = {}), below the {} km minimum, so it re-enters; set orbit.allow_reentry_or_escape = true (propagate: --allow-reentry-or-escape) to run it",
+            "is sub-orbital: its perigee is at {} km altitude (a = {} km, e = {e:.4}), below the {} km minimum, so it re-enters; set orbit.allow_reentry_or_escape = true (propagate: --allow-reentry-or-escape) to run it",
             fmt_num((perigee_alt / 1e3).round()),
             fmt_num((a / 1e3).round()),
-            format!("{e:.4}"),
             fmt_num(MIN_PERIGEE_ALT_M / 1e3)
         ));
     }
@@ -567,7 +565,10 @@ impl OrbitConfig {
             );
             check(
                 &mut v,
-                !(a * (1.0 + k.eccentricity) - WGS84_A_M > MAX_APOGEE_ALT_M),
+                {
+                    let apogee = a * (1.0 + k.eccentricity) - WGS84_A_M;
+                    apogee.is_nan() || apogee <= MAX_APOGEE_ALT_M
+                },
                 "keplerian.altitude_m",
                 || {
                     format!(
@@ -888,7 +889,7 @@ impl SpacecraftConfig {
 pub fn check_inertia(i: &Matrix3<f64>) -> Result<(), String> {
     // Magnitudes first: an element of 1e308 overflows the eigen-solve into NaN moments.
     let max = plausible::MAX_INERTIA_KGM2;
-    if let Some(x) = i.iter().find(|x| !(x.abs() <= max)) {
+    if let Some(x) = i.iter().find(|x| x.is_nan() || x.abs() > max) {
         return Err(format!(
             "element {} kg·m² is outside the plausible range |I_ij| ≤ {} kg·m² (a CubeSat-to-small-satellite simulator)",
             fmt_num(*x),

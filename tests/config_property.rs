@@ -122,10 +122,7 @@ fn slot<'a>(t: &'a mut toml::Value, path: &str) -> Option<&'a mut toml::Value> {
             None => (part, ""),
         };
         v = v.get_mut(name)?;
-        for i in idx
-            .split(|c| c == '[' || c == ']')
-            .filter(|s| !s.is_empty())
-        {
+        for i in idx.split(['[', ']']).filter(|s| !s.is_empty()) {
             v = v.get_mut(i.parse::<usize>().ok()?)?;
         }
     }

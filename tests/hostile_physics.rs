@@ -172,9 +172,7 @@ fn a_plunging_state_is_refused_by_simulate_and_propagate() {
         "plunge",
         &s_state("[6400000.0, 0.0, 0.0]", "[-8000.0, 0.0, 0.0]"),
     );
-    for args in [vec!["check-config", f.as_str()]] {
-        fails(&args, "sub-orbital");
-    }
+    fails(&["check-config", f.as_str()], "sub-orbital");
     let o = simulate(&f, &["--duration", "20"]);
     assert_eq!(o.status.code(), Some(1), "{}", stderr(&o));
     assert!(stderr(&o).contains("sub-orbital"), "{}", stderr(&o));

@@ -87,7 +87,7 @@ impl Ranges<'_> {
 
     /// `|x| ≤ hi`.
     fn abs(&mut self, key: &str, x: f64, hi: f64, unit: &str) {
-        if !(x.abs() <= hi) {
+        if x.is_nan() || x.abs() > hi {
             self.v.push((
                 key.to_string(),
                 format!(
@@ -140,7 +140,8 @@ pub fn issues(c: &Config) -> Issues {
         .all(|x| x.abs() <= MAX_INERTIA_KGM2)
     {
         if let Ok(p) = crate::frames::principal_axes(&sc.inertia_s()) {
-            if !(p.i_a_kgm2.min() >= MIN_PRINCIPAL_MOMENT_KGM2) {
+            let min = p.i_a_kgm2.min();
+            if min.is_nan() || min < MIN_PRINCIPAL_MOMENT_KGM2 {
                 r.v.push((
                     "spacecraft.inertia_s_kgm2".into(),
                     format!(
