@@ -8,8 +8,8 @@ mod common;
 
 use adcs_hil::config::{self, Config};
 use adcs_hil::simulation::Simulation;
-use common::check::Worst;
 use adcs_hil::unit::{ControllerMode, DetumblePhase};
+use common::check::Worst;
 use std::path::Path;
 
 const PICSAT: &str = concat!(env!("CARGO_MANIFEST_DIR"), "/hil-config/picsat.toml");

@@ -34,6 +34,7 @@
 use super::output::CsvOut;
 use super::signal;
 use adcs_hil::env::atmosphere::{gtd7d, mean_local_solar_time_h, MsisInput, Switches};
+use adcs_hil::env::domain;
 use adcs_hil::env::ephemeris::{moon_gcrf_m, sun_gcrf_m, Ephemeris};
 use adcs_hil::env::magnetic::{decimal_year, Ellipsoid, Igrf};
 use adcs_hil::env::space_weather::utc_day_doy_seconds;
@@ -326,18 +327,26 @@ fn igrf(a: IgrfArgs) -> Result<()> {
     let mut inputs = vec![a.io.csv.as_path()];
     inputs.extend(a.coefficients.as_deref());
     let mut w = CsvOut::create(a.io.out.as_deref(), &inputs, IGRF_HEADER)?;
+    let mut warned = false;
     while t.next_row()? {
         t.stop(&w)?;
         let epoch = t.epoch(c[0])?;
         let (lat, lon, alt) = (t.num(c[1])?, t.num(c[2])?, t.num(c[3])?);
-        let (file, n) = (&t.file, t.n);
-        if !(-90.0..=90.0).contains(&lat) {
-            bail!("{file}:{n}: lat_deg {lat} is outside −90…90");
-        }
-        if alt <= -6000.0 {
-            bail!("{file}:{n}: alt_km {alt} is at or below the Earth's centre");
-        }
+        let n = t.n;
+        // The models' input domain (env::domain): one rule for IGRF and NRLMSISE-00.
+        domain::check_lat_lon_deg(lat, lon).map_err(|e| anyhow!("{}:{n}: {e}", t.file))?;
+        domain::check_igrf_alt_km(lat, alt).map_err(|e| anyhow!("{}:{n}: {e}", t.file))?;
         let dy = decimal_year(epoch);
+        match domain::check_igrf_year(dy, model.epoch_range()) {
+            Ok(None) => {}
+            Ok(Some(w)) => {
+                if !warned {
+                    tracing::warn!("{}:{n}: {w}", t.file);
+                    warned = true;
+                }
+            }
+            Err(e) => bail!("{}:{n}: column `utc`: {e}", t.file),
+        }
         let b =
             model.b_ned_geodetic_t(dy, lat.to_radians(), lon.to_radians(), alt * 1e3, &ell) * 1e9;
         let utc = t.get(c[0]);
@@ -378,6 +387,7 @@ fn msis(io: Io) -> Result<()> {
         }
         let [lat, lon, alt, f107, f107a, ap_daily] = v;
         let (file, n) = (&t.file, t.n);
+        domain::check_lat_lon_deg(lat, lon).map_err(|e| anyhow!("{file}:{n}: {e}"))?;
         let (mut ap, mut switches) = ([ap_daily; 7], Switches::all_on());
         if let Some(k) = ap_array {
             let cell = t.get(k);
