@@ -357,6 +357,8 @@ fn propagate_falling(out: &Path, duration: &str) -> Output {
         "0,780,0",
         "--forces",
         "two-body",
+        // sub-orbital on purpose: refused at validation without this
+        "--allow-reentry-or-escape",
         "--duration",
         duration,
         "--output-step",
