@@ -13,6 +13,7 @@ pub mod env;
 pub mod frames;
 pub mod link;
 pub mod record;
+pub mod rt;
 pub mod scenario;
 pub mod simulation;
 pub mod time;
