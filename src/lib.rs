@@ -12,6 +12,7 @@ pub mod dynamics;
 pub mod env;
 pub mod frames;
 pub mod link;
+pub mod pcapng;
 pub mod record;
 pub mod rt;
 pub mod scenario;
