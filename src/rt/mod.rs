@@ -12,3 +12,4 @@
 pub mod clock;
 pub mod lateness;
 pub mod sched;
+pub mod step_loop;
