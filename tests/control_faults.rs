@@ -8,15 +8,17 @@
 mod common;
 
 use adcs_hil::devices::config::DevicesConfig;
-use adcs_hil::devices::control::{ControlError, FaultControl, MAX_LIVE_FAULTS};
 use adcs_hil::devices::faults::{BitFlipper, FaultKind, FaultTag, ScheduledFault};
 use adcs_hil::devices::gyro::{GyroOutput, GyroTruth};
 use adcs_hil::devices::magnetometer::{MagOutput, MagTruth};
 use adcs_hil::devices::magnetorquer::MtqSetOutput;
 use adcs_hil::devices::reaction_wheel::{WheelCommand, WheelMode, WheelOutput};
 use adcs_hil::devices::star_tracker::{StMode, StOutput, StTruth};
-use adcs_hil::devices::{ns_from_s, DeviceId, Devices};
+use adcs_hil::devices::{DeviceId, Devices};
+use adcs_hil::link::control::{ControlError, FaultControl, MAX_LIVE_FAULTS};
+use adcs_hil::time::ns_from_s;
 use adcs_hil::time::SimTime;
+use common::check::amax;
 use common::gyro::{assert_gyro_matches_twin, assert_gyro_tracks_truth, one_count_radps};
 use iadcs_protocol::sim::{
     self, Command, DeviceKind, FaultHandle, FaultKind as Wire, FaultSpec, Response, ALL_FAULTS,
@@ -354,7 +356,10 @@ fn bias_step_shifts_the_magnetometer_by_the_step() {
         if a.mag.fresh {
             let d = a.mag.value.b_m_t - b.mag.value.b_m_t;
             let want = Vector3::new(1e-6f32 as f64, 0.0, -2e-6f32 as f64);
-            assert!((d - want).amax() <= q * 1.01, "{d:?}");
+            assert!(
+                amax("magnetometer bias step (T)", &(d - want)) <= q * 1.01,
+                "{d:?}"
+            );
             n += 1;
         }
     }
@@ -936,10 +941,8 @@ fn refusals_are_typed_and_become_error_replies() {
 
     // the typed errors themselves
     let d = Devices::new(&DevicesConfig::default(), &UnitQuaternion::identity(), 0).unwrap();
-    let e = adcs_hil::devices::control::map_fault(
-        &spec(DeviceKind::Gyro, 5, Wire::Dropout, [0.0; 4]),
-        &d,
-    );
+    let e =
+        adcs_hil::link::control::map_fault(&spec(DeviceKind::Gyro, 5, Wire::Dropout, [0.0; 4]), &d);
     assert_eq!(
         e,
         Err(ControlError::UnknownIndex {

@@ -3,10 +3,13 @@
 //! worst-case ‖I⁻¹ T_dst‖ is of the order of the paper's 4.15e-5 s⁻²; the total is the sum of
 //! the terms sample by sample; and the CLI prints the numbers of the same library run.
 
+mod common;
+
 use adcs_hil::config::{self, Config};
 use adcs_hil::dynamics::attitude::AttitudeInputs;
 use adcs_hil::dynamics::torque_budget::{self, TorqueBudget, TERM_NAMES};
 use adcs_hil::scenario;
+use common::check::amax;
 use std::path::Path;
 use std::process::Command;
 
@@ -36,9 +39,9 @@ fn picsat_one_orbit_budget_ranks_the_terms_as_the_paper() {
     // some shadow in a 97° orbit in January (RAAN 100°)
     assert!(b.shadow_fraction > 0.2 && b.shadow_fraction < 0.5);
     // the worst case: within a factor 3 of the paper's datasheet-based 4.15e-5 s⁻²
-    let w = b.total.max_accel_s2;
+    let w = b.total.max_accel_radps2;
     assert!(w > 4.15e-5 / 3.0 && w < 4.15e-5 * 3.0, "{w}");
-    assert!(b.bound_accel_s2 >= w);
+    assert!(b.bound_accel_radps2 >= w);
 }
 
 /// Steps a second plant of the same configuration as [`torque_budget::run`] does (actuators
@@ -48,9 +51,9 @@ fn picsat_one_orbit_budget_ranks_the_terms_as_the_paper() {
 /// RMS of exactly these per-sample vectors (relative 1e-12) and its sample count is theirs.
 fn check_total_is_the_sum_per_sample(c: &Config, b: &TorqueBudget) {
     let (_, mut plant) = scenario::build_plant(c, Path::new(".")).unwrap();
-    let k = plant.environment_models().unwrap().disturbances().k_dst();
+    let k = plant.ambient_model().unwrap().disturbances().k_dst();
     let (mut sum2, mut n) = ([0.0f64; 5], 0u64);
-    let mut check = |e: &adcs_hil::dynamics::environment::EnvSample| {
+    let mut check = |e: &adcs_hil::dynamics::ambient::AmbientSample| {
         let t = &e.torques;
         let terms = [
             k.component_mul(&t.residual_dipole_s_nm),
@@ -60,7 +63,7 @@ fn check_total_is_the_sum_per_sample(c: &Config, b: &TorqueBudget) {
         ];
         let sum = terms.iter().sum::<nalgebra::Vector3<f64>>();
         let scale: f64 = terms.iter().map(|v| v.norm()).sum();
-        let d = (t.total_s_nm - sum).amax();
+        let d = amax("total - sum of terms (N m)", &(t.total_s_nm - sum));
         assert!(
             d <= 1e-12 * scale,
             "t = {} ns: total {:?} vs Σ terms {sum:?} (diff {d})",
@@ -72,13 +75,13 @@ fn check_total_is_the_sum_per_sample(c: &Config, b: &TorqueBudget) {
         }
         n += 1;
     };
-    check(plant.env().unwrap());
+    check(plant.ambient().unwrap());
     let dt_ns = plant.attitude_step_ns();
     let steps = ((c.scenario.duration_s * 1e9).round() as i64 + dt_ns - 1) / dt_ns;
     for _ in 0..steps {
         plant.step(&AttitudeInputs::default());
         assert!(plant.fault().is_none());
-        check(plant.env().unwrap());
+        check(plant.ambient().unwrap());
     }
     assert_eq!(n, b.samples);
     let rms = |s2: f64| (s2 / n as f64).sqrt();
@@ -168,16 +171,16 @@ fn simulate_prints_the_budget_table() {
         assert_eq!(row.len(), 6, "{name}: {row:?}");
         assert_printed(row[0], t.rms_nm, &format!("{name} RMS"));
         assert_printed(row[1], t.max_nm, &format!("{name} max"));
-        assert_printed(row[5], t.max_accel_s2, &format!("{name} max |I⁻¹T|"));
+        assert_printed(row[5], t.max_accel_radps2, &format!("{name} max |I⁻¹T|"));
     }
     assert_printed(
         number_after(&out, "worst-case ‖I⁻¹ T_dst‖:"),
-        b.total.max_accel_s2,
+        b.total.max_accel_radps2,
         "worst case (instantaneous)",
     );
     assert_printed(
         number_after(&out, "(largest instantaneous),"),
-        b.bound_accel_s2,
+        b.bound_accel_radps2,
         "worst case (bound)",
     );
 }

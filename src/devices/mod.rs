@@ -31,11 +31,11 @@
 //!   `dh_i/dt = tau_i` of the plant contract needs; the motor part alone is `tau_motor_nm`.
 //! - Faults: [`Devices::inject`]`(device, FaultKind)`, [`Devices::clear`]`(device, FaultTag)`,
 //!   [`Devices::clear_all`], [`Devices::active_faults`]; the simulator-control channel's
-//!   `InjectFault`/`ClearFault` messages reach them through [`control::FaultControl`];
-//!   bit flips on the wire: [`faults::BitFlipper::apply`] with the output's `bit_error_rate`.
+//!   `InjectFault`/`ClearFault` messages reach them through
+//!   [`crate::link::control::FaultControl`]; bit flips on the wire: [`faults::BitFlipper`]
+//!   (a [`crate::link::BitErrors`]) with the output's `bit_error_rate`.
 
 pub mod config;
-pub mod control;
 pub mod faults;
 pub mod gyro;
 pub mod magnetometer;
@@ -58,19 +58,6 @@ use reaction_wheel::ReactionWheel;
 use star_tracker::StarTracker;
 
 pub use crate::time::SimTime;
-
-/// Nanoseconds per second.
-pub const NS_PER_S: i64 = 1_000_000_000;
-
-/// Seconds → nanoseconds, rounded to the nearest ns (saturating).
-pub fn ns_from_s(s: f64) -> i64 {
-    (s * 1e9).round() as i64
-}
-
-/// Nanoseconds → seconds.
-pub fn s_from_ns(ns: i64) -> f64 {
-    ns as f64 * 1e-9
-}
 
 /// The devices of the iADCS-100 (paper Tables 1-2), by their configuration/telemetry names.
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Hash, Serialize, Deserialize)]

@@ -1,6 +1,6 @@
 //! Hyperion ST200 star tracker: attitude quaternion at 5 Hz with cross-boresight and (worse)
 //! about-boresight noise, output latency, Sun / Earth-limb / Moon-limb exclusion (42's
-//! geometry, anchors §1.3), a rate limit for a valid solution (paper §6: 0.2 deg/s), a
+//! geometry, `Source/42sensors.c`), a rate limit for a valid solution (paper §6: 0.2 deg/s), a
 //! lost-in-space acquisition time before the first solution, valid flag and star count.
 //!
 //! ST frame: +Z is the boresight. The reported `q_st_i` maps ECI (GCRF) into the ST frame
@@ -18,8 +18,10 @@ use nalgebra::{UnitQuaternion, Vector3};
 use super::config::StarTrackerConfig;
 use super::faults::{FaultError, FaultFlags, FaultKind, FaultState, FaultTag, SENSOR_FAULTS};
 use super::rng::{DeviceRng, Stream};
-use super::sampling::{SampleClock, SensorFrontEnd, SensorOutput};
-use super::{ns_from_s, unit_quaternion_wxyz, DeviceId, SimTime};
+use super::sampling::{PowerStep, SampleClock, SensorFrontEnd, SensorOutput};
+use super::{unit_quaternion_wxyz, DeviceId, SimTime};
+use crate::constants::{MOON_RADIUS_M, WGS84_A_M};
+use crate::time::ns_from_s;
 
 /// Faults the star tracker accepts.
 pub const SUPPORTED_FAULTS: FaultFlags = FaultFlags(
@@ -28,11 +30,6 @@ pub const SUPPORTED_FAULTS: FaultFlags = FaultFlags(
         | FaultTag::StLosesTrack.bit()
         | FaultTag::StWrongSolution.bit(),
 );
-
-/// Earth equatorial radius, m (WGS84), for the limb angle.
-pub const EARTH_RADIUS_M: f64 = 6_378_137.0;
-/// Mean lunar radius, m (IAU), for the Moon limb angle.
-pub const MOON_RADIUS_M: f64 = 1_737_400.0;
 
 /// Why a frame has no solution (bits of [`StReading::blocked`]).
 pub mod blocked {
@@ -84,11 +81,11 @@ pub type StOutput = SensorOutput<StReading>;
 pub struct StarTracker {
     q_st_a: UnitQuaternion<f64>,
     q_mis: UnitQuaternion<f64>,
-    sigma: Vector3<f64>,
+    sigma_rad: Vector3<f64>,
     cos_sun: f64,
-    earth_excl: f64,
-    moon_excl: f64,
-    max_rate: f64,
+    earth_excl_rad: f64,
+    moon_excl_rad: f64,
+    max_rate_radps: f64,
     acq_ns: i64,
     mean_stars: f64,
     min_stars: u32,
@@ -99,8 +96,6 @@ pub struct StarTracker {
     /// re-acquisition time, ns (consumed when tracking resumes).
     acq_override_ns: Option<i64>,
     last_solution: UnitQuaternion<f64>,
-    powered: bool,
-    booting: bool,
     max_extra_latency_s: f64,
     rng: DeviceRng,
     faults: FaultState,
@@ -125,15 +120,15 @@ impl StarTracker {
         Self {
             q_st_a: unit_quaternion_wxyz(&cfg.mount_q_sensor_s) * q_a_s.inverse(),
             q_mis: UnitQuaternion::from_scaled_axis(Vector3::from(cfg.misalignment_rad)),
-            sigma: Vector3::new(
+            sigma_rad: Vector3::new(
                 cfg.cross_boresight_sigma_rad,
                 cfg.cross_boresight_sigma_rad,
                 cfg.about_boresight_sigma_rad,
             ),
             cos_sun: cfg.sun_exclusion_rad.cos(),
-            earth_excl: cfg.earth_limb_exclusion_rad,
-            moon_excl: cfg.moon_exclusion_rad,
-            max_rate: cfg.max_rate_radps,
+            earth_excl_rad: cfg.earth_limb_exclusion_rad,
+            moon_excl_rad: cfg.moon_exclusion_rad,
+            max_rate_radps: cfg.max_rate_radps,
             acq_ns: ns_from_s(cfg.acquisition_time_s),
             mean_stars: cfg.mean_star_count,
             min_stars: cfg.min_stars,
@@ -141,8 +136,6 @@ impl StarTracker {
             acq_since: None,
             acq_override_ns: None,
             last_solution: UnitQuaternion::identity(),
-            powered: true,
-            booting: false,
             max_extra_latency_s,
             rng: DeviceRng::for_device(scenario_seed, name, Stream::Noise),
             faults: FaultState::new(SUPPORTED_FAULTS),
@@ -186,10 +179,10 @@ impl StarTracker {
             b |= blocked::SUN;
         }
         let rn = r.norm();
-        if rn > EARTH_RADIUS_M {
-            let limb = (EARTH_RADIUS_M / rn).asin();
+        if rn > WGS84_A_M {
+            let limb = (WGS84_A_M / rn).asin();
             let nadir_cos = -bs_i.dot(&r) / rn;
-            if nadir_cos > (limb + self.earth_excl).min(std::f64::consts::PI).cos() {
+            if nadir_cos > (limb + self.earth_excl_rad).min(std::f64::consts::PI).cos() {
                 b |= blocked::EARTH;
             }
         } else {
@@ -199,11 +192,11 @@ impl StarTracker {
         let mn = moon.norm();
         if mn > MOON_RADIUS_M {
             let limb = (MOON_RADIUS_M / mn).asin();
-            if bs_i.dot(&moon) / mn > (limb + self.moon_excl).min(std::f64::consts::PI).cos() {
+            if bs_i.dot(&moon) / mn > (limb + self.moon_excl_rad).min(std::f64::consts::PI).cos() {
                 b |= blocked::MOON;
             }
         }
-        if truth.omega_a_radps.norm() > self.max_rate {
+        if truth.omega_a_radps.norm() > self.max_rate_radps {
             b |= blocked::RATE;
         }
         b
@@ -212,19 +205,13 @@ impl StarTracker {
     /// Call every simulation step with the truth at `t`; returns the newest available output.
     pub fn sample(&mut self, truth: &StTruth, t: SimTime) -> StOutput {
         let t = t.as_ns();
-        if self.powered {
-            if self.booting {
-                self.booting = false;
-                self.fe.power_on(t);
+        if self.fe.power_step(t) != PowerStep::Off && self.fe.clock.due(t) {
+            let (mut valid, mut reading) = self.measure(truth, t);
+            if self.faults.active(FaultTag::StuckAt) {
+                reading.q_st_i = stuck_quaternion(&self.faults.stuck_value);
+                valid = true;
             }
-            if self.fe.clock.due(t) {
-                let (mut valid, mut reading) = self.measure(truth, t);
-                if self.faults.active(FaultTag::StuckAt) {
-                    reading.q_st_i = stuck_quaternion(&self.faults.stuck_value);
-                    valid = true;
-                }
-                self.fe.emit(t, valid, reading, &self.faults);
-            }
+            self.fe.emit(t, valid, reading, &self.faults);
         }
         self.fe.output(t, &self.faults)
     }
@@ -273,7 +260,7 @@ impl StarTracker {
             let k = self.faults.noise_factor;
             let mut delta = Vector3::zeros();
             for i in 0..3 {
-                delta[i] = k * self.sigma[i] * self.rng.normal();
+                delta[i] = k * self.sigma_rad[i] * self.rng.normal();
             }
             delta += self.faults.bias_step;
             let mut q = UnitQuaternion::from_scaled_axis(delta)
@@ -299,9 +286,7 @@ impl StarTracker {
         let rising = self
             .faults
             .inject(DeviceId::StarTracker, kind, self.max_extra_latency_s)?;
-        if rising && kind.tag() == FaultTag::PowerCycle {
-            self.powered = false;
-            self.fe.power_off();
+        if self.fe.on_injected(rising, kind.tag()) {
             self.mode = StMode::Acquiring;
             self.acq_since = None;
         }
@@ -314,10 +299,8 @@ impl StarTracker {
         if tag == FaultTag::StLosesTrack && self.faults.active(tag) {
             self.acq_override_ns = self.faults.st_reacquire_ns.take();
         }
-        if self.faults.clear(tag) && tag == FaultTag::PowerCycle {
-            self.powered = true;
-            self.booting = true;
-        }
+        let cleared = self.faults.clear(tag);
+        self.fe.on_cleared(cleared, tag);
     }
 }
 

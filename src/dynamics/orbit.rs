@@ -2,28 +2,29 @@
 //! GCRF, integrated by fixed-step DOP853 (`integrator.rs`) with every acceleration evaluated in
 //! every stage.
 //!
-//! Accelerations are pluggable: anything implementing [`Acceleration`] (Earth gravity and third
-//! bodies here; drag and SRP in `surface_forces.rs`). Each says what it [`Needs`] from the
+//! Accelerations are pluggable: anything implementing [`Acceleration`] (Earth gravity, third
+//! bodies, drag and SRP are in `forces.rs`). Each says what it [`Needs`] from the
 //! per-stage [`ForceContext`] (Earth orientation, Sun, Moon, density and co-rotating relative
-//! velocity, visible solar fraction); an [`Environment`] fills those fields once per stage from
+//! velocity, visible solar fraction); a [`ForceContextSource`] fills those fields once per stage from
 //! the stage state, so gravity, drag and SRP share one GCRF→ITRF rotation. The spacecraft
 //! attitude and mass in the context are set by the caller before a step and held over it (the
 //! orbit step is taken before the attitude sub-steps that use its interpolant).
 //!
 //! **Faults** ([`OrbitFault`]): a step whose result is not finite, that ends below the ground
-//! (geodetic altitude < 0: re-entry), or during which the environment failed (e.g. space weather
+//! (geodetic altitude < 0: re-entry), or during which the force-context source failed (e.g. space weather
 //! missing for the epoch) is rejected: the state stays at the last good step, [`OrbitPropagator::
 //! try_step`] returns the fault and every later call returns it again. Nothing non-finite ever
 //! reaches the state.
 //!
-//! [`OrbitPropagator::step`] allocates nothing (accelerations and environment are built once).
+//! [`OrbitPropagator::step`] allocates nothing (accelerations and context source are built once).
 
 use super::integrator::{dop853_step, HermiteSegment};
+use crate::constants::OMEGA_EARTH_NOMINAL_RADPS;
 use crate::env::atmosphere::{Atmosphere, AtmosphereError, AtmospherePoint};
 use crate::env::eclipse::{sunlit_fraction, EarthShape, EclipseConfig};
 use crate::env::ephemeris::Ephemeris;
-use crate::env::gravity::{GravityField, GravityKind};
 use crate::frames::EarthOrientation;
+use crate::time::{s_from_ns, SimTime};
 use hifitime::{Duration, Epoch};
 use nalgebra::{Rotation3, UnitQuaternion, Vector3, Vector6};
 
@@ -97,7 +98,7 @@ impl ForceContext {
             epoch,
             t_s: 0.0,
             r_itrf_gcrf: Rotation3::identity(),
-            omega_earth_itrf_radps: Vector3::new(0.0, 0.0, 7.292115146706979e-5),
+            omega_earth_itrf_radps: Vector3::new(0.0, 0.0, OMEGA_EARTH_NOMINAL_RADPS),
             sun_gcrf_m: Vector3::zeros(),
             moon_gcrf_m: Vector3::zeros(),
             q_a_i: UnitQuaternion::identity(),
@@ -125,11 +126,11 @@ pub trait Acceleration: Send {
     ) -> Vector3<f64>;
 }
 
-/// Fills the environment fields of a [`ForceContext`] at `ctx.epoch` for the stage state
+/// Fills the geophysical fields of a [`ForceContext`] at `ctx.epoch` for the stage state
 /// `(r, v)` (Earth orientation, ephemerides, atmosphere, eclipse). Called once per integrator
 /// stage; must not allocate.
-pub trait Environment: Send {
-    /// What this environment can provide.
+pub trait ForceContextSource: Send {
+    /// What this source can provide.
     fn provides(&self) -> Needs;
     /// Fill the fields in `needs`.
     fn fill(
@@ -157,15 +158,15 @@ pub enum OrbitFault {
     Atmosphere { t_s: f64, error: AtmosphereError },
 }
 
-/// An environment with no Earth rotation and no ephemerides: enough for point-mass runs, and
+/// A force context with no Earth rotation and no ephemerides: enough for point-mass runs, and
 /// for zonal-only fields when the pole's precession/nutation (arcseconds) may be neglected.
 #[derive(Debug, Clone, Copy, Default)]
-pub struct InertialEnvironment {
+pub struct InertialContext {
     /// Pretend ITRF = GCRF (valid for zonal fields only).
     pub assume_itrf_is_gcrf: bool,
 }
 
-impl Environment for InertialEnvironment {
+impl ForceContextSource for InertialContext {
     fn provides(&self) -> Needs {
         Needs {
             earth_rotation: self.assume_itrf_is_gcrf,
@@ -183,7 +184,7 @@ impl Environment for InertialEnvironment {
     }
 }
 
-/// The standard environment: Earth orientation (`frames::EarthOrientation`, interpolated
+/// The standard force context: Earth orientation (`frames::EarthOrientation`, interpolated
 /// precession-nutation, exact ERA per stage), the interpolating Sun/Moon cache
 /// (`env::ephemeris::Ephemeris`), the eclipse fraction (`env::eclipse`, conical, sphere or WGS84
 /// ellipsoid attached to ITRF) and, when an [`Atmosphere`] is given, the density at the stage
@@ -197,12 +198,12 @@ impl Environment for InertialEnvironment {
 /// Outside the atmosphere model's 0-1000 km the density follows
 /// [`Atmosphere::density_extended_kgm3`] (documented clamps). Any other atmosphere failure
 /// (space weather missing at the epoch) holds the last good density for the stage and is
-/// reported once by [`Environment::take_fault`], which makes the propagator reject the step.
+/// reported once by [`ForceContextSource::take_fault`], which makes the propagator reject the step.
 #[derive(Debug, Clone)]
-pub struct EarthEnvironment {
+pub struct EarthContext {
     pub earth: EarthOrientation,
     pub ephemeris: Ephemeris,
-    /// Density model for drag; `None`: this environment provides no atmosphere.
+    /// Density model for drag; `None`: this source provides no atmosphere.
     pub atmosphere: Option<Atmosphere>,
     /// Occulting Earth for the eclipse fraction.
     pub eclipse: EclipseConfig,
@@ -210,7 +211,7 @@ pub struct EarthEnvironment {
     fault: Option<OrbitFault>,
 }
 
-impl EarthEnvironment {
+impl EarthContext {
     /// Earth orientation and ephemerides, WGS84-ellipsoid eclipse, no atmosphere.
     pub fn new(earth: EarthOrientation) -> Self {
         Self {
@@ -236,7 +237,7 @@ impl EarthEnvironment {
     }
 }
 
-impl Environment for EarthEnvironment {
+impl ForceContextSource for EarthContext {
     fn provides(&self) -> Needs {
         Needs {
             earth_rotation: true,
@@ -310,99 +311,13 @@ impl Environment for EarthEnvironment {
     }
 }
 
-/// Earth gravity (central term + harmonics) evaluated in ITRF and rotated back to GCRF.
-pub struct EarthGravity {
-    field: GravityField,
-}
-
-impl EarthGravity {
-    pub fn new(field: GravityField) -> Self {
-        Self { field }
-    }
-    pub fn field(&self) -> &GravityField {
-        &self.field
-    }
-}
-
-impl Acceleration for EarthGravity {
-    fn name(&self) -> &'static str {
-        "earth-gravity"
-    }
-    fn needs(&self) -> Needs {
-        Needs {
-            earth_rotation: self.field.kind() != GravityKind::PointMass,
-            ..Needs::default()
-        }
-    }
-    #[inline]
-    fn accel_gcrf_mps2(
-        &mut self,
-        ctx: &ForceContext,
-        r: &Vector3<f64>,
-        _v: &Vector3<f64>,
-    ) -> Vector3<f64> {
-        if self.field.kind() == GravityKind::PointMass {
-            return self.field.accel_itrf_mps2(r);
-        }
-        let r_itrf = ctx.r_itrf_gcrf * r;
-        ctx.r_itrf_gcrf
-            .inverse_transform_vector(&self.field.accel_itrf_mps2(&r_itrf))
-    }
-}
-
-/// Which third body.
-#[derive(Debug, Clone, Copy, PartialEq, Eq)]
-pub enum Body {
-    Sun,
-    Moon,
-}
-
-/// Third-body point-mass perturbation with the indirect term (paper eq. A26; Montenbruck & Gill
-/// eq. 3.37).
-pub struct ThirdBody {
-    pub body: Body,
-    pub gm_m3s2: f64,
-}
-
-impl Acceleration for ThirdBody {
-    fn name(&self) -> &'static str {
-        match self.body {
-            Body::Sun => "sun",
-            Body::Moon => "moon",
-        }
-    }
-    fn needs(&self) -> Needs {
-        Needs {
-            sun: self.body == Body::Sun,
-            moon: self.body == Body::Moon,
-            ..Needs::default()
-        }
-    }
-    #[inline]
-    fn accel_gcrf_mps2(
-        &mut self,
-        ctx: &ForceContext,
-        r: &Vector3<f64>,
-        _v: &Vector3<f64>,
-    ) -> Vector3<f64> {
-        let rb = match self.body {
-            Body::Sun => ctx.sun_gcrf_m,
-            Body::Moon => ctx.moon_gcrf_m,
-        };
-        let d = rb - r; // body relative to spacecraft
-        let dn = d.norm();
-        let rbn = rb.norm();
-        self.gm_m3s2 * (d / (dn * dn * dn) - rb / (rbn * rbn * rbn))
-    }
-}
-
 /// Errors building a propagator.
 #[derive(Debug, thiserror::Error)]
 pub enum OrbitError {
     #[error("orbit step must be positive and a whole number of nanoseconds, got {0} s")]
     BadStep(f64),
     #[error("acceleration `{0}` needs {1} which the environment does not provide")]
-    MissingEnvironment(&'static str, &'static str),
+    MissingContext(&'static str, &'static str),
     #[error("initial state is not finite")]
     NonFinite,
     #[error("the forces cannot be evaluated at the initial state: {0}")]
@@ -417,22 +332,22 @@ pub struct OrbitState {
 }
 
 /// Fixed-step Cowell propagator with a pluggable list of accelerations.
-pub struct OrbitPropagator<E: Environment> {
+pub struct OrbitPropagator<E: ForceContextSource> {
     epoch0: Epoch,
-    t_ns: i64,
+    t: SimTime,
     step_ns: i64,
     y: Vector6<f64>,
     f: Vector6<f64>,
     accels: Vec<Box<dyn Acceleration>>,
-    env: E,
+    ctx_source: E,
     needs: Needs,
     ctx: ForceContext,
     fault: Option<OrbitFault>,
 }
 
-fn rhs<E: Environment>(
+fn rhs<E: ForceContextSource>(
     accels: &mut [Box<dyn Acceleration>],
-    env: &mut E,
+    ctx_source: &mut E,
     needs: Needs,
     ctx: &mut ForceContext,
     (epoch_base, t_base_s): (Epoch, f64),
@@ -443,7 +358,7 @@ fn rhs<E: Environment>(
     ctx.t_s = t_base_s + t_off_s;
     let r = y.fixed_rows::<3>(0).into_owned();
     let v = y.fixed_rows::<3>(3).into_owned();
-    env.fill(needs, ctx, &r, &v);
+    ctx_source.fill(needs, ctx, &r, &v);
     let mut a = Vector3::zeros();
     for acc in accels.iter_mut() {
         a += acc.accel_gcrf_mps2(ctx, &r, &v);
@@ -451,14 +366,14 @@ fn rhs<E: Environment>(
     Vector6::new(v.x, v.y, v.z, a.x, a.y, a.z)
 }
 
-impl<E: Environment> OrbitPropagator<E> {
+impl<E: ForceContextSource> OrbitPropagator<E> {
     /// A propagator from `(r, v)` at `epoch0` with a fixed step. Evaluates the forces once at t0.
     pub fn new(
         epoch0: Epoch,
         state: OrbitState,
         step_s: f64,
         accels: Vec<Box<dyn Acceleration>>,
-        env: E,
+        ctx_source: E,
         mass_kg: f64,
     ) -> Result<Self, OrbitError> {
         let step_ns = (step_s * 1e9).round();
@@ -473,8 +388,8 @@ impl<E: Environment> OrbitPropagator<E> {
         let mut needs = Needs::default();
         for a in &accels {
             let n = a.needs();
-            if !env.provides().covers(n) {
-                let p = env.provides();
+            if !ctx_source.provides().covers(n) {
+                let p = ctx_source.provides();
                 let what = if n.earth_rotation && !p.earth_rotation {
                     "Earth orientation"
                 } else if n.sun && !p.sun {
@@ -486,7 +401,7 @@ impl<E: Environment> OrbitPropagator<E> {
                 } else {
                     "the eclipse model"
                 };
-                return Err(OrbitError::MissingEnvironment(a.name(), what));
+                return Err(OrbitError::MissingContext(a.name(), what));
             }
             needs = needs.or(n);
         }
@@ -503,26 +418,26 @@ impl<E: Environment> OrbitPropagator<E> {
         }
         let mut p = Self {
             epoch0,
-            t_ns: 0,
+            t: SimTime::ZERO,
             step_ns: step_ns as i64,
             y,
             f: Vector6::zeros(),
             accels,
-            env,
+            ctx_source,
             needs,
             ctx: ForceContext::new(epoch0, mass_kg),
             fault: None,
         };
         p.f = rhs(
             &mut p.accels,
-            &mut p.env,
+            &mut p.ctx_source,
             p.needs,
             &mut p.ctx,
             (epoch0, 0.0),
             0.0,
             &p.y,
         );
-        if let Some(f) = p.env.take_fault() {
+        if let Some(f) = p.ctx_source.take_fault() {
             return Err(OrbitError::Initial(f));
         }
         if !p.f.iter().all(|x| x.is_finite()) {
@@ -540,7 +455,7 @@ impl<E: Environment> OrbitPropagator<E> {
 
     /// Nanoseconds since the scenario epoch.
     pub fn time_ns(&self) -> i64 {
-        self.t_ns
+        self.t.as_ns()
     }
 
     /// Step in nanoseconds.
@@ -566,14 +481,14 @@ impl<E: Environment> OrbitPropagator<E> {
         self.f.fixed_rows::<3>(3).into_owned()
     }
 
-    /// The environment (e.g. to read its caches' statistics).
-    pub fn environment(&self) -> &E {
-        &self.env
+    /// The force-context source (e.g. to read its caches' statistics).
+    pub fn context_source(&self) -> &E {
+        &self.ctx_source
     }
 
-    /// The environment, mutably (e.g. to change a model between runs).
-    pub fn environment_mut(&mut self) -> &mut E {
-        &mut self.env
+    /// The force-context source, mutably (e.g. to change a model between runs).
+    pub fn context_source_mut(&mut self) -> &mut E {
+        &mut self.ctx_source
     }
 
     /// The fault that stopped the propagation, if any (see the module docs).
@@ -588,11 +503,11 @@ impl<E: Environment> OrbitPropagator<E> {
         match self.try_step() {
             Ok(seg) => seg,
             Err(_) => {
-                let t0_s = self.t_ns as f64 * 1e-9;
+                let t0_s = s_from_ns(self.t.as_ns());
                 let r = self.y.fixed_rows::<3>(0).into_owned();
                 HermiteSegment {
                     t0_s,
-                    h_s: self.step_ns as f64 * 1e-9,
+                    h_s: s_from_ns(self.step_ns),
                     r0: r,
                     v0: Vector3::zeros(),
                     a0: Vector3::zeros(),
@@ -605,24 +520,28 @@ impl<E: Environment> OrbitPropagator<E> {
     }
 
     /// Advances one fixed step, or rejects it with the [`OrbitFault`] (non-finite result, below
-    /// the ground at its end, environment failure) and keeps the state; once faulted, every
+    /// the ground at its end, context-source failure) and keeps the state; once faulted, every
     /// later call returns the same fault.
     pub fn try_step(&mut self) -> Result<HermiteSegment, OrbitFault> {
         if let Some(f) = &self.fault {
             return Err(f.clone());
         }
-        let t0_s = self.t_ns as f64 * 1e-9;
-        let h = self.step_ns as f64 * 1e-9;
-        let epoch_base = self.epoch0 + Duration::from_total_nanoseconds(self.t_ns as i128);
-        let (accels, env, ctx, needs) =
-            (&mut self.accels, &mut self.env, &mut self.ctx, self.needs);
+        let t0_s = s_from_ns(self.t.as_ns());
+        let h = s_from_ns(self.step_ns);
+        let epoch_base = self.t.to_epoch(self.epoch0);
+        let (accels, ctx_source, ctx, needs) = (
+            &mut self.accels,
+            &mut self.ctx_source,
+            &mut self.ctx,
+            self.needs,
+        );
         let (y1, f1) = dop853_step(0.0, &self.y, &self.f, h, |t, y| {
-            rhs(accels, env, needs, ctx, (epoch_base, t0_s), t, y)
+            rhs(accels, ctx_source, needs, ctx, (epoch_base, t0_s), t, y)
         });
         let t1_s = t0_s + h;
-        let env_fault = self.env.take_fault();
+        let env_fault = self.ctx_source.take_fault();
         let fault = if !(y1.iter().all(|x| x.is_finite()) && f1.iter().all(|x| x.is_finite())) {
-            // (an environment fault then is a consequence: a non-finite stage position)
+            // (a context-source fault then is a consequence: a non-finite stage position)
             let r0 = self.y.fixed_rows::<3>(0).into_owned();
             Some(OrbitFault::NonFinite {
                 t_s: t1_s,
@@ -664,7 +583,7 @@ impl<E: Environment> OrbitPropagator<E> {
         };
         self.y = y1;
         self.f = f1;
-        self.t_ns += self.step_ns;
+        self.t = SimTime::from_ns(self.t.as_ns() + self.step_ns);
         Ok(seg)
     }
 }

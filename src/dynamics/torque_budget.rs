@@ -13,10 +13,11 @@ use std::fmt;
 
 use nalgebra::{UnitQuaternion, Vector3};
 
+use super::ambient::AmbientSample;
 use super::attitude::AttitudeInputs;
-use super::environment::EnvSample;
-use super::orbit::{Environment, OrbitFault};
+use super::orbit::{ForceContextSource, OrbitFault};
 use super::plant::Plant;
+use crate::time::{ns_from_s, s_from_ns};
 
 /// Names of the four terms, in [`TorqueBudget::terms`] order (paper eq. 13 / Figure 13).
 pub const TERM_NAMES: [&str; 4] = [
@@ -36,7 +37,7 @@ pub struct TermStats {
     /// RMS of each S component of K ⊙ T, N·m.
     pub rms_s_nm: Vector3<f64>,
     /// Maximum of ‖I⁻¹ q_a_s (K ⊙ T)‖, s⁻².
-    pub max_accel_s2: f64,
+    pub max_accel_radps2: f64,
 }
 
 /// The budget of a run.
@@ -46,8 +47,8 @@ pub struct TorqueBudget {
     pub terms: [TermStats; 4],
     /// The total T_dst of eq. 13.
     pub total: TermStats,
-    /// Σ of the terms' `max_accel_s2`: every term at its own worst at once, s⁻².
-    pub bound_accel_s2: f64,
+    /// Σ of the terms' `max_accel_radps2`: every term at its own worst at once, s⁻².
+    pub bound_accel_radps2: f64,
     pub samples: u64,
     pub duration_s: f64,
     /// Fraction of the samples in full or partial shadow.
@@ -57,7 +58,7 @@ pub struct TorqueBudget {
     pub mean_density_kgm3: f64,
 }
 
-/// Accumulates [`EnvSample`]s into a [`TorqueBudget`].
+/// Accumulates [`AmbientSample`]s into a [`TorqueBudget`].
 #[derive(Debug, Clone)]
 pub struct BudgetAccumulator {
     k_dst: Vector3<f64>,
@@ -97,7 +98,7 @@ impl BudgetAccumulator {
         }
     }
 
-    pub fn push(&mut self, e: &EnvSample) {
+    pub fn push(&mut self, e: &AmbientSample) {
         let t = &e.torques;
         let k = self.k_dst;
         let terms = [
@@ -133,15 +134,15 @@ impl BudgetAccumulator {
             rms_nm: (self.sum2[i] / n).sqrt(),
             max_nm: self.max[i],
             rms_s_nm: (self.sum2_s[i] / n).map(f64::sqrt),
-            max_accel_s2: self.max_acc[i],
+            max_accel_radps2: self.max_acc[i],
         };
         let terms = [stats(0), stats(1), stats(2), stats(3)];
         TorqueBudget {
-            bound_accel_s2: terms.iter().map(|t| t.max_accel_s2).sum(),
+            bound_accel_radps2: terms.iter().map(|t| t.max_accel_radps2).sum(),
             terms,
             total: stats(4),
             samples: self.n,
-            duration_s: (self.t1_ns - self.t0_ns.unwrap_or(0)) as f64 * 1e-9,
+            duration_s: s_from_ns(self.t1_ns - self.t0_ns.unwrap_or(0)),
             shadow_fraction: self.shadow as f64 / n,
             min_altitude_m: self.h_min,
             max_altitude_m: self.h_max,
@@ -153,23 +154,23 @@ impl BudgetAccumulator {
 /// Runs `plant` for `duration_s` with actuators idle (open loop: torquers off, wheels stopped,
 /// as the paper's identification data), sampling the environment after every attitude step.
 /// `None` if the plant has no environment attached; the plant's fault if it stops.
-pub fn run<E: Environment>(
+pub fn run<E: ForceContextSource>(
     plant: &mut Plant<E>,
     duration_s: f64,
 ) -> Option<Result<TorqueBudget, OrbitFault>> {
-    let models = plant.environment_models()?;
+    let models = plant.ambient_model()?;
     let d = models.disturbances();
     let mut acc = BudgetAccumulator::new(d.k_dst(), d.i_a_kgm2(), d.q_a_s());
-    acc.push(plant.env()?);
+    acc.push(plant.ambient()?);
     let dt_ns = plant.attitude_step_ns();
-    let n = ((duration_s * 1e9).round() as i64 + dt_ns - 1) / dt_ns;
+    let n = (ns_from_s(duration_s) + dt_ns - 1) / dt_ns;
     let inputs = AttitudeInputs::default();
     for _ in 0..n {
         plant.step(&inputs);
         if let Some(f) = plant.fault() {
             return Some(Err(f.clone()));
         }
-        acc.push(plant.env()?);
+        acc.push(plant.ambient()?);
     }
     Some(Ok(acc.finish()))
 }
@@ -205,7 +206,13 @@ impl fmt::Display for TorqueBudget {
             writeln!(
                 f,
                 "  {:<36} {:>11.3e} {:>11.3e}   {:>10.2e} {:>10.2e} {:>10.2e}   {:>12.3e}",
-                name, t.rms_nm, t.max_nm, t.rms_s_nm.x, t.rms_s_nm.y, t.rms_s_nm.z, t.max_accel_s2
+                name,
+                t.rms_nm,
+                t.max_nm,
+                t.rms_s_nm.x,
+                t.rms_s_nm.y,
+                t.rms_s_nm.z,
+                t.max_accel_radps2
             )
         };
         let mut order = [0usize, 1, 2, 3];
@@ -217,7 +224,7 @@ impl fmt::Display for TorqueBudget {
         writeln!(
             f,
             "  worst-case ‖I⁻¹ T_dst‖: {:.3e} s⁻² (largest instantaneous), {:.3e} s⁻² (every term at its worst at once); paper §5.1: 4.15e-5 s⁻²",
-            self.total.max_accel_s2, self.bound_accel_s2
+            self.total.max_accel_radps2, self.bound_accel_radps2
         )
     }
 }
