@@ -1,5 +1,5 @@
 //! The step-thread calls of the environment and disturbance models allocate nothing
-//! (DESIGN.md: "the step thread does not allocate after start-up; measure it").
+//! (the step-thread rule: no allocation after start-up, measured).
 
 mod common;
 

@@ -1,4 +1,4 @@
-//! The device models do not allocate after construction (step-thread rule, DESIGN.md): a
+//! The device models do not allocate after construction (the step-thread rule): a
 //! counting global allocator sees no allocation on this thread while every device samples,
 //! steps, takes faults and the schedule runs.
 

@@ -12,7 +12,7 @@ fn egm() -> GravityCoefficients {
 }
 
 /// satkit 0.24.2 `earthgravity::accel(&r_itrf, 70, 70, EGM2008)` at 45° N, 10° E, 500 km
-/// (research/crates.md §2.1; brahe 1.8.1 agrees to 1e-14).
+/// (brahe 1.8.1 agrees to 1e-14).
 #[test]
 fn egm2008_70x70_matches_satkit() {
     let g = GravityField::from_coefficients(
@@ -23,7 +23,7 @@ fn egm2008_70x70_matches_satkit() {
         },
     )
     .unwrap();
-    // crates.md prints the point rounded to mm; this is the exact WGS84 conversion of
+    // The reference point was given rounded to mm; this is the exact WGS84 conversion of
     // (45° N, 10° E, 500 km) that it rounds from (a 0.5 mm shift changes a by ~1e-9 m/s²).
     let (a_wgs, f) = (6378137.0f64, 1.0 / 298.257223563);
     let e2 = f * (2.0 - f);

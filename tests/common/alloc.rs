@@ -1,5 +1,5 @@
-//! A counting global allocator for the no-allocation checks of the step thread (DESIGN.md: "the
-//! step thread does not allocate after start-up; measure it"). A `#[global_allocator]` is set
+//! A counting global allocator for the no-allocation checks of the step thread (the
+//! step-thread rule: no allocation after start-up, measured). A `#[global_allocator]` is set
 //! per test binary, so each test file that measures declares it in its crate root:
 //!
 //! ```ignore
