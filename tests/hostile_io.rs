@@ -4,13 +4,15 @@
 //! and the files: every CSV has its header and only whole rows (every line ends with `\n` and
 //! has the header's field count), and an existing output survives a failed run.
 
+mod common;
+
+use common::exe::{run, stderr, EXE};
 use std::io::Read;
 use std::os::unix::process::ExitStatusExt;
 use std::path::{Path, PathBuf};
 use std::process::{Command, Output, Stdio};
 use std::time::{Duration, Instant};
 
-const EXE: &str = env!("CARGO_BIN_EXE_adcs-hil");
 const PICSAT: &str = concat!(env!("CARGO_MANIFEST_DIR"), "/hil-config/picsat.toml");
 
 fn tmp(name: &str) -> PathBuf {
@@ -18,18 +20,6 @@ fn tmp(name: &str) -> PathBuf {
     let _ = std::fs::remove_dir_all(&d);
     std::fs::create_dir_all(&d).unwrap();
     d
-}
-
-fn run(args: &[&str]) -> Output {
-    Command::new(EXE)
-        .args(args)
-        .env("RUST_LOG", "warn")
-        .output()
-        .expect("run adcs-hil")
-}
-
-fn stderr(o: &Output) -> String {
-    String::from_utf8_lossy(&o.stderr).into_owned()
 }
 
 fn s(p: &Path) -> &str {

@@ -5,29 +5,15 @@
 //!
 //! `S` is `hil-config/picsat.toml` with its `[orbit.keplerian]` replaced by an `[orbit.state]`.
 
+mod common;
+
 use adcs_hil::config::{self, Config};
 use adcs_hil::simulation::{Simulation, SimulationError};
+use common::exe::{run, stderr, stdout};
 use std::path::{Path, PathBuf};
-use std::process::{Command, Output};
+use std::process::Output;
 
-const EXE: &str = env!("CARGO_BIN_EXE_adcs-hil");
 const PICSAT: &str = concat!(env!("CARGO_MANIFEST_DIR"), "/hil-config/picsat.toml");
-
-fn run(args: &[&str]) -> Output {
-    Command::new(EXE)
-        .args(args)
-        .env("RUST_LOG", "warn")
-        .output()
-        .expect("run adcs-hil")
-}
-
-fn stderr(o: &Output) -> String {
-    String::from_utf8_lossy(&o.stderr).into_owned()
-}
-
-fn stdout(o: &Output) -> String {
-    String::from_utf8_lossy(&o.stdout).into_owned()
-}
 
 /// Runs and expects exit code 1 with `expect` in stderr; returns stderr.
 fn fails(args: &[&str], expect: &str) -> String {
