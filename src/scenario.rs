@@ -412,6 +412,28 @@ impl LoadedConfig {
     }
 }
 
+/// The orbit propagator of a config from its initial state: the forces of [`orbit_model`] at
+/// the config's orbit step (the one build `simulate`'s plant and `propagate` share).
+fn orbit_propagator(
+    c: &Config,
+    base_dir: &Path,
+    sc: &Spacecraft,
+    epoch: Epoch,
+    state: OrbitState,
+    earth: crate::frames::EarthOrientation,
+    atm: &Atmosphere,
+) -> Result<OrbitPropagator<EarthContext>, ScenarioError> {
+    let (accels, env) = orbit_model(c, base_dir, sc, earth, atm)?;
+    Ok(OrbitPropagator::new(
+        epoch,
+        state,
+        c.integration.orbit_step_s,
+        accels,
+        env,
+        sc.mass_kg,
+    )?)
+}
+
 /// The spacecraft and the plant of a validated config, with the full environment: the orbit
 /// with drag/SRP as configured, and the attitude with the environment sample and the
 /// disturbance torques (eq. 13). Files are read and the space weather is checked to cover
@@ -430,15 +452,7 @@ pub fn build_plant_for(
     let sc = Spacecraft::from_config(&c.spacecraft, &c.devices)?;
     let atm = atmosphere(&c.atmosphere, base_dir)?;
     check_space_weather(&atm, epoch, duration_s)?;
-    let (accels, env) = orbit_model(c, base_dir, &sc, earth.clone(), &atm)?;
-    let orbit = OrbitPropagator::new(
-        epoch,
-        state,
-        c.integration.orbit_step_s,
-        accels,
-        env,
-        sc.mass_kg,
-    )?;
+    let orbit = orbit_propagator(c, base_dir, &sc, epoch, state, earth.clone(), &atm)?;
     let body = sc.rigid_body().map_err(SpacecraftError::from)?;
     let ambient = ambient_model(c, base_dir, &sc, earth, atm)?;
     let plant = Plant::new(
@@ -586,14 +600,6 @@ pub fn build_orbit(
     if c.forces.drag {
         check_space_weather(&atm, epoch, duration_s)?;
     }
-    let (accels, env) = orbit_model(c, base_dir, &sc, earth, &atm)?;
-    let orbit = OrbitPropagator::new(
-        epoch,
-        state,
-        c.integration.orbit_step_s,
-        accels,
-        env,
-        sc.mass_kg,
-    )?;
+    let orbit = orbit_propagator(c, base_dir, &sc, epoch, state, earth, &atm)?;
     Ok((orbit, warnings))
 }
