@@ -412,6 +412,20 @@ impl LoadedConfig {
     }
 }
 
+/// Where a config starts: its epoch, the Earth orientation of its `[frames]` and the initial
+/// orbit state at the epoch.
+fn start(
+    c: &Config,
+) -> Result<(Epoch, crate::frames::EarthOrientation, OrbitState), ScenarioError> {
+    let epoch = c
+        .scenario
+        .epoch()
+        .map_err(|m| ScenarioError::Epoch(c.scenario.epoch_utc.clone(), m))?;
+    let earth = earth_orientation(Some(&c.frames))?;
+    let state = initial_orbit(c, epoch, &earth)?;
+    Ok((epoch, earth, state))
+}
+
 /// The orbit propagator of a config from its initial state: the forces of [`orbit_model`] at
 /// the config's orbit step (the one build `simulate`'s plant and `propagate` share).
 fn orbit_propagator(
@@ -443,12 +457,7 @@ pub fn build_plant_for(
     base_dir: &Path,
     duration_s: f64,
 ) -> Result<(Spacecraft, Plant<EarthContext>), ScenarioError> {
-    let epoch = c
-        .scenario
-        .epoch()
-        .map_err(|m| ScenarioError::Epoch(c.scenario.epoch_utc.clone(), m))?;
-    let earth = earth_orientation(Some(&c.frames))?;
-    let state = initial_orbit(c, epoch, &earth)?;
+    let (epoch, earth, state) = start(c)?;
     let sc = Spacecraft::from_config(&c.spacecraft, &c.devices)?;
     let atm = atmosphere(&c.atmosphere, base_dir)?;
     check_space_weather(&atm, epoch, duration_s)?;
@@ -588,12 +597,7 @@ pub fn build_orbit(
     base_dir: &Path,
     duration_s: f64,
 ) -> Result<(OrbitPropagator<EarthContext>, Vec<String>), ScenarioError> {
-    let epoch = c
-        .scenario
-        .epoch()
-        .map_err(|m| ScenarioError::Epoch(c.scenario.epoch_utc.clone(), m))?;
-    let earth = earth_orientation(Some(&c.frames))?;
-    let state = initial_orbit(c, epoch, &earth)?;
+    let (epoch, earth, state) = start(c)?;
     let warnings = check_domains(c, base_dir, duration_s, &state, &earth, false)?;
     let sc = Spacecraft::from_config(&c.spacecraft, &c.devices)?;
     let atm = atmosphere(&c.atmosphere, base_dir)?;
