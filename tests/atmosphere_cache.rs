@@ -109,7 +109,7 @@ fn along_an_orbit_the_interpolation_error_is_small() {
             worst.push((got / want - 1.0).abs());
         }
     }
-    let worst = worst.max();
+    let worst = worst.finite_max();
     println!("density cache, 10 s knots along an arc: max rel err {worst:.3e}");
     assert!(worst < 1e-4, "{worst}");
 }

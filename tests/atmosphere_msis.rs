@@ -134,7 +134,12 @@ fn classic_17_test_cases_match_the_c_release() {
         max_doc.push(rel_err(out.t_alt_k, r.get("exp_Talt_K"), 0.0));
         max_doc.push(rel_err(out.t_exo_k, r.get("exp_Tinf_K"), 0.0));
     }
-    let (rho, t, n, max_doc) = (max.rho.max(), max.t.max(), max.n.max(), max_doc.max());
+    let (rho, t, n, max_doc) = (
+        max.rho.finite_max(),
+        max.t.finite_max(),
+        max.n.finite_max(),
+        max_doc.finite_max(),
+    );
     println!(
         "17 classic cases vs C gtd7: max rel err rho {:.3e}, T {:.3e}, number densities {:.3e} ({}); \
          vs DOCUMENTATION (7 digits) {:.3e}",
@@ -230,7 +235,7 @@ fn two_hundred_points_match_the_c_release_gtd7d() {
     }
     assert_eq!(n_storm, 50);
     for (mode, m) in [("daily", &daily), ("storm", &storm)] {
-        let (rho, t, n) = (m.rho.max(), m.t.max(), m.n.max());
+        let (rho, t, n) = (m.rho.finite_max(), m.t.finite_max(), m.n.finite_max());
         println!(
             "200 points, {mode} ap: max rel err vs C gtd7d rho {:.3e}, T {:.3e}, number densities {:.3e} ({})",
             rho, t, n, m.worst
@@ -238,7 +243,11 @@ fn two_hundred_points_match_the_c_release_gtd7d() {
         assert!(rho <= 1e-9 && t <= 1e-9, "{mode}: rho {rho} T {t}");
         assert!(n <= 1e-9, "{mode}: n {n} at {}", m.worst);
     }
-    let (max_gtd7, py_rho, py_t) = (max_gtd7.max(), py_rho.max(), py_t.max());
+    let (max_gtd7, py_rho, py_t) = (
+        max_gtd7.finite_max(),
+        py_rho.finite_max(),
+        py_t.finite_max(),
+    );
     println!(
         "200 points: gtd7 (no anomalous O) rho vs C {max_gtd7:.3e}; vs pymsis (float32 Fortran) rho {py_rho:.3e}, T {py_t:.3e}"
     );

@@ -47,7 +47,7 @@ fn torque_free_energy_and_momentum_conserved_over_one_orbit() {
         dh.push(rel(h.norm(), h0.norm()));
         dhv.push((h - h0).norm() / h0.norm());
     }
-    let (de, dh, dhv) = (de.max(), dh.max(), dhv.max());
+    let (de, dh, dhv) = (de.finite_max(), dh.finite_max(), dhv.finite_max());
     println!("torque-free, RK4 dt = {DT} s, {n} steps: max rel. error energy {de:.3e}, |H| {dh:.3e}, H_eci vector {dhv:.3e}");
     assert!(de < 1e-9 && dh < 1e-9 && dhv < 1e-9);
     // It really tumbled: ω moved in the body frame.
@@ -75,7 +75,7 @@ fn spinning_wheels_keep_total_eci_momentum() {
         de.push(rel(b.kinetic_energy_j(&s), e0));
         dhv.push((b.angular_momentum_i_nms(&s) - h0).norm() / h0.norm());
     }
-    let (de, dhv) = (de.max(), dhv.max());
+    let (de, dhv) = (de.finite_max(), dhv.finite_max());
     println!(
         "wheels spinning, torque-free: max rel. error H_eci vector {dhv:.3e}, body energy {de:.3e}"
     );

@@ -128,7 +128,7 @@ fn propagate_with_cannonball_drag_and_srp_reproduces_orekit_d() {
         max_d.push((r - rd.r_gcrf_m).norm());
         end_c = (r - rc.r_gcrf_m).norm();
     }
-    let max_d = max_d.max();
+    let max_d = max_d.finite_max();
     println!("propagate drag+srp vs Orekit (d): max {max_d:.2e} m over 1 day; vs (c, no drag/SRP) {end_c:.1} m at the end");
     assert!(max_d < 0.05, "{max_d} m");
     assert!(

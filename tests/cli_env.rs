@@ -72,7 +72,7 @@ fn igrf_matches_the_official_program_at_200_points() {
             }
             assert!((f(o, "decimal_year") - f(r, "decimal_year")).abs() < 1e-12);
         }
-        let max = max.max();
+        let max = max.finite_max();
         println!("env igrf ({ellipsoid}) vs pyIGRF14 (official program), 200 points: max |ΔB| {max:.2e} nT");
         assert!(max <= tol, "{ellipsoid}: {max} nT");
     }
@@ -117,7 +117,7 @@ fn msis_matches_the_nrl_c_release_at_200_points() {
             worst_t.push(dt);
         }
     }
-    let worst = (worst_rho.max(), worst_t.max());
+    let worst = (worst_rho.finite_max(), worst_t.finite_max());
     println!(
         "env msis vs the C release (gtd7d), 150 daily + 50 storm points: max relative Δρ {:.2e}, ΔT {:.2e}",
         worst.0, worst.1
@@ -151,7 +151,7 @@ fn sun_and_moon_match_de440_at_the_orekit_check_epochs() {
             .sqrt();
             max.push(d);
         }
-        let max = max.max();
+        let max = max.finite_max();
         println!(
             "env {body} vs DE-440 (Orekit), 4 epochs: max {:.3} km",
             max / 1e3

@@ -123,7 +123,7 @@ fn torquers_are_off_when_the_magnetometer_is_read() {
             actuated += usize::from(d.mtq_cmd_am2.iter().any(|m| m.abs() > 0.05));
         }
     }
-    let (read_err, on_err) = (read_err.max(), on_err.max());
+    let (read_err, on_err) = (read_err.finite_max(), on_err.finite_max());
     println!(
         "magnetometer error: {read} read frames {read_err:.2e} T, while actuating {on_err:.2e} T"
     );

@@ -312,7 +312,7 @@ fn wheel_never_exceeds_torque_or_momentum_limit() {
         }
     }
     // The manoeuvre really saturated (reached the momentum limit).
-    let reached = reached.max();
+    let reached = reached.finite_max();
     assert!(reached > 0.999 * cfg.max_momentum_nms, "reached {reached}");
 }
 

@@ -98,7 +98,7 @@ fn drag_and_srp_torques_vanish_for_a_symmetric_box_about_its_centre() {
         worst.push(drag.torque_s_nm.norm() / (drag.force_s_n.norm() * 0.17));
         worst.push(srp.torque_s_nm.norm() / (srp.force_s_n.norm() * 0.17));
     }
-    let worst = worst.max();
+    let worst = worst.finite_max();
     println!("symmetric box: max |T| / (|F| · half-length) = {worst:.2e}");
     assert!(worst < 1e-14, "{worst}");
 }

@@ -132,7 +132,7 @@ fn sphere_fraction_matches_ray_tracing_through_the_penumbra() {
         let truth = ray_traced_fraction(&r, &sun_x(), WGS84_A_M, WGS84_A_M);
         worst.push((f - truth).abs());
     }
-    let worst = worst.max();
+    let worst = worst.finite_max();
     println!("sphere: max |ν − ray traced| = {worst:.2e} (ω = {omega:.3e} rad/s)");
     assert!(worst < 2e-3, "{worst}");
 }
@@ -169,7 +169,7 @@ fn ellipsoid_fraction_matches_ray_tracing_over_the_pole() {
         let truth = ray_traced_fraction(&r, &sun_x(), WGS84_A_M, WGS84_B_M);
         worst.push((f - truth).abs());
     }
-    let worst = worst.max();
+    let worst = worst.finite_max();
     let (ue, us) = (entry_ell.expect("entry"), entry_sph.expect("entry"));
     let omega = (MU_EARTH / R_ORBIT_M.powi(3)).sqrt();
     println!(

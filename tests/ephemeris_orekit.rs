@@ -151,7 +151,7 @@ fn third_body_error_over_one_day_is_small() {
     let r_series = run(false);
     let r_de440 = run(true);
     let d = (r_series - r_de440).norm();
-    let max_da = max_da.max();
+    let max_da = max_da.finite_max();
     println!(
         "third-body acceleration error (series - DE-440-like): max {max_da:.2e} m/s^2; \
          position difference after 1 day: {:.3} m",

@@ -20,7 +20,7 @@ fn max_error(step_s: f64) -> f64 {
         let e = e0 + Duration::from_seconds(i as f64 * 21_023.7);
         worst.push(angle_between(&eo.r_itrf_gcrf(e), &eo.r_itrf_gcrf_direct(e)));
     }
-    worst.max()
+    worst.finite_max()
 }
 
 #[test]

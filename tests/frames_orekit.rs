@@ -83,7 +83,11 @@ fn dense_positions_match_orekit_itrf() {
         let back = eo.gcrf_from_itrf(e, &r_itrf_ref);
         worst_back_m.push((back - r_gcrf).norm());
     }
-    let (worst, worst_m, worst_back_m) = (worst.max(), worst_m.max(), worst_back_m.max());
+    let (worst, worst_m, worst_back_m) = (
+        worst.finite_max(),
+        worst_m.finite_max(),
+        worst_back_m.finite_max(),
+    );
     println!(
         "1441 points over 1 day: max rotation error {:.3e} rad ({:.2} mm at {:.0} km), mean {:.3e} rad; \
          ITRF->GCRF max {:.2} mm",

@@ -35,7 +35,7 @@ fn max_abs_diff(rows: &Table, prefix: &str, f: impl Fn(&Row) -> Vector3<f64>) ->
             m[i].push((b_nt[i] - reference).abs());
         }
     }
-    m.map(|w| w.max())
+    m.map(|w| w.finite_max())
 }
 
 #[test]
@@ -46,7 +46,7 @@ fn decimal_year_matches_the_official_convention_on_all_points() {
         let dy = decimal_year(parse_utc(row.s("utc")));
         worst.push((dy - row.get("decimal_year")).abs());
     }
-    let worst = worst.max();
+    let worst = worst.finite_max();
     println!("max |decimal year - reference| = {worst:.3e} yr");
     // 1e-10 yr = 3 ms: the UTC strings are whole seconds, so any convention slip is ≥ 1 day.
     assert!(worst < 1e-10, "decimal year differs by {worst} yr");
@@ -197,7 +197,7 @@ fn itrf_and_gcrf_outputs_agree_with_ned() {
         let b_gcrf = igrf.b_gcrf_t(dy, &r_gcrf, &rot);
         worst_gcrf.push(amax("dB ITRF", &(rot * b_gcrf - b_itrf)) * 1e9);
     }
-    let (worst_ned, worst_gcrf) = (worst_ned.max(), worst_gcrf.max());
+    let (worst_ned, worst_gcrf) = (worst_ned.finite_max(), worst_gcrf.finite_max());
     println!("ITRF→NED vs NED: {worst_ned:.3e} nT; GCRF round trip: {worst_gcrf:.3e} nT");
     assert!(worst_ned < 1e-6, "{worst_ned}");
     assert!(worst_gcrf < 1e-6, "{worst_gcrf}");

@@ -44,8 +44,8 @@ fn max_error(file: &str, sun_moon: bool, step_s: f64) -> (f64, f64, f64) {
     let last = reference.last().unwrap();
     (
         (p.state().r_gcrf_m - last.r_gcrf_m).norm(),
-        max_r.max(),
-        max_v.max(),
+        max_r.finite_max(),
+        max_v.finite_max(),
     )
 }
 

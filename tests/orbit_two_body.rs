@@ -39,7 +39,7 @@ fn two_body_one_day_within_1cm_of_kepler_and_orekit() {
         max_kepler.push((s.r_gcrf_m - rk).norm());
         max_orekit.push((s.r_gcrf_m - row.r_gcrf_m).norm());
     }
-    let (max_kepler, max_orekit) = (max_kepler.max(), max_orekit.max());
+    let (max_kepler, max_orekit) = (max_kepler.finite_max(), max_orekit.finite_max());
     let s = p.state();
     let (rk, vk) = propagate_two_body(&orekit_r0(), &orekit_v0(), 86400.0, MU);
     let end_kepler = (s.r_gcrf_m - rk).norm();

@@ -104,8 +104,12 @@ fn sample_matches_the_models_evaluated_at_the_truth_state() {
         plant.step(&inputs);
     }
     assert!(eclipsed > 10 && sunlit > 10);
-    let (max_db, max_drho, max_dsun, max_dnu) =
-        (max_db.max(), max_drho.max(), max_dsun.max(), max_dnu.max());
+    let (max_db, max_drho, max_dsun, max_dnu) = (
+        max_db.finite_max(),
+        max_drho.finite_max(),
+        max_dsun.finite_max(),
+        max_dnu.finite_max(),
+    );
     println!(
         "plant env sample vs direct models over one orbit: |ΔB| {max_db:.2e} T, Δρ/ρ {max_drho:.2e}, \
          Δsun/sun {max_dsun:.2e}, Δν {max_dnu:.2e} ({eclipsed} umbra / {sunlit} sunlit samples)"

@@ -34,7 +34,7 @@ fn worst_is_the_maximum_and_where_it_is() {
     for x in [0.1, 0.4, -1.0, 0.4, 0.2] {
         w.push(x);
     }
-    assert_eq!((w.max(), w.at(), w.count()), (0.4, 1, 5));
+    assert_eq!((w.finite_max(), w.at(), w.count()), (0.4, 1, 5));
     assert_eq!(max_of("x", [-3.0, -2.0]), -2.0);
     assert_eq!(max_abs("x", [-3.0, 2.0]), 3.0);
     assert_eq!(amax("x", &Vector3::new(1.0, -4.0, 2.0)), 4.0);
@@ -73,7 +73,7 @@ fn a_labelled_nan_names_its_label() {
 #[test]
 #[should_panic(expected = "err: no values (empty input)")]
 fn worst_fails_on_no_values() {
-    Worst::new("err").max();
+    Worst::new("err").finite_max();
 }
 
 #[test]

@@ -52,8 +52,8 @@ fn compare(file: &str, frame: &str, use_gcrf: bool) -> Stats {
         max_v.push((v - v_ref).norm());
     }
     Stats {
-        max_r: max_r.max(),
-        max_v: max_v.max(),
+        max_r: max_r.finite_max(),
+        max_v: max_v.finite_max(),
     }
 }
 

@@ -63,20 +63,20 @@ impl Worst {
     }
 
     /// The largest value pushed; panics if none was.
-    pub fn max(&self) -> f64 {
+    pub fn finite_max(&self) -> f64 {
         assert!(self.n > 0, "{}: no values (empty input)", self.what);
         self.max
     }
 
     /// Index of the largest value (the first one if several are equal); panics if none was.
     pub fn at(&self) -> usize {
-        self.max();
+        self.finite_max();
         self.at
     }
 
     /// Label of the largest value, if it was pushed with one.
     pub fn label(&self) -> &str {
-        self.max();
+        self.finite_max();
         self.label.as_deref().unwrap_or("")
     }
 
@@ -91,7 +91,7 @@ impl Worst {
 pub fn max_of(what: &str, values: impl IntoIterator<Item = f64>) -> f64 {
     let mut w = Worst::new(what);
     values.into_iter().for_each(|x| w.push(x));
-    w.max()
+    w.finite_max()
 }
 
 /// Largest |x| of `values` (a NaN-safe `amax` for a nalgebra vector: `max_abs(what,
