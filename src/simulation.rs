@@ -190,16 +190,16 @@ impl Simulation {
         let g = GyroTruth {
             omega_a_radps: truth.omega_a_radps,
         };
-        let gyro1 = d.gyro1.sample(&g, t);
-        let gyro2 = d.gyro2.sample(&g, t);
-        let magnetometer = d.magnetometer.sample(
+        let mut gyro1 = d.gyro1.sample(&g, t);
+        let mut gyro2 = d.gyro2.sample(&g, t);
+        let mut magnetometer = d.magnetometer.sample(
             &MagTruth {
                 b_a_t: env.b_a_t,
                 m_mtq_s_am2: d.mtq.dipole_s_am2(),
             },
             t,
         );
-        let star_tracker = d.star_tracker.sample(
+        let mut star_tracker = d.star_tracker.sample(
             &StTruth {
                 q_a_i: truth.q_a_i,
                 omega_a_radps: truth.omega_a_radps,
@@ -210,8 +210,6 @@ impl Simulation {
             t,
         );
 
-        let (mut gyro1, mut gyro2, mut magnetometer, mut star_tracker) =
-            (gyro1, gyro2, magnetometer, star_tracker);
         let n = &mut self.non_finite_readings;
         let g_ok = |o: &GyroOutput| o.value.omega_g_radps.iter().all(|x| x.is_finite());
         let (g1_ok, g2_ok) = (g_ok(&gyro1), g_ok(&gyro2));
@@ -290,13 +288,13 @@ impl Simulation {
             self.consecutive_rejected = 0;
         }
         self.last_rejected = rejected;
-        let t_s = self.plant.time_ns() as f64 * 1e-9;
+        let t_s = || crate::time::s_from_ns(self.plant.time_ns());
         if self.consecutive_rejected >= MAX_CONSECUTIVE_REJECTED_STEPS
             || (rejected >= MAX_CONSECUTIVE_REJECTED_STEPS
                 && rejected as f64 > MAX_REJECTED_FRACTION * self.steps as f64)
         {
             return Err(SimulationError::Runaway {
-                t_s,
+                t_s: t_s(),
                 consecutive: self.consecutive_rejected,
                 total: rejected,
                 steps: self.steps,
@@ -309,7 +307,7 @@ impl Simulation {
             && t.omega_a_radps.iter().all(|x| x.is_finite())
             && t.h_wheels_nms.iter().all(|x| x.is_finite()))
         {
-            return Err(SimulationError::NonFiniteTruth { t_s });
+            return Err(SimulationError::NonFiniteTruth { t_s: t_s() });
         }
         Ok(sample)
     }
