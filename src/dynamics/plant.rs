@@ -187,11 +187,12 @@ impl<E: ForceContextSource> Plant<E> {
         }
         if self.t >= self.seg_end {
             self.orbit.set_attitude(self.att.q_a_i, self.mass_kg);
-            match self.orbit.try_step() {
-                Ok(seg) if diverged(&seg).is_some() => {
-                    self.fault = diverged(&seg);
-                    return false;
-                }
+            // A step that dipped below the ground or blew up is a fault too (`diverged`).
+            match self
+                .orbit
+                .try_step()
+                .and_then(|seg| diverged(&seg).map_or(Ok(seg), Err))
+            {
                 Ok(seg) => {
                     self.seg = seg;
                     self.seg_end = SimTime::from_ns(self.orbit.time_ns());
