@@ -37,6 +37,7 @@ pub mod row_file;
 pub mod run_folder;
 
 pub use escape::{escaped, shown, Escaped};
+pub use row_file::RowBuffer;
 use row_file::RowFile;
 pub use run_folder::FolderError;
 

@@ -6,7 +6,7 @@
 //! file, by device and inode, so also through a symlink or another path) is refused before
 //! anything is written. Rows are formatted into one buffer and written whole.
 
-use adcs_hil::record::shown;
+use adcs_hil::record::{shown, RowBuffer};
 use anyhow::{bail, Context, Result};
 use std::fs::File;
 use std::io::Write;
@@ -14,7 +14,6 @@ use std::os::unix::fs::MetadataExt;
 use std::path::{Path, PathBuf};
 
 /// The buffer is written out once it holds this many bytes.
-const FLUSH_AT: usize = 64 * 1024;
 
 enum Dest {
     Stdout,
@@ -28,8 +27,7 @@ enum Dest {
 /// A CSV output (see the module docs).
 pub struct CsvOut {
     dest: Dest,
-    buf: Vec<u8>,
-    rows: u64,
+    buf: RowBuffer,
     committed: bool,
 }
 
@@ -87,27 +85,16 @@ impl CsvOut {
                 Dest::File { file, tmp, path }
             }
         };
-        let mut o = Self {
+        Ok(Self {
             dest,
-            buf: Vec::with_capacity(FLUSH_AT + 4096),
-            rows: 0,
+            buf: RowBuffer::with_header(header),
             committed: false,
-        };
-        o.buf.extend_from_slice(header.as_bytes());
-        o.buf.push(b'\n');
-        Ok(o)
+        })
     }
 
     /// Appends one row: `fields` writes the fields (no newline).
     pub fn row(&mut self, fields: impl FnOnce(&mut Vec<u8>) -> std::io::Result<()>) -> Result<()> {
-        let start = self.buf.len();
-        if let Err(e) = fields(&mut self.buf) {
-            self.buf.truncate(start);
-            return Err(e.into());
-        }
-        self.buf.push(b'\n');
-        self.rows += 1;
-        if self.buf.len() >= FLUSH_AT {
+        if self.buf.push(fields)? {
             self.flush()?;
         }
         Ok(())
@@ -117,9 +104,9 @@ impl CsvOut {
         let r = match &mut self.dest {
             Dest::Stdout => {
                 let mut s = std::io::stdout().lock();
-                s.write_all(&self.buf).and_then(|()| s.flush())
+                s.write_all(self.buf.bytes()).and_then(|()| s.flush())
             }
-            Dest::File { file, .. } => file.write_all(&self.buf),
+            Dest::File { file, .. } => file.write_all(self.buf.bytes()),
         };
         self.buf.clear();
         r.with_context(|| format!("writing {}", self.shown()))
@@ -152,7 +139,7 @@ impl CsvOut {
                 .with_context(|| format!("cannot rename {} to {}", shown(tmp), shown(path)))?;
         }
         self.committed = true;
-        Ok(self.rows)
+        Ok(self.buf.rows())
     }
 }
 

@@ -16,15 +16,63 @@ use super::RecordError;
 /// The buffer is written to the file once it holds this many bytes.
 pub const FLUSH_AT: usize = 64 * 1024;
 
+/// Whole CSV rows formatted in memory, waiting for one `write_all` (shared by [`RowFile`] and
+/// the command-line outputs).
+pub struct RowBuffer {
+    buf: Vec<u8>,
+    /// Data rows accepted (buffered or written).
+    rows: u64,
+}
+
+impl RowBuffer {
+    /// A buffer holding `header` and its newline.
+    pub fn with_header(header: &str) -> Self {
+        let mut buf = Vec::with_capacity(FLUSH_AT + 4096);
+        buf.extend_from_slice(header.as_bytes());
+        buf.push(b'\n');
+        Self { buf, rows: 0 }
+    }
+
+    /// Appends one row: `fields` writes the fields (no newline), the newline is added here; a
+    /// formatting error drops the partial row. `Ok(true)`: the buffer holds [`FLUSH_AT`] bytes
+    /// or more and should be written out.
+    pub fn push(
+        &mut self,
+        fields: impl FnOnce(&mut Vec<u8>) -> std::io::Result<()>,
+    ) -> std::io::Result<bool> {
+        let start = self.buf.len();
+        if let Err(e) = fields(&mut self.buf) {
+            self.buf.truncate(start);
+            return Err(e);
+        }
+        self.buf.push(b'\n');
+        self.rows += 1;
+        Ok(self.buf.len() >= FLUSH_AT)
+    }
+
+    /// The buffered bytes (whole rows only).
+    pub fn bytes(&self) -> &[u8] {
+        &self.buf
+    }
+
+    /// Forgets the buffered bytes (written, or cut off); the row count stays.
+    pub fn clear(&mut self) {
+        self.buf.clear();
+    }
+
+    /// Data rows accepted so far.
+    pub fn rows(&self) -> u64 {
+        self.rows
+    }
+}
+
 /// One CSV file of whole rows (see the module docs).
 pub struct RowFile {
     path: PathBuf,
     file: File,
-    buf: Vec<u8>,
+    buf: RowBuffer,
     /// Bytes of whole rows (and the header) in the file.
     on_disk: u64,
-    /// Data rows accepted (buffered or written).
-    rows: u64,
     /// The error that closed the file to writes (kind and OS code, to repeat it).
     failed: Option<(std::io::ErrorKind, Option<i32>)>,
 }
@@ -36,13 +84,10 @@ impl RowFile {
         let mut f = Self {
             path,
             file,
-            buf: Vec::with_capacity(FLUSH_AT + 4096),
+            buf: RowBuffer::with_header(header),
             on_disk: 0,
-            rows: 0,
             failed: None,
         };
-        f.buf.extend_from_slice(header.as_bytes());
-        f.buf.push(b'\n');
         f.flush()?;
         Ok(f)
     }
@@ -54,14 +99,11 @@ impl RowFile {
         fields: impl FnOnce(&mut Vec<u8>) -> std::io::Result<()>,
     ) -> Result<(), RecordError> {
         self.check()?;
-        let start = self.buf.len();
-        if let Err(e) = fields(&mut self.buf) {
-            self.buf.truncate(start);
-            return Err(RecordError::new(&self.path, e));
-        }
-        self.buf.push(b'\n');
-        self.rows += 1;
-        if self.buf.len() >= FLUSH_AT {
+        let full = self
+            .buf
+            .push(fields)
+            .map_err(|e| RecordError::new(&self.path, e))?;
+        if full {
             self.flush()?;
         }
         Ok(())
@@ -71,12 +113,12 @@ impl RowFile {
     /// written before and closes it to writes.
     pub fn flush(&mut self) -> Result<(), RecordError> {
         self.check()?;
-        if self.buf.is_empty() {
+        if self.buf.bytes().is_empty() {
             return Ok(());
         }
-        match self.file.write_all(&self.buf) {
+        match self.file.write_all(self.buf.bytes()) {
             Ok(()) => {
-                self.on_disk += self.buf.len() as u64;
+                self.on_disk += self.buf.bytes().len() as u64;
                 self.buf.clear();
                 Ok(())
             }
@@ -99,7 +141,7 @@ impl RowFile {
                 .sync_all()
                 .map_err(|e| RecordError::new(&self.path, e))?;
         }
-        Ok((self.path, self.rows))
+        Ok((self.path, self.buf.rows()))
     }
 
     /// The file's path.
@@ -109,7 +151,7 @@ impl RowFile {
 
     /// Data rows accepted so far.
     pub fn rows(&self) -> u64 {
-        self.rows
+        self.buf.rows()
     }
 
     fn check(&self) -> Result<(), RecordError> {
