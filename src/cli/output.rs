@@ -13,8 +13,6 @@ use std::io::Write;
 use std::os::unix::fs::MetadataExt;
 use std::path::{Path, PathBuf};
 
-/// The buffer is written out once it holds this many bytes.
-
 enum Dest {
     Stdout,
     File {
