@@ -27,7 +27,9 @@ use std::fmt;
 use std::ops::Range;
 use std::path::Path;
 
+pub mod links;
 pub mod plausible;
+pub use links::{LinksConfig, RtConfig};
 pub use plausible::fmt_num;
 
 /// One problem found in a configuration file.
@@ -165,6 +167,10 @@ sections! {
     devices: DevicesConfig,
     /// The in-process closed loop (none, or the B-dot detumble of paper §6).
     controller: ControllerConfig,
+    /// The daemon's links (UDP, UART, CAN) to the flight software.
+    links: LinksConfig,
+    /// The daemon's step thread: clock mode and real-time scheduling.
+    rt: RtConfig,
 }
 
 /// `[environment]`: `[environment.magnetic]`, `[environment.eclipse]`,
