@@ -26,6 +26,7 @@
 
 pub mod config;
 pub mod constants;
+pub mod daemon;
 pub mod devices;
 pub mod dynamics;
 pub mod env;

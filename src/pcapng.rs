@@ -137,6 +137,11 @@ impl<W: Write> PcapngWriter<W> {
         self.end_block()
     }
 
+    /// The underlying writer (e.g. to move the blocks built in a `Vec` to a file whole).
+    pub fn get_mut(&mut self) -> &mut W {
+        &mut self.out
+    }
+
     /// Flushes the underlying writer.
     pub fn flush(&mut self) -> io::Result<()> {
         self.out.flush()

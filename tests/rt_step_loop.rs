@@ -101,7 +101,7 @@ fn lockstep_over_the_real_simulation_is_allocation_free_and_ordered() {
     let mut lp = StepLoop::new(
         SimStepper { sim, dt_ns },
         pacer,
-        req_rx,
+        vec![req_rx],
         ctl_rx,
         out_tx,
         ev_tx,

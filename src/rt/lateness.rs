@@ -120,6 +120,25 @@ impl LatenessHistogram {
         Some(self.max_ns) // in the overflow count
     }
 
+    /// The non-empty buckets as `(lowest ns, highest ns, count)`, in order; values beyond the
+    /// last bucket come last as `(2^40 ns, u64::MAX, count)`.
+    pub fn buckets(&self) -> Vec<(u64, u64, u64)> {
+        let mut v: Vec<(u64, u64, u64)> = self
+            .counts
+            .iter()
+            .enumerate()
+            .filter(|(_, &c)| c > 0)
+            .map(|(i, &c)| {
+                let lo = if i == 0 { 0 } else { bucket_upper(i - 1) + 1 };
+                (lo, bucket_upper(i), c)
+            })
+            .collect();
+        if self.overflow > 0 {
+            v.push((1 << MAX_EXP, u64::MAX, self.overflow));
+        }
+        v
+    }
+
     /// Adds every value of `other` into `self`.
     pub fn merge(&mut self, other: &LatenessHistogram) {
         for (a, b) in self.counts.iter_mut().zip(other.counts.iter()) {

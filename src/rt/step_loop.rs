@@ -147,6 +147,11 @@ impl Wake {
         Wake(std::thread::current())
     }
 
+    /// The waker of another thread (e.g. a consumer spawned before the loop).
+    pub fn of(t: Thread) -> Self {
+        Wake(t)
+    }
+
     pub fn wake(&self) {
         self.0.unpark();
     }
@@ -156,9 +161,12 @@ impl Wake {
 pub struct StepLoop<S: Stepper, C: TimeSource> {
     pub stepper: S,
     pacer: Pacer<C>,
-    requests: rtrb::Consumer<S::Request>,
+    /// One queue per producer (each link's receiver), drained in order.
+    requests: Vec<rtrb::Consumer<S::Request>>,
     control: rtrb::Consumer<Control>,
     outputs: Outbox<S::Output>,
+    /// The consumer of the outputs and events, woken after each step and drain.
+    notify: Option<Wake>,
     events: Outbox<Event>,
     stop_flag: Arc<AtomicBool>,
     /// End of the run (simulation time), if any.
@@ -179,7 +187,7 @@ impl<S: Stepper, C: TimeSource> StepLoop<S, C> {
     pub fn new(
         stepper: S,
         pacer: Pacer<C>,
-        requests: rtrb::Consumer<S::Request>,
+        requests: Vec<rtrb::Consumer<S::Request>>,
         control: rtrb::Consumer<Control>,
         outputs: rtrb::Producer<S::Output>,
         events: rtrb::Producer<Event>,
@@ -192,6 +200,7 @@ impl<S: Stepper, C: TimeSource> StepLoop<S, C> {
             requests,
             control,
             outputs: Outbox::new(outputs),
+            notify: None,
             events: Outbox::new(events),
             stop_flag,
             end_ns,
@@ -202,6 +211,19 @@ impl<S: Stepper, C: TimeSource> StepLoop<S, C> {
             grant_token: None,
             run_until_ns: None,
             idle_park: Duration::from_millis(5),
+        }
+    }
+
+    /// Wakes `w` (the thread that consumes outputs and events) after every step and every
+    /// drain that handled something.
+    pub fn notify(mut self, w: Wake) -> Self {
+        self.notify = Some(w);
+        self
+    }
+
+    fn wake_consumer(&self) {
+        if let Some(w) = &self.notify {
+            w.wake();
         }
     }
 
@@ -226,7 +248,9 @@ impl<S: Stepper, C: TimeSource> StepLoop<S, C> {
 
     /// Handles every queued control message and request; `Some` when the loop must stop.
     fn drain(&mut self) -> Option<StopReason> {
+        let mut handled = false;
         while let Ok(c) = self.control.pop() {
+            handled = true;
             match c {
                 Control::Pause => self.paused = true,
                 Control::Resume => {
@@ -257,8 +281,14 @@ impl<S: Stepper, C: TimeSource> StepLoop<S, C> {
                 Control::Stop => return Some(StopReason::Requested),
             }
         }
-        while let Ok(r) = self.requests.pop() {
-            self.stepper.handle(r, &mut self.outputs);
+        for q in self.requests.iter_mut() {
+            while let Ok(r) = q.pop() {
+                handled = true;
+                self.stepper.handle(r, &mut self.outputs);
+            }
+        }
+        if handled {
+            self.wake_consumer();
         }
         None
     }
@@ -309,9 +339,11 @@ impl<S: Stepper, C: TimeSource> StepLoop<S, C> {
                 self.lateness.record(tick.lateness_ns);
             }
             if let Err(e) = self.stepper.step(&mut self.outputs) {
+                self.wake_consumer();
                 break StopReason::Failed(e);
             }
             self.steps += 1;
+            self.wake_consumer();
             if self.pacer.mode() == ClockMode::Lockstep {
                 if let Some(t) = self.run_until_ns {
                     if self.stepper.sim_ns() >= t {
@@ -331,6 +363,7 @@ impl<S: Stepper, C: TimeSource> StepLoop<S, C> {
         let stopped = Event::Stopped { reason, status };
         for _ in 0..1000 {
             if self.events.tx.push(stopped).is_ok() {
+                self.wake_consumer();
                 return reason;
             }
             std::thread::sleep(Duration::from_millis(1));
@@ -413,7 +446,16 @@ mod tests {
                 emit_steps: true,
             };
             let pacer = Pacer::new(MonotonicClock, mode, 0, 1_000_000_000);
-            let mut l = StepLoop::new(stepper, pacer, req_rx, ctl_rx, out_tx, ev_tx, stop2, end_ns);
+            let mut l = StepLoop::new(
+                stepper,
+                pacer,
+                vec![req_rx],
+                ctl_rx,
+                out_tx,
+                ev_tx,
+                stop2,
+                end_ns,
+            );
             let r = l.run();
             (r, l.outputs.dropped())
         });

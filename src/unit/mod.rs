@@ -10,6 +10,8 @@
 use serde::Deserialize;
 
 pub mod detumble;
+pub mod handler;
+pub mod tm;
 
 pub use detumble::{Detumble, DetumblePhase};
 

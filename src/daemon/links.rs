@@ -1,0 +1,262 @@
+//! The daemon's links other than the UDP receive thread: the sending side of every link (for
+//! the dispatcher) and the serial link's bridge thread.
+//!
+//! The serial bridge reads intact frames from [`SerialLink`] (which paces, deframes and counts
+//! damage), decodes the unit's requests and queues them for the step thread. A serial device
+//! that vanishes (unplugged, the pty's other end closed) is counted as `link_down`; the bridge
+//! reopens the path every 500 ms and serves it again when it is back, without a restart.
+
+use std::net::SocketAddr;
+use std::sync::atomic::{AtomicBool, Ordering};
+use std::sync::mpsc::SyncSender;
+use std::sync::{Arc, Mutex};
+use std::thread::JoinHandle;
+use std::time::{Duration, Instant};
+
+use iadcs_protocol::uart::{Frame, Repr as UartRepr, HEADER_LEN, MAX_RAW};
+use iadcs_protocol::{unit, CommandId, ErrorCode, ErrorReply, Kind, MessageSet as _};
+
+use super::counters::LinkCounters;
+use super::messages::{Body, Request};
+use super::recorder::{wall_ns, WireRecord};
+use super::Shared;
+use crate::link::serial::{SerialConfig, SerialError, SerialLink};
+use crate::link::Peer;
+use crate::pcapng::Direction;
+use crate::rt::step_loop::Wake;
+
+/// Index of each link's counters in [`Shared::links`].
+pub const UNIT_UDP: usize = 0;
+pub const CONTROL_UDP: usize = 1;
+pub const SERIAL: usize = 2;
+pub const CAN: usize = 3;
+/// Names of the counters' links, in [`Shared::links`] order.
+pub const LINK_NAMES: [&str; 4] = ["unit-udp", "control-udp", "serial", "can"];
+
+/// A serial link that may come and go.
+pub type SerialSlot = Arc<Mutex<Option<Arc<SerialLink>>>>;
+
+/// The sending side of every link.
+pub struct LinkSet {
+    pub unit_udp: Option<std::net::UdpSocket>,
+    pub unit_addr: Option<SocketAddr>,
+    pub control_udp: std::net::UdpSocket,
+    pub control_addr: Option<SocketAddr>,
+    pub serial: Option<SerialSlot>,
+}
+
+/// The deframed UART frame (flags, ID, payload, CRC: SPEC §4 before COBS) of a message, as
+/// the capture records it.
+pub fn uart_raw(kind: Kind, id: CommandId, payload: &[u8]) -> Vec<u8> {
+    let mut raw = [0u8; MAX_RAW];
+    let n = payload.len().min(MAX_RAW - HEADER_LEN - 2);
+    let mut f = Frame::new_unchecked(&mut raw[..HEADER_LEN + n + 2]);
+    UartRepr { kind, id }.emit(&mut f);
+    f.payload_mut().copy_from_slice(&payload[..n]);
+    f.fill_crc();
+    f.into_inner().to_vec()
+}
+
+fn capture_serial(
+    shared: &Shared,
+    capture: &SyncSender<WireRecord>,
+    dir: Direction,
+    data: Vec<u8>,
+) {
+    let r = WireRecord::Serial {
+        dir,
+        wall_ns: wall_ns(),
+        sim_ns: shared.sim_ns(),
+        data,
+    };
+    if capture.try_send(r).is_err() {
+        LinkCounters::inc(&shared.links[SERIAL].capture_drops);
+    }
+}
+
+impl LinkSet {
+    pub fn send_serial(
+        &self,
+        msg: &unit::Message,
+        shared: &Shared,
+        capture: &SyncSender<WireRecord>,
+    ) {
+        let c = &shared.links[SERIAL];
+        let link = self
+            .serial
+            .as_ref()
+            .and_then(|s| s.lock().unwrap_or_else(|e| e.into_inner()).clone());
+        let Some(link) = link else {
+            LinkCounters::inc(&c.send_errors);
+            return;
+        };
+        send_on_serial(&link, msg, shared, capture);
+    }
+
+    pub fn send_can(
+        &self,
+        _addr: u8,
+        _msg: &unit::Message,
+        shared: &Shared,
+        _capture: &SyncSender<WireRecord>,
+    ) {
+        LinkCounters::inc(&shared.links[CAN].send_errors);
+    }
+}
+
+fn send_on_serial(
+    link: &SerialLink,
+    msg: &unit::Message,
+    shared: &Shared,
+    capture: &SyncSender<WireRecord>,
+) {
+    let c = &shared.links[SERIAL];
+    match link.send(msg) {
+        Ok(()) => {
+            let mut p = [0u8; iadcs_protocol::MAX_PAYLOAD];
+            let n = msg.encode_payload(&mut p).unwrap_or(0);
+            capture_serial(
+                shared,
+                capture,
+                Direction::Out,
+                uart_raw(msg.kind(), msg.id(), &p[..n]),
+            );
+        }
+        Err(_) => LinkCounters::inc(&c.send_errors),
+    }
+}
+
+/// What the serial bridge needs.
+pub struct SerialBridge {
+    pub path: String,
+    pub cfg: SerialConfig,
+    pub slot: SerialSlot,
+    pub requests: rtrb::Producer<Request>,
+    pub step_wake: Wake,
+    pub shared: Arc<Shared>,
+    pub capture: SyncSender<WireRecord>,
+    pub stop: Arc<AtomicBool>,
+}
+
+/// Opens the serial link (the daemon's start-up: an error here stops it with a clear message).
+pub fn open_serial(path: &str, cfg: SerialConfig) -> Result<SerialSlot, SerialError> {
+    let link = SerialLink::open(path, cfg)?;
+    Ok(Arc::new(Mutex::new(Some(Arc::new(link)))))
+}
+
+impl SerialBridge {
+    pub fn spawn(self) -> std::io::Result<JoinHandle<()>> {
+        std::thread::Builder::new()
+            .name("serial-bridge".into())
+            .spawn(move || self.run())
+    }
+
+    fn current(&self) -> Option<Arc<SerialLink>> {
+        self.slot.lock().unwrap_or_else(|e| e.into_inner()).clone()
+    }
+
+    fn set(&self, l: Option<Arc<SerialLink>>) {
+        *self.slot.lock().unwrap_or_else(|e| e.into_inner()) = l;
+    }
+
+    fn run(mut self) {
+        let shared = self.shared.clone();
+        let counters = &shared.links[SERIAL];
+        let mut last_retry = Instant::now();
+        // The serial link's own counters are cumulative per link: add the deltas.
+        let mut seen = crate::link::serial::SerialStats::default();
+        while !self.stop.load(Ordering::Relaxed) {
+            let Some(link) = self.current() else {
+                if last_retry.elapsed() >= Duration::from_millis(500) {
+                    last_retry = Instant::now();
+                    if let Ok(l) = SerialLink::open(&self.path, self.cfg) {
+                        tracing::info!("serial {}: back, serving again", self.path);
+                        seen = Default::default();
+                        self.set(Some(Arc::new(l)));
+                    }
+                }
+                std::thread::sleep(Duration::from_millis(20));
+                continue;
+            };
+            if let Some(f) = link.recv_timeout(Duration::from_millis(20)) {
+                capture_serial(
+                    &shared,
+                    &self.capture,
+                    Direction::In,
+                    uart_raw(f.kind, f.id, f.payload()),
+                );
+                self.frame(&link, f.kind, f.id, f.payload(), counters);
+            }
+            let st = link.stats();
+            LinkCounters::add(&counters.bytes_in, st.rx_bytes - seen.rx_bytes);
+            LinkCounters::add(
+                &counters.frames_in,
+                (st.rx_frames + st.rx_damaged()) - (seen.rx_frames + seen.rx_damaged()),
+            );
+            LinkCounters::add(&counters.crc_errors, st.rx_bad_crc - seen.rx_bad_crc);
+            LinkCounters::add(
+                &counters.malformed,
+                (st.rx_damaged() - st.rx_bad_crc) - (seen.rx_damaged() - seen.rx_bad_crc),
+            );
+            LinkCounters::add(&counters.queue_drops, st.rx_queue_full - seen.rx_queue_full);
+            LinkCounters::add(&counters.bytes_out, st.tx_bytes - seen.tx_bytes);
+            LinkCounters::add(&counters.frames_out, st.tx_frames - seen.tx_frames);
+            LinkCounters::add(&counters.send_errors, st.tx_queue_full - seen.tx_queue_full);
+            seen = st;
+            if let Some(why) = link.closed() {
+                tracing::warn!(
+                    "serial {}: link down ({why}); retrying every 500 ms",
+                    self.path
+                );
+                LinkCounters::inc(&counters.link_down);
+                self.set(None);
+                last_retry = Instant::now();
+            }
+        }
+    }
+
+    fn frame(
+        &mut self,
+        link: &SerialLink,
+        kind: Kind,
+        id: CommandId,
+        payload: &[u8],
+        counters: &LinkCounters,
+    ) {
+        if kind != Kind::Request {
+            LinkCounters::inc(&counters.wrong_kind);
+            return;
+        }
+        match unit::Command::decode(id, payload) {
+            Ok(cmd) => {
+                let req = Request {
+                    peer: Peer::Serial,
+                    seq: 0,
+                    body: Body::Unit(cmd),
+                };
+                if self.requests.push(req).is_err() {
+                    LinkCounters::inc(&counters.queue_drops);
+                    let busy = unit::Message::Error(id, ErrorReply::new(ErrorCode::Busy, 0));
+                    send_on_serial(link, &busy, &self.shared, &self.capture);
+                } else {
+                    self.step_wake.wake();
+                }
+            }
+            Err(e) => {
+                if matches!(e, iadcs_protocol::Error::UnknownId(_)) {
+                    LinkCounters::inc(&counters.unknown_ids);
+                } else {
+                    LinkCounters::inc(&counters.bad_payload);
+                }
+                let reply = ErrorReply::for_decode_error(&e)
+                    .unwrap_or(ErrorReply::new(ErrorCode::BadLength, 0));
+                send_on_serial(
+                    link,
+                    &unit::Message::Error(id, reply),
+                    &self.shared,
+                    &self.capture,
+                );
+            }
+        }
+    }
+}

@@ -1,0 +1,479 @@
+//! The daemon (`adcs-hil run`): the emulated iADCS-100 served over UDP, UART and CAN, paced by
+//! the step thread.
+//!
+//! ```text
+//!  udp-io thread ─┐ requests (rtrb, one per link)        ┌─► dispatcher thread ─► sockets,
+//!  serial bridge ─┼──────────────► step thread ──────────┤    outputs + events      serial, CAN
+//!  (CAN bridge) ──┘ control (rtrb)  (Simulation,         └─► recorder thread ─► CSV, pcapng
+//!                                    UnitHandler, faults)     record rows (rtrb)
+//! ```
+//! - the **step thread** ([`crate::rt::step_loop`] over [`stepper::DaemonStepper`]) owns the
+//!   plant; it never allocates, blocks or does I/O after start-up;
+//! - the **udp-io** thread ([`crate::link::udp`]) receives both UDP ports; the **serial
+//!   bridge** ([`links::SerialBridge`]) the UART; each has its own request queue;
+//! - the **dispatcher** ([`dispatch`]) frames and sends what the step thread produced;
+//! - the **recorder** ([`recorder`]) writes the run folder, flushed every 0.5 s.
+//!
+//! [`start`] builds everything and returns once every link is open (the caller prints the
+//! `ready` line); [`Daemon::wait`] returns the run's [`Summary`] when it ends (duration,
+//! `Stop`, or [`Daemon::stop_flag`] set by a signal).
+
+use std::net::SocketAddr;
+use std::path::{Path, PathBuf};
+use std::sync::atomic::{AtomicBool, AtomicI64, AtomicU32, Ordering};
+use std::sync::Arc;
+use std::thread::JoinHandle;
+use std::time::Instant;
+
+use crate::config::LoadedConfig;
+use crate::link::serial::SerialConfig;
+use crate::rt::clock::{ClockMode, MonotonicClock, Pacer};
+use crate::rt::lateness::LatenessHistogram;
+use crate::rt::sched::{self, RtRequest};
+use crate::rt::step_loop::{LoopStatus, StepLoop, StopReason, Wake};
+use crate::simulation::Simulation;
+use crate::unit::handler::UnitHandler;
+use crate::unit::ControllerMode;
+
+pub mod counters;
+pub mod dispatch;
+pub mod links;
+pub mod messages;
+pub mod recorder;
+pub mod stepper;
+
+use counters::{LinkCounters, LinkStats};
+use recorder::RecorderReport;
+
+/// The run's metadata file (what `replay` needs to rebuild the plant).
+pub const RUN_TOML: &str = "run.toml";
+
+/// State the step thread publishes for the I/O side (relaxed atomics).
+#[derive(Debug, Default)]
+pub struct Shared {
+    sim_ns: AtomicI64,
+    pub active_faults: AtomicU32,
+    /// Counters per link, in [`links::LINK_NAMES`] order.
+    pub links: [LinkCounters; 4],
+}
+
+impl Shared {
+    pub fn sim_ns(&self) -> i64 {
+        self.sim_ns.load(Ordering::Relaxed)
+    }
+
+    pub fn set_sim_ns(&self, t: i64) {
+        self.sim_ns.store(t, Ordering::Relaxed);
+    }
+}
+
+/// How to run (the config's `[rt]` and `[links]` with the command line's overrides applied).
+#[derive(Debug, Clone)]
+pub struct Options {
+    pub clock: ClockMode,
+    /// Simulated seconds to run; `None`: until stopped.
+    pub duration_s: Option<f64>,
+    pub out: PathBuf,
+    pub force: bool,
+    /// The unit's UDP port (`None`: no unit UDP link).
+    pub unit_udp: Option<SocketAddr>,
+    pub control_udp: SocketAddr,
+    /// Serial device and baud.
+    pub serial: Option<(String, u32)>,
+    pub rt: RtRequest,
+    pub request_queue: usize,
+    pub output_queue: usize,
+}
+
+/// Why the daemon could not start.
+#[derive(Debug, thiserror::Error)]
+pub enum StartError {
+    #[error(transparent)]
+    Scenario(#[from] crate::scenario::ScenarioError),
+    #[error(transparent)]
+    Simulation(#[from] crate::simulation::SimulationError),
+    #[error(transparent)]
+    Folder(#[from] crate::record::FolderError),
+    #[error(transparent)]
+    Record(#[from] crate::record::RecordError),
+    #[error("serial link {path}: {source}")]
+    Serial {
+        path: String,
+        #[source]
+        source: crate::link::serial::SerialError,
+    },
+    #[error("{0}")]
+    Io(#[from] std::io::Error),
+    #[error("{0}")]
+    Other(String),
+}
+
+/// The open links, for the `ready` line.
+#[derive(Debug, Clone)]
+pub struct Ready {
+    pub unit_udp: Option<SocketAddr>,
+    pub control_udp: SocketAddr,
+    pub serial: Option<String>,
+    pub can: Option<String>,
+}
+
+impl std::fmt::Display for Ready {
+    fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
+        f.write_str("ready")?;
+        if let Some(u) = self.unit_udp {
+            write!(f, " unit-udp={u}")?;
+        }
+        write!(f, " control-udp={}", self.control_udp)?;
+        if let Some(s) = &self.serial {
+            write!(f, " serial={s}")?;
+        }
+        if let Some(c) = &self.can {
+            write!(f, " can={c}")?;
+        }
+        Ok(())
+    }
+}
+
+/// What a run did.
+#[derive(Debug, Clone)]
+pub struct Summary {
+    pub reason: StopReason,
+    pub status: LoopStatus,
+    pub wall_s: f64,
+    pub lateness: LatenessHistogram,
+    pub links: Vec<(&'static str, LinkStats)>,
+    pub recorder: RecorderReport,
+    pub record_drops: u64,
+    pub failure: Option<String>,
+    pub rt_warnings: Vec<String>,
+}
+
+/// A running daemon.
+pub struct Daemon {
+    pub ready: Ready,
+    stop: Arc<AtomicBool>,
+    io_stop: Arc<AtomicBool>,
+    rec_done: Arc<AtomicBool>,
+    started: Instant,
+    step: JoinHandle<StepResult>,
+    dispatcher: JoinHandle<(StopReason, LoopStatus)>,
+    io: Vec<JoinHandle<()>>,
+    recorder: JoinHandle<RecorderReport>,
+    shared: Arc<Shared>,
+    out: PathBuf,
+    serial_present: bool,
+}
+
+struct StepResult {
+    lateness: LatenessHistogram,
+    record_drops: u64,
+    failure: Option<String>,
+    rt_warnings: Vec<String>,
+}
+
+/// Bounded queue sizes of the I/O side.
+const CONTROL_QUEUE: usize = 256;
+const EVENT_QUEUE: usize = 256;
+const RECORD_QUEUE: usize = 4096;
+const CAPTURE_QUEUE: usize = 16_384;
+
+/// Builds the plant, opens the run folder and every link, starts the threads. Returns once
+/// every link is open.
+pub fn start(loaded: &LoadedConfig, opts: Options) -> Result<Daemon, StartError> {
+    let c = &loaded.config;
+    let build_s = opts.duration_s.unwrap_or(c.scenario.duration_s);
+    let built = crate::scenario::build_for_run(loaded, build_s)?;
+    for w in &built.warnings {
+        tracing::warn!("{w}");
+    }
+    if opts.duration_s.is_none() {
+        tracing::info!(
+            "running until stopped; the models' data were checked over scenario.duration_s = {} s",
+            c.scenario.duration_s
+        );
+    }
+    // The unit's own modes own the actuators (the OBC commands them); no in-process loop.
+    let sim = Simulation::from_parts(c, built.spacecraft, built.plant, Some(ControllerMode::None))?;
+    let unit = UnitHandler::new(c, &sim);
+    let dt_ns = sim.plant().attitude_step_ns();
+
+    let dir = crate::record::run_folder::prepare(&opts.out, recorder::FILES, opts.force)?;
+    write_run_toml(&dir, loaded, &opts, dt_ns)?;
+    let run_rec = recorder::RunRecorder::create(&dir)?;
+
+    let shared = Arc::new(Shared::default());
+    let stop = Arc::new(AtomicBool::new(false));
+    let io_stop = Arc::new(AtomicBool::new(false));
+    let rec_done = Arc::new(AtomicBool::new(false));
+
+    let (rec_tx, rec_rx) = rtrb::RingBuffer::new(RECORD_QUEUE);
+    let (cap_tx, cap_rx) = std::sync::mpsc::sync_channel(CAPTURE_QUEUE);
+    let (udp_req_tx, udp_req_rx) = rtrb::RingBuffer::new(opts.request_queue);
+    let (ser_req_tx, ser_req_rx) = rtrb::RingBuffer::new(opts.request_queue);
+    let (ctl_tx, ctl_rx) = rtrb::RingBuffer::new(CONTROL_QUEUE);
+    let (out_tx, out_rx) = rtrb::RingBuffer::new(opts.output_queue);
+    let (ev_tx, ev_rx) = rtrb::RingBuffer::new(EVENT_QUEUE);
+
+    let recorder = {
+        let done = rec_done.clone();
+        std::thread::Builder::new()
+            .name("recorder".into())
+            .spawn(move || recorder::run(run_rec, rec_rx, cap_rx, done))?
+    };
+
+    // The serial link opens before anything runs: a missing device is a start-up error.
+    let serial_slot = match &opts.serial {
+        Some((path, baud)) => {
+            let cfg = SerialConfig {
+                baud: *baud,
+                ..SerialConfig::default()
+            };
+            Some(
+                links::open_serial(path, cfg).map_err(|source| StartError::Serial {
+                    path: path.clone(),
+                    source,
+                })?,
+            )
+        }
+        None => None,
+    };
+
+    // The step thread waits for `go` (every link open) before its first step.
+    let (wake_tx, wake_rx) = std::sync::mpsc::channel();
+    let (go_tx, go_rx) = std::sync::mpsc::channel::<Option<Wake>>();
+    let step = {
+        let stop = stop.clone();
+        let shared = shared.clone();
+        let output = c.output.clone();
+        let clock = opts.clock;
+        let rt = opts.rt;
+        let end_ns = opts.duration_s.map(crate::time::ns_from_s);
+        std::thread::Builder::new()
+            .name("step".into())
+            .spawn(move || -> StepResult {
+                let rt_warnings: Vec<String> = sched::apply(&rt)
+                    .into_iter()
+                    .map(|w| w.to_string())
+                    .collect();
+                for w in &rt_warnings {
+                    tracing::warn!("step thread: {w}");
+                }
+                let _ = wake_tx.send(Wake::current());
+                let notify = match go_rx.recv() {
+                    Ok(Some(w)) => w,
+                    _ => {
+                        return StepResult {
+                            lateness: LatenessHistogram::new(),
+                            record_drops: 0,
+                            failure: Some("start-up abandoned".into()),
+                            rt_warnings,
+                        }
+                    }
+                };
+                let stepper = stepper::DaemonStepper::new(sim, unit, &output, rec_tx, shared);
+                let pacer = Pacer::new(
+                    MonotonicClock,
+                    clock,
+                    stepper_sim_ns(&stepper),
+                    1_000_000_000,
+                );
+                let mut lp = StepLoop::new(
+                    stepper,
+                    pacer,
+                    vec![udp_req_rx, ser_req_rx],
+                    ctl_rx,
+                    out_tx,
+                    ev_tx,
+                    stop,
+                    end_ns,
+                )
+                .notify(notify);
+                lp.run();
+                let lateness = lp.lateness().clone();
+                lp.stepper.finish();
+                StepResult {
+                    lateness,
+                    record_drops: lp.stepper.record_drops(),
+                    failure: lp.stepper.failure.take(),
+                    rt_warnings,
+                }
+            })?
+    };
+    let step_wake: Wake = wake_rx
+        .recv()
+        .map_err(|_| StartError::Other("the step thread did not start".into()))?;
+
+    let pending = Arc::new(crate::link::udp::Pending::default());
+    let udp = crate::link::udp::start(
+        opts.unit_udp,
+        opts.control_udp,
+        crate::link::udp::UdpContext {
+            requests: udp_req_tx,
+            control: ctl_tx,
+            step_wake: step_wake.clone(),
+            pending: pending.clone(),
+            shared: shared.clone(),
+            capture: cap_tx.clone(),
+            stop: io_stop.clone(),
+        },
+    );
+    let udp = match udp {
+        Ok(u) => u,
+        Err(e) => {
+            let _ = go_tx.send(None);
+            return Err(e.into());
+        }
+    };
+    let mut io = vec![udp.thread];
+    if let (Some(slot), Some((path, baud))) = (&serial_slot, &opts.serial) {
+        let bridge = links::SerialBridge {
+            path: path.clone(),
+            cfg: SerialConfig {
+                baud: *baud,
+                ..SerialConfig::default()
+            },
+            slot: slot.clone(),
+            requests: ser_req_tx,
+            step_wake: step_wake.clone(),
+            shared: shared.clone(),
+            capture: cap_tx.clone(),
+            stop: io_stop.clone(),
+        };
+        io.push(bridge.spawn()?);
+    }
+    let link_set = links::LinkSet {
+        unit_udp: udp.unit,
+        unit_addr: udp.unit_addr,
+        control_udp: udp.control,
+        control_addr: Some(udp.control_addr),
+        serial: serial_slot.clone(),
+    };
+    let dispatcher = {
+        let shared = shared.clone();
+        let mut d = dispatch::Dispatcher::new(out_rx, ev_rx, link_set, pending, shared, cap_tx);
+        std::thread::Builder::new()
+            .name("dispatch".into())
+            .spawn(move || d.run())?
+    };
+    let ready = Ready {
+        unit_udp: udp.unit_addr,
+        control_udp: udp.control_addr,
+        serial: opts.serial.as_ref().map(|(p, b)| format!("{p}@{b}")),
+        can: None,
+    };
+    let started = Instant::now();
+    go_tx
+        .send(Some(Wake::of(dispatcher.thread().clone())))
+        .map_err(|_| StartError::Other("the step thread ended at start-up".into()))?;
+    Ok(Daemon {
+        ready,
+        stop,
+        io_stop,
+        rec_done,
+        started,
+        step,
+        dispatcher,
+        io,
+        recorder,
+        shared,
+        out: dir,
+        serial_present: serial_slot.is_some(),
+    })
+}
+
+fn stepper_sim_ns(s: &stepper::DaemonStepper) -> i64 {
+    s.sim.time().as_ns()
+}
+
+/// `run.toml`: what `replay` rebuilds the plant from.
+fn write_run_toml(
+    dir: &Path,
+    loaded: &LoadedConfig,
+    opts: &Options,
+    dt_ns: i64,
+) -> Result<(), StartError> {
+    let config =
+        std::fs::canonicalize(&loaded.file).unwrap_or_else(|_| PathBuf::from(&loaded.file));
+    let text = format!(
+        "# adcs-hil run: what `adcs-hil replay` rebuilds the plant from\nconfig = {:?}\nseed = {}\nattitude_step_ns = {dt_ns}\nclock = \"{}\"\n",
+        config.display().to_string(),
+        loaded.config.scenario.seed,
+        opts.clock
+    );
+    let path = dir.join(RUN_TOML);
+    std::fs::write(&path, text).map_err(|e| crate::record::RecordError::new(&path, e))?;
+    Ok(())
+}
+
+impl Daemon {
+    /// Set it (e.g. from a signal) to end the run at the next step boundary.
+    pub fn stop_flag(&self) -> Arc<AtomicBool> {
+        self.stop.clone()
+    }
+
+    /// The run folder.
+    pub fn out(&self) -> &Path {
+        &self.out
+    }
+
+    /// Whether the dispatcher has seen the run end.
+    pub fn finished(&self) -> bool {
+        self.dispatcher.is_finished()
+    }
+
+    /// Waits for the run to end, stops the links, flushes the recorder and writes
+    /// `lateness.csv`.
+    pub fn wait(self) -> Result<Summary, StartError> {
+        let (reason, status) = self
+            .dispatcher
+            .join()
+            .map_err(|_| StartError::Other("the dispatcher thread panicked".into()))?;
+        let wall_s = self.started.elapsed().as_secs_f64();
+        let step = self
+            .step
+            .join()
+            .map_err(|_| StartError::Other("the step thread panicked".into()))?;
+        self.io_stop.store(true, Ordering::Relaxed);
+        for t in self.io {
+            let _ = t.join();
+        }
+        self.rec_done.store(true, Ordering::Release);
+        let recorder = self
+            .recorder
+            .join()
+            .map_err(|_| StartError::Other("the recorder thread panicked".into()))?;
+        write_lateness(&self.out, &step.lateness)?;
+        let mut links = Vec::new();
+        for (i, name) in links::LINK_NAMES.iter().enumerate() {
+            if i == links::SERIAL && !self.serial_present {
+                continue;
+            }
+            if i == links::CAN {
+                continue;
+            }
+            links.push((*name, self.shared.links[i].snapshot()));
+        }
+        Ok(Summary {
+            reason,
+            status,
+            wall_s,
+            lateness: step.lateness,
+            links,
+            recorder,
+            record_drops: step.record_drops,
+            failure: step.failure,
+            rt_warnings: step.rt_warnings,
+        })
+    }
+}
+
+/// `lateness.csv`: the histogram's non-empty buckets.
+fn write_lateness(dir: &Path, h: &LatenessHistogram) -> Result<(), StartError> {
+    let mut s = String::from("lower_ns,upper_ns,count\n");
+    for (lo, hi, n) in h.buckets() {
+        s.push_str(&format!("{lo},{hi},{n}\n"));
+    }
+    let path = dir.join(recorder::LATENESS_CSV);
+    std::fs::write(&path, s).map_err(|e| crate::record::RecordError::new(&path, e))?;
+    Ok(())
+}
