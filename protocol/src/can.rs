@@ -486,7 +486,7 @@ impl Endpoint {
             return Err(Error::Busy);
         }
         if !self.accepts_send(msg.kind()) {
-            return Err(Error::BadFlags(msg.kind() as u8));
+            return Err(Error::BadKind(msg.kind() as u8));
         }
         let size = Message::payload_size(msg.kind(), msg.id())?;
         if single_data_len(size, self.cfg.fd).is_some() {
@@ -580,7 +580,7 @@ impl Endpoint {
                 RxEvent::Complete(n) => {
                     let msg = Message::decode_unit(self.rx.message(n))?;
                     if !self.accepts(MessageSet::kind(&msg)) {
-                        return Err(Error::BadFlags(msg.kind() as u8));
+                        return Err(Error::BadKind(msg.kind() as u8));
                     }
                     Ok(Some(msg))
                 }

@@ -9,7 +9,7 @@ use bincode::error::{DecodeError, EncodeError};
 
 use crate::error::{Error, Result};
 use crate::id::CommandId;
-use crate::layout::{Prim, Shape, Ty, Wire};
+use crate::layout::{for_each_leaf, Prim, Ty, Wire};
 use crate::MAX_PAYLOAD;
 
 /// The bincode configuration of every payload: fixed-width integers, big-endian, and at most
@@ -51,7 +51,9 @@ fn map_encode_error(e: EncodeError) -> Error {
 }
 
 /// Decode the payload of message `id`: its length must be exactly `T::SIZE`, every enum field
-/// must hold a defined value and every float must be finite.
+/// must hold a defined value and every float must be finite ([`Error::OutOfRange`] with the
+/// byte offset of the first value that is not). Range checks beyond these are the payloads'
+/// `check` methods (SPEC §6.4).
 pub fn decode<T: Wire>(id: CommandId, payload: &[u8]) -> Result<T> {
     if payload.len() > MAX_PAYLOAD {
         return Err(Error::Oversize {
@@ -66,7 +68,9 @@ pub fn decode<T: Wire>(id: CommandId, payload: &[u8]) -> Result<T> {
             got: payload.len(),
         });
     }
-    check_floats(&T::TY, payload)?;
+    if let Some(offset) = first_bad_value(&T::TY, payload) {
+        return Err(out_of_range(offset));
+    }
     let (value, used) = bincode::decode_from_slice::<T, _>(payload, CONFIG)
         .map_err(|e| map_decode_error(e, payload.len()))?;
     if used != payload.len() {
@@ -91,38 +95,39 @@ fn map_decode_error(e: DecodeError, got: usize) -> Error {
             len: MAX_PAYLOAD + 1,
             max: MAX_PAYLOAD,
         },
-        _ => Error::OutOfRange,
+        _ => out_of_range(0),
     }
 }
 
-/// Reject NaN and infinities anywhere in a payload (walks the layout; `bytes.len() == ty.size()`).
-fn check_floats(ty: &Ty, bytes: &[u8]) -> Result<()> {
-    let elem = ty.elem_size();
-    let mut i = 0;
-    while i < ty.count {
-        let chunk = bytes
-            .get(i * elem..(i + 1) * elem)
-            .ok_or(Error::OutOfRange)?;
-        match ty.shape {
-            Shape::Prim(Prim::F32) => {
-                let raw = u32::from_be_bytes([chunk[0], chunk[1], chunk[2], chunk[3]]);
-                if raw & 0x7F80_0000 == 0x7F80_0000 {
-                    return Err(Error::OutOfRange);
-                }
-            }
-            Shape::Struct(fields) => {
-                let mut off = 0;
-                for f in fields {
-                    let n = f.ty.size();
-                    check_floats(&f.ty, chunk.get(off..off + n).ok_or(Error::OutOfRange)?)?;
-                    off += n;
-                }
-            }
-            _ => {}
+/// The byte offset of the first value of a payload outside its domain: a NaN or infinite
+/// float, or an undefined enum value (walks the layout; `bytes.len() == ty.size()`).
+fn first_bad_value(ty: &Ty, bytes: &[u8]) -> Option<usize> {
+    let mut bad = None;
+    for_each_leaf(ty, &mut |l| {
+        if bad.is_some() {
+            return;
         }
-        i += 1;
+        let ok = match (l.prim, l.values) {
+            (_, Some(values)) => bytes
+                .get(l.offset)
+                .is_some_and(|b| values.iter().any(|(v, _)| v == b)),
+            (Prim::F32, None) => bytes.get(l.offset..l.offset + 4).is_some_and(|c| {
+                u32::from_be_bytes([c[0], c[1], c[2], c[3]]) & 0x7F80_0000 != 0x7F80_0000
+            }),
+            _ => true,
+        };
+        if !ok {
+            bad = Some(l.offset);
+        }
+    });
+    bad
+}
+
+/// [`Error::OutOfRange`] at a payload offset.
+pub(crate) fn out_of_range(offset: usize) -> Error {
+    Error::OutOfRange {
+        offset: u16::try_from(offset).unwrap_or(u16::MAX),
     }
-    Ok(())
 }
 
 #[cfg(test)]
@@ -199,14 +204,17 @@ mod tests {
             Err(Error::Oversize { len: 257, max: 256 })
         );
         // ErrorReply: code (enum, 1..=6), detail u16
-        assert_eq!(decode::<ErrorReply>(id, &[0, 0, 0]), Err(Error::OutOfRange));
+        assert_eq!(
+            decode::<ErrorReply>(id, &[0, 0, 0]),
+            Err(Error::OutOfRange { offset: 0 })
+        );
         assert_eq!(
             decode::<f32>(id, &f32::NAN.to_be_bytes()),
-            Err(Error::OutOfRange)
+            Err(Error::OutOfRange { offset: 0 })
         );
         assert_eq!(
             decode::<f32>(id, &f32::NEG_INFINITY.to_be_bytes()),
-            Err(Error::OutOfRange)
+            Err(Error::OutOfRange { offset: 0 })
         );
     }
 }

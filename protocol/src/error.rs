@@ -28,7 +28,8 @@ pub enum Error {
     /// The command ID is not part of this message set (or not valid for this message kind).
     #[error("unknown command id {0}")]
     UnknownId(CommandId),
-    /// The payload length differs from the fixed length of this message.
+    /// The payload length differs from the fixed length of this message (a well-framed
+    /// message; a unit answers such a request with `ErrorCode::BadLength`, SPEC §2).
     #[error("bad payload length for {id}: expected {expected}, got {got}")]
     BadLength {
         /// The message's command ID.
@@ -38,9 +39,35 @@ pub enum Error {
         /// The length received.
         got: usize,
     },
-    /// A field holds a value outside its domain (unknown enum value, non-finite float).
-    #[error("field value out of range")]
-    OutOfRange,
+    /// A field holds a value outside its domain (undefined enum value, non-finite float);
+    /// answered with `ErrorCode::OutOfRange`, `detail` = `offset`.
+    #[error("field value out of range at payload byte {offset}")]
+    OutOfRange {
+        /// Byte offset in the payload of the offending value (the element, in an array).
+        offset: u16,
+    },
+    /// A framing error: the frame's length disagrees with the length its header declares
+    /// (a UDP datagram longer than `20 + n`). Dropped and counted, never answered (SPEC §3).
+    #[error("frame length mismatch: header says {expected} bytes, frame has {got}")]
+    LengthMismatch {
+        /// Frame length the header declares.
+        expected: usize,
+        /// Frame length received.
+        got: usize,
+    },
+    /// A message kind above 3 (the kind byte of a transport-independent message, SPEC §2), or
+    /// a kind this end does not take (a unit takes only requests, an OBC no requests).
+    /// Dropped and counted, never answered.
+    #[error("bad message kind {0}")]
+    BadKind(u8),
+    /// A frame of the other message set: a unit message (no `SIM` flag) on the
+    /// simulator-control port, or a simulator-control message on the unit's port. Dropped
+    /// and counted, never answered (SPEC §3).
+    #[error("message of the other set (SIM flag {sim})")]
+    WrongSet {
+        /// The frame's `SIM` flag.
+        sim: bool,
+    },
     /// A frame or message is longer than this implementation accepts.
     #[error("oversize: {len} bytes > {max}")]
     Oversize {
@@ -52,10 +79,13 @@ pub enum Error {
     /// Unsupported frame version.
     #[error("unsupported frame version {0}")]
     BadVersion(u8),
-    /// Reserved flag bits set, or a flag combination that is not allowed here.
+    /// Reserved flag bits set (UDP bits 3–7, UART bits 2–7).
     #[error("bad flags {0:#04x}")]
     BadFlags(u8),
-    /// The frame's byte stuffing (COBS) is invalid, or the frame is empty.
+    /// UART: the bytes between two delimiters are not valid COBS (a code byte announces more
+    /// bytes than remain before the delimiter). A frame cut short usually ends up here or as
+    /// [`Error::BadCrc`]; [`Error::Truncated`] is only a frame that unstuffs to fewer than 5
+    /// bytes (SPEC §4).
     #[error("framing (COBS) error")]
     Framing,
     /// An ISO-TP consecutive frame arrived with the wrong sequence number.

@@ -442,7 +442,7 @@ macro_rules! message_set {
                 match unit {
                     [k, g, c, payload @ ..] => {
                         if *k > 3 {
-                            return Err(Error::BadFlags(*k));
+                            return Err(Error::BadKind(*k));
                         }
                         Message::decode(Kind::from_bits(*k), CommandId::new(*g, *c), payload)
                     }

@@ -37,8 +37,10 @@ impl ErrorReply {
 
     /// The reply a unit sends for a request it could not decode: `UnknownCommand` for
     /// [`crate::Error::UnknownId`], `BadLength` (detail = expected length) for
-    /// [`crate::Error::BadLength`], `OutOfRange` for undefined enum values and non-finite
-    /// floats. Frame-level errors (CRC, COBS, ISO-TP) get no reply: the sender is not known.
+    /// [`crate::Error::BadLength`], `OutOfRange` (detail = byte offset) for undefined enum
+    /// values and non-finite floats. Every other error is a framing error (length mismatch,
+    /// CRC, COBS, flags, kind, wrong set, ISO-TP): no reply, the frame is counted and dropped
+    /// (SPEC §2).
     pub fn for_decode_error(e: &crate::Error) -> Option<Self> {
         match e {
             crate::Error::UnknownId(_) => Some(Self::new(ErrorCode::UnknownCommand, 0)),
@@ -46,8 +48,9 @@ impl ErrorReply {
                 ErrorCode::BadLength,
                 u16::try_from(*expected).unwrap_or(u16::MAX),
             )),
-            crate::Error::OutOfRange => Some(Self::new(ErrorCode::OutOfRange, 0)),
+            crate::Error::OutOfRange { offset } => Some(Self::new(ErrorCode::OutOfRange, *offset)),
             _ => None,
         }
     }
 }
+

@@ -14,6 +14,24 @@
 //! 16+n   4    CRC-32C of bytes 0 .. 16+n
 //! ```
 //! All fields big-endian. [`Packet`] is a zero-copy view, [`Repr`] its parsed header.
+//!
+//! A receiver checks, in this order, and stops at the first failure (SPEC §3):
+//!
+//! | Step | Check | Error |
+//! |---|---|---|
+//! | 1 | datagram ≤ [`MAX_FRAME`] (276) bytes | [`Error::Oversize`] |
+//! | 2 | datagram ≥ 20 bytes | [`Error::Truncated`] |
+//! | 3 | declared length n ≤ 256 | [`Error::Oversize`] |
+//! | 4 | datagram ≥ 20 + n | [`Error::Truncated`] |
+//! | 5 | datagram ≤ 20 + n | [`Error::LengthMismatch`] |
+//! | 6 | CRC | [`Error::BadCrc`] |
+//! | 7 | version = 1 | [`Error::BadVersion`] |
+//! | 8 | flag bits 3–7 zero | [`Error::BadFlags`] |
+//! | 9 | `SIM` flag = the port's set ([`decode`]) | [`Error::WrongSet`] |
+//!
+//! Steps 1–5 are [`Packet::check_len`], 1–8 [`Repr::parse`]. Each is a framing error:
+//! counted and dropped, never answered. Only the message checks after them (unknown command,
+//! payload length, out-of-range value) are answered with an Error reply.
 
 use crate::bits::array;
 use crate::crc::crc32c;
@@ -86,9 +104,10 @@ impl<T: AsRef<[u8]>> Packet<T> {
         Ok(p)
     }
 
-    /// Check that the buffer is exactly one frame: at least a header and CRC, a declared
-    /// payload length ≤ [`MAX_PAYLOAD`], and as long as that length says. After this every
-    /// accessor is in bounds. Cheap (no CRC).
+    /// Check that the buffer is exactly one frame (steps 1–5 of the module's table): at most
+    /// [`MAX_FRAME`] bytes, at least a header and CRC, a declared payload length ≤
+    /// [`MAX_PAYLOAD`], and as long as that length says. After this every accessor is in
+    /// bounds. Cheap (no CRC).
     pub fn check_len(&self) -> Result<()> {
         let len = self.buffer.as_ref().len();
         if len > MAX_FRAME {
@@ -118,8 +137,7 @@ impl<T: AsRef<[u8]>> Packet<T> {
             });
         }
         if len > total {
-            return Err(Error::BadLength {
-                id: self.command_id(),
+            return Err(Error::LengthMismatch {
                 expected: total,
                 got: len,
             });
@@ -236,8 +254,9 @@ pub struct Repr {
 
 impl Repr {
     /// Parse a frame's header, checking its contents: lengths ([`Packet::check_len`], so an
-    /// unchecked view is safe too), then CRC, version and reserved flags. This is the one
-    /// place a received frame's CRC is computed.
+    /// unchecked view is safe too), then CRC, version and reserved flags (steps 1–8 of the
+    /// module's table, in that order). This is the one place a received frame's CRC is
+    /// computed.
     pub fn parse<T: AsRef<[u8]>>(p: &Packet<T>) -> Result<Repr> {
         p.check_len()?;
         let (computed, received) = (p.computed_crc(), p.crc());
@@ -332,15 +351,17 @@ pub fn encode<M: MessageSet>(msg: &M, seq: u16, sim_time_ns: u64, out: &mut [u8]
     Ok(total)
 }
 
-/// Decode one datagram as a message of set `M`. A frame of the other set (SIM flag
-/// mismatch) is rejected with [`Error::BadFlags`]: the unit's port never accepts
-/// simulator-control messages and vice versa.
+/// Decode one datagram as a message of set `M`: the framing checks of [`Repr::parse`] (steps
+/// 1–8 of SPEC §3), then the set (step 9: a frame of the other set, SIM flag mismatch, is
+/// [`Error::WrongSet`]: the unit's port never accepts simulator-control messages and vice
+/// versa), then the message ([`MessageSet::decode`]: `UnknownId`, `BadLength`, `OutOfRange`,
+/// the only errors a receiver answers).
 pub fn decode<M: MessageSet>(datagram: &[u8]) -> Result<(Repr, M)> {
     // (`Repr::parse` checks the lengths before it reads anything, then the CRC, once)
     let p = Packet::new_unchecked(datagram);
     let repr = Repr::parse(&p)?;
     if repr.sim != M::SIM {
-        return Err(Error::BadFlags(p.flags()));
+        return Err(Error::WrongSet { sim: repr.sim });
     }
     let msg = M::decode(repr.kind, repr.id, p.payload())?;
     Ok((repr, msg))

@@ -193,13 +193,24 @@ fn bad_length() {
             got: 1
         })
     );
-    // UDP datagram longer than its header says
+    // UDP datagram longer than its header says: a framing error (never answered), distinct
+    // from the payload-length error `BadLength` (answered, ErrorCode::BadLength)
     let mut f = udp_frame(&set_date());
     f.push(0);
-    assert!(matches!(
-        udp::decode::<Message>(&f),
-        Err(Error::BadLength { .. })
-    ));
+    assert_eq!(
+        udp::decode::<Message>(&f).map(|x| x.1),
+        Err(Error::LengthMismatch {
+            expected: 26,
+            got: 27
+        })
+    );
+    assert_eq!(
+        iadcs_protocol::ErrorReply::for_decode_error(&Error::LengthMismatch {
+            expected: 26,
+            got: 27
+        }),
+        None
+    );
     // CAN single frame with the wrong DLC
     let cid = CanId::new(Kind::Request, id, can::UNIT_ADDRESS).to_raw();
     let frame = CanFrame::new(cid, true, &[0; 7]).unwrap();
@@ -230,25 +241,55 @@ fn out_of_range() {
     p[0] = 2;
     assert_eq!(
         Message::decode(Kind::Request, id, &p),
-        Err(Error::OutOfRange)
+        Err(Error::OutOfRange { offset: 0 })
     );
     let g = Op::HilSetGyro1Rate.id();
     assert_eq!(
         Message::decode(Kind::Request, g, &hex("7FC00000 00000000 00000000")),
-        Err(Error::OutOfRange)
+        Err(Error::OutOfRange { offset: 0 })
     );
+    // the offset is that of the offending element
     assert_eq!(
         Message::decode(Kind::Request, g, &hex("00000000 FF800000 00000000")),
-        Err(Error::OutOfRange)
+        Err(Error::OutOfRange { offset: 4 })
     );
     assert_eq!(
         Message::decode(Kind::Error, g, &hex("00 0000")),
-        Err(Error::OutOfRange)
+        Err(Error::OutOfRange { offset: 0 })
     );
+    // an enum inside a nested array: ActuatorTm.wheels[1].mode at 5 + 4 = 9
+    let mut a = hex(common::golden::ACTUATORTM);
+    a[9] = 7;
+    assert_eq!(
+        Message::decode(Kind::Response, Op::GetActuatorTm.id(), &a),
+        Err(Error::OutOfRange { offset: 9 })
+    );
+    let r = iadcs_protocol::ErrorReply::for_decode_error(&Error::OutOfRange { offset: 9 });
+    assert_eq!(
+        r,
+        Some(iadcs_protocol::ErrorReply::new(
+            iadcs_protocol::ErrorCode::OutOfRange,
+            9
+        ))
+    );
+}
+
+#[test]
+fn bad_kind() {
+    // a kind byte above 3 (only the transport-independent form, e.g. over ISO-TP, can carry
+    // one: the framings' kind fields are two bits)
     assert_eq!(
         Message::decode_unit(&[4, 0xAA, 0x01]),
-        Err(Error::BadFlags(4)),
+        Err(Error::BadKind(4)),
         "kind byte above 3"
+    );
+    assert_eq!(
+        sim::Message::decode_unit(&[0xFF, 0xE0, 0x01]),
+        Err(Error::BadKind(0xFF))
+    );
+    assert_eq!(
+        iadcs_protocol::ErrorReply::for_decode_error(&Error::BadKind(4)),
+        None
     );
 }
 
@@ -413,18 +454,31 @@ fn framing_version_flags() {
         udp::decode::<Message>(&f).map(|x| x.1),
         Err(Error::BadFlags(0x80))
     );
-    // the unit's port rejects simulator-control frames and vice versa
+}
+
+#[test]
+fn wrong_set() {
+    // the unit's port rejects simulator-control frames and vice versa: `WrongSet`, never
+    // answered
     let f = udp_frame(&set_date());
     assert_eq!(
         udp::decode::<sim::Message>(&f).map(|x| x.1),
-        Err(Error::BadFlags(0))
+        Err(Error::WrongSet { sim: false })
     );
     let mut b = [0u8; 64];
     let n = udp::encode(&sim::Message::Request(sim::Command::Pause), 0, 0, &mut b).unwrap();
     assert_eq!(
         udp::decode::<Message>(&b[..n]).map(|x| x.1),
-        Err(Error::BadFlags(udp::FLAG_SIM))
+        Err(Error::WrongSet { sim: true })
     );
+    assert_eq!(
+        iadcs_protocol::ErrorReply::for_decode_error(&Error::WrongSet { sim: true }),
+        None
+    );
+}
+
+#[test]
+fn uart_bad_flags() {
     assert!(matches!(
         uart_frames(&uart_raw(&[0x40, 0xAA, 0x01]))[..],
         [Err(Error::BadFlags(0x40))]
@@ -587,4 +641,95 @@ fn encode_errors_surface_through_every_framing() {
         udp::encode(&m, 1, 2, &mut [0u8; 64]),
         Err(Error::BadLength { id, got: 0, .. }) if id == status
     ));
+}
+
+/// SPEC §3: the UDP checks run in a fixed order, the first failure wins. Each case breaks two
+/// things; the earlier step is reported.
+#[test]
+fn udp_rejection_order() {
+    let good = udp_frame(&set_date());
+    let dec = |f: &[u8]| udp::decode::<Message>(f).map(|x| x.1);
+    // 1 before everything: longer than any frame
+    let mut f = good.clone();
+    f.resize(300, 0);
+    assert_eq!(dec(&f), Err(Error::Oversize { len: 300, max: 276 }));
+    // 2: shorter than a header and CRC
+    assert_eq!(
+        dec(&good[..19]),
+        Err(Error::Truncated {
+            needed: 20,
+            got: 19
+        })
+    );
+    // 3 before 4: n = 257 declared in a 26-byte datagram
+    let mut f = good.clone();
+    f[14] = 0x01;
+    f[15] = 0x01;
+    assert_eq!(dec(&f), Err(Error::Oversize { len: 257, max: 256 }));
+    // 4: shorter than 20 + n (and so its CRC is wrong too)
+    let mut f = good.clone();
+    f[15] = 7;
+    assert_eq!(
+        dec(&f),
+        Err(Error::Truncated {
+            needed: 27,
+            got: 26
+        })
+    );
+    // 5 before 6: longer than 20 + n with a bad CRC
+    let mut f = good.clone();
+    f.push(0);
+    f[20] ^= 1;
+    assert_eq!(
+        dec(&f),
+        Err(Error::LengthMismatch {
+            expected: 26,
+            got: 27
+        })
+    );
+    // 6 before 7: bad CRC and bad version
+    let mut f = good.clone();
+    f[0] = 2;
+    assert!(matches!(dec(&f), Err(Error::BadCrc { .. })));
+    // 7 before 8: bad version and reserved flags, CRC good
+    let mut f = good.clone();
+    f[0] = 2;
+    f[1] |= 0x80;
+    recrc_udp(&mut f);
+    assert_eq!(dec(&f), Err(Error::BadVersion(2)));
+    // 8 before 9: reserved flags on a frame of the other set
+    let mut f = good.clone();
+    f[1] |= 0x80 | udp::FLAG_SIM;
+    recrc_udp(&mut f);
+    assert_eq!(dec(&f), Err(Error::BadFlags(0x84)));
+    // 9 before the message: the other set, with a payload of the wrong length
+    let mut f = good.clone();
+    f[1] |= udp::FLAG_SIM;
+    recrc_udp(&mut f);
+    assert_eq!(dec(&f), Err(Error::WrongSet { sim: true }));
+    // framing errors get no reply; message errors do
+    for e in [
+        Error::Oversize { len: 300, max: 276 },
+        Error::Truncated {
+            needed: 20,
+            got: 19,
+        },
+        Error::LengthMismatch {
+            expected: 26,
+            got: 27,
+        },
+        Error::BadCrc {
+            computed: 1,
+            received: 2,
+        },
+        Error::BadVersion(2),
+        Error::BadFlags(0x84),
+        Error::WrongSet { sim: true },
+    ] {
+        assert_eq!(
+            iadcs_protocol::ErrorReply::for_decode_error(&e),
+            None,
+            "{e:?}"
+        );
+    }
 }
