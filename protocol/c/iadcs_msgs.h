@@ -312,7 +312,7 @@ int iadcs_unpack_command_id(const uint8_t *in, size_t len, iadcs_command_id_t *v
 #define IADCS_SUN_SENSOR_VALUE_SIZE 16u
 typedef struct {
     float vector[3]; /* Sun unit vector, body frame. */
-    float intensity; /* Intensity (0–1). */
+    float intensity; /* Intensity, 0–1 (0: the Sun is not seen, the vector is then 0 or any). */
 } iadcs_sun_sensor_value_t;
 /* Writes IADCS_SUN_SENSOR_VALUE_SIZE bytes; returns that size. */
 size_t iadcs_pack_sun_sensor_value(const iadcs_sun_sensor_value_t *v, uint8_t *out);
@@ -606,11 +606,11 @@ size_t iadcs_pack_ext_attitude_tm(const iadcs_ext_attitude_tm_t *v, uint8_t *out
 /* IADCS_OK, IADCS_E_LENGTH (len != size) or IADCS_E_RANGE (enum value, NaN/inf). */
 int iadcs_unpack_ext_attitude_tm(const uint8_t *in, size_t len, iadcs_ext_attitude_tm_t *v);
 
-/* Subscribe to a telemetry frame (6 bytes): the unit pushes the response of `telemetry` as a `Telemetry` message every `interval_ms`; 0 cancels that subscription. */
+/* Subscribe to a telemetry frame (6 bytes): the unit pushes the response of `telemetry` as a `Telemetry` message every `interval_ms` of simulation time; 0 cancels that subscription. The push period is not the sample period of the values (each member's update interval): a push carries the latest samples with their own time stamps. */
 #define IADCS_SUBSCRIPTION_SIZE 6u
 typedef struct {
-    iadcs_command_id_t telemetry; /* A Get… command with return data. */
-    uint32_t interval_ms; /* Push interval; 0 = stop. [ms] */
+    iadcs_command_id_t telemetry; /* A Get… command with return data and no request parameters (not `GetMemberUpdateInterval`). */
+    uint32_t interval_ms; /* Push period; 0 = stop, else 1–3600000. [ms] */
 } iadcs_subscription_t;
 /* Writes IADCS_SUBSCRIPTION_SIZE bytes; returns that size. */
 size_t iadcs_pack_subscription(const iadcs_subscription_t *v, uint8_t *out);

@@ -40,7 +40,7 @@ pub mod unit;
 
 pub use error::{Error, Result};
 pub use id::{CommandId, Kind};
-pub use types::{ErrorCode, ErrorReply};
+pub use types::{ErrorCode, ErrorReply, FieldError};
 
 /// Largest payload of any message (bytes); the bincode decoder's limit for untrusted input.
 pub const MAX_PAYLOAD: usize = 256;

@@ -5,6 +5,8 @@
 //! Its command table (`message_set!`, at the end of this file) generates [`Op`], [`Command`],
 //! [`Response`] and [`Message`], the same API as [`crate::unit`]'s.
 
+use crate::types::FieldError;
+
 wire_enum! {
     /// Run state of the simulation.
     pub enum RunState {
@@ -28,8 +30,97 @@ wire_enum! {
         Lockstep = 1,
         /// As fast as possible.
         Fast = 2,
-        /// k × real time.
+        /// K × real time (0.01 ≤ K ≤ 1000).
         Scaled = 3,
+    }
+}
+
+wire_struct! {
+    /// Clock mode and speed (5 bytes): `SetClockMode`.
+    pub struct ClockSetting {
+        /// Clock mode.
+        mode: ClockMode = "",
+        /// K of `Scaled` (× real time, 0.01–1000); senders write 0 for the other modes, receivers ignore it.
+        speed: f32 = "",
+    }
+}
+
+/// Smallest speed factor K of [`ClockMode::Scaled`].
+pub const MIN_SPEED: f32 = 0.01;
+/// Largest speed factor K of [`ClockMode::Scaled`].
+pub const MAX_SPEED: f32 = 1000.0;
+
+impl ClockSetting {
+    /// Real time.
+    pub const REALTIME: ClockSetting = ClockSetting::new(ClockMode::Realtime, 0.0);
+    /// Lock-step.
+    pub const LOCKSTEP: ClockSetting = ClockSetting::new(ClockMode::Lockstep, 0.0);
+    /// As fast as possible.
+    pub const FAST: ClockSetting = ClockSetting::new(ClockMode::Fast, 0.0);
+
+    /// A setting (not checked: see [`ClockSetting::check`]).
+    pub const fn new(mode: ClockMode, speed: f32) -> Self {
+        Self { mode, speed }
+    }
+
+    /// K × real time (not checked).
+    pub const fn scaled(k: f32) -> Self {
+        Self::new(ClockMode::Scaled, k)
+    }
+
+    /// `Scaled`: `speed` in [`MIN_SPEED`]–[`MAX_SPEED`] (offset 1); other modes: any
+    /// (ignored).
+    pub fn check(&self) -> core::result::Result<(), FieldError> {
+        if self.mode == ClockMode::Scaled && !(MIN_SPEED..=MAX_SPEED).contains(&self.speed) {
+            return Err(FieldError::at(1));
+        }
+        Ok(())
+    }
+
+    /// The speed factor [`SimStatus::speed`] reports: 1 in real time, K when scaled, 0 when
+    /// fast or lock-step.
+    pub fn factor(&self) -> f32 {
+        match self.mode {
+            ClockMode::Realtime => 1.0,
+            ClockMode::Scaled => self.speed,
+            ClockMode::Fast | ClockMode::Lockstep => 0.0,
+        }
+    }
+}
+
+impl SpeedFactor {
+    /// What `SetSpeed(K)` means (SPEC §7): K = 0 is [`ClockSetting::FAST`], K = 1
+    /// [`ClockSetting::REALTIME`], any other K in [`MIN_SPEED`]–[`MAX_SPEED`]
+    /// `Scaled` K; anything else is out of range (offset 0).
+    pub fn clock_setting(&self) -> core::result::Result<ClockSetting, FieldError> {
+        let k = self.factor;
+        if k == 0.0 {
+            Ok(ClockSetting::FAST)
+        } else if k == 1.0 {
+            Ok(ClockSetting::REALTIME)
+        } else if (MIN_SPEED..=MAX_SPEED).contains(&k) {
+            Ok(ClockSetting::scaled(k))
+        } else {
+            Err(FieldError::at(0))
+        }
+    }
+
+    /// `factor` 0 or 0.01–1000 (offset 0).
+    pub fn check(&self) -> core::result::Result<(), FieldError> {
+        self.clock_setting().map(|_| ())
+    }
+}
+
+impl Command {
+    /// The crate-checkable ranges of this request's parameters (SPEC §6.4): `SetClockMode`
+    /// and `SetSpeed`; `Ok` for the others (the fault parameters of `InjectFault` are the
+    /// simulator's to check, §7).
+    pub fn check(&self) -> core::result::Result<(), FieldError> {
+        match self {
+            Command::SetClockMode(c) => c.check(),
+            Command::SetSpeed(s) => s.check(),
+            _ => Ok(()),
+        }
     }
 }
 
@@ -56,7 +147,9 @@ wire_enum! {
 }
 
 wire_enum! {
-    /// Fault kinds; `params` of [`FaultSpec`] per kind (unused ones 0):
+    /// Fault kinds, grouped by the high nibble of the value (0x0_ sensors and links, 0x1_
+    /// wheels, 0x2_ magnetorquers, 0x3_ star tracker, 0x4_ the unit); `params` of
+    /// [`FaultSpec`] per kind (unused ones 0):
     pub enum FaultKind {
         /// Output stuck: p0..p2 = the value (device units; p3 = 1: stuck at the last output instead).
         StuckOutput = 1,
@@ -77,27 +170,27 @@ wire_enum! {
         /// Gyro saturation: p0 = new limit, rad/s.
         GyroSaturation = 9,
         /// Wheel stuck (speed held at its current value).
-        WheelStuck = 16,
+        WheelStuck = 0x10,
         /// Wheel torque loss: p0 = fraction of torque lost (0–1).
-        WheelTorqueLoss = 17,
+        WheelTorqueLoss = 0x11,
         /// Wheel friction × k: p0 = k.
-        WheelFrictionScale = 18,
+        WheelFrictionScale = 0x12,
         /// Wheel reset (speed loop restarts from rest).
-        WheelReset = 19,
+        WheelReset = 0x13,
         /// Magnetorquer stuck on: p0 = dipole, A·m².
-        MtqStuckOn = 32,
+        MtqStuckOn = 0x20,
         /// Magnetorquer open circuit (no dipole).
-        MtqOpen = 33,
+        MtqOpen = 0x21,
         /// Star tracker never acquires (lost in space forever).
-        StNeverAcquires = 48,
+        StNeverAcquires = 0x30,
         /// Star tracker loses track (p0 = seconds to re-acquire; 0 = as configured).
-        StLosesTrack = 49,
+        StLosesTrack = 0x31,
         /// Star tracker outputs a wrong solution: p0 = error angle, rad, about axis p1..p3.
-        StWrongSolution = 50,
+        StWrongSolution = 0x32,
         /// Unit reset (software reset: registers to defaults).
-        UnitReset = 64,
+        UnitReset = 0x40,
         /// Unit power cycle: p0 = seconds off.
-        UnitPowerCycle = 65,
+        UnitPowerCycle = 0x41,
     }
 }
 
@@ -112,7 +205,7 @@ wire_struct! {
         t_ns: u64 = "ns",
         /// Steps taken.
         steps: u64 = "",
-        /// Speed factor (× real time; 0 = as fast as possible).
+        /// Speed factor: 1 realtime, K scaled, 0 fast and lockstep.
         speed: f32 = "",
         /// Step-deadline overruns.
         overruns: u32 = "",
@@ -142,7 +235,7 @@ wire_struct! {
 wire_struct! {
     /// Speed factor (4 bytes).
     pub struct SpeedFactor {
-        /// × real time; 0 = as fast as possible.
+        /// × real time: 0 = fast, 1 = realtime, else scaled (0.01–1000).
         factor: f32 = "",
     }
 }
@@ -207,8 +300,10 @@ message_set! {
     (0xE0, 0x04) Step(StepCount);
     /// Run until a simulation time, then pause.
     (0xE0, 0x05) RunUntil(SimTime);
-    /// Set the speed factor.
+    /// Set the speed factor (0 fast, 1 realtime, K scaled).
     (0xE0, 0x06) SetSpeed(SpeedFactor);
+    /// Set the clock mode.
+    (0xE0, 0x07) SetClockMode(ClockSetting);
     /// Inject a fault.
     (0xE0, 0x10) InjectFault(FaultSpec) -> FaultHandle;
     /// Clear a fault (or all).

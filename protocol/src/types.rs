@@ -54,3 +54,29 @@ impl ErrorReply {
     }
 }
 
+/// A request parameter outside its checked range (SPEC §6.4, "Checked ranges"): the byte
+/// offset of the offending value in the payload (of the element, in an array). The unit
+/// answers it with `OutOfRange`, `detail` = `offset` ([`FieldError::reply`]).
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Hash)]
+pub struct FieldError {
+    /// Byte offset of the value in the payload.
+    pub offset: u16,
+}
+
+impl FieldError {
+    /// The value at payload byte `offset` is out of range.
+    pub const fn at(offset: u16) -> Self {
+        Self { offset }
+    }
+
+    /// The error reply for it: `OutOfRange`, `detail` = the offset.
+    pub const fn reply(self) -> ErrorReply {
+        ErrorReply::new(ErrorCode::OutOfRange, self.offset)
+    }
+}
+
+impl From<FieldError> for crate::Error {
+    fn from(e: FieldError) -> Self {
+        crate::Error::OutOfRange { offset: e.offset }
+    }
+}

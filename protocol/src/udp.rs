@@ -41,6 +41,12 @@ use crate::{MessageSet, MAX_PAYLOAD};
 
 /// Frame format version.
 pub const VERSION: u8 = 1;
+/// Default UDP port of the unit's set (the emulated iADCS-100), bound to 127.0.0.1 unless
+/// configured otherwise.
+pub const DEFAULT_UNIT_PORT: u16 = 47000;
+/// Default UDP port of the simulator-control set (§7, `SIM` flag), bound to 127.0.0.1 unless
+/// configured otherwise.
+pub const DEFAULT_CONTROL_PORT: u16 = 47001;
 /// Header length.
 pub const HEADER_LEN: usize = field::PAYLOAD;
 /// CRC trailer length.

@@ -279,3 +279,68 @@ fn isotp_timeouts_are_counted() {
     assert_eq!(drain(&mut unit, 6_000_000).len(), 1, "a new FF");
     assert_eq!(unit.stats().tx_timeouts, 1, "counted once");
 }
+
+/// SPEC §5.2: a flow-control frame is accepted at any length ≥ 3 with any padding (Linux
+/// pads FC frames to 8 bytes with `CAN_ISOTP_TX_PADDING`; python `can-isotp` without
+/// `tx_padding` sends 3), on classic CAN and FD; ours is 8 bytes padded with 0xCC.
+#[test]
+fn flow_control_of_any_length_from_three_is_accepted() {
+    let m = Message::Response(Response::GetSensorTm(sensor_tm()));
+    let fcs: [&[u8]; 6] = [
+        &[0x30, 0, 0],
+        &[0x30, 0, 0, 0xCC, 0xCC, 0xCC, 0xCC, 0xCC],
+        &[0x30, 0, 0, 0x00, 0x00, 0x00, 0x00, 0x00],
+        &[0x30, 0, 0, 0xAA, 0x55],
+        &[0x30, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0],
+        &[
+            0x30, 0, 0, 0xCC, 0xCC, 0xCC, 0xCC, 0xCC, 0xCC, 0xCC, 0xCC, 0xCC, 0xCC, 0xCC, 0xCC,
+            0xCC,
+        ],
+    ];
+    for (cfg, fd) in [(can::Config::CLASSIC, false), (can::Config::FD, true)] {
+        for fc in fcs {
+            if !fd && fc.len() > 8 {
+                continue;
+            }
+            let mut unit = Endpoint::new(Role::Unit, cfg);
+            unit.send(&m, 0).unwrap();
+            let ff = drain(&mut unit, 0);
+            assert_eq!(ff.len(), 1, "only the FF before the FC");
+            let (_, rx) = unit.isotp_ids();
+            let frame = if fd {
+                CanFrame::new_fd(rx, true, true, fc).unwrap()
+            } else {
+                CanFrame::new(rx, true, fc).unwrap()
+            };
+            assert_eq!(unit.receive(&frame, 1), Ok(None), "FC {fc:02X?} (fd {fd})");
+            let cfs = drain(&mut unit, 1);
+            assert!(!cfs.is_empty(), "CFs after FC {fc:02X?} (fd {fd})");
+            assert!(!unit.is_sending());
+            assert_eq!(unit.stats().bad, 0);
+        }
+        // shorter than 3 bytes: not a flow control
+        let mut unit = Endpoint::new(Role::Unit, cfg);
+        unit.send(&m, 0).unwrap();
+        drain(&mut unit, 0);
+        let (_, rx) = unit.isotp_ids();
+        let short = if fd {
+            CanFrame::new_fd(rx, true, true, &[0x30, 0]).unwrap()
+        } else {
+            CanFrame::new(rx, true, &[0x30, 0]).unwrap()
+        };
+        assert!(unit.receive(&short, 1).is_err());
+        assert!(drain(&mut unit, 1).is_empty(), "no CF without a valid FC");
+    }
+    // ours: 8 bytes padded with 0xCC, classic and FD alike (as the kernel's)
+    for cfg in [can::Config::CLASSIC, can::Config::FD] {
+        let mut unit = Endpoint::new(Role::Unit, cfg);
+        let mut obc = Endpoint::new(Role::Obc, cfg);
+        unit.send(&m, 0).unwrap();
+        for f in drain(&mut unit, 0) {
+            obc.receive(&f, 0).unwrap();
+        }
+        let fc = drain(&mut obc, 0);
+        assert_eq!(fc.len(), 1);
+        assert_eq!(fc[0].data(), &[0x30, 0, 0, 0xCC, 0xCC, 0xCC, 0xCC, 0xCC]);
+    }
+}

@@ -11,6 +11,7 @@
 //! command: ID, name, payload layouts), [`Command`] (a request), [`Response`] (return data or
 //! `Ack`) and [`Message`] (any of them with its kind), whose pages list every command.
 
+pub mod check;
 pub mod payloads;
 pub mod telemetry;
 

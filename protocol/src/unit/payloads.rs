@@ -205,11 +205,13 @@ wire_struct! {
 
 wire_struct! {
     /// Subscribe to a telemetry frame (6 bytes): the unit pushes the response of `telemetry`
-    /// as a `Telemetry` message every `interval_ms`; 0 cancels that subscription.
+    /// as a `Telemetry` message every `interval_ms` of simulation time; 0 cancels that
+    /// subscription. The push period is not the sample period of the values (each member's
+    /// update interval): a push carries the latest samples with their own time stamps.
     pub struct Subscription {
-        /// A Get… command with return data.
+        /// A Get… command with return data and no request parameters (not `GetMemberUpdateInterval`).
         telemetry: CommandId = "",
-        /// Push interval; 0 = stop.
+        /// Push period; 0 = stop, else 1–3600000.
         interval_ms: u32 = "ms",
     }
 }
@@ -333,7 +335,7 @@ wire_struct! {
     pub struct SunSensorValue {
         /// Sun unit vector, body frame.
         vector: [f32; 3] = "",
-        /// Intensity (0–1).
+        /// Intensity, 0–1 (0: the Sun is not seen, the vector is then 0 or any).
         intensity: f32 = "",
     }
 }

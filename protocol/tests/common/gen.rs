@@ -156,11 +156,11 @@ pub fn layouts_md() -> String {
             }
             Shape::Enum(values) => {
                 writeln!(s, "#### `{}` — u8\n\n{}\n", t.name, doc(t.doc)).unwrap();
-                s.push_str("| Value | Name |\n|---|---|\n");
+                s.push_str("| Hex | Decimal | Name |\n|---|---|---|\n");
                 for (v, n) in values {
-                    writeln!(s, "| `{v:02X}` | `{n}` |").unwrap();
+                    writeln!(s, "| `0x{v:02X}` | {v} | `{n}` |").unwrap();
                 }
-                s.push_str("\nAny other value: `OutOfRange`.\n");
+                s.push_str("\nAny other value: `OutOfRange`, `detail` = the field's offset.\n");
             }
             Shape::Prim(_) => unreachable!(),
         }

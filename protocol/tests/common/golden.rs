@@ -30,11 +30,11 @@ pub const GYRORATETM: &str = "3E800000 BF000000 3F800000 0000018BCFE569F4";
 pub const MAGFIELD: &str = "37800000 B8000000 37000000";
 pub const ACCEL: &str = "00000000 00000000 411C0000";
 pub const SUNSENSORS: &str = "00000000 00000000 3F800000 00000000 \
+                              00000000 00000000 3F800000 3E000000 \
                               00000000 00000000 3F800000 3E800000 \
                               00000000 00000000 3F800000 3F000000 \
                               00000000 00000000 3F800000 3F400000 \
-                              00000000 00000000 3F800000 3F800000 \
-                              00000000 00000000 3F800000 3FC00000";
+                              00000000 00000000 3F800000 3F800000";
 pub const MODEWINDOW: &str = "01 00000000000003E8 000000000000EE48";
 pub const SUNPOINTING: &str = "01 0000000000000000 0000000000000000 00 00000000 00000000 3F800000";
 pub const SUNPOINTINGSTATUS: &str = "00000000 3F800000 00000000 01 42C80000 C2C80000 00000000";
@@ -73,6 +73,7 @@ pub const SIMSTATUS: &str =
 pub const STEPCOUNT: &str = "0000000A";
 pub const SIMTIME: &str = "000000012A05F200";
 pub const SPEEDFACTOR: &str = "40000000";
+pub const CLOCKSETTING: &str = "03 41200000";
 pub const FAULTSPEC: &str =
     "01 01 03 0000000000000000 00000002540BE400 3E000000 00000000 BE000000 00000000";
 pub const FAULTHANDLE: &str = "0007";
@@ -111,7 +112,7 @@ pub fn gyro_rate() -> GyroRate {
     }
 }
 pub fn sun_sensors() -> SunSensors {
-    let i = [0.0, 0.25, 0.5, 0.75, 1.0, 1.5];
+    let i = [0.0, 0.125, 0.25, 0.5, 0.75, 1.0];
     SunSensors {
         sensors: i.map(|intensity| SunSensorValue {
             vector: [0.0, 0.0, 1.0],
@@ -640,6 +641,11 @@ pub fn sim_cases() -> Vec<(sim::Message, String)> {
         ack(C::RunUntil(SimTime::default())),
         (Q(C::SetSpeed(SpeedFactor { factor: 2.0 })), s(SPEEDFACTOR)),
         ack(C::SetSpeed(SpeedFactor::default())),
+        (
+            Q(C::SetClockMode(ClockSetting::scaled(10.0))),
+            s(CLOCKSETTING),
+        ),
+        ack(C::SetClockMode(ClockSetting::default())),
         (Q(C::InjectFault(fault)), s(FAULTSPEC)),
         (P(R::InjectFault(FaultHandle { id: 7 })), s(FAULTHANDLE)),
         (Q(C::ClearFault(FaultHandle { id: 7 })), s(FAULTHANDLE)),

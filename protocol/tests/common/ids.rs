@@ -119,6 +119,7 @@ pub const SIM_IDS: &[(&str, u8, u8)] = &[
     ("Step", 0xE0, 0x04),
     ("RunUntil", 0xE0, 0x05),
     ("SetSpeed", 0xE0, 0x06),
+    ("SetClockMode", 0xE0, 0x07),
     ("InjectFault", 0xE0, 0x10),
     ("ClearFault", 0xE0, 0x11),
     ("Snapshot", 0xE0, 0x20),
