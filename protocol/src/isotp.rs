@@ -8,7 +8,10 @@
 //! padding follow what Linux's `can-isotp` sends with `CAN_ISOTP_TX_PADDING` (pad byte 0xCC):
 //! classic frames are padded to 8 bytes, CAN FD frames to the next valid FD length, the FF
 //! fills the whole link-layer frame, and an FD SF longer than 7 bytes uses the `00 len`
-//! escape. The receiver accepts padded and unpadded frames alike.
+//! escape. The receiver accepts padded and unpadded frames alike; a flow-control frame of any
+//! length ≥ 3 with any padding content (Linux pads FC frames to 8 bytes, python `can-isotp`
+//! without `tx_padding` sends 3). Ours are 8 bytes padded with [`PAD`] ([`flow_control`]),
+//! on classic CAN and FD alike.
 
 use crate::error::{Error, Result};
 

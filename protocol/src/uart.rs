@@ -303,9 +303,17 @@ impl<const N: usize> Deframer<N> {
 
     /// Feed one byte. Returns `None` while a frame is in progress (or for an empty frame),
     /// `Some(Ok(frame))` when a valid frame closes, and `Some(Err(_))` when a damaged one
-    /// closes: [`Error::Framing`] (bad stuffing), [`Error::Truncated`], [`Error::BadCrc`],
-    /// [`Error::BadFlags`], or [`Error::Oversize`] (more than `N` bytes before a delimiter;
-    /// the rest up to the next 0x00 is dropped).
+    /// closes, with the first of these that applies (SPEC §4; each a framing error, never
+    /// answered):
+    /// 1. [`Error::Oversize`]: more than `N` bytes before a delimiter (the rest up to the
+    ///    next 0x00 is dropped, counted once);
+    /// 2. [`Error::Framing`]: not valid COBS (a code byte points past the delimiter);
+    /// 3. [`Error::Truncated`]: unstuffed to fewer than 5 bytes (flags, group, cmd, CRC), or
+    ///    [`Error::Oversize`]: to more than [`MAX_RAW`];
+    /// 4. [`Error::BadCrc`];
+    /// 5. [`Error::BadFlags`]: flag bits 2–7 set.
+    ///
+    /// A longer frame cut short is `Framing` or `BadCrc`, not `Truncated`.
     pub fn push(&mut self, byte: u8) -> Option<Result<RawFrame<'_>>> {
         if byte != 0 {
             if self.overflow {

@@ -733,3 +733,33 @@ fn udp_rejection_order() {
         );
     }
 }
+
+/// SPEC §4's examples of each UART reason, and §3's message-error example.
+#[test]
+fn spec_rejection_examples() {
+    assert!(matches!(
+        uart_frames(&[0, 0x09, 0x01, 0x02, 0])[..],
+        [Err(Error::Framing)]
+    ));
+    assert!(matches!(
+        uart_frames(&[0, 0x03, 0x01, 0xAA, 0])[..],
+        [Err(Error::Truncated { needed: 5, got: 2 })]
+    ));
+    assert!(
+        uart_frames(&[0, 0]).is_empty(),
+        "an empty frame is not counted"
+    );
+    // udp-1 with n = 5 and one payload byte fewer: a message error, answered BadLength 6
+    let mut f = udp_frame(&set_date());
+    f.remove(21);
+    f[15] = 5;
+    recrc_udp(&mut f);
+    let e = udp::decode::<Message>(&f).map(|x| x.1).unwrap_err();
+    assert_eq!(
+        iadcs_protocol::ErrorReply::for_decode_error(&e),
+        Some(iadcs_protocol::ErrorReply::new(
+            iadcs_protocol::ErrorCode::BadLength,
+            6
+        ))
+    );
+}
