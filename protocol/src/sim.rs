@@ -286,6 +286,90 @@ wire_struct! {
     }
 }
 
+wire_struct! {
+    /// The step thread's timing (56 bytes): wall time since the run started and the
+    /// lateness of its paced steps (all 0 before the first paced step).
+    pub struct Timing {
+        /// Wall time since the first step was allowed.
+        wall_ns: u64 = "ns",
+        /// Paced steps measured.
+        samples: u64 = "",
+        /// Median lateness.
+        p50_ns: u64 = "ns",
+        /// 99th percentile lateness.
+        p99_ns: u64 = "ns",
+        /// 99.9th percentile lateness.
+        p999_ns: u64 = "ns",
+        /// Largest lateness.
+        max_ns: u64 = "ns",
+        /// Deadline resynchronisations (a step so late that pacing restarted from now).
+        resyncs: u32 = "",
+        /// Outputs and events the step thread dropped on a full queue.
+        dropped: u32 = "",
+    }
+}
+
+wire_struct! {
+    /// Which link's counters to read (1 byte): 0 unit UDP, 1 control UDP, 2 UART, 3 CAN.
+    pub struct LinkSelect {
+        /// Link number.
+        link: u8 = "",
+    }
+}
+
+wire_struct! {
+    /// A link's cumulative counters (130 bytes).
+    pub struct LinkCounters {
+        /// Link number (as requested).
+        link: u8 = "",
+        /// 1 when the daemon serves this link.
+        present: u8 = "",
+        /// Frames received (intact or not).
+        frames_in: u64 = "",
+        /// Bytes received.
+        bytes_in: u64 = "B",
+        /// Frames sent.
+        frames_out: u64 = "",
+        /// Bytes sent.
+        bytes_out: u64 = "B",
+        /// Frames dropped for a bad CRC.
+        crc_errors: u64 = "",
+        /// Requests with an unknown command ID (answered UnknownCommand).
+        unknown_ids: u64 = "",
+        /// Frames dropped as malformed (framing: length, version, flags, stuffing).
+        malformed: u64 = "",
+        /// Requests refused for their payload (wrong length, value out of range).
+        bad_payload: u64 = "",
+        /// Messages of a kind the daemon does not take.
+        wrong_kind: u64 = "",
+        /// Messages of the other set on this port.
+        wrong_set: u64 = "",
+        /// Requests dropped on a full step-thread queue.
+        queue_drops: u64 = "",
+        /// Frames that could not be sent.
+        send_errors: u64 = "",
+        /// ISO-TP receptions abandoned.
+        isotp_timeouts: u64 = "",
+        /// Distinct peers seen.
+        peers_seen: u64 = "",
+        /// Times the link went down (peer vanished, device unplugged, interface down).
+        link_down: u64 = "",
+        /// Frames the capture could not keep (its queue full).
+        capture_drops: u64 = "",
+    }
+}
+
+wire_struct! {
+    /// Active faults of every device (44 bytes): one bit per fault kind the device holds.
+    pub struct ActiveFaults {
+        /// Gyro 1, gyro 2, magnetometer, star tracker, MTQ X, Y, Z, RW X, Y, Z: the
+        /// simulator's fault-slot bits (its recorder names them).
+        flags: [u32; 10] = "",
+        /// Live faults injected through `InjectFault` and not yet ended.
+        live: u32 = "",
+    }
+}
+
 /// Handle value of ClearFault that clears every fault.
 pub const ALL_FAULTS: u16 = 0xFFFF;
 
@@ -304,6 +388,14 @@ message_set! {
     (0xE0, 0x06) SetSpeed(SpeedFactor);
     /// Set the clock mode.
     (0xE0, 0x07) SetClockMode(ClockSetting);
+    /// Stop the run (flush and exit, as at the end of its duration).
+    (0xE0, 0x08) Stop;
+    /// The step thread's timing and lateness.
+    (0xE0, 0x09) GetTiming -> Timing;
+    /// A link's counters.
+    (0xE0, 0x0A) GetLinkCounters(LinkSelect) -> LinkCounters;
+    /// Every device's active faults.
+    (0xE0, 0x0B) GetActiveFaults -> ActiveFaults;
     /// Inject a fault.
     (0xE0, 0x10) InjectFault(FaultSpec) -> FaultHandle;
     /// Clear a fault (or all).

@@ -1,9 +1,11 @@
 //! Subcommands, one file each. Errors are `anyhow` here only; the library uses `thiserror`.
 
 mod check_config;
+mod ctl;
 mod env;
 mod output;
 mod propagate;
+mod run;
 pub mod signal;
 mod simulate;
 mod torque_budget;
@@ -29,6 +31,11 @@ enum Command {
     Simulate(simulate::Args),
     /// Evaluate an environment model (igrf, msis, sun, moon) on a CSV of inputs.
     Env(env::Args),
+    /// The daemon: serve the emulated iADCS-100 over UDP / UART, paced by a clock mode, and
+    /// record the run (truth, devices, commands, every wire frame as pcapng).
+    Run(run::Args),
+    /// Control a running daemon over its control port (status, pause, step, faults, stop).
+    Ctl(ctl::Args),
 }
 
 fn init_tracing() {
@@ -52,6 +59,8 @@ pub fn run() -> ExitCode {
         Command::CheckConfig(a) => check_config::run(a),
         Command::Simulate(a) => simulate::run(a),
         Command::Env(a) => env::run(a),
+        Command::Run(a) => run::run(a),
+        Command::Ctl(a) => ctl::run(a),
     };
     match result {
         Ok(()) => ExitCode::SUCCESS,

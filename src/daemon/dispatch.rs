@@ -31,6 +31,7 @@ pub struct Dispatcher {
     pub shared: Arc<Shared>,
     pub capture: std::sync::mpsc::SyncSender<WireRecord>,
     buf: [u8; udp::MAX_FRAME],
+    started: std::time::Instant,
 }
 
 /// Wire value of a clock mode.
@@ -60,6 +61,7 @@ impl Dispatcher {
             shared,
             capture,
             buf: [0; udp::MAX_FRAME],
+            started: std::time::Instant::now(),
         }
     }
 
@@ -180,15 +182,44 @@ impl Dispatcher {
                 }
                 None
             }
+            Event::Refused { token } => {
+                if let Some(p) = self.pending.take(token) {
+                    let busy = sim::Message::Error(
+                        p.id,
+                        iadcs_protocol::ErrorReply::new(iadcs_protocol::ErrorCode::Busy, 0),
+                    );
+                    self.send_udp(true, p.peer, p.seq, self.shared.sim_ns(), &busy);
+                }
+                None
+            }
             Event::Status { token, status } => {
                 if let Some(p) = self.pending.take(token) {
-                    let st = self.sim_status(&status, false);
-                    let msg = sim::Message::Response(sim::Response::GetStatus(st));
+                    let msg = if p.id == sim::Op::GetTiming.id() {
+                        sim::Message::Response(sim::Response::GetTiming(self.timing(&status)))
+                    } else {
+                        let st = self.sim_status(&status, false);
+                        sim::Message::Response(sim::Response::GetStatus(st))
+                    };
                     self.send_udp(true, p.peer, p.seq, status.sim_ns, &msg);
                 }
                 None
             }
             Event::Stopped { reason, status } => Some((reason, status)),
+        }
+    }
+
+    /// `GetTiming` of a loop snapshot.
+    pub fn timing(&self, s: &LoopStatus) -> sim::Timing {
+        let l = s.lateness;
+        sim::Timing {
+            wall_ns: self.started.elapsed().as_nanos() as u64,
+            samples: l.map_or(0, |l| l.count),
+            p50_ns: l.map_or(0, |l| l.p50_ns),
+            p99_ns: l.map_or(0, |l| l.p99_ns),
+            p999_ns: l.map_or(0, |l| l.p999_ns),
+            max_ns: l.map_or(0, |l| l.max_ns),
+            resyncs: u32::try_from(s.resyncs).unwrap_or(u32::MAX),
+            dropped: u32::try_from(s.dropped_outputs + s.dropped_events).unwrap_or(u32::MAX),
         }
     }
 

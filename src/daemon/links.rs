@@ -14,7 +14,7 @@ use std::thread::JoinHandle;
 use std::time::{Duration, Instant};
 
 use iadcs_protocol::uart::{Frame, Repr as UartRepr, HEADER_LEN, MAX_RAW};
-use iadcs_protocol::{unit, CommandId, ErrorCode, ErrorReply, Kind, MessageSet as _};
+use iadcs_protocol::{unit, CommandId, ErrorCode, ErrorReply, Kind};
 
 use super::counters::LinkCounters;
 use super::messages::{Body, Request};

@@ -52,12 +52,53 @@ pub const RUN_TOML: &str = "run.toml";
 #[derive(Debug, Default)]
 pub struct Shared {
     sim_ns: AtomicI64,
+    /// Fault kinds active over all devices.
     pub active_faults: AtomicU32,
+    /// Per device (in `DeviceId::DEVICES` order, the unit excluded) its fault bits.
+    pub fault_flags: [AtomicU32; 10],
+    /// Live injected faults.
+    pub live_faults: AtomicU32,
     /// Counters per link, in [`links::LINK_NAMES`] order.
     pub links: [LinkCounters; 4],
+    /// Which links the daemon serves.
+    pub present: [AtomicBool; 4],
 }
 
 impl Shared {
+    /// `GetLinkCounters` of link `i` (`None` above 3).
+    pub fn link_counters(&self, i: u8) -> Option<iadcs_protocol::sim::LinkCounters> {
+        let c = self.links.get(usize::from(i))?.snapshot();
+        let present = self.present[usize::from(i)].load(Ordering::Relaxed);
+        Some(iadcs_protocol::sim::LinkCounters {
+            link: i,
+            present: u8::from(present),
+            frames_in: c.frames_in,
+            bytes_in: c.bytes_in,
+            frames_out: c.frames_out,
+            bytes_out: c.bytes_out,
+            crc_errors: c.crc_errors,
+            unknown_ids: c.unknown_ids,
+            malformed: c.malformed,
+            bad_payload: c.bad_payload,
+            wrong_kind: c.wrong_kind,
+            wrong_set: c.wrong_set,
+            queue_drops: c.queue_drops,
+            send_errors: c.send_errors,
+            isotp_timeouts: c.isotp_timeouts,
+            peers_seen: c.peers_seen,
+            link_down: c.link_down,
+            capture_drops: c.capture_drops,
+        })
+    }
+
+    /// `GetActiveFaults`.
+    pub fn active_faults_tm(&self) -> iadcs_protocol::sim::ActiveFaults {
+        iadcs_protocol::sim::ActiveFaults {
+            flags: std::array::from_fn(|i| self.fault_flags[i].load(Ordering::Relaxed)),
+            live: self.live_faults.load(Ordering::Relaxed),
+        }
+    }
+
     pub fn sim_ns(&self) -> i64 {
         self.sim_ns.load(Ordering::Relaxed)
     }
@@ -197,11 +238,15 @@ pub fn start(loaded: &LoadedConfig, opts: Options) -> Result<Daemon, StartError>
     let unit = UnitHandler::new(c, &sim);
     let dt_ns = sim.plant().attitude_step_ns();
 
-    let dir = crate::record::run_folder::prepare(&opts.out, recorder::FILES, opts.force)?;
+    crate::record::run_folder::prepare(&opts.out, recorder::FILES, opts.force)?;
+    let dir = opts.out.clone();
     write_run_toml(&dir, loaded, &opts, dt_ns)?;
     let run_rec = recorder::RunRecorder::create(&dir)?;
 
     let shared = Arc::new(Shared::default());
+    shared.present[links::UNIT_UDP].store(opts.unit_udp.is_some(), Ordering::Relaxed);
+    shared.present[links::CONTROL_UDP].store(true, Ordering::Relaxed);
+    shared.present[links::SERIAL].store(opts.serial.is_some(), Ordering::Relaxed);
     let stop = Arc::new(AtomicBool::new(false));
     let io_stop = Arc::new(AtomicBool::new(false));
     let rec_done = Arc::new(AtomicBool::new(false));

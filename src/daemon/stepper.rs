@@ -187,6 +187,9 @@ impl Stepper for DaemonStepper {
             self.prev_faults = sample.faults;
             let n: u32 = sample.faults.iter().map(|f| f.0.count_ones()).sum();
             self.shared.active_faults.store(n, Ordering::Relaxed);
+            for (a, f) in self.shared.fault_flags.iter().zip(sample.faults) {
+                a.store(f.0, Ordering::Relaxed);
+            }
             self.rec.push(RecordMsg::FaultEdges(sample));
         }
         if k % self.devices_every == 0 {
@@ -194,6 +197,8 @@ impl Stepper for DaemonStepper {
         }
         let sim_ns = self.sim.time().as_ns();
         self.shared.set_sim_ns(sim_ns);
+        let live = self.sim.fault_control().0.len() as u32;
+        self.shared.live_faults.store(live, Ordering::Relaxed);
         let seq = &mut self.push_seq;
         self.unit.due_telemetry(&self.sim, |peer, r| {
             *seq = seq.wrapping_add(1);

@@ -39,7 +39,7 @@ use crate::daemon::recorder::{wall_ns, CaptureIface, WireRecord};
 use crate::daemon::Shared;
 use crate::link::Peer;
 use crate::pcapng::Direction;
-use crate::rt::clock::{check_scale, ClockMode};
+use crate::rt::clock::ClockMode;
 use crate::rt::step_loop::{Control, Wake};
 
 /// A control request waiting for the step thread's answer.
@@ -416,23 +416,20 @@ impl UdpIo {
                 let ok = self.push_control(Control::Resume);
                 self.send(Port::Control, if ok { &ack } else { &busy }, seq, from);
             }
-            C::SetSpeed(f) => {
-                let k = f64::from(f.factor);
-                let mode = if k == 0.0 {
-                    Ok(ClockMode::Fast)
-                } else if k == 1.0 {
-                    Ok(ClockMode::Realtime)
-                } else {
-                    check_scale(k).map(ClockMode::Scaled)
+            C::SetSpeed(_) | C::SetClockMode(_) => {
+                let setting = match cmd {
+                    C::SetSpeed(f) => f.clock_setting(),
+                    C::SetClockMode(c) => c.check().map(|()| c),
+                    _ => unreachable!(),
                 };
-                match mode {
-                    Ok(m) => {
+                match setting {
+                    Ok(cs) => {
                         self.drain_unit();
-                        let ok = self.push_control(Control::SetClock(m));
+                        let ok = self.push_control(Control::SetClock(clock_mode(cs)));
                         self.send(Port::Control, if ok { &ack } else { &busy }, seq, from);
                     }
-                    Err(_) => {
-                        let e = sim::Message::Error(id, ErrorReply::new(ErrorCode::OutOfRange, 0));
+                    Err(e) => {
+                        let e = sim::Message::Error(id, e.reply());
                         self.send(Port::Control, &e, seq, from);
                     }
                 }
@@ -462,6 +459,29 @@ impl UdpIo {
                     self.send(Port::Control, &busy, seq, from);
                 }
             }
+            C::Stop => {
+                let ok = self.push_control(Control::Stop);
+                self.send(Port::Control, if ok { &ack } else { &busy }, seq, from);
+            }
+            C::GetTiming => {
+                let token = later(self);
+                if !self.push_control(Control::Status { token }) {
+                    self.ctx.pending.take(token);
+                    self.send(Port::Control, &busy, seq, from);
+                }
+            }
+            C::GetLinkCounters(sel) => {
+                let msg = match self.ctx.shared.link_counters(sel.link) {
+                    Some(c) => sim::Message::Response(sim::Response::GetLinkCounters(c)),
+                    None => sim::Message::Error(id, ErrorReply::new(ErrorCode::OutOfRange, 0)),
+                };
+                self.send(Port::Control, &msg, seq, from);
+            }
+            C::GetActiveFaults => {
+                let f = self.ctx.shared.active_faults_tm();
+                let msg = sim::Message::Response(sim::Response::GetActiveFaults(f));
+                self.send(Port::Control, &msg, seq, from);
+            }
             C::InjectFault(_) | C::ClearFault(_) | C::Snapshot(_) => {
                 self.drain_unit();
                 let req = Request {
@@ -474,6 +494,16 @@ impl UdpIo {
                 }
             }
         }
+    }
+}
+
+/// The step thread's clock mode of a wire setting (checked).
+pub fn clock_mode(c: sim::ClockSetting) -> ClockMode {
+    match c.mode {
+        sim::ClockMode::Realtime => ClockMode::Realtime,
+        sim::ClockMode::Lockstep => ClockMode::Lockstep,
+        sim::ClockMode::Fast => ClockMode::Fast,
+        sim::ClockMode::Scaled => ClockMode::Scaled(f64::from(c.speed)),
     }
 }
 

@@ -71,6 +71,10 @@ pub enum Event {
         token: u64,
         sim_ns: i64,
     },
+    /// A `Step`/`RunUntil` refused because another is still running (answered `Busy`).
+    Refused {
+        token: u64,
+    },
     Status {
         token: u64,
         status: LoopStatus,
@@ -252,12 +256,29 @@ impl<S: Stepper, C: TimeSource> StepLoop<S, C> {
         while let Ok(c) = self.control.pop() {
             handled = true;
             match c {
-                Control::Pause => self.paused = true,
+                // Pause ends a running Step/RunUntil (answered); in lockstep it changes
+                // nothing else (the plant only moves on grants anyway).
+                Control::Pause => {
+                    self.finish_grant();
+                    if self.pacer.mode() != ClockMode::Lockstep {
+                        self.paused = true;
+                    }
+                }
                 Control::Resume => {
-                    self.paused = false;
-                    self.pacer.anchor(self.stepper.sim_ns());
+                    if self.paused {
+                        self.paused = false;
+                        self.pacer.anchor(self.stepper.sim_ns());
+                    }
+                }
+                Control::Step { token, .. } | Control::RunUntil { token, .. }
+                    if self.grant_token.is_some() =>
+                {
+                    self.events.push(Event::Refused { token });
                 }
                 Control::Step { n, token } => {
+                    if self.paused {
+                        self.pacer.anchor(self.stepper.sim_ns());
+                    }
                     self.granted += u64::from(n);
                     self.grant_token = Some(token);
                     self.run_until_ns = None;
@@ -266,6 +287,9 @@ impl<S: Stepper, C: TimeSource> StepLoop<S, C> {
                     }
                 }
                 Control::RunUntil { t_ns, token } => {
+                    if self.paused {
+                        self.pacer.anchor(self.stepper.sim_ns());
+                    }
                     self.run_until_ns = Some(t_ns);
                     self.grant_token = Some(token);
                     self.granted = 0;
@@ -302,14 +326,34 @@ impl<S: Stepper, C: TimeSource> StepLoop<S, C> {
         self.run_until_ns = None;
     }
 
-    /// May the next step run now (clock mode, pause, lockstep grants)?
+    /// May the next step run now (clock mode, pause, grants)? A `Step`/`RunUntil` grant runs
+    /// in every mode, paused or not (paced as the clock mode says).
     fn may_step(&self) -> bool {
+        if self.granted > 0 || self.run_until_ns.is_some() {
+            return true;
+        }
         if self.paused {
             return false;
         }
-        match self.pacer.mode() {
-            ClockMode::Lockstep => self.granted > 0 || self.run_until_ns.is_some(),
-            _ => true,
+        self.pacer.mode() != ClockMode::Lockstep
+    }
+
+    /// After a step: counts down the grant; when it is done, answers it and (outside lockstep,
+    /// where the plant would otherwise run on) pauses, as SPEC §7 says ("then pause").
+    fn after_step(&mut self) {
+        let done = if let Some(t) = self.run_until_ns {
+            self.stepper.sim_ns() >= t
+        } else if self.granted > 0 {
+            self.granted -= 1;
+            self.granted == 0
+        } else {
+            false
+        };
+        if done {
+            self.finish_grant();
+            if self.pacer.mode() != ClockMode::Lockstep {
+                self.paused = true;
+            }
         }
     }
 
@@ -343,19 +387,8 @@ impl<S: Stepper, C: TimeSource> StepLoop<S, C> {
                 break StopReason::Failed(e);
             }
             self.steps += 1;
+            self.after_step();
             self.wake_consumer();
-            if self.pacer.mode() == ClockMode::Lockstep {
-                if let Some(t) = self.run_until_ns {
-                    if self.stepper.sim_ns() >= t {
-                        self.finish_grant();
-                    }
-                } else if self.granted > 0 {
-                    self.granted -= 1;
-                    if self.granted == 0 {
-                        self.finish_grant();
-                    }
-                }
-            }
         };
         let status = self.status();
         // The last event must get through: the I/O side drains while the loop runs, so wait

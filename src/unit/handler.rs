@@ -156,7 +156,11 @@ impl UnitHandler {
         from: Peer,
         sim: &mut Simulation,
     ) -> Result<Response, ErrorReply> {
-        let r = self.dispatch(cmd, from, sim);
+        // The crate-checkable ranges first (SPEC §6.4), then the device limits here.
+        let r = match cmd.check() {
+            Ok(()) => self.dispatch(cmd, from, sim),
+            Err(e) => Err(e.reply()),
+        };
         if let Err(e) = &r {
             self.errors_by_code[(e.code as usize).min(7)] += 1;
         }

@@ -74,6 +74,10 @@ pub const STEPCOUNT: &str = "0000000A";
 pub const SIMTIME: &str = "000000012A05F200";
 pub const SPEEDFACTOR: &str = "40000000";
 pub const CLOCKSETTING: &str = "03 41200000";
+pub const TIMING: &str = "000000003B9ACA00 00000000000003E8 00000000000005DC 0000000000004E20 000000000000C350 000000000001D4C0 00000001 00000002";
+pub const LINKSELECT: &str = "02";
+pub const LINKCOUNTERS: &str = "02 01 0000000000000001 0000000000000002 0000000000000003 0000000000000004 0000000000000005 0000000000000006 0000000000000007 0000000000000008 0000000000000009 000000000000000A 000000000000000B 000000000000000C 000000000000000D 000000000000000E 000000000000000F 0000000000000010";
+pub const ACTIVEFAULTS: &str = "00000001 00000000 00000000 00000008 00000000 00000000 00000000 00000000 00000000 00010000 00000002";
 pub const FAULTSPEC: &str =
     "01 01 03 0000000000000000 00000002540BE400 3E000000 00000000 BE000000 00000000";
 pub const FAULTHANDLE: &str = "0007";
@@ -646,6 +650,54 @@ pub fn sim_cases() -> Vec<(sim::Message, String)> {
             s(CLOCKSETTING),
         ),
         ack(C::SetClockMode(ClockSetting::default())),
+        (Q(C::Stop), s("")),
+        ack(C::Stop),
+        (Q(C::GetTiming), s("")),
+        (
+            P(R::GetTiming(Timing {
+                wall_ns: 1_000_000_000,
+                samples: 1000,
+                p50_ns: 1500,
+                p99_ns: 20_000,
+                p999_ns: 50_000,
+                max_ns: 120_000,
+                resyncs: 1,
+                dropped: 2,
+            })),
+            s(TIMING),
+        ),
+        (Q(C::GetLinkCounters(LinkSelect { link: 2 })), s(LINKSELECT)),
+        (
+            P(R::GetLinkCounters(LinkCounters {
+                link: 2,
+                present: 1,
+                frames_in: 1,
+                bytes_in: 2,
+                frames_out: 3,
+                bytes_out: 4,
+                crc_errors: 5,
+                unknown_ids: 6,
+                malformed: 7,
+                bad_payload: 8,
+                wrong_kind: 9,
+                wrong_set: 10,
+                queue_drops: 11,
+                send_errors: 12,
+                isotp_timeouts: 13,
+                peers_seen: 14,
+                link_down: 15,
+                capture_drops: 16,
+            })),
+            s(LINKCOUNTERS),
+        ),
+        (Q(C::GetActiveFaults), s("")),
+        (
+            P(R::GetActiveFaults(ActiveFaults {
+                flags: [1, 0, 0, 8, 0, 0, 0, 0, 0, 0x1_0000],
+                live: 2,
+            })),
+            s(ACTIVEFAULTS),
+        ),
         (Q(C::InjectFault(fault)), s(FAULTSPEC)),
         (P(R::InjectFault(FaultHandle { id: 7 })), s(FAULTHANDLE)),
         (Q(C::ClearFault(FaultHandle { id: 7 })), s(FAULTHANDLE)),
