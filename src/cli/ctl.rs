@@ -19,7 +19,9 @@ use iadcs_protocol::sim::{self, Command as C, Message, Response as R};
 use iadcs_protocol::udp;
 
 #[derive(Debug, clap::Args)]
-#[command(after_help = "Examples:\n  adcs-hil ctl status\n  adcs-hil ctl --control 127.0.0.1:47001 --json status\n  adcs-hil ctl step 10\n  adcs-hil ctl run-until 600\n  adcs-hil ctl clock scaled:10\n  adcs-hil ctl fault inject star-tracker 0 StLosesTrack --for 30\n  adcs-hil ctl fault clear all\n  adcs-hil ctl stop")]
+#[command(
+    after_help = "Examples:\n  adcs-hil ctl status\n  adcs-hil ctl --control 127.0.0.1:47001 --json status\n  adcs-hil ctl step 10\n  adcs-hil ctl run-until 600\n  adcs-hil ctl clock scaled:10\n  adcs-hil ctl fault inject star-tracker 0 StLosesTrack --for 30\n  adcs-hil ctl fault clear all\n  adcs-hil ctl stop"
+)]
 pub struct Args {
     /// The daemon's control port.
     #[arg(long, default_value = "127.0.0.1:47001", value_name = "ADDR:PORT")]
@@ -212,7 +214,11 @@ pub fn run(a: Args) -> Result<()> {
     let mut c = Client::new(a.control, a.timeout)?;
     let done = |what: &str, t_ns: u64, json: bool| {
         if json {
-            println!("{{\"ok\":true,\"command\":{},\"sim_time_s\":{}}}", json_str(what), t_ns as f64 * 1e-9);
+            println!(
+                "{{\"ok\":true,\"command\":{},\"sim_time_s\":{}}}",
+                json_str(what),
+                t_ns as f64 * 1e-9
+            );
         } else {
             println!("{what}: ok (sim time {} s)", t_ns as f64 * 1e-9);
         }
@@ -221,10 +227,18 @@ pub fn run(a: Args) -> Result<()> {
         What::Status => status(&mut c, a.json)?,
         What::Pause => done("pause", c.call(C::Pause)?.1, a.json),
         What::Resume => done("resume", c.call(C::Resume)?.1, a.json),
-        What::Step { n } => done("step", c.call(C::Step(sim::StepCount { steps: n }))?.1, a.json),
+        What::Step { n } => done(
+            "step",
+            c.call(C::Step(sim::StepCount { steps: n }))?.1,
+            a.json,
+        ),
         What::RunUntil { t_s } => {
             let t_ns = ns(t_s, "run-until")?;
-            done("run-until", c.call(C::RunUntil(sim::SimTime { t_ns }))?.1, a.json)
+            done(
+                "run-until",
+                c.call(C::RunUntil(sim::SimTime { t_ns }))?.1,
+                a.json,
+            )
         }
         What::Speed { k } => done(
             "speed",
@@ -264,9 +278,17 @@ pub fn run(a: Args) -> Result<()> {
                 bail!("unexpected reply {r:?}");
             };
             if a.json {
-                println!("{{\"ok\":true,\"command\":\"fault inject\",\"handle\":{},\"sim_time_s\":{}}}", h.id, t as f64 * 1e-9);
+                println!(
+                    "{{\"ok\":true,\"command\":\"fault inject\",\"handle\":{},\"sim_time_s\":{}}}",
+                    h.id,
+                    t as f64 * 1e-9
+                );
             } else {
-                println!("fault injected: handle {} (sim time {} s)", h.id, t as f64 * 1e-9);
+                println!(
+                    "fault injected: handle {} (sim time {} s)",
+                    h.id,
+                    t as f64 * 1e-9
+                );
             }
         }
         What::Fault(FaultCmd::Clear { handle }) => {
@@ -277,7 +299,11 @@ pub fn run(a: Args) -> Result<()> {
                     .parse()
                     .map_err(|_| anyhow!("`{handle}` is not a fault handle (a number, or `all`)"))?
             };
-            done("fault clear", c.call(C::ClearFault(sim::FaultHandle { id }))?.1, a.json)
+            done(
+                "fault clear",
+                c.call(C::ClearFault(sim::FaultHandle { id }))?.1,
+                a.json,
+            )
         }
     }
     Ok(())
@@ -292,7 +318,9 @@ fn status(c: &mut Client, json: bool) -> Result<()> {
     };
     let mut links = Vec::new();
     for i in 0..4u8 {
-        if let (R::GetLinkCounters(l), _) = c.call(C::GetLinkCounters(sim::LinkSelect { link: i }))? {
+        if let (R::GetLinkCounters(l), _) =
+            c.call(C::GetLinkCounters(sim::LinkSelect { link: i }))?
+        {
             if l.present == 1 {
                 links.push(l);
             }
@@ -351,7 +379,10 @@ fn status(c: &mut Client, json: bool) -> Result<()> {
         println!("{s}");
         return Ok(());
     }
-    println!("state            {:?}, clock {:?} (speed {})", st.state, st.clock, st.speed);
+    println!(
+        "state            {:?}, clock {:?} (speed {})",
+        st.state, st.clock, st.speed
+    );
     println!("sim time         {sim_s:.3} s after {} steps", st.steps);
     println!("wall time        {wall_s:.3} s, real-time factor {rtf:.3}");
     let us = |n: u64| n as f64 * 1e-3;

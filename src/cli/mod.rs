@@ -5,6 +5,7 @@ mod ctl;
 mod env;
 mod output;
 mod propagate;
+mod replay;
 mod run;
 pub mod signal;
 mod simulate;
@@ -34,6 +35,9 @@ enum Command {
     /// The daemon: serve the emulated iADCS-100 over UDP / UART, paced by a clock mode, and
     /// record the run (truth, devices, commands, every wire frame as pcapng).
     Run(run::Args),
+    /// Re-run a recorded daemon run's commands on a fresh plant; `identical` or the first
+    /// truth row that differs.
+    Replay(replay::Args),
     /// Control a running daemon over its control port (status, pause, step, faults, stop).
     Ctl(ctl::Args),
 }
@@ -61,6 +65,7 @@ pub fn run() -> ExitCode {
         Command::Env(a) => env::run(a),
         Command::Run(a) => run::run(a),
         Command::Ctl(a) => ctl::run(a),
+        Command::Replay(a) => replay::run(a),
     };
     match result {
         Ok(()) => ExitCode::SUCCESS,

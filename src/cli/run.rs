@@ -27,7 +27,9 @@ use std::path::PathBuf;
 use std::time::Duration;
 
 #[derive(Debug, clap::Args)]
-#[command(after_help = "Example:\n  adcs-hil run hil-config/picsat.toml --clock lockstep \\\n      --unit-udp 127.0.0.1:0 --control-udp 127.0.0.1:0 --out out/oils\n  # prints: ready unit-udp=127.0.0.1:PORT control-udp=127.0.0.1:PORT\n  adcs-hil ctl --control 127.0.0.1:PORT step 100")]
+#[command(
+    after_help = "Example:\n  adcs-hil run hil-config/picsat.toml --clock lockstep \\\n      --unit-udp 127.0.0.1:0 --control-udp 127.0.0.1:0 --out out/oils\n  # prints: ready unit-udp=127.0.0.1:PORT control-udp=127.0.0.1:PORT\n  adcs-hil ctl --control 127.0.0.1:PORT step 100"
+)]
 pub struct Args {
     /// Scenario TOML file (its `[links]` and `[rt]` sections configure the daemon).
     pub file: PathBuf,
@@ -75,10 +77,10 @@ pub fn run(a: Args) -> Result<()> {
     let c = &loaded.config;
     let clock = match a.clock {
         Some(m) => m,
-        None => c
-            .rt
-            .clock_mode()
-            .map_err(|m| anyhow::anyhow!("{}: rt.clock: {m}", loaded.file))?,
+        None => {
+            c.rt.clock_mode()
+                .map_err(|m| anyhow::anyhow!("{}: rt.clock: {m}", loaded.file))?
+        }
     };
     if let Some(d) = a.duration {
         if !(d.is_finite() && d > 0.0 && d <= adcs_hil::config::MAX_DURATION_S) {
@@ -96,7 +98,9 @@ pub fn run(a: Args) -> Result<()> {
         }
     }
     if a.can.is_some() || c.links.can.is_some() {
-        bail!("the CAN link is not available in this build of the daemon yet (serve UDP or serial)");
+        bail!(
+            "the CAN link is not available in this build of the daemon yet (serve UDP or serial)"
+        );
     }
     let unit_udp = match a.unit_udp.as_deref() {
         Some("off") => None,

@@ -40,6 +40,7 @@ pub mod dispatch;
 pub mod links;
 pub mod messages;
 pub mod recorder;
+pub mod replay;
 pub mod stepper;
 
 use counters::{LinkCounters, LinkStats};
@@ -223,24 +224,18 @@ const CAPTURE_QUEUE: usize = 16_384;
 pub fn start(loaded: &LoadedConfig, opts: Options) -> Result<Daemon, StartError> {
     let c = &loaded.config;
     let build_s = opts.duration_s.unwrap_or(c.scenario.duration_s);
-    let built = crate::scenario::build_for_run(loaded, build_s)?;
-    for w in &built.warnings {
-        tracing::warn!("{w}");
-    }
     if opts.duration_s.is_none() {
         tracing::info!(
             "running until stopped; the models' data were checked over scenario.duration_s = {} s",
             c.scenario.duration_s
         );
     }
-    // The unit's own modes own the actuators (the OBC commands them); no in-process loop.
-    let sim = Simulation::from_parts(c, built.spacecraft, built.plant, Some(ControllerMode::None))?;
-    let unit = UnitHandler::new(c, &sim);
+    let (sim, unit) = build_unit(loaded, build_s)?;
     let dt_ns = sim.plant().attitude_step_ns();
 
     crate::record::run_folder::prepare(&opts.out, recorder::FILES, opts.force)?;
     let dir = opts.out.clone();
-    write_run_toml(&dir, loaded, &opts, dt_ns)?;
+    write_run_toml(&dir, loaded, &opts, dt_ns, build_s)?;
     let run_rec = recorder::RunRecorder::create(&dir)?;
 
     let shared = Arc::new(Shared::default());
@@ -426,6 +421,23 @@ pub fn start(loaded: &LoadedConfig, opts: Options) -> Result<Daemon, StartError>
     })
 }
 
+/// The plant, devices and unit of a run, as `run` and `replay` build them: the same build
+/// as `simulate` (domains checked over `build_s`), without an in-process controller (the
+/// unit's modes and the OBC own the actuators).
+pub fn build_unit(
+    loaded: &LoadedConfig,
+    build_s: f64,
+) -> Result<(Simulation, UnitHandler), StartError> {
+    let c = &loaded.config;
+    let built = crate::scenario::build_for_run(loaded, build_s)?;
+    for w in &built.warnings {
+        tracing::warn!("{w}");
+    }
+    let sim = Simulation::from_parts(c, built.spacecraft, built.plant, Some(ControllerMode::None))?;
+    let unit = UnitHandler::new(c, &sim);
+    Ok((sim, unit))
+}
+
 fn stepper_sim_ns(s: &stepper::DaemonStepper) -> i64 {
     s.sim.time().as_ns()
 }
@@ -436,11 +448,12 @@ fn write_run_toml(
     loaded: &LoadedConfig,
     opts: &Options,
     dt_ns: i64,
+    build_s: f64,
 ) -> Result<(), StartError> {
     let config =
         std::fs::canonicalize(&loaded.file).unwrap_or_else(|_| PathBuf::from(&loaded.file));
     let text = format!(
-        "# adcs-hil run: what `adcs-hil replay` rebuilds the plant from\nconfig = {:?}\nseed = {}\nattitude_step_ns = {dt_ns}\nclock = \"{}\"\n",
+        "# adcs-hil run: what `adcs-hil replay` rebuilds the plant from\nconfig = {:?}\nseed = {}\nattitude_step_ns = {dt_ns}\nbuild_duration_s = {build_s:?}\nclock = \"{}\"\n",
         config.display().to_string(),
         loaded.config.scenario.seed,
         opts.clock
