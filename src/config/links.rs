@@ -34,7 +34,7 @@ pub const DEFAULT_UNIT_UDP: &str = "127.0.0.1:47000";
 pub const DEFAULT_CONTROL_UDP: &str = "127.0.0.1:47001";
 
 /// `[links]`: any combination of the three transports at once.
-#[derive(Debug, Clone, PartialEq, Deserialize)]
+#[derive(Debug, Clone, Default, PartialEq, Deserialize)]
 #[serde(deny_unknown_fields, default)]
 pub struct LinksConfig {
     pub udp: UdpLinkConfig,
@@ -42,16 +42,6 @@ pub struct LinksConfig {
     pub serial: Option<SerialLinkConfig>,
     /// CAN; absent = no CAN link.
     pub can: Option<CanLinkConfig>,
-}
-
-impl Default for LinksConfig {
-    fn default() -> Self {
-        Self {
-            udp: UdpLinkConfig::default(),
-            serial: None,
-            can: None,
-        }
-    }
 }
 
 /// `[links.udp]`
