@@ -27,6 +27,7 @@ use std::fmt;
 use std::ops::Range;
 use std::path::Path;
 
+pub mod include;
 pub mod links;
 pub mod plausible;
 pub use links::{LinksConfig, RtConfig};
@@ -1010,47 +1011,52 @@ impl OutputConfig {
 #[derive(Debug, Clone)]
 pub struct LoadedConfig {
     pub config: Config,
-    /// Directory of the file (relative paths in the config are relative to it).
+    /// Directory of the file (relative paths in the config are relative to it; those a base
+    /// file names are rewritten to be, see [`include`]).
     pub base_dir: std::path::PathBuf,
     pub file: String,
+    /// The file and its bases, their texts: where each key was set.
+    sources: include::Sources,
 }
+
+/// Sections only the daemon (`adcs-hil run`) reads: their defaults are not worth a note from
+/// `simulate` or `check-config`.
+pub const DAEMON_SECTIONS: &[&str] = &["links", "rt"];
 
 impl LoadedConfig {
     /// An issue about `key` found after loading (e.g. while building the scenario from the
-    /// files it names), located in the file by re-reading it (line 0 if that fails).
+    /// files it names), located in the file that set the key (or the closest enclosing one).
     pub fn issue(&self, key: &str, message: &str) -> ConfigIssue {
-        let (line, column) = std::fs::read_to_string(&self.file)
+        let at = self
+            .sources
+            .merged()
             .ok()
-            .map(|text| {
-                let span = locate(&text, key).unwrap_or(0..0);
-                line_col(&text, span.start)
-            })
-            .unwrap_or((0, 0));
-        ConfigIssue {
-            file: self.file.clone(),
-            line,
-            column,
-            key: key.to_string(),
-            message: message.to_string(),
-        }
+            .and_then(|d| locate_in(d.get_ref(), key))
+            .map_or(0, |s| s.start);
+        self.sources.issue(at, key.to_string(), message.to_string())
     }
-}
 
-impl LoadedConfig {
-    /// The top-level sections the file does not write (taken from the built-in PicSat
-    /// defaults), in schema order; every section if the file sets nothing (or cannot be
-    /// re-read).
+    /// The base files this one stands on (`base = …`), nearest first; empty without a base.
+    pub fn bases(&self) -> Vec<&str> {
+        self.sources.files().skip(1).collect()
+    }
+
+    /// The simulation sections (not [`DAEMON_SECTIONS`]) that neither the file nor its bases
+    /// write (taken from the built-in PicSat defaults), in schema order.
     pub fn defaulted_sections(&self) -> Vec<&'static str> {
-        let text = std::fs::read_to_string(&self.file).unwrap_or_default();
-        defaulted_sections(&text)
+        match self.sources.merged() {
+            Ok(d) => absent_sections(d.get_ref()),
+            Err(_) => absent_sections(&Default::default()),
+        }
     }
 
     /// A note naming what the file leaves to the defaults (`None` if it writes every section).
     pub fn defaults_note(&self) -> Option<String> {
         let d = self.defaulted_sections();
+        let empty = self.sources.merged().is_ok_and(|d| d.get_ref().is_empty());
         if d.is_empty() {
             None
-        } else if d.len() == Config::SECTIONS.len() {
+        } else if empty {
             Some(format!(
                 "{} sets nothing: every section is the built-in default (the PicSat scenario of hil-config/picsat.toml)",
                 self.file
@@ -1065,66 +1071,70 @@ impl LoadedConfig {
     }
 }
 
-/// The top-level sections of [`Config::SECTIONS`] that `text` does not write.
+/// The simulation sections of [`Config::SECTIONS`] (not [`DAEMON_SECTIONS`]) that `text` does
+/// not write (a base it names is not read: see [`LoadedConfig::defaulted_sections`]).
 pub fn defaulted_sections(text: &str) -> Vec<&'static str> {
-    let present: Vec<String> = toml::de::DeTable::parse(text)
-        .map(|d| {
-            d.get_ref()
-                .iter()
-                .map(|(k, _)| k.get_ref().to_string())
-                .collect()
-        })
-        .unwrap_or_default();
+    match toml::de::DeTable::parse(text) {
+        Ok(d) => absent_sections(d.get_ref()),
+        Err(_) => absent_sections(&Default::default()),
+    }
+}
+
+fn absent_sections(doc: &toml::de::DeTable) -> Vec<&'static str> {
     Config::SECTIONS
         .iter()
         .copied()
-        .filter(|s| !present.iter().any(|p| p == s))
+        .filter(|s| !DAEMON_SECTIONS.contains(s) && !doc.contains_key(*s))
         .collect()
 }
 
-/// Reads, parses and validates a config file.
+/// Reads, parses and validates a config file (and the bases it names: [`include`]).
 pub fn load(path: &Path) -> Result<LoadedConfig, ConfigError> {
     let file = path.display().to_string();
     let text = std::fs::read_to_string(path).map_err(|e| ConfigError::Io {
         file: file.clone(),
         message: e.to_string(),
     })?;
-    let config = from_str(&text, &file)?;
+    let (config, sources) = parse(path, text)?;
     Ok(LoadedConfig {
         config,
         base_dir: path.parent().map(Path::to_path_buf).unwrap_or_default(),
         file,
+        sources,
     })
 }
 
-/// Parses and validates config text; `file` is used in messages.
+/// Parses and validates config text; `file` is used in messages (and a `base` it names is
+/// read relative to `file`'s directory).
 pub fn from_str(text: &str, file: &str) -> Result<Config, ConfigError> {
-    let config: Config = match toml::from_str(text) {
+    parse(Path::new(file), text.to_string()).map(|(c, _)| c)
+}
+
+/// The text of the file at `path`, with its bases, merged, deserialised and validated.
+fn parse(path: &Path, text: String) -> Result<(Config, include::Sources), ConfigError> {
+    let sources = include::Sources::read(path, text)?;
+    let config = match Config::deserialize(toml::de::Deserializer::from(sources.merged()?)) {
         Ok(c) => c,
         Err(e) => {
+            let doc = sources.merged()?;
+            let (at, key, message) = deser_issue(Some(doc.get_ref()), &e);
             return Err(ConfigError::Invalid {
-                issues: vec![deser_issue(text, file, &e)],
-            })
+                issues: vec![sources.issue(at, key, message)],
+            });
         }
     };
     if let Err(issues) = config.validate() {
+        let doc = sources.merged()?;
         let issues = issues
             .into_iter()
             .map(|(key, message)| {
-                let span = locate(text, &key).unwrap_or(0..0);
-                let (line, column) = line_col(text, span.start);
-                ConfigIssue {
-                    file: file.to_string(),
-                    line,
-                    column,
-                    key,
-                    message,
-                }
+                let at = locate_in(doc.get_ref(), &key).map_or(0, |s| s.start);
+                sources.issue(at, key, message)
             })
             .collect();
         return Err(ConfigError::Invalid { issues });
     }
-    Ok(config)
+    Ok((config, sources))
 }
 
 /// 1-based line and column of a byte offset.
@@ -1161,9 +1171,13 @@ fn key_segments(key: &str) -> Vec<Result<&str, usize>> {
 /// key itself if present, else the closest enclosing key or table. `None` if the text does not
 /// parse or nothing of the path is present.
 pub fn locate(text: &str, key: &str) -> Option<Range<usize>> {
+    locate_in(toml::de::DeTable::parse(text).ok()?.get_ref(), key)
+}
+
+/// [`locate`] in a parsed (or merged) document.
+fn locate_in(doc: &toml::de::DeTable, key: &str) -> Option<Range<usize>> {
     use toml::de::{DeTable, DeValue};
-    let doc = DeTable::parse(text).ok()?;
-    let mut table: &DeTable = doc.get_ref();
+    let mut table: &DeTable = doc;
     let mut value: Option<&DeValue> = None;
     let mut best: Option<Range<usize>> = None;
     for seg in key_segments(key) {
@@ -1197,7 +1211,7 @@ pub fn locate(text: &str, key: &str) -> Option<Range<usize>> {
 
 /// The dotted path of the innermost key whose span contains `offset` (for serde errors, which
 /// carry only a span).
-fn path_at(text: &str, span: &Range<usize>) -> Option<String> {
+fn path_at(doc: &toml::de::DeTable, span: &Range<usize>) -> Option<String> {
     use toml::de::{DeTable, DeValue};
     fn walk(t: &DeTable, prefix: &str, span: &Range<usize>, best: &mut Option<String>) {
         for (k, v) in t.iter() {
@@ -1231,9 +1245,8 @@ fn path_at(text: &str, span: &Range<usize>) -> Option<String> {
             }
         }
     }
-    let doc = DeTable::parse(text).ok()?;
     let mut best = None;
-    walk(doc.get_ref(), "", span, &mut best);
+    walk(doc, "", span, &mut best);
     best
 }
 
@@ -1272,12 +1285,13 @@ pub fn suggest<'a>(unknown: &str, expected: &[&'a str]) -> Option<&'a str> {
         .map(|(_, k)| k)
 }
 
-/// Turns a TOML parse/deserialise error into an issue with file, line and key.
-fn deser_issue(text: &str, file: &str, e: &toml::de::Error) -> ConfigIssue {
+/// A TOML parse/deserialise error as the offset, key and message of an issue (`doc`: the
+/// document that was deserialised, to name the key at the error's span; `None` for a parse
+/// error).
+fn deser_issue(doc: Option<&toml::de::DeTable>, e: &toml::de::Error) -> (usize, String, String) {
     let span = e.span().unwrap_or(0..0);
-    let (line, column) = line_col(text, span.start);
     let raw = e.message().trim().to_string();
-    let mut key = path_at(text, &span).unwrap_or_default();
+    let mut key = doc.and_then(|d| path_at(d, &span)).unwrap_or_default();
     let mut message = raw.clone();
     if let Some(rest) = raw.strip_prefix("unknown field `") {
         // serde: "unknown field `x`, expected one of `a`, `b`" (or "expected `a`", "there are no fields")
@@ -1303,13 +1317,7 @@ fn deser_issue(text: &str, file: &str, e: &toml::de::Error) -> ConfigIssue {
     } else if key.is_empty() {
         key = "(document)".into();
     }
-    ConfigIssue {
-        file: file.to_string(),
-        line,
-        column,
-        key,
-        message,
-    }
+    (span.start, key, message)
 }
 
 #[cfg(test)]

@@ -400,8 +400,8 @@ pub fn build_loaded(
 }
 
 impl LoadedConfig {
-    /// A [`ScenarioError::Key`] turned into [`ScenarioError::Located`] (re-reads the file to
-    /// find the key's line); other errors unchanged.
+    /// A [`ScenarioError::Key`] turned into [`ScenarioError::Located`] (the key's line in the
+    /// file, or the base, that set it); other errors unchanged.
     pub fn locate_error(&self, e: ScenarioError) -> ScenarioError {
         match e {
             ScenarioError::Key { key, message } => {

@@ -279,3 +279,267 @@ fn an_absurd_duration_is_refused() {
     let err = String::from_utf8_lossy(&o.stderr);
     assert!(err.contains("--duration must be in"), "{err}");
 }
+
+// ---------------------------------------------------------------------------------------------
+// `base = "FILE"`: a file over another one (config/include.rs).
+
+fn tmp_dir(name: &str) -> std::path::PathBuf {
+    let d = std::env::temp_dir().join(format!("adcs-hil-config-{}-{name}", std::process::id()));
+    let _ = std::fs::remove_dir_all(&d);
+    std::fs::create_dir_all(&d).unwrap();
+    d
+}
+
+fn write(dir: &Path, name: &str, text: &str) -> std::path::PathBuf {
+    let p = dir.join(name);
+    if let Some(parent) = p.parent() {
+        std::fs::create_dir_all(parent).unwrap();
+    }
+    std::fs::write(&p, text).unwrap();
+    p
+}
+
+fn load_err(p: &Path) -> ConfigError {
+    let e = config::load(p).unwrap_err();
+    println!("{e}");
+    e
+}
+
+#[test]
+fn a_daughter_overrides_one_key_and_keeps_the_rest() {
+    let d = tmp_dir("merge");
+    write(
+        &d,
+        "base.toml",
+        "[integration]\norbit_step_s = 5.0\nattitude_step_s = 0.1\n\
+         [output]\ntruth_step_s = 2.0\n[attitude]\nq_a_i = [0.0, 1.0, 0.0, 0.0]\n",
+    );
+    let p = write(
+        &d,
+        "daughter.toml",
+        "base = \"base.toml\"\n[integration]\nattitude_step_s = 0.05\n\
+         [attitude]\nq_a_i = [0.0, 0.0, 1.0]\n",
+    );
+    // arrays replace (a 3-element quaternion is a type error, in the daughter)
+    let e = load_err(&p);
+    assert!(e.issues()[0].file.ends_with("daughter.toml"), "{e}");
+    assert_eq!(e.issues()[0].line, 5, "{e}");
+    let p = write(
+        &d,
+        "daughter.toml",
+        "base = \"base.toml\"\n[integration]\nattitude_step_s = 0.05\n\
+         [attitude]\nq_a_i = [0.0, 0.0, 1.0, 0.0]\n",
+    );
+    let l = config::load(&p).unwrap();
+    let c = &l.config;
+    assert_eq!(c.integration.attitude_step_s, 0.05);
+    assert_eq!(c.integration.orbit_step_s, 5.0); // the base's, not the default 10 s
+    assert_eq!(c.output.truth_step_s, 2.0);
+    assert_eq!(c.attitude.q_a_i, [0.0, 0.0, 1.0, 0.0]);
+    assert_eq!(c.attitude.tipoff_rate_degps, 1.78); // written by neither: the default
+    assert_eq!(l.bases(), [d.join("base.toml").display().to_string()]);
+    assert_eq!(l.file, p.display().to_string());
+    // a section the base writes is not "left to the defaults"
+    let note = l.defaults_note().unwrap();
+    assert!(
+        note.contains("scenario") && !note.contains("integration"),
+        "{note}"
+    );
+    assert!(
+        !note.contains("output") && !note.contains("links"),
+        "{note}"
+    );
+}
+
+#[test]
+fn an_unknown_key_in_the_base_is_reported_at_the_base_line() {
+    let d = tmp_dir("unknown");
+    let base = edit("tipoff_rate_degps", "tipof_rate_degps = 1.78");
+    write(&d, "base.toml", &base);
+    let p = write(
+        &d,
+        "daughter.toml",
+        "# a daughter\nbase = \"base.toml\"\n\n[attitude]\ntipoff_axis_a = [1.0, 0.0, 0.0]\n",
+    );
+    let e = load_err(&p);
+    let i = &e.issues()[0];
+    assert_eq!(i.file, d.join("base.toml").display().to_string(), "{e}");
+    assert_eq!(i.line, line_of(&base, "tipof_rate_degps"), "{e}");
+    assert_eq!(i.column, 1, "{e}");
+    assert_eq!(i.key, "attitude.tipof_rate_degps", "{e}");
+    assert!(
+        i.message.contains("did you mean `tipoff_rate_degps`"),
+        "{e}"
+    );
+    // a bad value in the base (a validation issue) likewise
+    write(&d, "base.toml", &edit("mass_kg", "mass_kg = -3.5"));
+    let e = load_err(&p);
+    assert!(e.issues()[0].file.ends_with("base.toml"), "{e}");
+    assert_eq!(
+        e.issues()[0].line,
+        line_of(&picsat_text(), "mass_kg"),
+        "{e}"
+    );
+}
+
+#[test]
+fn a_bad_value_in_the_daughter_is_reported_at_the_daughter_line() {
+    let d = tmp_dir("daughter");
+    let text = format!("base = {PICSAT:?}\n\n[spacecraft]\nmass_kg = -1.0\n");
+    let p = write(&d, "daughter.toml", &text);
+    let e = load_err(&p);
+    let i = &e.issues()[0];
+    assert_eq!(
+        (i.file.as_str(), i.line, i.key.as_str()),
+        (p.to_str().unwrap(), 4, "spacecraft.mass_kg"),
+        "{e}"
+    );
+    // a wrong type and an unknown key, in a table the base writes too
+    let p = write(
+        &d,
+        "daughter.toml",
+        &format!("base = {PICSAT:?}\n[integration]\n\norbit_step_s = \"ten\"\n"),
+    );
+    let e = load_err(&p);
+    assert_eq!(
+        (e.issues()[0].file.as_str(), e.issues()[0].line),
+        (p.to_str().unwrap(), 4)
+    );
+    let p = write(
+        &d,
+        "daughter.toml",
+        &format!("base = {PICSAT:?}\n[links.udp]\nunit = \"127.0.0.1:1\"\nport = 3\n"),
+    );
+    let e = load_err(&p);
+    let i = &e.issues()[0];
+    assert_eq!((i.line, i.key.as_str()), (4, "links.udp.port"), "{e}");
+    // a base that is not a string
+    let p = write(&d, "daughter.toml", "\nbase = 3\n");
+    let e = load_err(&p);
+    assert_eq!(
+        (e.issues()[0].line, e.issues()[0].key.as_str()),
+        (2, "base")
+    );
+    // `base` only at the top
+    let p = write(&d, "daughter.toml", "[scenario]\nbase = \"x.toml\"\n");
+    assert!(load_err(&p).to_string().contains("scenario.base"));
+}
+
+#[test]
+fn a_missing_base_names_the_base_key() {
+    let d = tmp_dir("missing");
+    let p = write(&d, "oils.toml", "base = \"nope.toml\"\n");
+    let e = load_err(&p);
+    let msg = e.to_string();
+    let want = format!(
+        "{}:1:1: key `base`: cannot read {}: ",
+        p.display(),
+        d.join("nope.toml").display()
+    );
+    assert!(msg.starts_with(&want), "{msg}");
+    assert!(msg.contains("No such file"), "{msg}");
+}
+
+#[test]
+fn a_cycle_of_bases_is_an_error_naming_the_files() {
+    let d = tmp_dir("cycle");
+    let a = write(&d, "a.toml", "base = \"b.toml\"\n");
+    write(
+        &d,
+        "b.toml",
+        "[scenario]\nname = \"b\"\nbase = \"a.toml\"\n",
+    );
+    // (`base` inside [scenario] is not a base: an unknown key)
+    assert!(load_err(&a).to_string().contains("scenario.base"));
+    write(
+        &d,
+        "b.toml",
+        "base = \"a.toml\"\n[scenario]\nname = \"b\"\n",
+    );
+    let e = load_err(&a);
+    let i = &e.issues()[0];
+    assert!(i.file.ends_with("b.toml") && i.key == "base", "{e}");
+    assert!(
+        i.message.contains("cycle")
+            && i.message.contains("a.toml → ")
+            && i.message.contains("b.toml → "),
+        "{e}"
+    );
+    // a file that is its own base
+    let s = write(&d, "self.toml", "base = \"./self.toml\"\n");
+    assert!(load_err(&s).to_string().contains("cycle"));
+    // too deep: f0 → f1 → … → f9
+    for k in 0..10 {
+        write(
+            &d,
+            &format!("f{k}.toml"),
+            &format!("base = \"f{}.toml\"\n", k + 1),
+        );
+    }
+    write(&d, "f10.toml", "");
+    let e = load_err(&d.join("f0.toml"));
+    assert!(e.to_string().contains("deeper than 8"), "{e}");
+    // 8 deep is fine
+    let l = config::load(&d.join("f2.toml")).unwrap();
+    assert_eq!(l.bases().len(), 8);
+}
+
+/// A file named inside a base stays relative to the base's directory.
+#[test]
+fn a_base_in_another_directory_keeps_its_file_paths() {
+    let d = tmp_dir("subdir");
+    write(&d, "common/m.shc", "# not read here\n");
+    write(
+        &d,
+        "common/base.toml",
+        "[environment.magnetic]\ndegree = 13\ncoefficients_file = \"m.shc\"\n",
+    );
+    let p = write(
+        &d,
+        "bench/daughter.toml",
+        "base = \"../common/base.toml\"\n",
+    );
+    let l = config::load(&p).unwrap();
+    let f = l
+        .config
+        .environment
+        .magnetic
+        .coefficients_file
+        .clone()
+        .unwrap();
+    assert!(
+        l.base_dir.join(&f).is_file(),
+        "{f} from {}",
+        l.base_dir.display()
+    );
+    // a file the daughter itself names is relative to the daughter
+    let p = write(
+        &d,
+        "bench/daughter.toml",
+        "base = \"../common/base.toml\"\n[environment.magnetic]\ncoefficients_file = \"mine.shc\"\n",
+    );
+    let l = config::load(&p).unwrap();
+    assert_eq!(
+        l.config.environment.magnetic.coefficients_file.as_deref(),
+        Some("mine.shc")
+    );
+    // an error about the base's file (found while building: it is no SHC file) is located at
+    // the base's line
+    let p = write(
+        &d,
+        "bench/daughter.toml",
+        "base = \"../common/base.toml\"\n",
+    );
+    let l = config::load(&p).unwrap();
+    match adcs_hil::scenario::build_for_run(&l, 10.0) {
+        Err(adcs_hil::scenario::ScenarioError::Located(i)) => {
+            assert!(i.file.ends_with("base.toml"), "{i}");
+            assert_eq!(
+                (i.line, i.key.as_str()),
+                (3, "environment.magnetic.coefficients_file")
+            );
+        }
+        Err(e) => panic!("not located: {e}"),
+        Ok(_) => panic!("built with a bad coefficient file"),
+    }
+}

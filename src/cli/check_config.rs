@@ -20,6 +20,9 @@ pub fn run(a: Args) -> Result<()> {
     adcs_hil::simulation::Simulation::from_parts(c, built.spacecraft, built.plant, None)?;
     // User strings are printed escaped: a name holding a newline cannot fake a line.
     println!("{}: ok", Escaped(&loaded.file));
+    for b in loaded.bases() {
+        println!("  base         {}", Escaped(b));
+    }
     if let Some(n) = loaded.defaults_note() {
         println!("  note         {n}");
     }
