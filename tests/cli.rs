@@ -317,6 +317,31 @@ fn check_config_reports_file_line_key() {
     );
 }
 
+/// A daemon config on `base = "picsat.toml"` checks like picsat.toml itself: ok, its base
+/// named, no section left to the defaults.
+#[test]
+fn check_config_follows_a_base() {
+    let oils = concat!(env!("CARGO_MANIFEST_DIR"), "/hil-config/oils-udp.toml");
+    let o = run(&["check-config", oils]);
+    assert!(o.status.success(), "{}", stderr(&o));
+    let out = String::from_utf8_lossy(&o.stdout);
+    assert!(out.starts_with(&format!("{oils}: ok\n")), "{out}");
+    assert!(out.contains(&format!("  base         {PICSAT}\n")), "{out}");
+    assert!(out.contains("attitude 0.01 s"), "{out}");
+    assert!(!out.contains("note"), "{out}");
+    // an error in the base names the base (through the daughter)
+    let dir = tmp("cc-base");
+    std::fs::write(dir.join("base.toml"), "[spacecraft]\n\nmass = 3.5\n").unwrap();
+    std::fs::write(dir.join("d.toml"), "base = \"base.toml\"\n").unwrap();
+    let o = run(&["check-config", dir.join("d.toml").to_str().unwrap()]);
+    assert_eq!(o.status.code(), Some(1));
+    let e = stderr(&o);
+    assert!(
+        e.contains("base.toml:3:1") && e.contains("`mass_kg`"),
+        "{e}"
+    );
+}
+
 #[test]
 fn simulate_writes_truth_and_summary() {
     let dir = tmp("sim");
