@@ -113,7 +113,7 @@ fn fault_kind(s: &str) -> Result<sim::FaultKind> {
 }
 
 fn ns(s: f64, what: &str) -> Result<u64> {
-    if !(s.is_finite() && s >= 0.0 && s < 9.2e9) {
+    if !(s.is_finite() && (0.0..9.2e9).contains(&s)) {
         bail!("{what} must be a time ≥ 0 s, got {s}");
     }
     Ok((s * 1e9).round() as u64)

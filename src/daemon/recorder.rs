@@ -24,7 +24,6 @@ use super::messages::{CommandRecord, RecordMsg};
 use crate::pcapng::{self, Direction, PcapngWriter};
 use crate::record::row_file::RowFile;
 use crate::record::{RecordError, Recorder};
-use crate::time::s_from_ns;
 
 pub const COMMANDS_CSV: &str = "commands.csv";
 pub const WIRE_PCAPNG: &str = "wire.pcapng";
@@ -257,7 +256,7 @@ impl RunRecorder {
                 w,
                 "{},{},{},{},{:02x}{:02x},{hex}",
                 c.step,
-                s_from_ns(c.sim_ns),
+                c.sim_ns as f64 / 1e9,
                 c.set.name(),
                 c.peer,
                 c.id.group,

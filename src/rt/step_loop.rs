@@ -10,7 +10,7 @@
 //! Ordering, for determinism: every request and control message that is in the queues when the
 //! loop looks is handled before the next step, so in lockstep "command, then `Step(1)`" always
 //! applies the command before that step. A `Step(n)` / `RunUntil(t)` is answered (an
-//! [`Output::Granted`]-done event) when its steps are done, with the new simulation time.
+//! [`Event::StepsDone`] event) when its steps are done, with the new simulation time.
 
 use std::sync::atomic::{AtomicBool, Ordering};
 use std::sync::Arc;

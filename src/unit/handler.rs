@@ -302,18 +302,18 @@ impl UnitHandler {
                 for (i, v) in rpm.iter().enumerate() {
                     self.check_speed(i, *v, 2 * i as u16)?;
                 }
-                self.wheels(sim, rpm.map(|v| speed_cmd(v)))?;
+                self.wheels(sim, rpm.map(speed_cmd))?;
                 Self::ack(cmd)
             }
             C::GetSpeedAllRws => Ok(Response::GetSpeedAllRws(RwSpeeds {
-                rpm: self.last(sim).map_or([0; 3], |s| tm::wheel_rpm(s)),
+                rpm: self.last(sim).map_or([0; 3], tm::wheel_rpm),
             })),
             C::SetAccAllRws(a) => {
                 self.actuators_free()?;
                 for (i, v) in a.rpmps.iter().enumerate() {
                     self.check_accel(i, *v, 2 * i as u16)?;
                 }
-                self.wheels(sim, a.rpmps.map(|v| accel_cmd(v)))?;
+                self.wheels(sim, a.rpmps.map(accel_cmd))?;
                 Self::ack(cmd)
             }
             C::SetSleepAllRws(_) => {

@@ -9,6 +9,7 @@ pub mod alloc;
 pub mod allan;
 pub mod check;
 pub mod csv;
+pub mod daemon;
 pub mod data;
 pub mod exe;
 pub mod frames;
