@@ -1,9 +1,11 @@
-//! Links: the transports between the emulated iADCS-100 and the flight software (UART here;
-//! UDP and CAN follow), and the simulator-control channel ([`control`]: live faults). A link only moves bytes — and frames them with `iadcs-protocol` — and
+//! Links: the transports between the emulated iADCS-100 and the flight software (UART in
+//! [`serial`], CAN in [`can`]; UDP follows), and the simulator-control channel ([`control`]:
+//! live faults). A link only moves bytes — and frames them with `iadcs-protocol` — and
 //! never knows physics. Each runs its blocking I/O on its own threads with short timeouts,
 //! talks to the rest of the daemon through bounded queues, and treats a vanished peer as a
 //! clear, counted event (never a panic).
 
+pub mod can;
 pub mod control;
 pub mod serial;
 
