@@ -224,7 +224,9 @@ impl Io {
         let now = Instant::now();
         let up = iface_up(&cfg.iface);
         if !up {
+            // Counted as a down event, so that every `link_up` follows a `link_down`.
             tracing::warn!("CAN link: {} is down; waiting for it", cfg.iface);
+            shared.counters.down();
             shared.set_down(Some(format!("{} is down", cfg.iface)));
         }
         Io {
