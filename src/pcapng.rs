@@ -10,7 +10,7 @@
 //! - UDP datagrams: [`LINKTYPE_IPV4`], each inside a synthetic IPv4 + UDP header that carries
 //!   the real addresses and ports ([`ipv4_udp`]), with valid checksums, so dissectors see UDP.
 //! - CAN frames: [`LINKTYPE_CAN_SOCKETCAN`]: the 4-byte identifier *big-endian* with the EFF
-//!   flag, length, FD flags, two reserved bytes, then the data ([`socketcan`]).
+//!   flag, length, FD flags, two reserved bytes, then the data ([`socketcan()`]).
 //! - UART frames: [`LINKTYPE_USER0`], the deframed bytes as received (a Lua dissector can be
 //!   attached with `DLT_USER` preferences).
 
