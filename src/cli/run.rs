@@ -15,7 +15,7 @@
 
 use super::signal;
 use adcs_hil::config::links::parse_socket_addr;
-use adcs_hil::daemon::{self, Options, Summary};
+use adcs_hil::daemon::{self, CanOptions, Options, Summary};
 use adcs_hil::record::Escaped;
 use adcs_hil::rt::clock::ClockMode;
 use adcs_hil::rt::sched::RtRequest;
@@ -72,6 +72,31 @@ fn parse_serial(s: &str) -> Result<(String, u32)> {
     }
 }
 
+/// `IFACE[@BITRATE][,fd]`.
+fn parse_can(s: &str) -> Result<CanOptions> {
+    let (head, fd) = match s.strip_suffix(",fd") {
+        Some(h) => (h, true),
+        None => (s, false),
+    };
+    let (iface, bitrate) = match head.split_once('@') {
+        Some((i, b)) => (
+            i,
+            b.parse()
+                .with_context(|| format!("--can {s}: `{b}` is not a bit rate"))?,
+        ),
+        None => (head, adcs_hil::link::can::DEFAULT_BITRATE),
+    };
+    if iface.is_empty() {
+        bail!("--can {s}: no interface name (e.g. --can vcan0@500000,fd)");
+    }
+    Ok(CanOptions {
+        iface: iface.to_string(),
+        bitrate,
+        fd,
+        data_bitrate: adcs_hil::link::can::DEFAULT_DATA_BITRATE,
+    })
+}
+
 pub fn run(a: Args) -> Result<()> {
     let loaded = adcs_hil::config::load(&a.file)?;
     let c = &loaded.config;
@@ -120,6 +145,15 @@ pub fn run(a: Args) -> Result<()> {
         Some(s) => Some(parse_serial(s)?),
         None => c.links.serial.as_ref().map(|s| (s.path.clone(), s.baud)),
     };
+    let can = match &a.can {
+        Some(s) => Some(parse_can(s)?),
+        None => c.links.can.as_ref().map(|l| CanOptions {
+            iface: l.iface.clone(),
+            bitrate: l.bitrate,
+            fd: l.fd,
+            data_bitrate: l.data_bitrate,
+        }),
+    };
     let opts = Options {
         clock,
         duration_s: a.duration,
@@ -128,6 +162,7 @@ pub fn run(a: Args) -> Result<()> {
         unit_udp,
         control_udp,
         serial,
+        can,
         rt: RtRequest {
             fifo_priority: c.rt.fifo_priority,
             mlockall: c.rt.mlockall,
@@ -196,6 +231,11 @@ fn print_summary(s: &Summary, out: &std::path::Path) {
     match s.lateness.summary() {
         Some(l) => println!("  lateness         {l}"),
         None => println!("  lateness         no paced steps"),
+    }
+    for (what, h) in [("replies", &s.to_wire), ("pushed tm", &s.to_wire_pushed)] {
+        if let Some(l) = h.summary() {
+            println!("  to wire {what:<8} {l}");
+        }
     }
     for (name, c) in &s.links {
         println!(

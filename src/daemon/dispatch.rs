@@ -19,7 +19,8 @@ use super::Shared;
 use crate::link::udp::Pending;
 use crate::link::Peer;
 use crate::pcapng::Direction;
-use crate::rt::clock::ClockMode;
+use crate::rt::clock::{ClockMode, MonotonicClock, TimeSource};
+use crate::rt::lateness::LatenessHistogram;
 use crate::rt::step_loop::{Event, LoopStatus, StopReason};
 
 /// The dispatcher's view of the links and the step thread's queues.
@@ -32,6 +33,10 @@ pub struct Dispatcher {
     pub capture: std::sync::mpsc::SyncSender<WireRecord>,
     buf: [u8; udp::MAX_FRAME],
     started: std::time::Instant,
+    /// Time from the step thread producing a unit message to its send call returning, ns:
+    /// replies and pushed telemetry (the sample-to-wire latency of subscribed telemetry).
+    pub to_wire: LatenessHistogram,
+    pub to_wire_pushed: LatenessHistogram,
 }
 
 /// Wire value of a clock mode.
@@ -62,6 +67,8 @@ impl Dispatcher {
             capture,
             buf: [0; udp::MAX_FRAME],
             started: std::time::Instant::now(),
+            to_wire: LatenessHistogram::new(),
+            to_wire_pushed: LatenessHistogram::new(),
         }
     }
 
@@ -158,11 +165,20 @@ impl Dispatcher {
                 seq,
                 sim_ns,
                 msg,
-            } => match peer {
-                Peer::Udp(to) => self.send_udp(false, to, seq, sim_ns, &msg),
-                Peer::Serial => self.links.send_serial(&msg, &self.shared, &self.capture),
-                Peer::Can(addr) => self.links.send_can(addr, &msg, &self.shared, &self.capture),
-            },
+                made_ns,
+            } => {
+                match peer {
+                    Peer::Udp(to) => self.send_udp(false, to, seq, sim_ns, &msg),
+                    Peer::Serial => self.links.send_serial(&msg, &self.shared, &self.capture),
+                    Peer::Can(addr) => self.links.send_can(addr, &msg, &self.shared),
+                }
+                let dt = MonotonicClock.now_ns().saturating_sub(made_ns);
+                if matches!(msg, unit::Message::Telemetry(_)) {
+                    self.to_wire_pushed.record(dt);
+                } else {
+                    self.to_wire.record(dt);
+                }
+            }
             Output::Sim {
                 peer,
                 seq,

@@ -20,6 +20,7 @@ use super::counters::LinkCounters;
 use super::messages::{Body, Request};
 use super::recorder::{wall_ns, WireRecord};
 use super::Shared;
+use crate::link::can::{CanLink, CanStats};
 use crate::link::serial::{SerialConfig, SerialError, SerialLink};
 use crate::link::Peer;
 use crate::pcapng::Direction;
@@ -33,6 +34,9 @@ pub const CAN: usize = 3;
 /// Names of the counters' links, in [`Shared::links`] order.
 pub const LINK_NAMES: [&str; 4] = ["unit-udp", "control-udp", "serial", "can"];
 
+/// The CAN link (it reopens a vanished interface itself).
+pub type CanSlot = Arc<CanLink>;
+
 /// A serial link that may come and go.
 pub type SerialSlot = Arc<Mutex<Option<Arc<SerialLink>>>>;
 
@@ -43,6 +47,7 @@ pub struct LinkSet {
     pub control_udp: std::net::UdpSocket,
     pub control_addr: Option<SocketAddr>,
     pub serial: Option<SerialSlot>,
+    pub can: Option<CanSlot>,
 }
 
 /// The deframed UART frame (flags, ID, payload, CRC: SPEC §4 before COBS) of a message, as
@@ -93,14 +98,17 @@ impl LinkSet {
         send_on_serial(&link, msg, shared, capture);
     }
 
-    pub fn send_can(
-        &self,
-        _addr: u8,
-        _msg: &unit::Message,
-        shared: &Shared,
-        _capture: &SyncSender<WireRecord>,
-    ) {
-        LinkCounters::inc(&shared.links[CAN].send_errors);
+    /// Sends on the CAN link (to the configured OBC address: single frame or ISO-TP); the
+    /// frames reach the capture through the link's tap.
+    pub fn send_can(&self, _addr: u8, msg: &unit::Message, shared: &Shared) {
+        match &self.can {
+            Some(link) => {
+                if link.send(msg).is_err() {
+                    LinkCounters::inc(&shared.links[CAN].send_errors);
+                }
+            }
+            None => LinkCounters::inc(&shared.links[CAN].send_errors),
+        }
     }
 }
 
@@ -257,6 +265,97 @@ impl SerialBridge {
                     &self.capture,
                 );
             }
+        }
+    }
+}
+
+/// The CAN link's bridge: requests to the step thread, decode errors answered, the link's own
+/// counters folded into the daemon's.
+pub struct CanBridge {
+    pub link: CanSlot,
+    pub requests: rtrb::Producer<Request>,
+    pub step_wake: Wake,
+    pub shared: Arc<Shared>,
+    pub stop: Arc<AtomicBool>,
+}
+
+impl CanBridge {
+    pub fn spawn(self) -> std::io::Result<JoinHandle<()>> {
+        std::thread::Builder::new()
+            .name("can-bridge".into())
+            .spawn(move || self.run())
+    }
+
+    fn run(mut self) {
+        let shared = self.shared.clone();
+        let c = &shared.links[CAN];
+        let mut seen = CanStats::default();
+        while !self.stop.load(Ordering::Relaxed) {
+            if let Some(m) = self.link.recv_timeout(Duration::from_millis(20)) {
+                match m.message() {
+                    Ok(unit::Message::Request(cmd)) => {
+                        let req = Request {
+                            peer: Peer::Can(m.source),
+                            seq: 0,
+                            body: Body::Unit(cmd),
+                        };
+                        if self.requests.push(req).is_err() {
+                            LinkCounters::inc(&c.queue_drops);
+                            let busy =
+                                unit::Message::Error(m.id, ErrorReply::new(ErrorCode::Busy, 0));
+                            if self.link.send(&busy).is_err() {
+                                LinkCounters::inc(&c.send_errors);
+                            }
+                        } else {
+                            self.step_wake.wake();
+                        }
+                    }
+                    Ok(_) => LinkCounters::inc(&c.wrong_kind),
+                    Err(e) => {
+                        let reply = ErrorReply::for_decode_error(&e)
+                            .unwrap_or(ErrorReply::new(ErrorCode::BadLength, 0));
+                        if self.link.send(&unit::Message::Error(m.id, reply)).is_err() {
+                            LinkCounters::inc(&c.send_errors);
+                        }
+                    }
+                }
+            }
+            let st = self.link.stats();
+            let d = |a: u64, b: u64| a.saturating_sub(b);
+            LinkCounters::add(&c.frames_in, d(st.rx_frames, seen.rx_frames));
+            LinkCounters::add(&c.bytes_in, d(st.rx_bytes, seen.rx_bytes));
+            LinkCounters::add(&c.frames_out, d(st.tx_frames, seen.tx_frames));
+            LinkCounters::add(&c.bytes_out, d(st.tx_bytes, seen.tx_bytes));
+            LinkCounters::add(
+                &c.unknown_ids,
+                d(st.rx_unknown_ids(), seen.rx_unknown_ids()),
+            );
+            LinkCounters::add(&c.malformed, d(st.rx_malformed(), seen.rx_malformed()));
+            LinkCounters::add(
+                &c.bad_payload,
+                d(
+                    st.rx_bad_length + st.rx_bad_payload,
+                    seen.rx_bad_length + seen.rx_bad_payload,
+                ),
+            );
+            LinkCounters::add(
+                &c.isotp_timeouts,
+                d(
+                    st.rx_isotp_timeouts + st.tx_isotp_timeouts,
+                    seen.rx_isotp_timeouts + seen.tx_isotp_timeouts,
+                ),
+            );
+            LinkCounters::add(&c.queue_drops, d(st.rx_queue_full, seen.rx_queue_full));
+            LinkCounters::add(
+                &c.send_errors,
+                d(
+                    st.tx_queue_full + st.tx_dropped_down + st.tx_dropped_busy,
+                    seen.tx_queue_full + seen.tx_dropped_down + seen.tx_dropped_busy,
+                ),
+            );
+            LinkCounters::add(&c.peers_seen, d(st.peers_seen, seen.peers_seen));
+            LinkCounters::add(&c.link_down, d(st.link_down, seen.link_down));
+            seen = st;
         }
     }
 }

@@ -42,6 +42,9 @@ pub enum Output {
         /// Simulation time when it was produced (the UDP header's time).
         sim_ns: i64,
         msg: unit::Message,
+        /// `CLOCK_MONOTONIC` ns when the step thread produced it (the dispatcher measures the
+        /// time to the wire from it).
+        made_ns: u64,
     },
     /// A simulator-control reply on the control port.
     Sim {

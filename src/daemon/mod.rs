@@ -122,9 +122,30 @@ pub struct Options {
     pub control_udp: SocketAddr,
     /// Serial device and baud.
     pub serial: Option<(String, u32)>,
+    /// SocketCAN interface, bitrates and FD.
+    pub can: Option<CanOptions>,
     pub rt: RtRequest,
     pub request_queue: usize,
     pub output_queue: usize,
+}
+
+/// The CAN link's settings (`[links.can]`, `--can`).
+#[derive(Debug, Clone, PartialEq, Eq)]
+pub struct CanOptions {
+    pub iface: String,
+    pub bitrate: u32,
+    pub fd: bool,
+    pub data_bitrate: u32,
+}
+
+impl std::fmt::Display for CanOptions {
+    fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
+        write!(f, "{}@{}", self.iface, self.bitrate)?;
+        if self.fd {
+            write!(f, ",fd")?;
+        }
+        Ok(())
+    }
 }
 
 /// Why the daemon could not start.
@@ -143,6 +164,12 @@ pub enum StartError {
         path: String,
         #[source]
         source: crate::link::serial::SerialError,
+    },
+    #[error("CAN link {iface}: {source}")]
+    Can {
+        iface: String,
+        #[source]
+        source: crate::link::can::CanError,
     },
     #[error("{0}")]
     Io(#[from] std::io::Error),
@@ -188,6 +215,9 @@ pub struct Summary {
     pub record_drops: u64,
     pub failure: Option<String>,
     pub rt_warnings: Vec<String>,
+    /// Step thread → send call returned, for replies and for pushed (subscribed) telemetry.
+    pub to_wire: LatenessHistogram,
+    pub to_wire_pushed: LatenessHistogram,
 }
 
 /// A running daemon.
@@ -198,12 +228,21 @@ pub struct Daemon {
     rec_done: Arc<AtomicBool>,
     started: Instant,
     step: JoinHandle<StepResult>,
-    dispatcher: JoinHandle<(StopReason, LoopStatus)>,
+    dispatcher: JoinHandle<DispatchResult>,
     io: Vec<JoinHandle<()>>,
     recorder: JoinHandle<RecorderReport>,
     shared: Arc<Shared>,
     out: PathBuf,
     serial_present: bool,
+    can_present: bool,
+}
+
+/// What the dispatcher thread returns.
+struct DispatchResult {
+    reason: StopReason,
+    status: LoopStatus,
+    to_wire: LatenessHistogram,
+    to_wire_pushed: LatenessHistogram,
 }
 
 struct StepResult {
@@ -242,6 +281,7 @@ pub fn start(loaded: &LoadedConfig, opts: Options) -> Result<Daemon, StartError>
     shared.present[links::UNIT_UDP].store(opts.unit_udp.is_some(), Ordering::Relaxed);
     shared.present[links::CONTROL_UDP].store(true, Ordering::Relaxed);
     shared.present[links::SERIAL].store(opts.serial.is_some(), Ordering::Relaxed);
+    shared.present[links::CAN].store(opts.can.is_some(), Ordering::Relaxed);
     let stop = Arc::new(AtomicBool::new(false));
     let io_stop = Arc::new(AtomicBool::new(false));
     let rec_done = Arc::new(AtomicBool::new(false));
@@ -250,6 +290,7 @@ pub fn start(loaded: &LoadedConfig, opts: Options) -> Result<Daemon, StartError>
     let (cap_tx, cap_rx) = std::sync::mpsc::sync_channel(CAPTURE_QUEUE);
     let (udp_req_tx, udp_req_rx) = rtrb::RingBuffer::new(opts.request_queue);
     let (ser_req_tx, ser_req_rx) = rtrb::RingBuffer::new(opts.request_queue);
+    let (can_req_tx, can_req_rx) = rtrb::RingBuffer::new(opts.request_queue);
     let (ctl_tx, ctl_rx) = rtrb::RingBuffer::new(CONTROL_QUEUE);
     let (out_tx, out_rx) = rtrb::RingBuffer::new(opts.output_queue);
     let (ev_tx, ev_rx) = rtrb::RingBuffer::new(EVENT_QUEUE);
@@ -274,6 +315,46 @@ pub fn start(loaded: &LoadedConfig, opts: Options) -> Result<Daemon, StartError>
                     source,
                 })?,
             )
+        }
+        None => None,
+    };
+
+    let can_link = match &opts.can {
+        Some(o) => {
+            let tap_tx = cap_tx.clone();
+            let tap_shared = shared.clone();
+            let tap = crate::link::can::FrameTap(Arc::new(
+                move |incoming: bool, id: u32, fd: bool, data: &[u8]| {
+                    let r = recorder::WireRecord::Can {
+                        dir: if incoming {
+                            crate::pcapng::Direction::In
+                        } else {
+                            crate::pcapng::Direction::Out
+                        },
+                        id,
+                        fd,
+                        wall_ns: recorder::wall_ns(),
+                        sim_ns: tap_shared.sim_ns(),
+                        data: data.to_vec(),
+                    };
+                    if tap_tx.try_send(r).is_err() {
+                        LinkCounters::inc(&tap_shared.links[links::CAN].capture_drops);
+                    }
+                },
+            ));
+            let cfg = crate::link::can::CanConfig {
+                iface: o.iface.clone(),
+                bitrate: o.bitrate,
+                fd: o.fd,
+                data_bitrate: o.data_bitrate,
+                tap: Some(tap),
+                ..Default::default()
+            };
+            let link = crate::link::can::CanLink::open(cfg).map_err(|source| StartError::Can {
+                iface: o.iface.clone(),
+                source,
+            })?;
+            Some(Arc::new(link))
         }
         None => None,
     };
@@ -320,7 +401,7 @@ pub fn start(loaded: &LoadedConfig, opts: Options) -> Result<Daemon, StartError>
                 let mut lp = StepLoop::new(
                     stepper,
                     pacer,
-                    vec![udp_req_rx, ser_req_rx],
+                    vec![udp_req_rx, ser_req_rx, can_req_rx],
                     ctl_rx,
                     out_tx,
                     ev_tx,
@@ -381,25 +462,44 @@ pub fn start(loaded: &LoadedConfig, opts: Options) -> Result<Daemon, StartError>
         };
         io.push(bridge.spawn()?);
     }
+    if let Some(link) = &can_link {
+        let bridge = links::CanBridge {
+            link: link.clone(),
+            requests: can_req_tx,
+            step_wake: step_wake.clone(),
+            shared: shared.clone(),
+            stop: io_stop.clone(),
+        };
+        io.push(bridge.spawn()?);
+    }
     let link_set = links::LinkSet {
         unit_udp: udp.unit,
         unit_addr: udp.unit_addr,
         control_udp: udp.control,
         control_addr: Some(udp.control_addr),
         serial: serial_slot.clone(),
+        can: can_link.clone(),
     };
     let dispatcher = {
         let shared = shared.clone();
         let mut d = dispatch::Dispatcher::new(out_rx, ev_rx, link_set, pending, shared, cap_tx);
         std::thread::Builder::new()
             .name("dispatch".into())
-            .spawn(move || d.run())?
+            .spawn(move || {
+                let (reason, status) = d.run();
+                DispatchResult {
+                    reason,
+                    status,
+                    to_wire: d.to_wire.clone(),
+                    to_wire_pushed: d.to_wire_pushed.clone(),
+                }
+            })?
     };
     let ready = Ready {
         unit_udp: udp.unit_addr,
         control_udp: udp.control_addr,
         serial: opts.serial.as_ref().map(|(p, b)| format!("{p}@{b}")),
-        can: None,
+        can: opts.can.as_ref().map(|c| c.to_string()),
     };
     let started = Instant::now();
     go_tx
@@ -418,6 +518,7 @@ pub fn start(loaded: &LoadedConfig, opts: Options) -> Result<Daemon, StartError>
         shared,
         out: dir,
         serial_present: serial_slot.is_some(),
+        can_present: can_link.is_some(),
     })
 }
 
@@ -482,7 +583,12 @@ impl Daemon {
     /// Waits for the run to end, stops the links, flushes the recorder and writes
     /// `lateness.csv`.
     pub fn wait(self) -> Result<Summary, StartError> {
-        let (reason, status) = self
+        let DispatchResult {
+            reason,
+            status,
+            to_wire,
+            to_wire_pushed,
+        } = self
             .dispatcher
             .join()
             .map_err(|_| StartError::Other("the dispatcher thread panicked".into()))?;
@@ -506,7 +612,7 @@ impl Daemon {
             if i == links::SERIAL && !self.serial_present {
                 continue;
             }
-            if i == links::CAN {
+            if i == links::CAN && !self.can_present {
                 continue;
             }
             links.push((*name, self.shared.links[i].snapshot()));
@@ -521,6 +627,8 @@ impl Daemon {
             record_drops: step.record_drops,
             failure: step.failure,
             rt_warnings: step.rt_warnings,
+            to_wire,
+            to_wire_pushed,
         })
     }
 }

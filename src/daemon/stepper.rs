@@ -18,6 +18,7 @@ use super::messages::{Body, CommandRecord, Output, RecordMsg, Request};
 use super::Shared;
 use crate::devices::faults::FaultFlags;
 use crate::link::Peer;
+use crate::rt::clock::{MonotonicClock, TimeSource};
 use crate::rt::step_loop::{Outbox, StepFailed, Stepper};
 use crate::simulation::Simulation;
 use crate::time::ns_from_s;
@@ -145,6 +146,7 @@ impl Stepper for DaemonStepper {
                     seq: req.seq,
                     sim_ns,
                     msg,
+                    made_ns: MonotonicClock.now_ns(),
                 });
             }
             Body::Sim(cmd) => {
@@ -200,6 +202,7 @@ impl Stepper for DaemonStepper {
         let live = self.sim.fault_control().0.len() as u32;
         self.shared.live_faults.store(live, Ordering::Relaxed);
         let seq = &mut self.push_seq;
+        let made_ns = MonotonicClock.now_ns();
         self.unit.due_telemetry(&self.sim, |peer, r| {
             *seq = seq.wrapping_add(1);
             out.push(Output::Unit {
@@ -207,6 +210,7 @@ impl Stepper for DaemonStepper {
                 seq: *seq,
                 sim_ns,
                 msg: unit::Message::Telemetry(r),
+                made_ns,
             });
         });
         Ok(())

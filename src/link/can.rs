@@ -81,7 +81,28 @@ pub struct CanConfig {
     pub isotp_st_min: u8,
     /// Longest wait between two attempts to reopen an interface that went down.
     pub reopen_backoff_max: Duration,
+    /// Called with every frame read from or written to the bus (the recorder's capture).
+    pub tap: Option<FrameTap>,
 }
+
+/// A frame observer: `(incoming, id, fd, data)` for every frame on the socket, called on the
+/// link's I/O thread (it must not block: the recorder's capture queues and drops when full).
+#[derive(Clone)]
+pub struct FrameTap(pub Arc<dyn Fn(bool, u32, bool, &[u8]) + Send + Sync>);
+
+impl std::fmt::Debug for FrameTap {
+    fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
+        f.write_str("FrameTap")
+    }
+}
+
+impl PartialEq for FrameTap {
+    fn eq(&self, other: &Self) -> bool {
+        Arc::ptr_eq(&self.0, &other.0)
+    }
+}
+
+impl Eq for FrameTap {}
 
 impl Default for CanConfig {
     fn default() -> Self {
@@ -101,6 +122,7 @@ impl Default for CanConfig {
             isotp_block_size: iso.block_size,
             isotp_st_min: iso.st_min,
             reopen_backoff_max: Duration::from_secs(1),
+            tap: None,
         }
     }
 }

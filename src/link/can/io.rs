@@ -300,6 +300,17 @@ impl Io {
                     if let Some(sock) = &self.sock {
                         match write(sock, &p.frame) {
                             Ok(()) => {
+                                if let Some(t) = &self.cfg.tap {
+                                    match &p.frame {
+                                        CanAnyFrame::Normal(d) => {
+                                            (t.0)(false, d.raw_id(), false, d.data())
+                                        }
+                                        CanAnyFrame::Fd(d) => {
+                                            (t.0)(false, d.raw_id(), true, d.data())
+                                        }
+                                        _ => {}
+                                    }
+                                }
                                 self.shared.counters.written(p.len);
                                 self.pending = None;
                                 just_wrote = true;
@@ -379,6 +390,9 @@ impl Io {
                 c.unreadable();
                 continue;
             };
+            if let Some(t) = &self.cfg.tap {
+                (t.0)(true, f.id(), f.is_fd(), f.data());
+            }
             let now_us = self.now_us(Instant::now());
             if let Some(m) = self.core.on_frame(&f, now_us) {
                 match self.rx.try_send(m) {
