@@ -88,7 +88,10 @@ pub struct CanConfig {
 /// A frame observer: `(incoming, id, fd, data)` for every frame on the socket, called on the
 /// link's I/O thread (it must not block: the recorder's capture queues and drops when full).
 #[derive(Clone)]
-pub struct FrameTap(pub Arc<dyn Fn(bool, u32, bool, &[u8]) + Send + Sync>);
+pub struct FrameTap(pub Arc<TapFn>);
+
+/// `(incoming, id, fd, data)`.
+pub type TapFn = dyn Fn(bool, u32, bool, &[u8]) + Send + Sync;
 
 impl std::fmt::Debug for FrameTap {
     fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
