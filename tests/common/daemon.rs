@@ -224,3 +224,19 @@ pub fn sha256(p: &Path) -> String {
         .unwrap()
         .to_string()
 }
+
+/// Frames of `path` that tshark's display filter `filter` keeps; fails if tshark cannot read
+/// the whole file (a block cut short, a bad header).
+pub fn tshark_count(path: &Path, filter: &str) -> u64 {
+    let o = Command::new("tshark")
+        .arg("-r")
+        .arg(path)
+        .args(["-Y", filter, "-T", "fields", "-e", "frame.number"])
+        .env("HOME", std::env::temp_dir())
+        .output()
+        .expect("tshark (installed by scripts/setup)");
+    let err = String::from_utf8_lossy(&o.stderr);
+    assert!(o.status.success(), "tshark failed on {}: {err}", path.display());
+    assert!(!err.contains("cut short") && !err.contains("appears to be damaged"), "{err}");
+    String::from_utf8_lossy(&o.stdout).lines().count() as u64
+}

@@ -1,0 +1,237 @@
+//! The daemon over a pty pair at 115200 baud (socat, installed by `scripts/setup`), in lockstep:
+//! a client built on `iadcs-protocol`'s UART framing and the `serialport` crate only polls
+//! sensor telemetry and commands the wheels; junk on the line (garbage, bad CRCs, truncated
+//! frames, unknown IDs, wrong lengths) is counted by kind while valid requests are answered;
+//! the "device" unplugged (socat killed) and plugged back (a new socat on the same paths) is
+//! served again without a restart.
+
+mod common;
+
+use std::io::{Read, Write};
+use std::path::{Path, PathBuf};
+use std::process::{Child, Command, Stdio};
+use std::time::{Duration, Instant};
+
+use common::daemon::{config, scratch, Daemon, Obc};
+use iadcs_protocol::sim;
+use iadcs_protocol::uart::{self, Deframer};
+use iadcs_protocol::unit::{Command as C, Message, Op, Response as R, RwSpeeds};
+use iadcs_protocol::ErrorCode;
+
+fn socat(a: &Path, b: &Path) -> Child {
+    let _ = std::fs::remove_file(a);
+    let _ = std::fs::remove_file(b);
+    let c = Command::new("socat")
+        .arg(format!("pty,raw,echo=0,link={}", a.display()))
+        .arg(format!("pty,raw,echo=0,link={}", b.display()))
+        .stderr(Stdio::null())
+        .spawn()
+        .expect("socat (installed by scripts/setup)");
+    let t0 = Instant::now();
+    while !(a.exists() && b.exists()) {
+        assert!(t0.elapsed() < Duration::from_secs(10), "socat made no ptys");
+        std::thread::sleep(Duration::from_millis(20));
+    }
+    c
+}
+
+/// The OBC's end of the line.
+struct Uart {
+    port: serialport::TTYPort,
+    de: Deframer,
+}
+
+impl Uart {
+    fn open(path: &Path) -> Uart {
+        let port = serialport::new(path.to_string_lossy(), 115_200)
+            .timeout(Duration::from_millis(50))
+            .open_native()
+            .expect("open the pty");
+        Uart {
+            port,
+            de: Deframer::new(),
+        }
+    }
+
+    fn raw(&mut self, b: &[u8]) {
+        self.port.write_all(b).unwrap();
+    }
+
+    fn send(&mut self, m: &Message) {
+        let mut b = [0u8; uart::MAX_WIRE];
+        let n = uart::encode(m, &mut b).unwrap();
+        self.raw(&b[..n]);
+    }
+
+    /// The next intact frame (≤ 10 s).
+    fn recv(&mut self) -> Message {
+        let t0 = Instant::now();
+        let mut b = [0u8; 64];
+        loop {
+            assert!(t0.elapsed() < Duration::from_secs(10), "no reply on the UART");
+            let n = match self.port.read(&mut b) {
+                Ok(n) => n,
+                Err(e) if e.kind() == std::io::ErrorKind::TimedOut => continue,
+                Err(e) => panic!("read: {e}"),
+            };
+            for &x in &b[..n] {
+                if let Some(Ok(f)) = self.de.push(x) {
+                    return f.message().expect("a reply of the unit's set");
+                }
+            }
+        }
+    }
+
+    fn call(&mut self, c: C) -> Message {
+        self.send(&Message::Request(c));
+        self.recv()
+    }
+}
+
+fn speeds(u: &mut Uart) -> [i16; 3] {
+    match u.call(C::GetSpeedAllRws) {
+        Message::Response(R::GetSpeedAllRws(s)) => s.rpm,
+        m => panic!("{m:?}"),
+    }
+}
+
+fn serial_counters(obc: &mut Obc) -> sim::LinkCounters {
+    match obc
+        .control(sim::Command::GetLinkCounters(sim::LinkSelect { link: 2 }))
+        .0
+    {
+        sim::Response::GetLinkCounters(c) => c,
+        r => panic!("{r:?}"),
+    }
+}
+
+#[test]
+fn the_daemon_serves_a_uart_peer_counts_junk_and_survives_an_unplug() {
+    let dir = scratch("serial");
+    let (pa, pb): (PathBuf, PathBuf) = (dir.join("unit-tty"), dir.join("obc-tty"));
+    let mut s = socat(&pa, &pb);
+    let cfg = config(&dir, "");
+    let dev = format!("{}@115200", pa.display());
+    let d = Daemon::start(
+        &cfg,
+        &dir.join("run"),
+        &["--clock", "lockstep", "--serial", &dev],
+    );
+    assert!(d.ready.contains(&format!("serial={dev}")), "{}", d.ready);
+    let mut obc = Obc::new(&d);
+    obc.step(1);
+    let mut u = Uart::open(&pb);
+
+    // Sensor telemetry over the UART, with the star tracker's quaternion of unit norm.
+    match u.call(C::GetSensorTm) {
+        Message::Response(R::GetSensorTm(tm)) => {
+            let n: f32 = tm.st_q.iter().map(|x| x * x).sum();
+            assert!((n - 1.0).abs() < 1e-5, "|q|² = {n}");
+        }
+        m => panic!("{m:?}"),
+    }
+    // Wheels to 1000 / −500 / 0 rpm; after 8 s they are there (the speed loop, torque-limited
+    // at 0.1 mN m: 167 rpm/s for these rotors).
+    assert_eq!(
+        u.call(C::SetSpeedAllRws(RwSpeeds {
+            rpm: [1000, -500, 0]
+        })),
+        Message::Response(R::Ack(Op::SetSpeedAllRws.id()))
+    );
+    obc.step(80);
+    let w = speeds(&mut u);
+    assert!((w[0] - 1000).abs() <= 5 && (w[1] + 500).abs() <= 5, "{w:?}");
+
+    // Junk, each kind a known number of times, each followed by a valid request.
+    let before = serial_counters(&mut obc);
+    let mut good = [0u8; uart::MAX_WIRE];
+    let n = uart::encode(&Message::Request(C::GetSpeedAllRws), &mut good).unwrap();
+    let good = &good[..n];
+    let mut bad_crc = good.to_vec();
+    bad_crc[3] ^= 0x40; // a payload-free frame: byte 3 is a CRC byte (COBS-stuffed)
+    let unknown = {
+        // AA FE: a well-framed request the unit does not know.
+        let raw = [0u8, 0xAA, 0xFE];
+        let crc = iadcs_protocol::crc::crc16(&raw);
+        let mut f = raw.to_vec();
+        f.extend_from_slice(&crc.to_be_bytes());
+        let mut w = [0u8; 32];
+        let n = cobs::try_encode_including_sentinels(&f, &mut w).unwrap();
+        w[..n].to_vec()
+    };
+    let wrong_len = {
+        // SetSpeedAllRws with 4 payload bytes instead of 6.
+        let raw = [0u8, 0xAA, 0x89, 0, 1, 0, 2];
+        let crc = iadcs_protocol::crc::crc16(&raw);
+        let mut f = raw.to_vec();
+        f.extend_from_slice(&crc.to_be_bytes());
+        let mut w = [0u8; 32];
+        let n = cobs::try_encode_including_sentinels(&f, &mut w).unwrap();
+        w[..n].to_vec()
+    };
+    const K: u64 = 5;
+    for _ in 0..K {
+        u.raw(&bad_crc);
+        u.raw(&[0x00, 0x13, 0x37, 0x00]); // too short to be a frame
+        u.raw(&unknown);
+        match u.recv() {
+            Message::Error(id, e) => {
+                assert_eq!(id, iadcs_protocol::CommandId::new(0xAA, 0xFE));
+                assert_eq!(e.code, ErrorCode::UnknownCommand);
+            }
+            m => panic!("{m:?}"),
+        }
+        u.raw(&wrong_len);
+        match u.recv() {
+            Message::Error(_, e) => assert_eq!(e.code, ErrorCode::BadLength),
+            m => panic!("{m:?}"),
+        }
+        assert_eq!(speeds(&mut u)[0], w[0]);
+    }
+    let after = serial_counters(&mut obc);
+    assert_eq!(after.crc_errors - before.crc_errors, K, "{after:?}");
+    assert_eq!(after.malformed - before.malformed, K, "{after:?}");
+    assert_eq!(after.unknown_ids - before.unknown_ids, K, "{after:?}");
+    assert_eq!(after.bad_payload - before.bad_payload, K, "{after:?}");
+
+    // Unplugged: the daemon counts the link down and keeps stepping; plugged back: served.
+    drop(u);
+    let _ = s.kill();
+    let _ = s.wait();
+    obc.step(10);
+    let t0 = Instant::now();
+    while serial_counters(&mut obc).link_down == 0 {
+        assert!(t0.elapsed() < Duration::from_secs(10), "no link_down counted");
+        std::thread::sleep(Duration::from_millis(50));
+    }
+    let mut s2 = socat(&pa, &pb);
+    let mut u = Uart::open(&pb);
+    let t0 = Instant::now();
+    let w2 = loop {
+        // The daemon reopens every 500 ms: ask until it answers.
+        u.send(&Message::Request(C::GetSpeedAllRws));
+        let mut b = [0u8; 64];
+        let mut got = None;
+        let until = Instant::now() + Duration::from_millis(600);
+        while got.is_none() && Instant::now() < until {
+            if let Ok(n) = u.port.read(&mut b) {
+                for &x in &b[..n] {
+                    if let Some(Ok(f)) = u.de.push(x) {
+                        got = Some(f.message().unwrap());
+                    }
+                }
+            }
+        }
+        if let Some(Message::Response(R::GetSpeedAllRws(s))) = got {
+            break s.rpm;
+        }
+        assert!(t0.elapsed() < Duration::from_secs(15), "not served after the replug");
+    };
+    assert!((w2[0] - 1000).abs() <= 5, "{w2:?}");
+    obc.stop();
+    let (summary, st) = d.wait();
+    assert!(st.success(), "{summary}");
+    assert!(summary.contains("link serial"), "{summary}");
+    let _ = s2.kill();
+    let _ = s2.wait();
+}
