@@ -169,7 +169,9 @@ fn the_daemon_step_thread_does_not_allocate_with_traffic_on_every_link() {
     assert_eq!(lp.status().steps, u64::from(STEPS));
     // One reply per request: 3 per step and a fault command every 50 steps.
     assert_eq!(replies, 3 * u64::from(STEPS) + u64::from(STEPS) / 50);
-    assert!(pushed > 1000, "{pushed} pushes");
+    // (The cycled requests include UnsubscribeAll, InterfaceReset and SoftwareReset, which end
+    // the subscriptions until the next Subscribe.)
+    assert!(pushed > 100, "{pushed} pushes");
     assert!(rows > 1000, "{rows} rows");
     assert_eq!(lp.status().dropped_outputs, 0);
     assert_eq!(n, 0, "the step thread allocated {n} times over {STEPS} steps");

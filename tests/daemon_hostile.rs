@@ -14,7 +14,7 @@ use std::time::{Duration, Instant};
 
 use common::daemon::{scratch, Client, Daemon, Obc};
 use iadcs_protocol::unit::{Command as C, Message, Response as R};
-use iadcs_protocol::{sim, udp, ErrorCode, MessageSet};
+use iadcs_protocol::{sim, udp, MessageSet};
 
 const OILS: &str = concat!(env!("CARGO_MANIFEST_DIR"), "/hil-config/oils-udp.toml");
 
@@ -66,7 +66,7 @@ fn junk_at_ten_times_the_request_rate_is_counted_and_valid_requests_are_answered
     let d = Daemon::start(std::path::Path::new(OILS), &dir.join("run"), &[]);
     let mut obc = Obc::new(&d);
     let unit = d.unit.unwrap();
-    let (R::GetStatus(s0), _) = obc.control(sim::Command::GetStatus) else {
+    let (sim::Response::GetStatus(s0), _) = obc.control(sim::Command::GetStatus) else {
         panic!()
     };
     let t_start = Instant::now();
@@ -85,16 +85,17 @@ fn junk_at_ten_times_the_request_rate_is_counted_and_valid_requests_are_answered
             if matches!(r.msg, Message::Response(R::GetSensorTm(_))) {
                 answered += 1;
             }
-            std::thread::sleep(Duration::from_millis(10));
+            let due = t0 + Duration::from_millis(10 * sent);
+            if let Some(w) = due.checked_duration_since(Instant::now()) {
+                std::thread::sleep(w);
+            }
         }
         (sent, answered)
     });
 
     // The flood: 1000 junk datagrams a second, six kinds in turn.
     let junk = Client::new(unit);
-    junk.sock
-        .set_read_timeout(Some(Duration::from_millis(1)))
-        .unwrap();
+    junk.sock.set_nonblocking(true).unwrap();
     let good = frame(&Message::Request(C::GetSpeedAllRws), 1);
     let mut rng = Rng(0x9E37_79B9_7F4A_7C15);
     let mut sent = [0u64; 6];
@@ -135,10 +136,10 @@ fn junk_at_ten_times_the_request_rate_is_counted_and_valid_requests_are_answered
     std::thread::sleep(Duration::from_millis(200));
     let wall = t_start.elapsed().as_secs_f64();
     let c = counters(&mut obc, 0);
-    let (R::GetStatus(s1), _) = obc.control(sim::Command::GetStatus) else {
+    let (sim::Response::GetStatus(s1), _) = obc.control(sim::Command::GetStatus) else {
         panic!()
     };
-    let (R::GetTiming(tm), _) = obc.control(sim::Command::GetTiming) else {
+    let (sim::Response::GetTiming(tm), _) = obc.control(sim::Command::GetTiming) else {
         panic!()
     };
     println!(
@@ -176,7 +177,6 @@ fn junk_at_ten_times_the_request_rate_is_counted_and_valid_requests_are_answered
         .expect("recorded frames in the summary");
     assert_eq!(c, frames, "{summary}");
     assert!(!summary.contains("capture"), "{summary}");
-    let _ = ErrorCode::Busy;
 }
 
 #[test]
@@ -194,7 +194,7 @@ fn after_kill_9_every_file_parses_and_at_most_the_last_second_is_missing() {
         obc.unit(C::GetSensorTm);
         std::thread::sleep(Duration::from_millis(50));
     }
-    let (R::GetStatus(st), _) = obc.control(sim::Command::GetStatus) else {
+    let (sim::Response::GetStatus(st), _) = obc.control(sim::Command::GetStatus) else {
         panic!()
     };
     // SIGKILL: no flush, no summary.
