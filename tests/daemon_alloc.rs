@@ -58,10 +58,12 @@ fn the_daemon_step_thread_does_not_allocate_with_traffic_on_every_link() {
     // Every request of the unit's set, a valid sample of each (the I/O side builds them).
     let requests: Vec<unit::Command> = unit::Op::ALL
         .iter()
-        .filter_map(|op| match unit::Message::sample(Kind::Request, op.id(), 7) {
-            Ok(unit::Message::Request(c)) => Some(c),
-            _ => None,
-        })
+        .filter_map(
+            |op| match unit::Message::sample(Kind::Request, op.id(), 7) {
+                Ok(unit::Message::Request(c)) => Some(c),
+                _ => None,
+            },
+        )
         .collect();
     assert!(requests.len() > 80, "{} requests", requests.len());
     let udp_peer = Peer::Udp("127.0.0.1:40000".parse().unwrap());
@@ -174,5 +176,8 @@ fn the_daemon_step_thread_does_not_allocate_with_traffic_on_every_link() {
     assert!(pushed > 100, "{pushed} pushes");
     assert!(rows > 1000, "{rows} rows");
     assert_eq!(lp.status().dropped_outputs, 0);
-    assert_eq!(n, 0, "the step thread allocated {n} times over {STEPS} steps");
+    assert_eq!(
+        n, 0,
+        "the step thread allocated {n} times over {STEPS} steps"
+    );
 }

@@ -113,7 +113,9 @@ fn junk_at_ten_times_the_request_rate_is_counted_and_valid_requests_are_answered
                 b
             }
             // Garbage of 20-300 bytes (a CRC that matches by chance: 2^-32).
-            2 => (0..20 + rng.next() % 280).map(|_| rng.next() as u8).collect(),
+            2 => (0..20 + rng.next() % 280)
+                .map(|_| rng.next() as u8)
+                .collect(),
             // An unknown command (answered UnknownCommand).
             3 => raw_request(0xAA, 0xFE, &[], 7),
             // SetSpeedAllRws with 4 bytes (answered BadLength).
@@ -156,7 +158,11 @@ fn junk_at_ten_times_the_request_rate_is_counted_and_valid_requests_are_answered
     assert_eq!(c.bad_payload, sent[4]);
     // Truncated frames are malformed; a flipped header bit breaks the CRC; garbage is one or
     // the other (by its length field).
-    assert_eq!(c.malformed + c.crc_errors, sent[0] + sent[1] + sent[2], "{c:?}");
+    assert_eq!(
+        c.malformed + c.crc_errors,
+        sent[0] + sent[1] + sent[2],
+        "{c:?}"
+    );
     assert!(c.crc_errors >= sent[1] && c.malformed >= sent[0], "{c:?}");
     assert_eq!(c.queue_drops, 0);
     // The step rate held: 100 steps a second of wall time (±3 %: the window's ends are read
@@ -182,10 +188,7 @@ fn junk_at_ten_times_the_request_rate_is_counted_and_valid_requests_are_answered
 #[test]
 fn after_kill_9_every_file_parses_and_at_most_the_last_second_is_missing() {
     let dir = scratch("kill9");
-    let cfg = common::daemon::config(
-        &dir,
-        "[output]\ntruth_step_s = 0.1\ndevices_step_s = 0.1\n",
-    );
+    let cfg = common::daemon::config(&dir, "[output]\ntruth_step_s = 0.1\ndevices_step_s = 0.1\n");
     let out = dir.join("run");
     let mut d = Daemon::start(&cfg, &out, &["--clock", "realtime"]);
     let mut obc = Obc::new(&d);
@@ -201,7 +204,12 @@ fn after_kill_9_every_file_parses_and_at_most_the_last_second_is_missing() {
     d.child.kill().unwrap();
     d.child.wait().unwrap();
     let t_kill = st.t_ns as f64 * 1e-9;
-    for f in ["truth.csv", "devices.csv", "commands.csv", "fault_events.csv"] {
+    for f in [
+        "truth.csv",
+        "devices.csv",
+        "commands.csv",
+        "fault_events.csv",
+    ] {
         let text = std::fs::read_to_string(out.join(f)).unwrap();
         assert!(text.ends_with('\n'), "{f} ends mid-row");
         let t = common::csv::Table::parse_unchecked(f, &text);

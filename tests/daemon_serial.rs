@@ -68,7 +68,10 @@ impl Uart {
         let t0 = Instant::now();
         let mut b = [0u8; 64];
         loop {
-            assert!(t0.elapsed() < Duration::from_secs(10), "no reply on the UART");
+            assert!(
+                t0.elapsed() < Duration::from_secs(10),
+                "no reply on the UART"
+            );
             let n = match self.port.read(&mut b) {
                 Ok(n) => n,
                 Err(e) if e.kind() == std::io::ErrorKind::TimedOut => continue,
@@ -201,7 +204,10 @@ fn the_daemon_serves_a_uart_peer_counts_junk_and_survives_an_unplug() {
     obc.step(10);
     let t0 = Instant::now();
     while serial_counters(&mut obc).link_down == 0 {
-        assert!(t0.elapsed() < Duration::from_secs(10), "no link_down counted");
+        assert!(
+            t0.elapsed() < Duration::from_secs(10),
+            "no link_down counted"
+        );
         std::thread::sleep(Duration::from_millis(50));
     }
     let mut s2 = socat(&pa, &pb);
@@ -225,7 +231,10 @@ fn the_daemon_serves_a_uart_peer_counts_junk_and_survives_an_unplug() {
         if let Some(Message::Response(R::GetSpeedAllRws(s))) = got {
             break s.rpm;
         }
-        assert!(t0.elapsed() < Duration::from_secs(15), "not served after the replug");
+        assert!(
+            t0.elapsed() < Duration::from_secs(15),
+            "not served after the replug"
+        );
     };
     assert!((w2[0] - 1000).abs() <= 5, "{w2:?}");
     obc.stop();

@@ -14,7 +14,7 @@ mod common;
 
 use common::daemon::{config, scratch, sha256, Daemon, Obc};
 use common::exe::{run, stdout};
-use iadcs_protocol::unit::{Command as C, Response as R, *};
+use iadcs_protocol::unit::{Command as C, Message, Response as R, *};
 use iadcs_protocol::{sim, ErrorCode};
 use nalgebra::{Matrix3, Vector3};
 
@@ -304,4 +304,78 @@ fn the_same_script_twice_records_the_same_run_and_replay_reproduces_it() {
         "{}",
         stdout(&o)
     );
+}
+
+#[test]
+fn subscribed_telemetry_arrives_at_its_interval_with_sample_time_stamps_and_follows_the_peer() {
+    let dir = scratch("subscribe");
+    let cfg = config(&dir, "");
+    let d = Daemon::start(&cfg, &dir.join("run"), &["--clock", "lockstep"]);
+    let mut obc = Obc::new(&d);
+    let R::GetDateTime(t0) = obc.unit(C::GetDateTime) else {
+        panic!()
+    };
+    let epoch_ms = u64::from(t0.seconds) * 1000 + u64::from(t0.millis);
+    obc.unit(C::Subscribe(Subscription {
+        telemetry: Op::GetGyro1Rate.id(),
+        interval_ms: 500,
+    }));
+    // 2 s: pushes at 0.5, 1.0, 1.5 and 2.0 s (the first step at or after t₀ + k · 500 ms).
+    obc.step(20);
+    let mut pushes = Vec::new();
+    obc.unit
+        .sock
+        .set_read_timeout(Some(std::time::Duration::from_millis(300)))
+        .unwrap();
+    let mut b = [0u8; 512];
+    while let Ok((n, _)) = obc.unit.sock.recv_from(&mut b) {
+        let (repr, m) = iadcs_protocol::udp::decode::<Message>(&b[..n]).unwrap();
+        match m {
+            Message::Telemetry(R::GetGyro1Rate(g)) => pushes.push((repr.sim_time_ns, repr.seq, g)),
+            m => panic!("{m:?}"),
+        }
+    }
+    let times: Vec<u64> = pushes.iter().map(|p| p.0).collect();
+    assert_eq!(
+        times,
+        [500_000_000, 1_000_000_000, 1_500_000_000, 2_000_000_000],
+        "push times"
+    );
+    for (t_ns, _, g) in &pushes {
+        // The sample is the step's (its start, one 100 ms step before the push), never newer.
+        let sample_ns = (g.time_ms - epoch_ms) * 1_000_000;
+        assert!(
+            sample_ns <= *t_ns && sample_ns + 100_000_000 >= *t_ns,
+            "{sample_ns} vs {t_ns}"
+        );
+    }
+    assert!(
+        pushes.windows(2).all(|w| w[1].1 == w[0].1.wrapping_add(1)),
+        "push sequence"
+    );
+    // A Subscribe from another address moves the pushes there.
+    let mut other = common::daemon::Client::new(d.unit.unwrap());
+    other.call(&Message::Request(C::Subscribe(Subscription {
+        telemetry: Op::GetMagField.id(),
+        interval_ms: 1000,
+    })));
+    obc.step(10);
+    other
+        .sock
+        .set_read_timeout(Some(std::time::Duration::from_millis(300)))
+        .unwrap();
+    let mut ids = Vec::new();
+    while let Ok((n, _)) = other.sock.recv_from(&mut b) {
+        let (_, m) = iadcs_protocol::udp::decode::<Message>(&b[..n]).unwrap();
+        ids.push(m.id());
+    }
+    assert!(
+        ids.contains(&Op::GetGyro1Rate.id()) && ids.contains(&Op::GetMagField.id()),
+        "{ids:?}"
+    );
+    assert!(
+        obc.unit.sock.recv_from(&mut b).is_err(),
+        "pushes still go to the first peer"
+    );
+    obc.stop();
 }

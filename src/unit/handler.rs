@@ -238,11 +238,7 @@ impl UnitHandler {
             })),
             C::Subscribe(s) => self.subscribe(cmd, s, from, now),
             C::UnsubscribeAll => {
-                for s in self.subs.iter_mut() {
-                    if s.is_some_and(|s| s.peer == from) {
-                        *s = None;
-                    }
-                }
+                self.subs = [None; MAX_SUBSCRIPTIONS];
                 Self::ack(cmd)
             }
             C::GetSunSensors => Err(err(
@@ -509,11 +505,15 @@ impl UnitHandler {
         if !readable || !PUSHABLE.contains(&op) {
             return Err(out_of_range(0));
         }
-        // One subscription per telemetry and link: a new one from another peer moves it.
+        // One subscription per command ID; the unit pushes to one peer: a Subscribe from
+        // another address moves every subscription there (SPEC §3).
+        for x in self.subs.iter_mut().flatten() {
+            x.peer = from;
+        }
         let slot = self
             .subs
             .iter()
-            .position(|x| x.is_some_and(|x| x.id == s.telemetry && x.peer.link() == from.link()));
+            .position(|x| x.is_some_and(|x| x.id == s.telemetry));
         if s.interval_ms == 0 {
             if let Some(i) = slot {
                 self.subs[i] = None;
@@ -521,11 +521,12 @@ impl UnitHandler {
             return Self::ack(cmd);
         }
         let interval_ns = i64::from(s.interval_ms.max(MIN_SUBSCRIPTION_MS)) * 1_000_000;
+        // First push one interval after t₀ (SPEC: at the first step at or after t₀ + k·interval).
         let entry = Subscribed {
             id: s.telemetry,
             peer: from,
             interval_ns,
-            next_ns: now.as_ns(),
+            next_ns: now.as_ns() + interval_ns,
         };
         let slot = slot.or_else(|| self.subs.iter().position(|x| x.is_none()));
         match slot {

@@ -236,7 +236,14 @@ pub fn tshark_count(path: &Path, filter: &str) -> u64 {
         .output()
         .expect("tshark (installed by scripts/setup)");
     let err = String::from_utf8_lossy(&o.stderr);
-    assert!(o.status.success(), "tshark failed on {}: {err}", path.display());
-    assert!(!err.contains("cut short") && !err.contains("appears to be damaged"), "{err}");
+    assert!(
+        o.status.success(),
+        "tshark failed on {}: {err}",
+        path.display()
+    );
+    assert!(
+        !err.contains("cut short") && !err.contains("appears to be damaged"),
+        "{err}"
+    );
     String::from_utf8_lossy(&o.stdout).lines().count() as u64
 }
