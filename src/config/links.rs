@@ -186,7 +186,7 @@ impl Default for RtConfig {
             mlockall: false,
             cpu: None,
             request_queue: 1024,
-            output_queue: 8192,
+            output_queue: 2048,
         }
     }
 }

@@ -156,6 +156,7 @@ impl SerialBridge {
     pub fn spawn(self) -> std::io::Result<JoinHandle<()>> {
         std::thread::Builder::new()
             .name("serial-bridge".into())
+            .stack_size(super::IO_STACK)
             .spawn(move || self.run())
     }
 
@@ -283,6 +284,7 @@ impl CanBridge {
     pub fn spawn(self) -> std::io::Result<JoinHandle<()>> {
         std::thread::Builder::new()
             .name("can-bridge".into())
+            .stack_size(super::IO_STACK)
             .spawn(move || self.run())
     }
 

@@ -146,3 +146,20 @@ pub enum RecordMsg {
     /// A `commands.csv` row.
     Command(CommandRecord),
 }
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    /// The queues are preallocated: their element sizes set the daemon's memory.
+    #[test]
+    fn queue_elements_stay_small() {
+        let (r, o, m) = (
+            std::mem::size_of::<Request>(),
+            std::mem::size_of::<Output>(),
+            std::mem::size_of::<RecordMsg>(),
+        );
+        println!("Request {r} B, Output {o} B, RecordMsg {m} B");
+        assert!(r <= 320 && o <= 320 && m <= 1024, "{r} {o} {m}");
+    }
+}

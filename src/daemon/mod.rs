@@ -255,8 +255,12 @@ struct StepResult {
 /// Bounded queue sizes of the I/O side.
 const CONTROL_QUEUE: usize = 256;
 const EVENT_QUEUE: usize = 256;
-const RECORD_QUEUE: usize = 4096;
-const CAPTURE_QUEUE: usize = 16_384;
+const RECORD_QUEUE: usize = 1024;
+const CAPTURE_QUEUE: usize = 8192;
+/// Thread stacks (with `mlockall` every byte of them is resident): the step thread runs the
+/// simulation, the I/O threads only frame bytes.
+pub const STEP_STACK: usize = 1 << 20;
+pub const IO_STACK: usize = 256 << 10;
 
 /// Builds the plant, opens the run folder and every link, starts the threads. Returns once
 /// every link is open.
@@ -299,6 +303,7 @@ pub fn start(loaded: &LoadedConfig, opts: Options) -> Result<Daemon, StartError>
         let done = rec_done.clone();
         std::thread::Builder::new()
             .name("recorder".into())
+            .stack_size(2 * IO_STACK)
             .spawn(move || recorder::run(run_rec, rec_rx, cap_rx, done))?
     };
 
@@ -371,6 +376,7 @@ pub fn start(loaded: &LoadedConfig, opts: Options) -> Result<Daemon, StartError>
         let end_ns = opts.duration_s.map(crate::time::ns_from_s);
         std::thread::Builder::new()
             .name("step".into())
+            .stack_size(STEP_STACK)
             .spawn(move || -> StepResult {
                 let rt_warnings: Vec<String> = sched::apply(&rt)
                     .into_iter()
@@ -485,6 +491,7 @@ pub fn start(loaded: &LoadedConfig, opts: Options) -> Result<Daemon, StartError>
         let mut d = dispatch::Dispatcher::new(out_rx, ev_rx, link_set, pending, shared, cap_tx);
         std::thread::Builder::new()
             .name("dispatch".into())
+            .stack_size(IO_STACK)
             .spawn(move || {
                 let (reason, status) = d.run();
                 DispatchResult {

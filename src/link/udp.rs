@@ -118,6 +118,7 @@ pub fn start(
     };
     let thread = std::thread::Builder::new()
         .name("udp-io".into())
+        .stack_size(2 * crate::daemon::IO_STACK)
         .spawn(move || {
             let rt = match tokio::runtime::Builder::new_current_thread()
                 .enable_io()
