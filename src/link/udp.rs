@@ -176,10 +176,74 @@ struct UdpIo {
 }
 
 /// Which port a datagram came in on.
-#[derive(Clone, Copy, PartialEq, Eq)]
-enum Port {
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub enum Port {
     Unit = 0,
     Control = 1,
+}
+
+/// What one received datagram is, as the receive path sees it (before any counter, reply or
+/// queue): [`parse_datagram`].
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub enum Datagram {
+    /// The framing failed (lengths, CRC, version, flags): dropped, counted by kind.
+    Framing(iadcs_protocol::Error),
+    /// The other message set on this port (SPEC §7): dropped, counted.
+    WrongSet,
+    /// Not a request: dropped, counted.
+    WrongKind,
+    /// Well framed, but the message did not decode: answered at once with [`refusal`].
+    Undecodable {
+        repr: Repr,
+        error: iadcs_protocol::Error,
+    },
+    /// A unit request (the unit port).
+    Unit { seq: u16, cmd: unit::Command },
+    /// A simulator-control request (the control port).
+    Control { seq: u16, cmd: sim::Command },
+}
+
+/// Parses a datagram received on `port`: the framing, then the message of that port's set.
+/// Pure (no counters, no I/O): the receive thread acts on the result, and the `unit_requests`
+/// fuzz target (`fuzz/`) feeds the step thread's handler through exactly this.
+pub fn parse_datagram(port: Port, data: &[u8]) -> Datagram {
+    let p = Packet::new_unchecked(data);
+    let repr = match Repr::parse(&p) {
+        Ok(r) => r,
+        Err(e) => return Datagram::Framing(e),
+    };
+    if repr.sim != (port == Port::Control) {
+        return Datagram::WrongSet;
+    }
+    if repr.kind != Kind::Request {
+        return Datagram::WrongKind;
+    }
+    let seq = repr.seq;
+    let undecodable = |error| Datagram::Undecodable { repr, error };
+    match port {
+        Port::Unit => match unit::Command::decode(repr.id, p.payload()) {
+            Ok(cmd) => Datagram::Unit { seq, cmd },
+            Err(e) => undecodable(e),
+        },
+        Port::Control => match sim::Command::decode(repr.id, p.payload()) {
+            Ok(cmd) => Datagram::Control { seq, cmd },
+            Err(e) => undecodable(e),
+        },
+    }
+}
+
+/// The error reply to a well-framed request whose message did not decode.
+pub fn refusal(e: &iadcs_protocol::Error) -> ErrorReply {
+    ErrorReply::for_decode_error(e).unwrap_or(ErrorReply::new(ErrorCode::BadLength, 0))
+}
+
+/// Whether a control request is handled by the step thread (it needs the plant: faults,
+/// snapshots) rather than by the loop's control queue or the I/O thread.
+pub fn for_step_thread(cmd: &sim::Command) -> bool {
+    matches!(
+        cmd,
+        sim::Command::InjectFault(_) | sim::Command::ClearFault(_) | sim::Command::Snapshot(_)
+    )
 }
 
 impl UdpIo {
@@ -288,33 +352,17 @@ impl UdpIo {
             LinkCounters::inc(&c.peers_seen);
         }
         self.capture(port, Direction::In, from, data);
-        let p = Packet::new_unchecked(data);
-        let repr = match Repr::parse(&p) {
-            Ok(r) => r,
-            Err(e) => {
-                self.counters(port).framing_error(&e);
-                return;
-            }
-        };
-        let want_sim = port == Port::Control;
-        if repr.sim != want_sim {
+        match parse_datagram(port, data) {
+            Datagram::Framing(e) => c.framing_error(&e),
             // The other set on this port (SPEC §7): dropped, counted.
-            LinkCounters::inc(&self.counters(port).wrong_set);
-            return;
-        }
-        if repr.kind != Kind::Request {
-            LinkCounters::inc(&self.counters(port).wrong_kind);
-            return;
-        }
-        match port {
-            Port::Unit => match unit::Command::decode(repr.id, p.payload()) {
-                Ok(cmd) => self.unit_request(cmd, from, repr.seq),
-                Err(e) => self.refuse::<unit::Message>(port, &e, repr, from),
+            Datagram::WrongSet => LinkCounters::inc(&c.wrong_set),
+            Datagram::WrongKind => LinkCounters::inc(&c.wrong_kind),
+            Datagram::Undecodable { repr, error } => match port {
+                Port::Unit => self.refuse::<unit::Message>(port, &error, repr, from),
+                Port::Control => self.refuse::<sim::Message>(port, &error, repr, from),
             },
-            Port::Control => match sim::Command::decode(repr.id, p.payload()) {
-                Ok(cmd) => self.control_request(cmd, from, repr.seq),
-                Err(e) => self.refuse::<sim::Message>(port, &e, repr, from),
-            },
+            Datagram::Unit { seq, cmd } => self.unit_request(cmd, from, seq),
+            Datagram::Control { seq, cmd } => self.control_request(cmd, from, seq),
         }
     }
 
@@ -332,9 +380,7 @@ impl UdpIo {
         } else {
             LinkCounters::inc(&c.bad_payload);
         }
-        let reply =
-            ErrorReply::for_decode_error(e).unwrap_or(ErrorReply::new(ErrorCode::BadLength, 0));
-        self.send(port, &M::error(repr.id, reply), repr.seq, from);
+        self.send(port, &M::error(repr.id, refusal(e)), repr.seq, from);
     }
 
     /// Sends `msg` from `port` to `to` (an immediate reply from this thread).
