@@ -88,7 +88,7 @@ pub fn read_meta(dir: &Path) -> Result<RunMeta, StartError> {
 }
 
 fn unhex(s: &str) -> Option<Vec<u8>> {
-    if s.len() % 2 != 0 {
+    if !s.len().is_multiple_of(2) {
         return None;
     }
     (0..s.len())

@@ -163,7 +163,7 @@ impl Stepper for DaemonStepper {
 
     fn step(&mut self, out: &mut Outbox<Output>) -> Result<(), StepFailed> {
         let k = self.sim.steps();
-        if k % self.truth_every == 0 {
+        if k.is_multiple_of(self.truth_every) {
             let t = self.sim.truth();
             self.last_truth_ns = Some(t.t_ns);
             self.rec.push(RecordMsg::Truth(t));
@@ -192,7 +192,7 @@ impl Stepper for DaemonStepper {
             }
             self.rec.push(RecordMsg::FaultEdges(sample));
         }
-        if k % self.devices_every == 0 {
+        if k.is_multiple_of(self.devices_every) {
             self.rec.push(RecordMsg::Devices(sample));
         }
         let sim_ns = self.sim.time().as_ns();
