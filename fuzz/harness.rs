@@ -190,6 +190,7 @@ impl Harness {
                         seq: s,
                         sim_ns,
                         msg,
+                        ..
                     },
                     Body::Unit(_),
                 ) => {
@@ -240,6 +241,7 @@ impl Harness {
                     seq,
                     sim_ns,
                     msg,
+                    ..
                 } => {
                     assert!(
                         self.peers.iter().any(|p| Peer::Udp(*p) == peer),

@@ -244,3 +244,71 @@ fn the_daemon_serves_a_uart_peer_counts_junk_and_survives_an_unplug() {
     let _ = s2.kill();
     let _ = s2.wait();
 }
+
+/// The wire bit-flip fault on the unit (`InjectFault(Unit, BitFlips, p0)` from the control
+/// port) damages the daemon's frames on the UART: the OBC's deframer sees CRC errors and loses
+/// replies while it is active, and none once it is cleared.
+#[test]
+fn the_bit_flip_fault_damages_the_units_frames_on_the_uart_until_cleared() {
+    let dir = scratch("bitflips");
+    let (pa, pb): (PathBuf, PathBuf) = (dir.join("unit-tty"), dir.join("obc-tty"));
+    let mut s = socat(&pa, &pb);
+    let cfg = config(&dir, "");
+    let dev = format!("{}@115200", pa.display());
+    let d = Daemon::start(
+        &cfg,
+        &dir.join("run"),
+        &["--clock", "lockstep", "--serial", &dev],
+    );
+    let mut obc = Obc::new(&d);
+    obc.step(1);
+    let mut u = Uart::open(&pb);
+    // Polls `n` times; (intact replies, damaged frames seen).
+    let poll = |u: &mut Uart, n: usize| -> (usize, usize) {
+        let (mut ok, mut bad) = (0, 0);
+        let mut b = [0u8; 64];
+        for _ in 0..n {
+            u.send(&Message::Request(C::GetSensorTm));
+            let until = Instant::now() + Duration::from_millis(300);
+            let mut got = false;
+            while !got && Instant::now() < until {
+                if let Ok(k) = u.port.read(&mut b) {
+                    for &x in &b[..k] {
+                        match u.de.push(x) {
+                            Some(Ok(_)) => got = true,
+                            Some(Err(_)) => bad += 1,
+                            None => {}
+                        }
+                    }
+                }
+            }
+            ok += usize::from(got);
+        }
+        (ok, bad)
+    };
+    assert_eq!(poll(&mut u, 10), (10, 0), "before the fault");
+    let (r, _) = obc.control(sim::Command::InjectFault(sim::FaultSpec {
+        device: sim::DeviceKind::Unit,
+        index: 0,
+        kind: sim::FaultKind::BitFlips,
+        start_ns: 0,
+        duration_ns: 0,
+        params: [0.05, 0.0, 0.0, 0.0],
+    }));
+    let sim::Response::InjectFault(h) = r else {
+        panic!("{r:?}")
+    };
+    obc.step(1); // the fault is in force from the next step's sample
+    let (ok, bad) = poll(&mut u, 30);
+    println!("with 5 % of bytes flipped: {ok}/30 intact, {bad} damaged frames");
+    // An 85-byte SensorTm frame survives 5 % per byte with probability 0.95^85 ≈ 1 %.
+    assert!(ok < 10 && bad > 20, "{ok} intact, {bad} damaged");
+    obc.control(sim::Command::ClearFault(h));
+    obc.step(1);
+    u.de.reset();
+    assert_eq!(poll(&mut u, 10), (10, 0), "after the clear");
+    obc.stop();
+    let _ = d.wait();
+    let _ = s.kill();
+    let _ = s.wait();
+}

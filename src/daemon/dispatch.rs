@@ -16,6 +16,8 @@ use super::links::LinkSet;
 use super::messages::Output;
 use super::recorder::{wall_ns, CaptureIface, WireRecord};
 use super::Shared;
+use crate::devices::faults::BitFlipper;
+use crate::devices::DeviceId;
 use crate::link::udp::Pending;
 use crate::link::Peer;
 use crate::pcapng::Direction;
@@ -37,6 +39,8 @@ pub struct Dispatcher {
     /// replies and pushed telemetry (the sample-to-wire latency of subscribed telemetry).
     pub to_wire: LatenessHistogram,
     pub to_wire_pushed: LatenessHistogram,
+    /// The unit link's wire bit-flip stream (seeded from the scenario: reproducible).
+    flipper: BitFlipper,
 }
 
 /// Wire value of a clock mode.
@@ -57,6 +61,7 @@ impl Dispatcher {
         pending: Arc<Pending>,
         shared: Arc<Shared>,
         capture: std::sync::mpsc::SyncSender<WireRecord>,
+        seed: u64,
     ) -> Self {
         Dispatcher {
             outputs,
@@ -69,6 +74,7 @@ impl Dispatcher {
             started: std::time::Instant::now(),
             to_wire: LatenessHistogram::new(),
             to_wire_pushed: LatenessHistogram::new(),
+            flipper: BitFlipper::new(seed, DeviceId::Unit),
         }
     }
 
@@ -166,11 +172,22 @@ impl Dispatcher {
                 sim_ns,
                 msg,
                 made_ns,
+                ber,
             } => {
+                let ber = f64::from(ber);
                 match peer {
                     Peer::Udp(to) => self.send_udp(false, to, seq, sim_ns, &msg),
-                    Peer::Serial => self.links.send_serial(&msg, &self.shared, &self.capture),
-                    Peer::Can(addr) => self.links.send_can(addr, &msg, &self.shared),
+                    Peer::Serial => self.links.send_serial(
+                        &msg,
+                        ber,
+                        &mut self.flipper,
+                        &self.shared,
+                        &self.capture,
+                    ),
+                    Peer::Can(addr) => {
+                        self.links
+                            .send_can(addr, &msg, ber, &mut self.flipper, &self.shared)
+                    }
                 }
                 let dt = MonotonicClock.now_ns().saturating_sub(made_ns);
                 if matches!(msg, unit::Message::Telemetry(_)) {

@@ -20,6 +20,7 @@ use super::counters::LinkCounters;
 use super::messages::{Body, Request};
 use super::recorder::{wall_ns, WireRecord};
 use super::Shared;
+use crate::devices::faults::BitFlipper;
 use crate::link::can::{CanLink, CanStats};
 use crate::link::serial::{SerialConfig, SerialError, SerialLink};
 use crate::link::Peer;
@@ -80,9 +81,12 @@ fn capture_serial(
 }
 
 impl LinkSet {
+    /// Sends on the serial link, flipping bits at `ber` (the wire bit-flip fault).
     pub fn send_serial(
         &self,
         msg: &unit::Message,
+        ber: f64,
+        flipper: &mut BitFlipper,
         shared: &Shared,
         capture: &SyncSender<WireRecord>,
     ) {
@@ -95,15 +99,36 @@ impl LinkSet {
             LinkCounters::inc(&c.send_errors);
             return;
         };
-        send_on_serial(&link, msg, shared, capture);
+        if ber > 0.0 {
+            // The frame as sent (its CRC good) is what the capture keeps; the flips happen on
+            // the wire, as the receiver's CRC errors show.
+            match link.send_with_bit_errors(msg, flipper, ber) {
+                Ok(_) => capture_serial(shared, capture, Direction::Out, raw_of(msg)),
+                Err(_) => LinkCounters::inc(&c.send_errors),
+            }
+        } else {
+            send_on_serial(&link, msg, shared, capture);
+        }
     }
 
     /// Sends on the CAN link (to the configured OBC address: single frame or ISO-TP); the
     /// frames reach the capture through the link's tap.
-    pub fn send_can(&self, _addr: u8, msg: &unit::Message, shared: &Shared) {
+    pub fn send_can(
+        &self,
+        _addr: u8,
+        msg: &unit::Message,
+        ber: f64,
+        flipper: &mut BitFlipper,
+        shared: &Shared,
+    ) {
         match &self.can {
             Some(link) => {
-                if link.send(msg).is_err() {
+                let r = if ber > 0.0 {
+                    link.send_with_bit_errors(msg, flipper, ber).map(|_| ())
+                } else {
+                    link.send(msg)
+                };
+                if r.is_err() {
                     LinkCounters::inc(&shared.links[CAN].send_errors);
                 }
             }
@@ -120,18 +145,16 @@ fn send_on_serial(
 ) {
     let c = &shared.links[SERIAL];
     match link.send(msg) {
-        Ok(()) => {
-            let mut p = [0u8; iadcs_protocol::MAX_PAYLOAD];
-            let n = msg.encode_payload(&mut p).unwrap_or(0);
-            capture_serial(
-                shared,
-                capture,
-                Direction::Out,
-                uart_raw(msg.kind(), msg.id(), &p[..n]),
-            );
-        }
+        Ok(()) => capture_serial(shared, capture, Direction::Out, raw_of(msg)),
         Err(_) => LinkCounters::inc(&c.send_errors),
     }
+}
+
+/// The deframed UART frame of `msg`.
+fn raw_of(msg: &unit::Message) -> Vec<u8> {
+    let mut p = [0u8; iadcs_protocol::MAX_PAYLOAD];
+    let n = msg.encode_payload(&mut p).unwrap_or(0);
+    uart_raw(msg.kind(), msg.id(), &p[..n])
 }
 
 /// What the serial bridge needs.

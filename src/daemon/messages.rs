@@ -45,6 +45,9 @@ pub enum Output {
         /// `CLOCK_MONOTONIC` ns when the step thread produced it (the dispatcher measures the
         /// time to the wire from it).
         made_ns: u64,
+        /// The wire bit-flip fault's bit error rate in force (0 = none): the serial and CAN
+        /// links flip bits of this message's frames (SPEC §7 `BitFlips`).
+        ber: f32,
     },
     /// A simulator-control reply on the control port.
     Sim {

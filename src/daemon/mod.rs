@@ -488,7 +488,9 @@ pub fn start(loaded: &LoadedConfig, opts: Options) -> Result<Daemon, StartError>
     };
     let dispatcher = {
         let shared = shared.clone();
-        let mut d = dispatch::Dispatcher::new(out_rx, ev_rx, link_set, pending, shared, cap_tx);
+        let seed = c.scenario.seed;
+        let mut d =
+            dispatch::Dispatcher::new(out_rx, ev_rx, link_set, pending, shared, cap_tx, seed);
         std::thread::Builder::new()
             .name("dispatch".into())
             .stack_size(IO_STACK)

@@ -40,6 +40,32 @@ pub struct DaemonStepper {
     pub failure: Option<String>,
     /// Simulation time and active faults published for the I/O side.
     shared: Arc<Shared>,
+    /// The wire bit-flip rate of the last sample (the highest of any device's: a `BitFlips`
+    /// fault on the unit sets every device's).
+    link_ber: f32,
+}
+
+/// The highest finite bit error rate of a sample's devices.
+fn sample_ber(s: &crate::simulation::DeviceSample) -> f32 {
+    let mut r = [
+        s.gyro1.bit_error_rate,
+        s.gyro2.bit_error_rate,
+        s.magnetometer.bit_error_rate,
+        s.star_tracker.bit_error_rate,
+        s.mtq.bit_error_rate[0],
+        s.mtq.bit_error_rate[1],
+        s.mtq.bit_error_rate[2],
+        s.wheels[0].bit_error_rate,
+        s.wheels[1].bit_error_rate,
+        s.wheels[2].bit_error_rate,
+    ]
+    .into_iter()
+    .filter(|x| x.is_finite() && *x > 0.0)
+    .fold(0.0, |a: f64, b| if b > a { b } else { a });
+    if r > 1.0 {
+        r = 1.0;
+    }
+    r as f32
 }
 
 impl DaemonStepper {
@@ -64,6 +90,7 @@ impl DaemonStepper {
             failure: None,
             rec: Outbox::new(rec),
             shared,
+            link_ber: 0.0,
             sim,
             unit,
         }
@@ -147,6 +174,7 @@ impl Stepper for DaemonStepper {
                     sim_ns,
                     msg,
                     made_ns: MonotonicClock.now_ns(),
+                    ber: self.link_ber,
                 });
             }
             Body::Sim(cmd) => {
@@ -185,6 +213,7 @@ impl Stepper for DaemonStepper {
                 return Err(StepFailed("the simulation stopped"));
             }
         };
+        self.link_ber = sample_ber(&sample);
         if sample.faults != self.prev_faults {
             self.prev_faults = sample.faults;
             let n: u32 = sample.faults.iter().map(|f| f.0.count_ones()).sum();
@@ -203,6 +232,7 @@ impl Stepper for DaemonStepper {
         self.shared.live_faults.store(live, Ordering::Relaxed);
         let seq = &mut self.push_seq;
         let made_ns = MonotonicClock.now_ns();
+        let ber = self.link_ber;
         self.unit.due_telemetry(&self.sim, |peer, r| {
             *seq = seq.wrapping_add(1);
             out.push(Output::Unit {
@@ -211,6 +241,7 @@ impl Stepper for DaemonStepper {
                 sim_ns,
                 msg: unit::Message::Telemetry(r),
                 made_ns,
+                ber,
             });
         });
         Ok(())
