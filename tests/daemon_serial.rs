@@ -312,3 +312,115 @@ fn the_bit_flip_fault_damages_the_units_frames_on_the_uart_until_cleared() {
     let _ = s.kill();
     let _ = s.wait();
 }
+
+/// 10× the nominal frame rate for 10 s on the UART in real time: the OBC polls every 0.1 s
+/// step (10 frames/s) while 100 junk frames/s arrive (bad CRCs, fragments, unknown commands,
+/// wrong lengths, in turn): every poll is answered, every junk frame is counted by kind, and
+/// the step rate holds.
+#[test]
+fn junk_at_ten_times_the_frame_rate_on_the_uart_is_counted_and_polls_are_answered() {
+    let dir = scratch("serial-flood");
+    let (pa, pb): (PathBuf, PathBuf) = (dir.join("unit-tty"), dir.join("obc-tty"));
+    let mut s = socat(&pa, &pb);
+    let cfg = config(&dir, "");
+    let dev = format!("{}@115200", pa.display());
+    let d = Daemon::start(
+        &cfg,
+        &dir.join("run"),
+        &["--clock", "realtime", "--serial", &dev],
+    );
+    let mut obc = Obc::new(&d);
+    let mut u = Uart::open(&pb);
+    let (sim::Response::GetStatus(s0), _) = obc.control(sim::Command::GetStatus) else {
+        panic!()
+    };
+    let wall0 = Instant::now();
+    let frame = |raw: &[u8]| -> Vec<u8> {
+        let crc = iadcs_protocol::crc::crc16(raw);
+        let mut f = raw.to_vec();
+        f.extend_from_slice(&crc.to_be_bytes());
+        let mut w = [0u8; 64];
+        let n = cobs::try_encode_including_sentinels(&f, &mut w).unwrap();
+        w[..n].to_vec()
+    };
+    let unknown = frame(&[0, 0xAA, 0xFE]);
+    let wrong_len = frame(&[0, 0xAA, 0x89, 0, 1, 0, 2]);
+    let mut bad_crc = frame(&[0, 0xAA, 0x8A]);
+    bad_crc[3] ^= 0x40;
+    let fragment = [0x00u8, 0x13, 0x37, 0x00];
+    let before = serial_counters(&mut obc);
+    let (mut polls, mut answered, mut errors) = (0u64, 0u64, 0u64);
+    let mut sent = [0u64; 4];
+    let t0 = Instant::now();
+    let mut k = 0u64;
+    let mut b = [0u8; 256];
+    while t0.elapsed() < Duration::from_secs(10) {
+        let kind = (k % 4) as usize;
+        u.raw(match kind {
+            0 => &bad_crc,
+            1 => &fragment,
+            2 => &unknown,
+            _ => &wrong_len,
+        });
+        sent[kind] += 1;
+        k += 1;
+        if k.is_multiple_of(10) {
+            u.send(&Message::Request(C::GetSpeedAllRws));
+            polls += 1;
+        }
+        // Read whatever has arrived (replies, error replies) without waiting.
+        if let Ok(n) = u.port.read(&mut b) {
+            for &x in &b[..n] {
+                match u.de.push(x) {
+                    Some(Ok(f)) => match f.message() {
+                        Ok(Message::Response(R::GetSpeedAllRws(_))) => answered += 1,
+                        Ok(Message::Error(..)) => errors += 1,
+                        m => panic!("{m:?}"),
+                    },
+                    Some(Err(e)) => panic!("a damaged frame from the daemon: {e:?}"),
+                    None => {}
+                }
+            }
+        }
+        let due = t0 + Duration::from_millis(10 * k);
+        if let Some(w) = due.checked_duration_since(Instant::now()) {
+            std::thread::sleep(w);
+        }
+    }
+    // The last replies.
+    let until = Instant::now() + Duration::from_secs(2);
+    while (answered < polls || errors < sent[2] + sent[3]) && Instant::now() < until {
+        if let Ok(n) = u.port.read(&mut b) {
+            for &x in &b[..n] {
+                if let Some(Ok(f)) = u.de.push(x) {
+                    match f.message() {
+                        Ok(Message::Response(_)) => answered += 1,
+                        Ok(Message::Error(..)) => errors += 1,
+                        m => panic!("{m:?}"),
+                    }
+                }
+            }
+        }
+    }
+    let wall = wall0.elapsed().as_secs_f64();
+    let (sim::Response::GetStatus(s1), _) = obc.control(sim::Command::GetStatus) else {
+        panic!()
+    };
+    let after = serial_counters(&mut obc);
+    println!(
+        "serial flood: {k} junk, {polls} polls, {answered} answered, {errors} error replies; {} steps in {wall:.2} s; counters {after:?}",
+        s1.steps - s0.steps
+    );
+    assert_eq!(answered, polls, "polls unanswered");
+    assert_eq!(errors, sent[2] + sent[3], "error replies");
+    assert_eq!(after.crc_errors - before.crc_errors, sent[0]);
+    assert_eq!(after.malformed - before.malformed, sent[1]);
+    assert_eq!(after.unknown_ids - before.unknown_ids, sent[2]);
+    assert_eq!(after.bad_payload - before.bad_payload, sent[3]);
+    let rate = (s1.steps - s0.steps) as f64 / wall;
+    assert!((rate - 10.0).abs() < 0.5, "step rate {rate}/s");
+    obc.stop();
+    let _ = d.wait();
+    let _ = s.kill();
+    let _ = s.wait();
+}
