@@ -383,3 +383,37 @@ fn simulate_writes_truth_and_summary() {
         assert!((qn - 1.0).abs() < 1e-12);
     }
 }
+
+/// `run --can`: the CAN link is served (in the VM: tests-vcan/tests/daemon_can.rs); here, with
+/// no SocketCAN in the kernel, opening it fails with the interface named, before the ready line,
+/// and a bad `--can` argument is refused.
+#[test]
+fn run_can_opens_the_interface_or_says_why_not() {
+    let out = tmp("run-can");
+    let o = run(&[
+        "run",
+        PICSAT,
+        "--clock",
+        "lockstep",
+        "--unit-udp",
+        "127.0.0.1:0",
+        "--control-udp",
+        "127.0.0.1:0",
+        "--out",
+        out.join("run").to_str().unwrap(),
+        "--can",
+        "nosuchcan0@500000,fd",
+    ]);
+    assert!(!o.status.success());
+    assert!(
+        !String::from_utf8_lossy(&o.stdout).contains("ready"),
+        "ready without a CAN link"
+    );
+    let e = stderr(&o);
+    assert!(e.contains("CAN link nosuchcan0"), "{e}");
+    assert!(!e.contains("not available"), "{e}");
+    bad(
+        &["run", PICSAT, "--clock", "lockstep", "--can", "vcan0@fast"],
+        "is not a bit rate",
+    );
+}

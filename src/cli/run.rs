@@ -1,10 +1,10 @@
 //! `adcs-hil run CONFIG`: the daemon. It serves the emulated iADCS-100 on the configured links
-//! (`[links]`, overridden by `--unit-udp`, `--control-udp`, `--serial`), paces the plant by the
-//! clock mode (`[rt].clock`, `--clock`), records the run in `--out`, and when every link is
-//! open prints exactly one line on stdout:
+//! (`[links]`, overridden by `--unit-udp`, `--control-udp`, `--serial`, `--can`), paces the
+//! plant by the clock mode (`[rt].clock`, `--clock`), records the run in `--out`, and when every
+//! link is open prints exactly one line on stdout:
 //!
 //! ```text
-//! ready unit-udp=127.0.0.1:47000 control-udp=127.0.0.1:47001 [serial=/dev/ttyUSB0@115200]
+//! ready unit-udp=127.0.0.1:47000 control-udp=127.0.0.1:47001 [serial=/dev/ttyUSB0@115200] [can=vcan0@500000,fd]
 //! ```
 //! Logs go to stderr (`RUST_LOG`). The run ends at `--duration` (simulated seconds), on a
 //! `Stop` from the control port (`adcs-hil ctl stop`), or on SIGINT / SIGTERM (exit status 130
@@ -121,11 +121,6 @@ pub fn run(a: Args) -> Result<()> {
                 c.integration.attitude_step_s
             );
         }
-    }
-    if a.can.is_some() || c.links.can.is_some() {
-        bail!(
-            "the CAN link is not available in this build of the daemon yet (serve UDP or serial)"
-        );
     }
     let unit_udp = match a.unit_udp.as_deref() {
         Some("off") => None,
