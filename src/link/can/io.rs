@@ -23,8 +23,12 @@ use super::{CanConfig, Shared, TxItem};
 pub const CANFD_MTU: u32 = 72;
 /// Frames read per wake-up at most, so that a flood cannot hold off the writes.
 const READ_BATCH: usize = 256;
-/// Receive buffer asked of the kernel (junk floods fill the default one in milliseconds).
-const RCVBUF: i32 = 1 << 20;
+/// Receive buffer asked of the kernel (junk floods fill the default one in milliseconds). A
+/// full queue drops frames, valid requests among them: with 1 MB, `cangen -g 0` (13 000-15 000
+/// frames/s in the test VM) overflowed it while the reader was descheduled (1.5 % of the
+/// flood lost in one 30 s run, a request with it); 8 MB (the kernel doubles it) holds about a
+/// second of such a flood, and costs memory only while the reader is behind.
+const RCVBUF: i32 = 8 << 20;
 /// First wait before reopening an interface that went down (doubling up to the maximum).
 const BACKOFF_MIN: Duration = Duration::from_millis(10);
 /// A frame the interface keeps refusing (`ENOBUFS`) is retried this often ...
