@@ -193,6 +193,17 @@ impl<E: Engine> Driver<E> {
         })
     }
 
+    /// Keeps only 29-bit data frames whose low id byte is `addr` (kernel filter): for an OBC
+    /// the unit's single frames and its ISO-TP channel (SPEC §5: both end in the unit's node
+    /// address), so that a flood of other traffic never fills this socket's queue.
+    pub fn only_node(&self, addr: u8) -> Result<()> {
+        let f = socketcan::CanFilter::new(
+            u32::from(addr) | libc::CAN_EFF_FLAG,
+            0xFF | libc::CAN_EFF_FLAG | libc::CAN_RTR_FLAG,
+        );
+        io_ctx("CAN_RAW_FILTER", self.sock.set_filters(&[f]))
+    }
+
     /// µs since the driver was made.
     pub fn now_us(&self) -> u64 {
         u64::try_from(self.t0.elapsed().as_micros()).unwrap_or(u64::MAX)
