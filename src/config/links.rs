@@ -176,6 +176,9 @@ pub struct RtConfig {
     pub request_queue: usize,
     /// Outputs (replies, telemetry, recorder rows) queued by the step thread before a drop.
     pub output_queue: usize,
+    /// Lockstep: µs the idle step thread spins on its queues before it sleeps (faster
+    /// Step round trips for one CPU's worth of busy-waiting; 0 = sleep at once).
+    pub lockstep_spin_us: u32,
 }
 
 impl Default for RtConfig {
@@ -187,6 +190,7 @@ impl Default for RtConfig {
             cpu: None,
             request_queue: 1024,
             output_queue: 2048,
+            lockstep_spin_us: 50,
         }
     }
 }
@@ -207,6 +211,12 @@ impl RtConfig {
                 format!("must be in 1..=99, got {p}")
             });
         }
+        check(
+            &mut v,
+            self.lockstep_spin_us <= 10_000,
+            "lockstep_spin_us",
+            || format!("must be ≤ 10000 µs, got {}", self.lockstep_spin_us),
+        );
         for (key, n) in [
             ("request_queue", self.request_queue),
             ("output_queue", self.output_queue),

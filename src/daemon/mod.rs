@@ -127,6 +127,8 @@ pub struct Options {
     pub rt: RtRequest,
     pub request_queue: usize,
     pub output_queue: usize,
+    /// Lockstep: the idle step thread's spin before it sleeps.
+    pub lockstep_spin: std::time::Duration,
 }
 
 /// The CAN link's settings (`[links.can]`, `--can`).
@@ -373,6 +375,7 @@ pub fn start(loaded: &LoadedConfig, opts: Options) -> Result<Daemon, StartError>
         let output = c.output.clone();
         let clock = opts.clock;
         let rt = opts.rt;
+        let spin = opts.lockstep_spin;
         let end_ns = opts.duration_s.map(crate::time::ns_from_s);
         std::thread::Builder::new()
             .name("step".into())
@@ -414,7 +417,8 @@ pub fn start(loaded: &LoadedConfig, opts: Options) -> Result<Daemon, StartError>
                     stop,
                     end_ns,
                 )
-                .notify(notify);
+                .notify(notify)
+                .spin(spin);
                 lp.run();
                 let lateness = lp.lateness().clone();
                 lp.stepper.finish();

@@ -184,6 +184,9 @@ pub struct StepLoop<S: Stepper, C: TimeSource> {
     run_until_ns: Option<i64>,
     /// How long to park when idle before looking at the stop flag again.
     idle_park: Duration,
+    /// Lockstep: how long to spin on the queues before parking (a parked thread takes a
+    /// futex wake-up, tens of µs, to see the next `Step`).
+    spin: Duration,
 }
 
 impl<S: Stepper, C: TimeSource> StepLoop<S, C> {
@@ -215,7 +218,19 @@ impl<S: Stepper, C: TimeSource> StepLoop<S, C> {
             grant_token: None,
             run_until_ns: None,
             idle_park: Duration::from_millis(5),
+            spin: Duration::ZERO,
         }
+    }
+
+    /// In lockstep, spin up to `d` on the queues before parking when idle (0: park at once).
+    pub fn spin(mut self, d: Duration) -> Self {
+        self.spin = d;
+        self
+    }
+
+    /// Whether a control message or a request is waiting.
+    fn pending(&self) -> bool {
+        !self.control.is_empty() || self.requests.iter().any(|q| !q.is_empty())
     }
 
     /// Wakes `w` (the thread that consumes outputs and events) after every step and every
@@ -372,6 +387,15 @@ impl<S: Stepper, C: TimeSource> StepLoop<S, C> {
                 }
             }
             if !self.may_step() {
+                if self.pacer.mode() == ClockMode::Lockstep && !self.spin.is_zero() {
+                    let t0 = std::time::Instant::now();
+                    while !self.pending() && t0.elapsed() < self.spin {
+                        std::hint::spin_loop();
+                    }
+                    if self.pending() {
+                        continue;
+                    }
+                }
                 std::thread::park_timeout(self.idle_park);
                 continue;
             }
