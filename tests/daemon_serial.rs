@@ -91,6 +91,43 @@ impl Uart {
     }
 }
 
+/// A daemon serving a socat pty pair, and the OBC at the other end.
+struct Line {
+    socat: Child,
+    d: Daemon,
+    obc: Obc,
+    u: Uart,
+    pa: PathBuf,
+    pb: PathBuf,
+    dev: String,
+}
+
+impl Line {
+    fn start(name: &str, clock: &str) -> Line {
+        let dir = scratch(name);
+        let (pa, pb): (PathBuf, PathBuf) = (dir.join("unit-tty"), dir.join("obc-tty"));
+        let socat = socat(&pa, &pb);
+        let cfg = config(&dir, "");
+        let dev = format!("{}@115200", pa.display());
+        let d = Daemon::start(
+            &cfg,
+            &dir.join("run"),
+            &["--clock", clock, "--serial", &dev],
+        );
+        let obc = Obc::new(&d);
+        let u = Uart::open(&pb);
+        Line {
+            socat,
+            d,
+            obc,
+            u,
+            pa,
+            pb,
+            dev,
+        }
+    }
+}
+
 fn speeds(u: &mut Uart) -> [i16; 3] {
     match u.call(C::GetSpeedAllRws) {
         Message::Response(R::GetSpeedAllRws(s)) => s.rpm,
@@ -110,20 +147,17 @@ fn serial_counters(obc: &mut Obc) -> sim::LinkCounters {
 
 #[test]
 fn the_daemon_serves_a_uart_peer_counts_junk_and_survives_an_unplug() {
-    let dir = scratch("serial");
-    let (pa, pb): (PathBuf, PathBuf) = (dir.join("unit-tty"), dir.join("obc-tty"));
-    let mut s = socat(&pa, &pb);
-    let cfg = config(&dir, "");
-    let dev = format!("{}@115200", pa.display());
-    let d = Daemon::start(
-        &cfg,
-        &dir.join("run"),
-        &["--clock", "lockstep", "--serial", &dev],
-    );
+    let Line {
+        socat: mut s,
+        d,
+        mut obc,
+        mut u,
+        pa,
+        pb,
+        dev,
+    } = Line::start("serial", "lockstep");
     assert!(d.ready.contains(&format!("serial={dev}")), "{}", d.ready);
-    let mut obc = Obc::new(&d);
     obc.step(1);
-    let mut u = Uart::open(&pb);
 
     // Sensor telemetry over the UART, with the star tracker's quaternion of unit norm.
     match u.call(C::GetSensorTm) {
@@ -144,6 +178,19 @@ fn the_daemon_serves_a_uart_peer_counts_junk_and_survives_an_unplug() {
     obc.step(80);
     let w = speeds(&mut u);
     assert!((w[0] - 1000).abs() <= 5 && (w[1] + 500).abs() <= 5, "{w:?}");
+
+    // The magnetorquers over the UART: set, read back.
+    let m = iadcs_protocol::unit::Dipoles {
+        ma_m2: [120, -80, 40],
+    };
+    assert_eq!(
+        u.call(C::SetDipoleAllMtqs(m)),
+        Message::Response(R::Ack(Op::SetDipoleAllMtqs.id()))
+    );
+    assert_eq!(
+        u.call(C::GetDipoleAllMtqs),
+        Message::Response(R::GetDipoleAllMtqs(m))
+    );
 
     // Junk, each kind a known number of times, each followed by a valid request.
     let before = serial_counters(&mut obc);
@@ -250,19 +297,14 @@ fn the_daemon_serves_a_uart_peer_counts_junk_and_survives_an_unplug() {
 /// replies while it is active, and none once it is cleared.
 #[test]
 fn the_bit_flip_fault_damages_the_units_frames_on_the_uart_until_cleared() {
-    let dir = scratch("bitflips");
-    let (pa, pb): (PathBuf, PathBuf) = (dir.join("unit-tty"), dir.join("obc-tty"));
-    let mut s = socat(&pa, &pb);
-    let cfg = config(&dir, "");
-    let dev = format!("{}@115200", pa.display());
-    let d = Daemon::start(
-        &cfg,
-        &dir.join("run"),
-        &["--clock", "lockstep", "--serial", &dev],
-    );
-    let mut obc = Obc::new(&d);
+    let Line {
+        socat: mut s,
+        d,
+        mut obc,
+        mut u,
+        ..
+    } = Line::start("bitflips", "lockstep");
     obc.step(1);
-    let mut u = Uart::open(&pb);
     // Polls `n` times; (intact replies, damaged frames seen).
     let poll = |u: &mut Uart, n: usize| -> (usize, usize) {
         let (mut ok, mut bad) = (0, 0);
@@ -319,18 +361,15 @@ fn the_bit_flip_fault_damages_the_units_frames_on_the_uart_until_cleared() {
 /// the step rate holds.
 #[test]
 fn junk_at_ten_times_the_frame_rate_on_the_uart_is_counted_and_polls_are_answered() {
-    let dir = scratch("serial-flood");
-    let (pa, pb): (PathBuf, PathBuf) = (dir.join("unit-tty"), dir.join("obc-tty"));
-    let mut s = socat(&pa, &pb);
-    let cfg = config(&dir, "");
-    let dev = format!("{}@115200", pa.display());
-    let d = Daemon::start(
-        &cfg,
-        &dir.join("run"),
-        &["--clock", "realtime", "--serial", &dev],
-    );
-    let mut obc = Obc::new(&d);
-    let mut u = Uart::open(&pb);
+    let Line {
+        socat: mut s,
+        d,
+        mut obc,
+        mut u,
+        ..
+    } = Line::start("serial-flood", "realtime");
+    // Reads below must not wait: the junk is paced by the loop.
+    serialport::SerialPort::set_timeout(&mut u.port, Duration::from_millis(1)).unwrap();
     let (sim::Response::GetStatus(s0), _) = obc.control(sim::Command::GetStatus) else {
         panic!()
     };

@@ -197,6 +197,8 @@ impl SerialBridge {
         let mut last_retry = Instant::now();
         // The serial link's own counters are cumulative per link: add the deltas.
         let mut seen = crate::link::serial::SerialStats::default();
+        // The UART has one peer: counted once per connection, at its first intact frame.
+        let mut peer_counted = false;
         while !self.stop.load(Ordering::Relaxed) {
             let Some(link) = self.current() else {
                 if last_retry.elapsed() >= Duration::from_millis(500) {
@@ -204,6 +206,7 @@ impl SerialBridge {
                     if let Ok(l) = SerialLink::open(&self.path, self.cfg) {
                         tracing::info!("serial {}: back, serving again", self.path);
                         seen = Default::default();
+                        peer_counted = false;
                         self.set(Some(Arc::new(l)));
                     }
                 }
@@ -211,6 +214,10 @@ impl SerialBridge {
                 continue;
             };
             if let Some(f) = link.recv_timeout(Duration::from_millis(20)) {
+                if !peer_counted {
+                    peer_counted = true;
+                    LinkCounters::inc(&counters.peers_seen);
+                }
                 capture_serial(
                     &shared,
                     &self.capture,
