@@ -379,3 +379,67 @@ fn subscribed_telemetry_arrives_at_its_interval_with_sample_time_stamps_and_foll
     );
     obc.stop();
 }
+
+/// `adcs-hil ctl` against a running daemon: step, status as text and as JSON (sim time, link
+/// counters, active faults), fault inject and clear, stop.
+#[test]
+fn ctl_drives_a_running_daemon_with_text_and_json_output() {
+    let dir = scratch("ctl");
+    let cfg = config(&dir, "");
+    let d = Daemon::start(&cfg, &dir.join("run"), &["--clock", "lockstep"]);
+    let c = d.control.to_string();
+    let ctl = |args: &[&str]| {
+        let mut a = vec!["ctl", "--control", c.as_str()];
+        a.extend_from_slice(args);
+        let o = run(&a);
+        assert!(
+            o.status.success(),
+            "ctl {args:?}: {}",
+            common::exe::stderr(&o)
+        );
+        stdout(&o)
+    };
+    assert!(ctl(&["step", "25"]).contains("sim time 2.5 s"));
+    let inj = ctl(&[
+        "fault",
+        "inject",
+        "gyro",
+        "1",
+        "BiasStep",
+        "--p",
+        "0.001,0,-0.001",
+    ]);
+    assert!(inj.starts_with("fault injected: handle "), "{inj}");
+    ctl(&["step", "1"]);
+    let text = ctl(&["status"]);
+    for want in [
+        "sim time         2.600 s after 26 steps",
+        "link unit-udp",
+        "link control-udp",
+        "active faults    gyro2: bias_step",
+    ] {
+        assert!(text.contains(want), "no `{want}` in:\n{text}");
+    }
+    let j: serde_json::Value = serde_json::from_str(ctl(&["--json", "status"]).trim()).unwrap();
+    assert_eq!(j["steps"], 26);
+    assert_eq!(j["clock"], "Lockstep");
+    assert!((j["sim_time_s"].as_f64().unwrap() - 2.6).abs() < 1e-12);
+    assert!(j["links"]["control-udp"]["frames_in"].as_u64().unwrap() >= 4);
+    assert_eq!(j["active_faults"]["gyro2"][0], "bias_step");
+    assert!(ctl(&["fault", "clear", "all"]).starts_with("fault clear: ok"));
+    ctl(&["step", "1"]);
+    let j: serde_json::Value = serde_json::from_str(ctl(&["--json", "status"]).trim()).unwrap();
+    assert_eq!(j["active_faults"], serde_json::json!({}));
+    // A refusal is a clear error, not a hang.
+    let o = run(&["ctl", "--control", &c, "speed", "5000"]);
+    assert!(!o.status.success());
+    assert!(
+        common::exe::stderr(&o).contains("OutOfRange"),
+        "{}",
+        common::exe::stderr(&o)
+    );
+    ctl(&["stop"]);
+    let (summary, st) = d.wait();
+    assert!(st.success());
+    assert!(summary.contains("stopped by a Stop command"), "{summary}");
+}
