@@ -3,6 +3,8 @@
 //! ```text
 //! lockstep_peer step CONTROL UNIT N      # N × (Step(1) on the control port, then GetSensorTm
 //!                                        #  on the unit port); prints steps_per_s
+//! lockstep_peer ping CONTROL N           # N × GetActiveFaults (answered by the UDP thread
+//!                                        #  itself); prints the round-trip time
 //! lockstep_peer subscribe UNIT SECONDS   # Subscribe(GetSensorTm, 1 ms), count the pushes for
 //!                                        #  SECONDS; prints pushes and pushes_per_s
 //! ```
@@ -28,7 +30,7 @@ fn call<M: MessageSet>(s: &UdpSocket, to: SocketAddr, seq: u16, m: &M, buf: &mut
 
 fn main() {
     let a: Vec<String> = std::env::args().collect();
-    let usage = "usage: lockstep_peer step CONTROL UNIT N | subscribe UNIT SECONDS";
+    let usage = "usage: lockstep_peer step CONTROL UNIT N | ping CONTROL N | subscribe UNIT SECONDS";
     let sock = UdpSocket::bind("127.0.0.1:0").expect("bind");
     sock.set_read_timeout(Some(Duration::from_secs(5))).unwrap();
     let mut buf = [0u8; 2048];
@@ -56,6 +58,19 @@ fn main() {
                 "steps {n} wall_s {dt:.3} steps_per_s {:.0}",
                 f64::from(n) / dt
             );
+        }
+        Some("ping") if a.len() == 4 => {
+            // Round trips of a control request the UDP thread answers itself (no step
+            // thread): the transport's share of a lockstep step.
+            let control: SocketAddr = a[2].parse().expect(usage);
+            let n: u32 = a[3].parse().expect(usage);
+            let ping = sim::Message::Request(sim::Command::GetActiveFaults);
+            let t0 = Instant::now();
+            for k in 0..n {
+                call(&sock, control, k as u16, &ping, &mut buf);
+            }
+            let dt = t0.elapsed().as_secs_f64();
+            println!("pings {n} wall_s {dt:.3} round_trip_us {:.1}", dt * 1e6 / f64::from(n));
         }
         Some("subscribe") if a.len() == 4 => {
             let unit_addr: SocketAddr = a[2].parse().expect(usage);
