@@ -30,7 +30,8 @@ fn call<M: MessageSet>(s: &UdpSocket, to: SocketAddr, seq: u16, m: &M, buf: &mut
 
 fn main() {
     let a: Vec<String> = std::env::args().collect();
-    let usage = "usage: lockstep_peer step CONTROL UNIT N | ping CONTROL N | subscribe UNIT SECONDS";
+    let usage =
+        "usage: lockstep_peer step CONTROL UNIT N | ping CONTROL N | subscribe UNIT SECONDS";
     let sock = UdpSocket::bind("127.0.0.1:0").expect("bind");
     sock.set_read_timeout(Some(Duration::from_secs(5))).unwrap();
     let mut buf = [0u8; 2048];
@@ -70,7 +71,10 @@ fn main() {
                 call(&sock, control, k as u16, &ping, &mut buf);
             }
             let dt = t0.elapsed().as_secs_f64();
-            println!("pings {n} wall_s {dt:.3} round_trip_us {:.1}", dt * 1e6 / f64::from(n));
+            println!(
+                "pings {n} wall_s {dt:.3} round_trip_us {:.1}",
+                dt * 1e6 / f64::from(n)
+            );
         }
         Some("subscribe") if a.len() == 4 => {
             let unit_addr: SocketAddr = a[2].parse().expect(usage);

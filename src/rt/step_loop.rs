@@ -118,17 +118,26 @@ pub enum StopReason {
 pub struct Outbox<T> {
     tx: rtrb::Producer<T>,
     dropped: u64,
+    /// Values queued so far (for waking the consumer only when there is something new).
+    pushed: u64,
 }
 
 impl<T> Outbox<T> {
     pub fn new(tx: rtrb::Producer<T>) -> Self {
-        Outbox { tx, dropped: 0 }
+        Outbox {
+            tx,
+            dropped: 0,
+            pushed: 0,
+        }
     }
 
     /// Queues `v`; `false` (and one more drop counted) when the queue is full.
     pub fn push(&mut self, v: T) -> bool {
         match self.tx.push(v) {
-            Ok(()) => true,
+            Ok(()) => {
+                self.pushed += 1;
+                true
+            }
             Err(_) => {
                 self.dropped += 1;
                 false
@@ -169,8 +178,10 @@ pub struct StepLoop<S: Stepper, C: TimeSource> {
     requests: Vec<rtrb::Consumer<S::Request>>,
     control: rtrb::Consumer<Control>,
     outputs: Outbox<S::Output>,
-    /// The consumer of the outputs and events, woken after each step and drain.
+    /// The consumer of the outputs and events, woken when a step or drain queued something.
     notify: Option<Wake>,
+    /// Outputs + events queued when the consumer was last woken.
+    notified: u64,
     events: Outbox<Event>,
     stop_flag: Arc<AtomicBool>,
     /// End of the run (simulation time), if any.
@@ -208,6 +219,7 @@ impl<S: Stepper, C: TimeSource> StepLoop<S, C> {
             control,
             outputs: Outbox::new(outputs),
             notify: None,
+            notified: 0,
             events: Outbox::new(events),
             stop_flag,
             end_ns,
@@ -233,16 +245,22 @@ impl<S: Stepper, C: TimeSource> StepLoop<S, C> {
         !self.control.is_empty() || self.requests.iter().any(|q| !q.is_empty())
     }
 
-    /// Wakes `w` (the thread that consumes outputs and events) after every step and every
-    /// drain that handled something.
+    /// Wakes `w` (the thread that consumes outputs and events) when a step or a drain has
+    /// queued something for it.
     pub fn notify(mut self, w: Wake) -> Self {
         self.notify = Some(w);
         self
     }
 
-    fn wake_consumer(&self) {
-        if let Some(w) = &self.notify {
-            w.wake();
+    /// Wakes the consumer if anything was queued since it was last woken (an unpark of a
+    /// parked thread is a futex system call: not one per step when nothing is sent).
+    fn wake_consumer(&mut self) {
+        let n = self.outputs.pushed + self.events.pushed;
+        if n != self.notified {
+            self.notified = n;
+            if let Some(w) = &self.notify {
+                w.wake();
+            }
         }
     }
 
@@ -419,10 +437,12 @@ impl<S: Stepper, C: TimeSource> StepLoop<S, C> {
         // (bounded) for room rather than drop it.
         let stopped = Event::Stopped { reason, status };
         for _ in 0..1000 {
-            if self.events.tx.push(stopped).is_ok() {
+            if self.events.push(stopped) {
                 self.wake_consumer();
                 return reason;
             }
+            // (a failed push counted a drop: the last attempt's is the one that stands)
+            self.events.dropped -= 1;
             std::thread::sleep(Duration::from_millis(1));
         }
         self.events.dropped += 1;
