@@ -166,6 +166,7 @@ pub fn run(a: Args) -> Result<()> {
         request_queue: c.rt.request_queue,
         output_queue: c.rt.output_queue,
         lockstep_spin: Duration::from_micros(u64::from(c.rt.lockstep_spin_us)),
+        cpu_dma_latency_zero: c.rt.cpu_dma_latency_zero,
     };
     signal::install();
     let d = daemon::start(&loaded, opts)?;

@@ -176,6 +176,9 @@ pub struct RtConfig {
     pub request_queue: usize,
     /// Outputs (replies, telemetry, recorder rows) queued by the step thread before a drop.
     pub output_queue: usize,
+    /// Hold a PM QoS request of 0 µs on `/dev/cpu_dma_latency` while running, keeping the CPUs
+    /// out of deep idle states (as `cyclictest` does by default); a warning where refused.
+    pub cpu_dma_latency_zero: bool,
     /// Lockstep: µs the idle step thread spins on its queues before it sleeps (faster
     /// Step round trips for one CPU's worth of busy-waiting; 0 = sleep at once).
     pub lockstep_spin_us: u32,
@@ -190,6 +193,7 @@ impl Default for RtConfig {
             cpu: None,
             request_queue: 1024,
             output_queue: 2048,
+            cpu_dma_latency_zero: false,
             lockstep_spin_us: 50,
         }
     }

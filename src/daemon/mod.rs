@@ -129,6 +129,8 @@ pub struct Options {
     pub output_queue: usize,
     /// Lockstep: the idle step thread's spin before it sleeps.
     pub lockstep_spin: std::time::Duration,
+    /// Hold `/dev/cpu_dma_latency` at 0 µs while running.
+    pub cpu_dma_latency_zero: bool,
 }
 
 /// The CAN link's settings (`[links.can]`, `--can`).
@@ -237,6 +239,9 @@ pub struct Daemon {
     out: PathBuf,
     serial_present: bool,
     can_present: bool,
+    /// The PM QoS request, held until the run ends.
+    dma_latency: Option<sched::DmaLatency>,
+    rt_warnings_main: Vec<String>,
 }
 
 /// What the dispatcher thread returns.
@@ -283,6 +288,19 @@ pub fn start(loaded: &LoadedConfig, opts: Options) -> Result<Daemon, StartError>
     write_run_toml(&dir, loaded, &opts, dt_ns, build_s)?;
     let run_rec = recorder::RunRecorder::create(&dir)?;
 
+    let mut rt_warnings_main = Vec::new();
+    let dma_latency = if opts.cpu_dma_latency_zero {
+        match sched::hold_zero_dma_latency() {
+            Ok(h) => Some(h),
+            Err(w) => {
+                tracing::warn!("{w}");
+                rt_warnings_main.push(w.to_string());
+                None
+            }
+        }
+    } else {
+        None
+    };
     let shared = Arc::new(Shared::default());
     shared.present[links::UNIT_UDP].store(opts.unit_udp.is_some(), Ordering::Relaxed);
     shared.present[links::CONTROL_UDP].store(true, Ordering::Relaxed);
@@ -532,6 +550,8 @@ pub fn start(loaded: &LoadedConfig, opts: Options) -> Result<Daemon, StartError>
         out: dir,
         serial_present: serial_slot.is_some(),
         can_present: can_link.is_some(),
+        dma_latency,
+        rt_warnings_main,
     })
 }
 
@@ -610,6 +630,7 @@ impl Daemon {
             .step
             .join()
             .map_err(|_| StartError::Other("the step thread panicked".into()))?;
+        drop(self.dma_latency);
         self.io_stop.store(true, Ordering::Relaxed);
         for t in self.io {
             let _ = t.join();
@@ -639,7 +660,11 @@ impl Daemon {
             recorder,
             record_drops: step.record_drops,
             failure: step.failure,
-            rt_warnings: step.rt_warnings,
+            rt_warnings: self
+                .rt_warnings_main
+                .into_iter()
+                .chain(step.rt_warnings)
+                .collect(),
             to_wire,
             to_wire_pushed,
         })

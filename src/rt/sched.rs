@@ -94,6 +94,26 @@ pub fn apply(req: &RtRequest) -> Vec<RtWarning> {
     warnings
 }
 
+/// A held PM QoS CPU latency request (Linux `Documentation/power/pm_qos_interface.rst`): while
+/// the file stays open the CPUs avoid idle states with an exit latency above the value.
+pub struct DmaLatency(#[allow(dead_code)] std::fs::File);
+
+/// Requests a CPU wake-up latency of 0 µs (what `cyclictest` asks for); a warning where the
+/// system refuses (no such device, no permission).
+pub fn hold_zero_dma_latency() -> Result<DmaLatency, RtWarning> {
+    use std::io::Write;
+    let warn = |e: std::io::Error| RtWarning {
+        what: "cpu_dma_latency",
+        why: e.to_string(),
+    };
+    let mut f = std::fs::OpenOptions::new()
+        .write(true)
+        .open("/dev/cpu_dma_latency")
+        .map_err(warn)?;
+    f.write_all(&0i32.to_ne_bytes()).map_err(warn)?;
+    Ok(DmaLatency(f))
+}
+
 #[cfg(test)]
 mod tests {
     use super::*;
