@@ -65,6 +65,7 @@ fn junk_at_ten_times_the_request_rate_is_counted_and_valid_requests_are_answered
     let dir = scratch("hostile");
     let d = Daemon::start(std::path::Path::new(OILS), &dir.join("run"), &[]);
     let mut obc = Obc::new(&d);
+    obc.wait_first_step();
     let unit = d.unit.unwrap();
     let (sim::Response::GetStatus(s0), _) = obc.control(sim::Command::GetStatus) else {
         panic!()
@@ -192,6 +193,7 @@ fn after_kill_9_every_file_parses_and_at_most_the_last_second_is_missing() {
     let out = dir.join("run");
     let mut d = Daemon::start(&cfg, &out, &["--clock", "realtime"]);
     let mut obc = Obc::new(&d);
+    obc.wait_first_step();
     let t0 = Instant::now();
     while t0.elapsed() < Duration::from_secs(3) {
         obc.unit(C::GetSensorTm);

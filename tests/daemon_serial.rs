@@ -368,6 +368,7 @@ fn junk_at_ten_times_the_frame_rate_on_the_uart_is_counted_and_polls_are_answere
         mut u,
         ..
     } = Line::start("serial-flood", "realtime");
+    obc.wait_first_step();
     // Reads below must not wait: the junk is paced by the loop.
     serialport::SerialPort::set_timeout(&mut u.port, Duration::from_millis(1)).unwrap();
     let (sim::Response::GetStatus(s0), _) = obc.control(sim::Command::GetStatus) else {

@@ -206,6 +206,24 @@ impl Obc {
             .1
     }
 
+    /// Paced modes: waits (≤ 10 s) for the first step, before which the unit has no sample
+    /// and answers telemetry `Busy`.
+    pub fn wait_first_step(&mut self) {
+        let t0 = Instant::now();
+        loop {
+            if let sim::Response::GetStatus(s) = self.control(sim::Command::GetStatus).0 {
+                if s.steps >= 1 {
+                    return;
+                }
+            }
+            assert!(
+                t0.elapsed() < Duration::from_secs(10),
+                "no step within 10 s"
+            );
+            std::thread::sleep(Duration::from_millis(5));
+        }
+    }
+
     pub fn stop(&mut self) {
         self.control(sim::Command::Stop);
     }
