@@ -378,7 +378,11 @@ fn cangen_flood_while_realtime_keeps_the_step_rate_answers_every_request_counts_
                     d.ctl_json(&["status"])["links"]["can"]
                 )
             });
-            worst = worst.max(ts.elapsed());
+            // The slowest reply (a Duration: an integer count, no NaN to drop).
+            let waited = ts.elapsed();
+            if waited > worst {
+                worst = waited;
+            }
             match reply {
                 Some(Message::Response(R::GetSpeedAllRws(_))) => speed += 1,
                 Some(Message::Response(R::GetSensorTm(s))) => {
