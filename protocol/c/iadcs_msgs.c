@@ -75,6 +75,18 @@ int iadcs_sun_actuator_valid(uint8_t v) {
     }
 }
 
+int iadcs_pointing_state_valid(uint8_t v) {
+    switch (v) {
+    case 0x00u:
+    case 0x01u:
+    case 0x02u:
+    case 0x03u:
+        return 1;
+    default:
+        return 0;
+    }
+}
+
 int iadcs_error_code_valid(uint8_t v) {
     switch (v) {
     case 0x01u:
@@ -747,6 +759,8 @@ size_t iadcs_pack_target_pointing_status(const iadcs_target_pointing_status_t *v
     iadcs_put_f32(out + 44, v->rw_rpm[0]);
     iadcs_put_f32(out + 48, v->rw_rpm[1]);
     iadcs_put_f32(out + 52, v->rw_rpm[2]);
+    iadcs_put_u8(out + 56, v->state);
+    iadcs_put_f32(out + 57, v->error_rad);
     return IADCS_TARGET_POINTING_STATUS_SIZE;
 }
 
@@ -780,6 +794,10 @@ int iadcs_unpack_target_pointing_status(const uint8_t *in, size_t len, iadcs_tar
     if (!iadcs_f32_finite(in + 48)) return IADCS_E_RANGE;
     v->rw_rpm[2] = iadcs_get_f32(in + 52);
     if (!iadcs_f32_finite(in + 52)) return IADCS_E_RANGE;
+    v->state = iadcs_get_u8(in + 56);
+    if (!iadcs_pointing_state_valid(v->state)) return IADCS_E_RANGE;
+    v->error_rad = iadcs_get_f32(in + 57);
+    if (!iadcs_f32_finite(in + 57)) return IADCS_E_RANGE;
     return IADCS_OK;
 }
 
@@ -1441,7 +1459,7 @@ const iadcs_op_t iadcs_ops[] = {
     {0x3605u, "ModeSunPointing", 30u, 0u},
     {0x3606u, "GetSunPointingStatus", 0u, 25u},
     {0x3609u, "ModeTargetPointing", 49u, 0u},
-    {0x360Au, "GetTargetPointingStatus", 0u, 56u},
+    {0x360Au, "GetTargetPointingStatus", 0u, 61u},
     {0x360Bu, "ModeNadirPointing", 17u, 0u},
 };
 const size_t iadcs_ops_count = 89;

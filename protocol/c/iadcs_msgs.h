@@ -141,6 +141,13 @@ int iadcs_start_stop_valid(uint8_t v);
 #define IADCS_SUN_ACTUATOR_RW 0x00u
 int iadcs_sun_actuator_valid(uint8_t v);
 
+/* PointingState: Where a pointing mode's control loop is (`TargetPointingStatus.state`; ours: the vendor's status layout is not public). */
+#define IADCS_POINTING_STATE_OFF 0x00u
+#define IADCS_POINTING_STATE_WAITING_FOR_STAR_TRACKER 0x01u
+#define IADCS_POINTING_STATE_CONVERGING 0x02u
+#define IADCS_POINTING_STATE_HOLDING 0x03u
+int iadcs_pointing_state_valid(uint8_t v);
+
 /* ErrorCode: Why a command failed (first byte of every error reply). */
 #define IADCS_ERROR_CODE_UNKNOWN_COMMAND 0x01u
 #define IADCS_ERROR_CODE_BAD_LENGTH 0x02u
@@ -532,13 +539,15 @@ size_t iadcs_pack_target_pointing(const iadcs_target_pointing_t *v, uint8_t *out
 /* IADCS_OK, IADCS_E_LENGTH (len != size) or IADCS_E_RANGE (enum value, NaN/inf). */
 int iadcs_unpack_target_pointing(const uint8_t *in, size_t len, iadcs_target_pointing_t *v);
 
-/* Target pointing status (56 bytes). */
-#define IADCS_TARGET_POINTING_STATUS_SIZE 56u
+/* Target pointing status (61 bytes): ESA's four fields, then the loop's state and its own estimate of the boresight pointing error (ours). */
+#define IADCS_TARGET_POINTING_STATUS_SIZE 61u
 typedef struct {
     float omega_radps[3]; /* Body rate. [rad/s] */
     float q[4]; /* Attitude q_b_i. */
     float q_target[4]; /* Current target q_b_i. */
     float rw_rpm[3]; /* Wheel speeds. [rpm] */
+    uint8_t state; /* The control loop's state. */
+    float error_rad; /* The unit's estimate of the boresight's angle from the target (from its attitude estimate, not the truth); 0 while not engaged. [rad] */
 } iadcs_target_pointing_status_t;
 /* Writes IADCS_TARGET_POINTING_STATUS_SIZE bytes; returns that size. */
 size_t iadcs_pack_target_pointing_status(const iadcs_target_pointing_status_t *v, uint8_t *out);

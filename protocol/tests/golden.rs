@@ -98,7 +98,8 @@ fn frame_sizes_are_those_of_the_esa_model() {
     assert_eq!(unit::ExtAttitudeTm::SIZE, 36);
     assert_eq!(unit::MagneticTm::SIZE, 32);
     assert_eq!(unit::SunPointingStatus::SIZE, 25);
-    assert_eq!(unit::TargetPointingStatus::SIZE, 56);
+    // ESA's 56 bytes plus our `state` and `error_rad` (SPEC §8).
+    assert_eq!(unit::TargetPointingStatus::SIZE, 61);
     assert_eq!(unit::SunSensors::SIZE, 96);
 }
 

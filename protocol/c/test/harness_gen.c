@@ -725,6 +725,8 @@ static void print_target_pointing_status(const iadcs_target_pointing_status_t *v
     { uint32_t u; memcpy(&u, &v->rw_rpm[0], 4); fprintf(o, " 0x%08" PRIX32, u); }
     { uint32_t u; memcpy(&u, &v->rw_rpm[1], 4); fprintf(o, " 0x%08" PRIX32, u); }
     { uint32_t u; memcpy(&u, &v->rw_rpm[2], 4); fprintf(o, " 0x%08" PRIX32, u); }
+    fprintf(o, " %lu", (unsigned long)v->state);
+    { uint32_t u; memcpy(&u, &v->error_rad, 4); fprintf(o, " 0x%08" PRIX32, u); }
 }
 
 static void sample_target_pointing_status(iadcs_target_pointing_status_t *v, uint32_t seed, uint32_t *k) {
@@ -757,6 +759,10 @@ static void sample_target_pointing_status(iadcs_target_pointing_status_t *v, uin
     v->rw_rpm[1] = ((float)(h % 20001u) - 10000.0f) / 8.0f;
     h = mix(seed, *k); (*k)++;
     v->rw_rpm[2] = ((float)(h % 20001u) - 10000.0f) / 8.0f;
+    h = mix(seed, *k); (*k)++;
+    { static const uint8_t vals[] = {0x00u, 0x01u, 0x02u, 0x03u}; v->state = vals[h % 4u]; }
+    h = mix(seed, *k); (*k)++;
+    v->error_rad = ((float)(h % 20001u) - 10000.0f) / 8.0f;
 }
 
 static void print_error_reply(const iadcs_error_reply_t *v, FILE *o) {

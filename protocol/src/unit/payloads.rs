@@ -405,8 +405,25 @@ wire_struct! {
     }
 }
 
+wire_enum! {
+    /// Where a pointing mode's control loop is (`TargetPointingStatus.state`; ours: the
+    /// vendor's status layout is not public).
+    pub enum PointingState {
+        /// The mode is not running (or its start time is not reached).
+        Off = 0,
+        /// Waiting for the star tracker's first valid solution (lost-in-space acquisition): the
+        /// loop cannot engage; the wheels are not driven.
+        WaitingForStarTracker = 1,
+        /// Engaged, the estimate or the error not yet converged.
+        Converging = 2,
+        /// Engaged and holding the target.
+        Holding = 3,
+    }
+}
+
 wire_struct! {
-    /// Target pointing status (56 bytes).
+    /// Target pointing status (61 bytes): ESA's four fields, then the loop's state and its own
+    /// estimate of the boresight pointing error (ours).
     pub struct TargetPointingStatus {
         /// Body rate.
         omega_radps: [f32; 3] = "rad/s",
@@ -416,6 +433,11 @@ wire_struct! {
         q_target: [f32; 4] = "",
         /// Wheel speeds.
         rw_rpm: [f32; 3] = "rpm",
+        /// The control loop's state.
+        state: PointingState = "",
+        /// The unit's estimate of the boresight's angle from the target (from its attitude
+        /// estimate, not the truth); 0 while not engaged.
+        error_rad: f32 = "rad",
     }
 }
 

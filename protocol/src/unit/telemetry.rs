@@ -206,4 +206,35 @@ pub mod status {
     pub const MTQ_SUSPENDED: u32 = 1 << 11;
     /// Bit 12: a mode's control loop is running (start time reached, stop time not).
     pub const CONTROL_ACTIVE: u32 = 1 << 12;
+    /// Bit 13: a pointing mode was commanded but cannot engage: the star tracker has no valid
+    /// solution yet (lost-in-space acquisition pending, or never succeeding).
+    pub const WAITING_FOR_ST: u32 = 1 << 13;
+}
+
+/// Bits of [`StandardTm::control_status`] (ours): what the running mode's loop is doing.
+pub mod control_status {
+    /// Bit 0: the detumble (B-dot) loop is running.
+    pub const DETUMBLE: u32 = 1 << 0;
+    /// Bit 1: a pointing loop is engaged (estimator valid, wheels driven).
+    pub const POINTING: u32 = 1 << 1;
+    /// Bit 2: a pointing loop holds its target (converged).
+    pub const HOLDING: u32 = 1 << 2;
+    /// Bit 3: the torquers are dumping wheel momentum.
+    pub const DUMPING: u32 = 1 << 3;
+    /// Bit 4: a mode window is armed (start time in the future).
+    pub const ARMED: u32 = 1 << 4;
+}
+
+/// Bits of [`StandardTm::control_error`] (ours): why a loop cannot run as commanded.
+pub mod control_error {
+    /// Bit 0: no valid star-tracker solution for a pointing mode (lost in space).
+    pub const NO_ST_SOLUTION: u32 = 1 << 0;
+    /// Bit 1: the magnetometer gives no valid field (detumble and dumping stop).
+    pub const NO_MAG: u32 = 1 << 1;
+    /// Bit 2: gyro 1 gives no valid rate (the estimator cannot propagate).
+    pub const NO_GYRO: u32 = 1 << 2;
+    /// Bit 3: a wheel refused its command (off, in reset or failed).
+    pub const WHEEL_REFUSED: u32 = 1 << 3;
+    /// Bit 4: a wheel is above 90 % of its momentum capacity.
+    pub const WHEEL_SATURATED: u32 = 1 << 4;
 }

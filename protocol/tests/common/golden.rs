@@ -44,7 +44,8 @@ pub const TARGETPOINTING: &str = "01 00000000000003E8 000000000000EE48 \
 pub const TARGETPOINTINGSTATUS: &str = "00000000 00000000 3E000000 \
                                         3F800000 00000000 00000000 00000000 \
                                         3F000000 3F000000 3F000000 3F000000 \
-                                        447A0000 C47A0000 00000000";
+                                        447A0000 C47A0000 00000000 \
+                                        03 3E800000";
 pub const BDOTGAIN: &str = "47435000";
 pub const SENSORTM: &str = "41A00000 C1200000 41F00000 \
                             00000000 00000000 00000000 \
@@ -457,6 +458,8 @@ pub fn unit_cases() -> Vec<(unit::Message, String)> {
                 q: [1.0, 0.0, 0.0, 0.0],
                 q_target: [0.5; 4],
                 rw_rpm: [1000.0, -1000.0, 0.0],
+                state: PointingState::Holding,
+                error_rad: 0.25,
             })),
             s(TARGETPOINTINGSTATUS),
         ),
