@@ -20,6 +20,7 @@ use crate::dynamics::surfaces::{SolarPressure, SurfacesConfig, PICSAT_COM_S_M};
 use crate::env::atmosphere::AtmosphereConfig;
 use crate::env::eclipse::EclipseConfig;
 use crate::env::magnetic::MagneticFieldConfig;
+use crate::unit::config::UnitConfig;
 use crate::unit::ControllerConfig;
 use nalgebra::{Matrix3, Vector3};
 use serde::Deserialize;
@@ -166,8 +167,10 @@ sections! {
     /// The iADCS-100's devices (gyros, magnetometer, star tracker, magnetorquers, wheels):
     /// mounting, performance and the fault schedule. Owns the actuator geometry and limits.
     devices: DevicesConfig,
-    /// The in-process closed loop (none, or the B-dot detumble of paper §6).
+    /// The mode an in-process run starts the unit in (none, or the detumble of paper §6).
     controller: ControllerConfig,
+    /// The emulated unit: its internal controllers, power switching, mode guidance.
+    unit: UnitConfig,
     /// The daemon's links (UDP, UART, CAN) to the flight software.
     links: LinksConfig,
     /// The daemon's step thread: clock mode and real-time scheduling.

@@ -39,6 +39,7 @@ use crate::dynamics::plant::{Plant, Truth};
 use crate::dynamics::spacecraft::Spacecraft;
 use crate::link::control::FaultControl;
 use crate::scenario::{self, ScenarioError};
+use crate::unit::firmware::{Actuation, Firmware, Onboard, Sensed, Window};
 use crate::unit::{ControllerMode, Detumble};
 
 /// The unit's wheels (RW X, Y, Z = plant wheels 0, 1, 2).
@@ -109,7 +110,8 @@ pub struct Simulation {
     spacecraft: Spacecraft,
     devices: Devices,
     live: FaultControl,
-    detumble: Option<Detumble>,
+    /// The unit's software: its modes and internal controllers (run in every step).
+    unit: Firmware,
     mtq_cmd_am2: [f64; 3],
     wheel_cmd: [WheelCommand; N_WHEELS],
     sample: Option<DeviceSample>,
@@ -149,14 +151,22 @@ impl Simulation {
         let devices = Devices::new(&c.devices, &spacecraft.q_a_s, c.scenario.seed)?;
         let last_rejected = plant.rejected_steps();
         let mode = controller.unwrap_or(c.controller.mode);
-        let detumble =
-            (mode == ControllerMode::Bdot).then(|| Detumble::new(&c.controller, &c.devices));
+        let epoch_unix_ms = (plant.epoch()
+            - hifitime::Duration::from_nanoseconds(plant.time_ns() as f64))
+        .to_unix_milliseconds()
+        .round() as i64;
+        let mut unit = Firmware::new(c, &devices, spacecraft.q_a_s, epoch_unix_ms);
+        if mode == ControllerMode::Bdot {
+            // The in-process detumble is the unit's own Detumbling mode, from t = 0.
+            unit.start_detumbling(Window::NOW)
+                .expect("Idle accepts Detumbling");
+        }
         Ok(Self {
             plant,
             spacecraft,
             devices,
             live: FaultControl::new(),
-            detumble,
+            unit,
             mtq_cmd_am2: [0.0; 3],
             wheel_cmd: [WheelCommand::Idle; N_WHEELS],
             sample: None,
@@ -183,6 +193,7 @@ impl Simulation {
             self.schedule_errors += 1;
         }
         self.live.tick(&mut self.devices, t);
+        self.unit.tick_power(t, &mut self.devices);
 
         let truth = self.plant.truth();
         let env = *self.plant.ambient().ok_or(SimulationError::NoAmbient)?;
@@ -235,9 +246,27 @@ impl Simulation {
         };
         sanitize(&mut star_tracker, s_ok, zero_s, n);
 
-        if let Some(c) = &mut self.detumble {
-            self.mtq_cmd_am2 = c.update(t, &magnetometer);
-        }
+        // 3. The unit's software: its reported sensors and the mode's loop.
+        let act = self.unit.control(
+            &Sensed {
+                t,
+                gyro1: &gyro1,
+                gyro2: &gyro2,
+                magnetometer: &magnetometer,
+                star_tracker: &star_tracker,
+                wheels_prev: self.sample.as_ref().map(|s| &s.wheels),
+            },
+            &Onboard {
+                r_gcrf_m: truth.r_gcrf_m,
+                v_gcrf_mps: truth.v_gcrf_mps,
+                sun_gcrf_m: env.sun_gcrf_m,
+                b_gcrf_t: env.b_gcrf_t,
+            },
+        );
+        self.actuate(&act);
+        self.unit
+            .note_wheel_momentum(&truth.h_wheels_nms[..N_WHEELS]);
+        let d = &mut self.devices;
 
         let mtq = d.mtq.step(&self.mtq_cmd_am2, &env.b_a_t, dt_ns);
         let mut wheels = [d.wheels[0].step(truth.h_wheels_nms[0], dt_ns); N_WHEELS];
@@ -361,21 +390,56 @@ impl Simulation {
         self.sample.as_ref()
     }
 
-    /// The in-process detumble controller, if it runs.
+    /// The unit's Detumbling B-dot, while the unit is in Detumbling.
     pub fn detumble(&self) -> Option<&Detumble> {
-        self.detumble.as_ref()
+        (self.unit.mode() == iadcs_protocol::unit::OperationMode::Detumbling)
+            .then(|| self.unit.detumble())
+    }
+
+    /// The unit's software (modes, controllers, registers).
+    pub fn unit(&self) -> &Firmware {
+        &self.unit
+    }
+
+    pub fn unit_mut(&mut self) -> &mut Firmware {
+        &mut self.unit
+    }
+
+    /// The unit and the devices together (power switching).
+    pub fn unit_and_devices_mut(&mut self) -> (&mut Firmware, &mut Devices) {
+        (&mut self.unit, &mut self.devices)
+    }
+
+    /// Applies the unit loop's commands for this step.
+    fn actuate(&mut self, act: &Actuation) {
+        if let Some(m) = act.mtq_am2 {
+            if m.iter().all(|v| v.is_finite()) {
+                self.mtq_cmd_am2 = m;
+            } else {
+                self.rejected_commands += 1;
+            }
+        }
+        for (i, c) in act.wheels.iter().enumerate() {
+            if let Some(c) = *c {
+                if self.devices.wheels[i].command(c) {
+                    self.wheel_cmd[i] = c;
+                } else if c != WheelCommand::Idle {
+                    self.unit.wheel_refused();
+                }
+            }
+        }
     }
 
     /// Commands the magnetorquers (rods X, Y, Z, A·m²) from the next step on (each rod
     /// clamps to its maximum dipole); false, counted in [`Self::rejected_commands`] and the
     /// previous command kept, if a value is not finite, and false while the in-process
-    /// controller runs (it owns the torquers).
+    /// unit's Detumbling or pointing loop owns the torquers.
     pub fn set_mtq_command(&mut self, cmd_am2: [f64; 3]) -> bool {
         if cmd_am2.iter().any(|v| !v.is_finite()) {
             self.rejected_commands += 1;
             return false;
         }
-        if self.detumble.is_some() {
+        if self.unit.owns_torquers() {
             return false;
         }
         self.mtq_cmd_am2 = cmd_am2;

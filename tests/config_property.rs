@@ -66,8 +66,8 @@ const KEYS: &[&str] = &[
     "devices.rw_x.max_torque_nm",
     "devices.rw_y.rotor_inertia_kgm2",
     "devices.rw_z.speed_loop_kp_per_s",
-    "controller.bdot_gain_am2s_per_t[0]",
-    "controller.control_period_s",
+    "unit.detumble.bdot_gain_am2s_per_t[0]",
+    "unit.detumble.control_period_s",
 ];
 
 struct Rng(Xoshiro256PlusPlus);

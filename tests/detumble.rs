@@ -95,8 +95,8 @@ fn bdot_detumbles_picsat_from_the_tipoff() {
 fn torquers_are_off_when_the_magnetometer_is_read() {
     let c = picsat();
     let mut s = sim(&c, ControllerMode::Bdot, 60.0);
-    let relax_ns = (c.controller.mtq_relax_time_s * 1e9).round() as i64;
-    let period_ns = (c.controller.control_period_s * 1e9).round() as i64;
+    let relax_ns = (c.unit.detumble.mtq_relax_time_s * 1e9).round() as i64;
+    let period_ns = (c.unit.detumble.control_period_s * 1e9).round() as i64;
     let r_m_a = *s.devices().magnetometer.r_m_a();
     let mut read_err = Worst::new("magnetometer error in the read frames (T)");
     let mut on_err = Worst::new("magnetometer error while actuating (T)");
@@ -131,7 +131,7 @@ fn torquers_are_off_when_the_magnetometer_is_read() {
     // One control cycle per second over 60 s: the read frame (fresh at exactly the end of
     // the relax time) and the relaxing steps are seen in (nearly) every cycle, so the checks
     // on them did not pass vacuously.
-    let cycles = 600.0 * c.integration.attitude_step_s / c.controller.control_period_s;
+    let cycles = 600.0 * c.integration.attitude_step_s / c.unit.detumble.control_period_s;
     assert!(
         read as f64 >= cycles - 1.0,
         "{read} read frames in {cycles} cycles"

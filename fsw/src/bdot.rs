@@ -35,6 +35,15 @@ impl Bdot {
         }
     }
 
+    /// The per-axis gain, A·m²·s/T (the unit's `SetBdotGain`).
+    pub fn set_gain(&mut self, k_det_am2_s_per_t: [f64; 3]) {
+        self.k_det_am2_s_per_t = k_det_am2_s_per_t;
+    }
+
+    pub fn gain(&self) -> [f64; 3] {
+        self.k_det_am2_s_per_t
+    }
+
     /// Forget the previous sample (e.g. after a mode change or a magnetometer dropout).
     pub fn reset(&mut self) {
         self.last = None;

@@ -40,7 +40,7 @@
 //! | wheel `coulomb_band_radps`, `speed_quantization_radps` | ≤ 1e3 rad/s | |
 //! | wheel friction | ≤ `max_torque_nm` (viscous: at 1e3 rad/s) | |
 //! | wheel `speed_loop_kp_per_s`, `speed_loop_ki_per_s2` | ≤ 1e4, ≤ 1e6 | |
-//! | `controller.bdot_gain_am2s_per_t` | ≤ 1e9 A·m²·s/T | 2e5 (0.2 A·m² at 1 µT/s) |
+//! | `unit.detumble.bdot_gain_am2s_per_t` | ≤ 1e9 A·m²·s/T | 2e5 (0.2 A·m² at 1 µT/s) |
 //! | fault `noise_scale`/`friction_scale` `factor` | ≤ 1e6 | |
 //! | fault `bias_si`, `value_si` | ≤ 1e3 (SI of the device) | |
 //!
@@ -216,9 +216,9 @@ pub fn issues(c: &Config) -> Issues {
     let d = &c.disturbances;
     r.abs3("disturbances.m_mag_s_am2", &d.m_mag_s_am2, 10.0, "A·m²");
     r.abs3("disturbances.k_dst", &d.k_dst, 10.0, "");
-    for (i, k) in c.controller.bdot_gain_am2s_per_t.iter().enumerate() {
+    for (i, k) in c.unit.detumble.bdot_gain_am2s_per_t.iter().enumerate() {
         r.abs(
-            &format!("controller.bdot_gain_am2s_per_t[{i}]"),
+            &format!("unit.detumble.bdot_gain_am2s_per_t[{i}]"),
             *k,
             1e9,
             "A·m²·s/T",

@@ -214,6 +214,7 @@ impl Stepper for DaemonStepper {
             }
         };
         self.link_ber = sample_ber(&sample);
+        self.unit.after_step(&self.sim);
         if sample.faults != self.prev_faults {
             self.prev_faults = sample.faults;
             let n: u32 = sample.faults.iter().map(|f| f.0.count_ones()).sum();

@@ -17,7 +17,7 @@
 use adcs_fsw::bdot::{Bdot, BdotMode};
 use nalgebra::{Matrix3, Vector3};
 
-use super::{BdotLaw, ControllerConfig};
+use super::{BdotLaw, DetumbleConfig};
 use crate::devices::magnetometer::MagOutput;
 use crate::devices::{unit_quaternion_wxyz, DevicesConfig, SimTime};
 use crate::time::ns_from_s;
@@ -40,6 +40,8 @@ pub struct Detumble {
     period_ns: i64,
     relax_ns: i64,
     cycle_start_ns: i64,
+    /// The next update starts a cycle at its own time (a mode entry).
+    restart_pending: bool,
     phase: DetumblePhase,
     /// Magnetometer frame → S.
     r_s_m: Matrix3<f64>,
@@ -50,7 +52,7 @@ pub struct Detumble {
 }
 
 impl Detumble {
-    pub fn new(c: &ControllerConfig, devices: &DevicesConfig) -> Self {
+    pub fn new(c: &DetumbleConfig, devices: &DevicesConfig) -> Self {
         let mode = match c.bdot_law {
             BdotLaw::Proportional => BdotMode::Proportional,
             BdotLaw::MaximumGain => BdotMode::MaximumGain,
@@ -73,6 +75,7 @@ impl Detumble {
             period_ns: ns_from_s(c.control_period_s).max(1),
             relax_ns: ns_from_s(c.mtq_relax_time_s),
             cycle_start_ns: 0,
+            restart_pending: false,
             phase: DetumblePhase::Relax,
             r_s_m: unit_quaternion_wxyz(&devices.magnetometer.mount_q_sensor_s)
                 .inverse()
@@ -84,6 +87,37 @@ impl Detumble {
         }
     }
 
+    /// Starts afresh at the next step (a mode entry): a new cycle, no previous field sample.
+    pub fn restart(&mut self) {
+        self.bdot.reset();
+        self.phase = DetumblePhase::Relax;
+        self.restart_pending = true;
+        self.cmd_am2 = [0.0; 3];
+    }
+
+    /// The proportional gain per S axis, A·m²·s/T (`SetBdotGain`).
+    pub fn set_gain(&mut self, k: [f64; 3]) {
+        self.bdot.set_gain(k);
+    }
+
+    pub fn gain(&self) -> [f64; 3] {
+        self.bdot.gain()
+    }
+
+    /// The relax time, s (`SetMtqRelaxTime`); clamped below the control period.
+    pub fn set_relax_time(&mut self, s: f64) {
+        self.relax_ns = ns_from_s(s).clamp(0, self.period_ns - 1);
+    }
+
+    pub fn relax_time_s(&self) -> f64 {
+        crate::time::s_from_ns(self.relax_ns)
+    }
+
+    /// The law's dipole command, S axes per rod, A·m² (what it commands now).
+    pub fn command_am2(&self) -> [f64; 3] {
+        self.cmd_am2
+    }
+
     pub fn phase(&self) -> DetumblePhase {
         self.phase
     }
@@ -92,6 +126,11 @@ impl Detumble {
     /// output at `t`. Call once per step, after the sensors sampled.
     pub fn update(&mut self, t: SimTime, mag: &MagOutput) -> [f64; 3] {
         let t = t.as_ns();
+        if self.restart_pending {
+            self.restart_pending = false;
+            self.cycle_start_ns = t;
+            self.phase = DetumblePhase::Relax;
+        }
         if t >= self.cycle_start_ns + self.period_ns {
             // A new cycle (a long gap skips whole cycles).
             if self.phase == DetumblePhase::Sample {

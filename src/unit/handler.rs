@@ -2,41 +2,35 @@
 //! the emulated iADCS-100 (protocol SPEC §6). Called on the step thread between steps, one
 //! request at a time, so nothing here allocates or blocks.
 //!
-//! Handled here: identity, date-time (the unit clock, [`UnitClock`]), resets, standard /
-//! extended / sensor / actuator / attitude / magnetic telemetry, each gyro and the
-//! magnetometer read, member update intervals (stored and read back), the HIL status read,
-//! subscriptions (pushed telemetry at their intervals, to the peer that subscribed), the
-//! magnetorquer dipoles (all and per rod, suspend / resume / stop, relax time), the wheels
-//! (speed, acceleration and sleep, all and per wheel, speed read, ID), the B-dot gain, and the
-//! three modes without a control loop (Idle, Safe, Measurement).
+//! Every command of the unit's set is handled with the unit's semantics (SPEC §6): identity,
+//! the unit clock ([`UnitClock`], in the firmware), resets, power switching, every telemetry
+//! read (from the sensors as the unit reports them: member update intervals, HIL values),
+//! subscriptions, the HIL register and set values, the magnetorquers and wheels (all and per
+//! device), the B-dot gain and relax time, and the seven operation modes with their windows
+//! (the loops themselves run in [`super::firmware`]).
 //!
-//! Range checks (SPEC §6): a dipole beyond the rod's maximum, a wheel speed beyond the wheel's
-//! maximum (its momentum capacity over its rotor inertia) or an acceleration beyond its motor
-//! torque over its rotor inertia, a negative relax time, a millisecond field ≥ 1000, an
-//! interval of 0 where one is needed, a subscription to a command without return data: typed
-//! `OutOfRange` with the byte offset of the field. Direct actuator commands are refused in
-//! Safe (`NotAllowedInMode`, detail = the mode); a device that refuses a command (a wheel in
-//! reset or switched off) is `DeviceFailure` with its HIL-register bit.
-//!
-//! Not emulated yet (the unit-emulation issue): the closed-loop modes (Detumbling, Sun, Target
-//! and Nadir pointing), HIL value injection and the HIL register write, power switching, the
-//! per-member update intervals' effect on sampling. They answer `UnknownCommand` with detail
-//! [`NOT_EMULATED`], so an OBC can tell them from an ID the unit does not know (detail 0).
+//! Errors (SPEC §2): the crate's range checks (§6.4) and the device limits here give
+//! `OutOfRange` with the field's offset (a dipole beyond the rod's maximum, a wheel speed or
+//! acceleration beyond the wheel's, a relax time not shorter than the B-dot cycle); direct
+//! actuator commands while Safe or a loop owns the actuators, a mode change the mode table
+//! refuses, a `Stop` of a mode that is not running: `NotAllowedInMode` with the mode; a device
+//! that is switched off, booting, or refuses (a wheel in reset): `DeviceFailure` with its HIL
+//! bit; during the unit's own boot after a reset or power cycle, every command: `Busy`.
 
-use super::tm::{self, Mounting, UnitClock, RPM_PER_RADPS};
+use super::firmware::{PointingTarget, Refusal, Window};
+use super::tm::{self, Mounting, RPM_PER_RADPS};
 use crate::devices::reaction_wheel::WheelCommand;
-use crate::devices::{unit_quaternion_wxyz, DeviceId, SimTime};
+use crate::devices::{unit_quaternion_wxyz, SimTime};
 use crate::link::Peer;
 use crate::simulation::{DeviceSample, Simulation};
 use iadcs_protocol::unit::{
-    hil, status, BdotGain, Command, DateTime, Dipole, Dipoles, HilStatus, Identity, Interval64,
-    MagField, Member, Op, OperationMode, Response, RwId, RwSpeed, RwSpeeds, StandardTm,
-    Subscription,
+    hil, Accel, BdotGain, Command, DateTime, Dipole, Dipoles, HilStatus, Identity, Interval64,
+    MagField, Member, ModeWindow, Op, OperationMode, PowerSwitch, Response, RwId, RwSpeed,
+    RwSpeeds, StandardTm, StartStop, Subscription, SunPointingStatus, TargetPointingStatus,
 };
 use iadcs_protocol::{CommandId, ErrorCode, ErrorReply};
+use nalgebra::{Quaternion, UnitQuaternion, Vector3};
 
-/// `UnknownCommand` detail of a command the protocol defines but this daemon does not emulate.
-pub const NOT_EMULATED: u16 = 1;
 /// Subscriptions held at once.
 pub const MAX_SUBSCRIPTIONS: usize = 16;
 /// Shortest push interval, ms.
@@ -55,6 +49,28 @@ fn out_of_range(offset: u16) -> ErrorReply {
     err(ErrorCode::OutOfRange, offset)
 }
 
+/// A refusal of the firmware as an error reply.
+fn refused(r: Refusal) -> ErrorReply {
+    match r {
+        Refusal::Mode(m) => err(ErrorCode::NotAllowedInMode, m as u16),
+        Refusal::Device(bit) => err(ErrorCode::DeviceFailure, bit as u16),
+    }
+}
+
+/// A wire quaternion (scalar first) as a unit quaternion; the crate checked its norm.
+fn unit_q(q: [f32; 4]) -> UnitQuaternion<f64> {
+    UnitQuaternion::from_quaternion(Quaternion::new(
+        f64::from(q[0]),
+        f64::from(q[1]),
+        f64::from(q[2]),
+        f64::from(q[3]),
+    ))
+}
+
+fn v3(v: [f32; 3]) -> Vector3<f64> {
+    Vector3::new(f64::from(v[0]), f64::from(v[1]), f64::from(v[2]))
+}
+
 /// One subscription: telemetry `id` pushed every `interval_ns` to `peer`.
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub struct Subscribed {
@@ -66,17 +82,14 @@ pub struct Subscribed {
 
 /// The unit's registers and settings.
 pub struct UnitHandler {
-    mode: OperationMode,
-    clock: UnitClock,
     mounting: Mounting,
-    /// Per rod: the target (mA·m²), when it was set, suspended.
+    /// Per rod: the direct target (mA·m²) and when it was set.
     mtq_target_ma_m2: [i16; 3],
     mtq_target_t: [SimTime; 3],
-    mtq_suspended: [bool; 3],
     relax_ms: i16,
     member_ms: [u64; MEMBERS],
-    hil_mask: u32,
-    bdot_gain: f32,
+    /// The error register (SPEC §2.1): device failures latched until `ClearErrorRegister`.
+    error_latched: u32,
     /// Per wheel: max |speed| rad/s, max |acceleration| rad/s².
     wheel_max_radps: [f64; 3],
     wheel_max_radps2: [f64; 3],
@@ -102,10 +115,6 @@ fn default_member_ms(c: &crate::config::Config) -> [u64; MEMBERS] {
 impl UnitHandler {
     /// The unit at power-up: Idle, clock at the scenario epoch (UTC), actuators idle.
     pub fn new(c: &crate::config::Config, sim: &Simulation) -> Self {
-        let epoch_unix_ms = (sim.epoch()
-            - hifitime::Duration::from_nanoseconds(sim.time().as_ns() as f64))
-        .to_unix_milliseconds()
-        .round() as i64;
         let d = sim.devices();
         let wheel = |i: usize| {
             let w = &d.wheels[i];
@@ -114,8 +123,6 @@ impl UnitHandler {
         };
         let rods = d.mtq.rods();
         Self {
-            mode: OperationMode::Idle,
-            clock: UnitClock::at_epoch(epoch_unix_ms),
             mounting: Mounting {
                 q_st_a: *d.star_tracker.q_st_a(),
                 q_a_s: sim.spacecraft().q_a_s,
@@ -123,25 +130,15 @@ impl UnitHandler {
             },
             mtq_target_ma_m2: [0; 3],
             mtq_target_t: [SimTime::from_ns(0); 3],
-            mtq_suspended: [false; 3],
-            relax_ms: 0,
+            relax_ms: (c.unit.detumble.mtq_relax_time_s * 1e3).round() as i16,
             member_ms: default_member_ms(c),
-            hil_mask: 0,
-            bdot_gain: c.controller.bdot_gain_am2s_per_t[0] as f32,
+            error_latched: 0,
             wheel_max_radps: [wheel(0).0, wheel(1).0, wheel(2).0],
             wheel_max_radps2: [wheel(0).1, wheel(1).1, wheel(2).1],
             mtq_max_am2: [0, 1, 2].map(|i| rods[i].max_dipole_am2()),
             subs: [None; MAX_SUBSCRIPTIONS],
             errors_by_code: [0; 8],
         }
-    }
-
-    pub fn mode(&self) -> OperationMode {
-        self.mode
-    }
-
-    pub fn clock(&self) -> &UnitClock {
-        &self.clock
     }
 
     /// Live subscriptions.
@@ -156,8 +153,10 @@ impl UnitHandler {
         from: Peer,
         sim: &mut Simulation,
     ) -> Result<Response, ErrorReply> {
-        // The crate-checkable ranges first (SPEC §6.4), then the device limits here.
+        // The crate-checkable ranges first (SPEC §6.4), then the device limits here; while the
+        // unit boots, nothing.
         let r = match cmd.check() {
+            Ok(()) if sim.unit().busy(sim.time()) => Err(err(ErrorCode::Busy, 0)),
             Ok(()) => self.dispatch(cmd, from, sim),
             Err(e) => Err(e.reply()),
         };
@@ -171,12 +170,68 @@ impl UnitHandler {
         Ok(Response::Ack(cmd.id()))
     }
 
-    /// Direct actuator commands are refused while the unit is in Safe.
-    fn actuators_free(&self) -> Result<(), ErrorReply> {
-        match self.mode {
-            OperationMode::Safe => Err(err(ErrorCode::NotAllowedInMode, self.mode as u16)),
-            _ => Ok(()),
+    /// Direct torquer commands: refused in Safe and while a loop owns the torquers.
+    fn torquers_free(sim: &Simulation) -> Result<(), ErrorReply> {
+        sim.unit().torquers_free().map_err(refused)
+    }
+
+    /// Direct wheel commands: refused in Safe, while a loop owns the wheels, and while the
+    /// wheels are off or booting.
+    fn wheels_free(sim: &Simulation) -> Result<(), ErrorReply> {
+        sim.unit().wheels_free(sim.time()).map_err(refused)
+    }
+
+    /// A start/stop window on the unit clock as simulation time: 0 = now / never; a start in
+    /// the past starts now; a stop at or before now is out of range (offset 9).
+    fn window(sim: &Simulation, start_ms: u64, stop_ms: u64) -> Result<Window, ErrorReply> {
+        let clock = sim.unit().clock();
+        let now = sim.time().as_ns();
+        let start_ns = if start_ms == 0 {
+            i64::MIN
+        } else {
+            clock.sim_ns_at(start_ms).max(now)
+        };
+        let stop_ns = match stop_ms {
+            0 => None,
+            ms => {
+                let t = clock.sim_ns_at(ms);
+                if t <= now {
+                    return Err(out_of_range(9));
+                }
+                Some(t)
+            }
+        };
+        Ok(Window { start_ns, stop_ns })
+    }
+
+    /// A `Start`/`Stop` of a mode with a window.
+    fn mode_window(
+        cmd: &Command,
+        mode: OperationMode,
+        w: &ModeWindow,
+        sim: &mut Simulation,
+    ) -> Result<Response, ErrorReply> {
+        if w.start == StartStop::Stop {
+            sim.unit_mut().stop_mode(mode).map_err(refused)?;
+            return Self::ack(cmd);
         }
+        let window = Self::window(sim, w.start_ms, w.stop_ms)?;
+        let now = sim.time();
+        let axis = sim.unit().config().nadir_axis_s;
+        let fw = sim.unit_mut();
+        match mode {
+            OperationMode::Detumbling => fw.start_detumbling(window),
+            _ => fw.start_pointing(
+                mode,
+                window,
+                PointingTarget::Nadir {
+                    axis_s: Vector3::from(axis),
+                },
+                now,
+            ),
+        }
+        .map_err(refused)?;
+        Self::ack(cmd)
     }
 
     fn dispatch(
@@ -198,56 +253,93 @@ impl UnitHandler {
                 Self::ack(cmd)
             }
             C::SetDateTime(DateTime { seconds, millis }) => {
-                if millis >= 1000 {
-                    return Err(out_of_range(4));
-                }
-                self.clock
+                sim.unit_mut()
+                    .clock_mut()
                     .set_to(u64::from(seconds) * 1000 + u64::from(millis), now);
                 Self::ack(cmd)
             }
             C::GetDateTime => {
-                let ms = self.clock.ms(now);
+                let ms = sim.unit().clock().ms(now);
                 Ok(Response::GetDateTime(DateTime {
                     seconds: u32::try_from(ms / 1000).unwrap_or(u32::MAX),
                     millis: (ms % 1000) as u16,
                 }))
             }
-            C::ClearErrorRegister => Self::ack(cmd),
-            C::SetMemberUpdateInterval(m) => {
-                if m.interval_ms == 0 {
-                    return Err(out_of_range(1));
+            C::PowerCycle(p) => {
+                let on = p.state == PowerSwitch::On;
+                if p.devices & super::firmware::power_bits::IADCS != 0 {
+                    // The unit itself: a reboot (registers to power-up, then Busy while it boots).
+                    self.reset(sim);
                 }
-                self.member_ms[m.member as usize] = m.interval_ms;
+                let (fw, devices) = sim.unit_and_devices_mut();
+                fw.power_switch(on, p.devices, now, devices);
                 Self::ack(cmd)
             }
+            C::ClearErrorRegister => {
+                self.error_latched = 0;
+                Self::ack(cmd)
+            }
+            C::SetMemberUpdateInterval(m) => self.set_member(cmd, m.member, m.interval_ms, sim),
             C::GetMemberUpdateInterval(m) => Ok(Response::GetMemberUpdateInterval(Interval64 {
                 interval_ms: self.member_ms[m.member as usize],
             })),
-            C::SetStUpdateInterval(i) => self.set_member(cmd, Member::St200, i.interval_ms),
+            C::SetStUpdateInterval(i) => self.set_member(cmd, Member::St200, i.interval_ms, sim),
             C::SetGyro1UpdateInterval(i) => {
-                self.set_member(cmd, Member::Gyro1, u64::from(i.interval_ms))
+                self.set_member(cmd, Member::Gyro1, u64::from(i.interval_ms), sim)
             }
             C::SetGyro2UpdateInterval(i) => {
-                self.set_member(cmd, Member::Gyro2, u64::from(i.interval_ms))
+                self.set_member(cmd, Member::Gyro2, u64::from(i.interval_ms), sim)
             }
             C::SetMagUpdateInterval(i) => {
-                self.set_member(cmd, Member::Magnetometer, u64::from(i.interval_ms))
+                self.set_member(cmd, Member::Magnetometer, u64::from(i.interval_ms), sim)
+            }
+            C::SetHilStatus(HilStatus { mask }) => {
+                sim.unit_mut().set_hil_mask(mask);
+                Self::ack(cmd)
             }
             C::GetHilStatus => Ok(Response::GetHilStatus(HilStatus {
-                mask: self.hil_mask,
+                mask: sim.unit().hil_mask(),
             })),
             C::Subscribe(s) => self.subscribe(cmd, s, from, now),
             C::UnsubscribeAll => {
                 self.subs = [None; MAX_SUBSCRIPTIONS];
                 Self::ack(cmd)
             }
-            C::GetSunSensors => Err(err(
-                ErrorCode::DeviceFailure,
-                hil::sun(0).trailing_zeros() as u16,
-            )),
+            // --- HIL set values: the device goes to HIL and reports the value (SPEC §2.1)
+            C::HilSetSunSensors(v) => {
+                let bits = (0..6).fold(0, |m, i| m | hil::sun(i));
+                sim.unit_mut().inject(bits, |h| h.sun = Some(v));
+                Self::ack(cmd)
+            }
+            C::HilSetStQuaternion(q) => {
+                let q = unit_q(q.q);
+                sim.unit_mut().inject(hil::ST, |h| h.q_s_i = Some(q));
+                Self::ack(cmd)
+            }
+            C::HilSetGyro1Rate(g) => {
+                sim.unit_mut()
+                    .inject(hil::GYRO1, |h| h.gyro1_s_radps = Some(v3(g.radps)));
+                Self::ack(cmd)
+            }
+            C::HilSetGyro2Rate(g) => {
+                sim.unit_mut()
+                    .inject(hil::GYRO2, |h| h.gyro2_s_radps = Some(v3(g.radps)));
+                Self::ack(cmd)
+            }
+            C::HilSetAccel(a) => {
+                sim.unit_mut()
+                    .inject(hil::ACCEL, |h| h.accel_s_mps2 = Some(a.mps2));
+                Self::ack(cmd)
+            }
+            C::HilSetMagField(m) => {
+                sim.unit_mut()
+                    .inject(hil::MAG, |h| h.mag_s_t = Some(v3(m.tesla)));
+                Self::ack(cmd)
+            }
+            C::GetSunSensors | C::GetAccel => self.telemetry(cmd.op(), sim),
             // --- magnetorquers
             C::SetDipoleAllMtqs(Dipoles { ma_m2 }) => {
-                self.actuators_free()?;
+                Self::torquers_free(sim)?;
                 for (i, v) in ma_m2.iter().enumerate() {
                     self.check_dipole(i, *v, 2 * i as u16)?;
                 }
@@ -258,12 +350,12 @@ impl UnitHandler {
                 Self::ack(cmd)
             }
             C::GetDipoleAllMtqs => Ok(Response::GetDipoleAllMtqs(Dipoles {
-                ma_m2: self.mtq_target_ma_m2,
+                ma_m2: self.rod_targets(sim),
             })),
             C::SuspendAllMtqs => self.suspend(cmd, [true; 3], true, sim),
             C::ResumeAllMtqs => self.suspend(cmd, [true; 3], false, sim),
             C::StopAllMtqs => {
-                self.actuators_free()?;
+                Self::torquers_free(sim)?;
                 for i in 0..3 {
                     self.set_rod(i, 0, now);
                 }
@@ -271,18 +363,21 @@ impl UnitHandler {
                 Self::ack(cmd)
             }
             C::SetMtqRelaxTime(r) => {
-                if r.ms < 0 {
+                // The relax window must leave the B-dot cycle time to sample and actuate.
+                let period_ms = sim.unit().config().detumble.control_period_s * 1e3;
+                if f64::from(r.ms) >= period_ms {
                     return Err(out_of_range(0));
                 }
                 self.relax_ms = r.ms;
+                sim.unit_mut().set_relax_time(f64::from(r.ms) * 1e-3);
                 Self::ack(cmd)
             }
             C::SetMtqXDipole(d) => self.set_one_rod(cmd, 0, d, sim),
             C::SetMtqYDipole(d) => self.set_one_rod(cmd, 1, d, sim),
             C::SetMtqZDipole(d) => self.set_one_rod(cmd, 2, d, sim),
-            C::GetMtqXDipole => Ok(Response::GetMtqXDipole(self.rod(0))),
-            C::GetMtqYDipole => Ok(Response::GetMtqYDipole(self.rod(1))),
-            C::GetMtqZDipole => Ok(Response::GetMtqZDipole(self.rod(2))),
+            C::GetMtqXDipole => Ok(Response::GetMtqXDipole(self.rod(0, sim))),
+            C::GetMtqYDipole => Ok(Response::GetMtqYDipole(self.rod(1, sim))),
+            C::GetMtqZDipole => Ok(Response::GetMtqZDipole(self.rod(2, sim))),
             C::SuspendMtqX => self.suspend(cmd, [true, false, false], true, sim),
             C::SuspendMtqY => self.suspend(cmd, [false, true, false], true, sim),
             C::SuspendMtqZ => self.suspend(cmd, [false, false, true], true, sim),
@@ -294,7 +389,7 @@ impl UnitHandler {
             C::StopMtqZ => self.set_one_rod(cmd, 2, Dipole { ma_m2: 0 }, sim),
             // --- wheels
             C::SetSpeedAllRws(RwSpeeds { rpm }) => {
-                self.actuators_free()?;
+                Self::wheels_free(sim)?;
                 for (i, v) in rpm.iter().enumerate() {
                     self.check_speed(i, *v, 2 * i as u16)?;
                 }
@@ -305,7 +400,7 @@ impl UnitHandler {
                 rpm: self.last(sim).map_or([0; 3], tm::wheel_rpm),
             })),
             C::SetAccAllRws(a) => {
-                self.actuators_free()?;
+                Self::wheels_free(sim)?;
                 for (i, v) in a.rpmps.iter().enumerate() {
                     self.check_accel(i, *v, 2 * i as u16)?;
                 }
@@ -313,7 +408,7 @@ impl UnitHandler {
                 Self::ack(cmd)
             }
             C::SetSleepAllRws(_) => {
-                self.actuators_free()?;
+                Self::wheels_free(sim)?;
                 self.wheels(sim, [WheelCommand::Idle; 3])?;
                 Self::ack(cmd)
             }
@@ -332,31 +427,67 @@ impl UnitHandler {
             C::GetRwXId => Ok(Response::GetRwXId(RwId { id: WHEEL_ID[0] })),
             C::GetRwYId => Ok(Response::GetRwYId(RwId { id: WHEEL_ID[1] })),
             C::GetRwZId => Ok(Response::GetRwZId(RwId { id: WHEEL_ID[2] })),
-            // --- control settings and the modes without a control loop
+            // --- control settings
             C::SetBdotGain(BdotGain { gain }) => {
-                if !(gain.is_finite() && gain >= 0.0) {
-                    return Err(out_of_range(0));
-                }
-                self.bdot_gain = gain;
+                sim.unit_mut().set_bdot_gain(f64::from(gain));
                 Self::ack(cmd)
             }
             C::GetBdotGain => Ok(Response::GetBdotGain(BdotGain {
-                gain: self.bdot_gain,
+                gain: sim.unit().bdot_gain() as f32,
             })),
-            C::ModeIdle => {
-                self.mode = OperationMode::Idle;
+            // --- modes
+            C::ModeIdle => self.plain_mode(cmd, OperationMode::Idle, sim),
+            C::ModeMeasurement => self.plain_mode(cmd, OperationMode::Measurement, sim),
+            C::ModeSafe => self.plain_mode(cmd, OperationMode::Safe, sim),
+            C::ModeDetumbling(w) => Self::mode_window(cmd, OperationMode::Detumbling, &w, sim),
+            C::ModeNadirPointing(w) => {
+                Self::mode_window(cmd, OperationMode::NadirPointing, &w, sim)
+            }
+            C::ModeSunPointing(p) => {
+                if p.start == StartStop::Stop {
+                    sim.unit_mut()
+                        .stop_mode(OperationMode::SunPointing)
+                        .map_err(refused)?;
+                    return Self::ack(cmd);
+                }
+                let window = Self::window(sim, p.start_ms, p.stop_ms)?;
+                let axis_s = v3(p.target_sun_b);
+                sim.unit_mut()
+                    .start_pointing(
+                        OperationMode::SunPointing,
+                        window,
+                        PointingTarget::Sun { axis_s },
+                        now,
+                    )
+                    .map_err(refused)?;
                 Self::ack(cmd)
             }
-            C::ModeMeasurement => {
-                self.mode = OperationMode::Measurement;
+            C::ModeTargetPointing(p) => {
+                if p.start == StartStop::Stop {
+                    sim.unit_mut()
+                        .stop_mode(OperationMode::TargetPointing)
+                        .map_err(refused)?;
+                    return Self::ack(cmd);
+                }
+                let window = Self::window(sim, p.start_ms, p.stop_ms)?;
+                let (q0, q1) = (unit_q(p.q_start_i), unit_q(p.q_stop_i));
+                if window.stop_ns.is_none() && q0.angle_to(&q1) > 1e-6 {
+                    // No stop time, no slew: the stop attitude must be the start's.
+                    return Err(out_of_range(33));
+                }
+                sim.unit_mut()
+                    .start_pointing(
+                        OperationMode::TargetPointing,
+                        window,
+                        PointingTarget::Attitude {
+                            q_start_s_i: q0,
+                            q_stop_s_i: q1,
+                        },
+                        now,
+                    )
+                    .map_err(refused)?;
                 Self::ack(cmd)
             }
-            C::ModeSafe => {
-                self.mode = OperationMode::Safe;
-                self.actuators_off(sim);
-                Self::ack(cmd)
-            }
-            // --- telemetry reads
             C::GetStandardTm
             | C::GetExtendedTm
             | C::GetPowerStatus
@@ -369,58 +500,97 @@ impl UnitHandler {
             | C::GetMagneticTm
             | C::GetGyro1Rate
             | C::GetGyro2Rate
-            | C::GetMagField => self.telemetry(cmd.op(), sim),
-            C::GetAccel
-            | C::HilSetAccel(_)
-            | C::HilSetSunSensors(_)
-            | C::HilSetStQuaternion(_)
-            | C::HilSetGyro1Rate(_)
-            | C::HilSetGyro2Rate(_)
-            | C::HilSetMagField(_)
-            | C::SetHilStatus(_)
-            | C::PowerCycle(_)
-            | C::ModeDetumbling(_)
-            | C::ModeSunPointing(_)
+            | C::GetMagField
             | C::GetSunPointingStatus
-            | C::ModeTargetPointing(_)
-            | C::GetTargetPointingStatus
-            | C::ModeNadirPointing(_) => Err(err(ErrorCode::UnknownCommand, NOT_EMULATED)),
+            | C::GetTargetPointingStatus => self.telemetry(cmd.op(), sim),
         }
+    }
+
+    fn plain_mode(
+        &mut self,
+        cmd: &Command,
+        mode: OperationMode,
+        sim: &mut Simulation,
+    ) -> Result<Response, ErrorReply> {
+        let had_loop = sim.unit().owns_torquers();
+        sim.unit_mut().enter_plain(mode).map_err(refused)?;
+        if had_loop || matches!(mode, OperationMode::Idle | OperationMode::Safe) {
+            // Actuators off on entry (the firmware switches the plant's at the next step).
+            let now = sim.time();
+            for i in 0..3 {
+                self.set_rod(i, 0, now);
+            }
+        }
+        Self::ack(cmd)
     }
 
     fn last<'a>(&self, sim: &'a Simulation) -> Option<&'a DeviceSample> {
         sim.last_sample()
     }
 
+    /// The last step's sample with the sensors as the unit reports them (member intervals,
+    /// HIL values); `None` before the first step.
+    fn reported(sim: &Simulation) -> Option<DeviceSample> {
+        let mut s = *sim.last_sample()?;
+        if let Some(v) = sim.unit().view() {
+            s.gyro1 = v.gyro1;
+            s.gyro2 = v.gyro2;
+            s.magnetometer = v.magnetometer;
+            s.star_tracker = v.star_tracker;
+        }
+        Some(s)
+    }
+
+    /// The rods' targets as telemetry reports them: the loop's command while a loop owns the
+    /// torquers, else the last direct targets (mA·m²).
+    fn rod_targets(&self, sim: &Simulation) -> [i16; 3] {
+        let fw = sim.unit();
+        if fw.owns_torquers() {
+            fw.loop_mtq_am2().map(|m| tm::sat_i16(m * 1e3))
+        } else {
+            self.mtq_target_ma_m2
+        }
+    }
+
     /// The return data of a telemetry read (`op` has response data), from the last step's
-    /// device sample; `Busy` before the first step.
+    /// sample as the unit reports it; `Busy` before the first step.
     pub fn telemetry(&self, op: Op, sim: &Simulation) -> Result<Response, ErrorReply> {
         let now = sim.time();
-        let Some(s) = sim.last_sample() else {
+        let Some(s) = Self::reported(sim) else {
             return Err(err(ErrorCode::Busy, 0));
         };
-        let c = &self.clock;
+        let s = &s;
+        let fw = sim.unit();
+        let c = fw.clock();
+        let rods = self.rod_targets(sim);
+        let view = fw.view();
+        let accel = view.map_or([0.0; 3], |v| v.accel_s_mps2);
         Ok(match op {
-            Op::GetStandardTm => Response::GetStandardTm(self.standard_tm(s, now)),
+            Op::GetStandardTm => Response::GetStandardTm(self.standard_tm(s, sim)),
             Op::GetExtendedTm => Response::GetExtendedTm(iadcs_protocol::unit::ExtendedTm {
-                standard: self.standard_tm(s, now),
-                sensor: tm::sensor_tm(s, c),
-                actuator: tm::actuator_tm(s, self.mtq_target_ma_m2),
-                attitude: tm::attitude_tm(s, &self.mounting),
+                standard: self.standard_tm(s, sim),
+                sensor: tm::sensor_tm(s, c, accel),
+                actuator: tm::actuator_tm(s, rods),
+                attitude: self.attitude_tm(s, sim),
             }),
-            Op::GetPowerStatus => Response::GetPowerStatus(tm::power_status()),
-            Op::GetSensorTm => Response::GetSensorTm(tm::sensor_tm(s, c)),
-            Op::GetActuatorTm => Response::GetActuatorTm(tm::actuator_tm(s, self.mtq_target_ma_m2)),
-            Op::GetAttitudeTm => Response::GetAttitudeTm(tm::attitude_tm(s, &self.mounting)),
-            Op::GetExtSensorTm => Response::GetExtSensorTm(tm::ext_sensor_tm(s, c)),
-            Op::GetExtActuatorTm => Response::GetExtActuatorTm(tm::ext_actuator_tm(
+            Op::GetPowerStatus => Response::GetPowerStatus(self.power(s, sim)),
+            Op::GetSensorTm => Response::GetSensorTm(tm::sensor_tm(s, c, accel)),
+            Op::GetActuatorTm => Response::GetActuatorTm(tm::actuator_tm(s, rods)),
+            Op::GetAttitudeTm => Response::GetAttitudeTm(self.attitude_tm(s, sim)),
+            Op::GetExtSensorTm => Response::GetExtSensorTm(tm::ext_sensor_tm(
                 s,
-                self.mtq_target_ma_m2,
-                self.mtq_target_t,
                 c,
+                accel,
+                view.map_or(SimTime::ZERO, |v| v.accel_t),
             )),
+            Op::GetExtActuatorTm => {
+                Response::GetExtActuatorTm(tm::ext_actuator_tm(s, rods, self.rod_times(sim), c))
+            }
             Op::GetExtAttitudeTm => {
-                Response::GetExtAttitudeTm(tm::ext_attitude_tm(s, &self.mounting, c))
+                Response::GetExtAttitudeTm(iadcs_protocol::unit::ExtAttitudeTm {
+                    attitude: self.attitude_tm(s, sim),
+                    st_ms: c.ms(s.star_tracker.t_meas),
+                })
             }
             Op::GetMagneticTm => Response::GetMagneticTm(tm::magnetic_tm(s, c)),
             Op::GetGyro1Rate => Response::GetGyro1Rate(tm::gyro_tm(&s.gyro1, c)),
@@ -428,12 +598,24 @@ impl UnitHandler {
             Op::GetMagField => Response::GetMagField(MagField {
                 tesla: [0, 1, 2].map(|i| s.magnetometer.value.b_m_t[i] as f32),
             }),
+            Op::GetAccel => Response::GetAccel(Accel { mps2: accel }),
+            Op::GetSunSensors => {
+                // PicSat has no sun sensors: only HIL values, else the device is absent.
+                let sun_bits = (0..6).fold(0, |m, i| m | hil::sun(i));
+                match fw.hil_values().sun {
+                    Some(v) if fw.hil_mask() & sun_bits != 0 => Response::GetSunSensors(v),
+                    _ => {
+                        return Err(err(
+                            ErrorCode::DeviceFailure,
+                            hil::sun(0).trailing_zeros() as u16,
+                        ))
+                    }
+                }
+            }
             Op::GetSpeedAllRws => Response::GetSpeedAllRws(RwSpeeds {
                 rpm: tm::wheel_rpm(s),
             }),
-            Op::GetDipoleAllMtqs => Response::GetDipoleAllMtqs(Dipoles {
-                ma_m2: self.mtq_target_ma_m2,
-            }),
+            Op::GetDipoleAllMtqs => Response::GetDipoleAllMtqs(Dipoles { ma_m2: rods }),
             Op::GetDateTime => {
                 let ms = c.ms(now);
                 Response::GetDateTime(DateTime {
@@ -441,34 +623,95 @@ impl UnitHandler {
                     millis: (ms % 1000) as u16,
                 })
             }
+            Op::GetSunPointingStatus => Response::GetSunPointingStatus(self.sun_status(s, sim)),
+            Op::GetTargetPointingStatus => {
+                Response::GetTargetPointingStatus(self.target_status(s, sim))
+            }
             _ => return Err(out_of_range(0)),
         })
     }
 
+    /// When each rod's reported target was set: the step time while a loop commands them.
+    fn rod_times(&self, sim: &Simulation) -> [SimTime; 3] {
+        if sim.unit().owns_torquers() {
+            [sim.last_sample().map_or(SimTime::ZERO, |s| s.t); 3]
+        } else {
+            self.mtq_target_t
+        }
+    }
+
+    /// Attitude telemetry: the pointing loop's estimate while one is engaged, else the star
+    /// tracker's last solution and gyro 1 (both as reported) in S.
+    fn attitude_tm(&self, s: &DeviceSample, sim: &Simulation) -> iadcs_protocol::unit::AttitudeTm {
+        let fw = sim.unit();
+        if let Some((q_s_i, omega_s)) = fw.pointing().estimate_s() {
+            if fw.owns_wheels() {
+                return iadcs_protocol::unit::AttitudeTm {
+                    q: tm::wire_q(&q_s_i),
+                    omega_radps: [0, 1, 2].map(|i| omega_s[i] as f32),
+                };
+            }
+        }
+        tm::attitude_tm(s, &self.mounting)
+    }
+
+    fn target_status(&self, s: &DeviceSample, sim: &Simulation) -> TargetPointingStatus {
+        let fw = sim.unit();
+        let att = self.attitude_tm(s, sim);
+        let q_target = match (fw.mode(), fw.target()) {
+            (OperationMode::TargetPointing, Some(PointingTarget::Attitude { .. })) => fw
+                .pointing()
+                .target_s_i()
+                .map_or([0.0; 4], |q| tm::wire_q(&q)),
+            _ => [0.0; 4],
+        };
+        let state = if fw.mode() == OperationMode::TargetPointing {
+            fw.pointing_state()
+        } else {
+            iadcs_protocol::unit::PointingState::Off
+        };
+        TargetPointingStatus {
+            omega_radps: att.omega_radps,
+            q: att.q,
+            q_target,
+            rw_rpm: tm::wheel_rpm(s).map(f32::from),
+            state,
+            error_rad: if state == iadcs_protocol::unit::PointingState::Off {
+                0.0
+            } else {
+                fw.pointing_error_rad() as f32
+            },
+        }
+    }
+
+    /// Sun pointing status: the Sun's direction in S from the attitude (no sun sensors:
+    /// PicSat's unit derives it from the star tracker and its Sun ephemeris).
+    fn sun_status(&self, s: &DeviceSample, sim: &Simulation) -> SunPointingStatus {
+        let att = self.attitude_tm(s, sim);
+        let q = unit_q(att.q);
+        let t = sim.truth();
+        let sun = crate::env::ephemeris::sun_gcrf_m(sim.epoch()) - t.r_gcrf_m;
+        let valid = s.star_tracker.valid || sim.unit().pointing().estimate_s().is_some();
+        let sun_s = q * sun.normalize();
+        SunPointingStatus {
+            sun_b: [0, 1, 2].map(|i| sun_s[i] as f32),
+            valid: u8::from(valid),
+            actuator_rpm: tm::wheel_rpm(s).map(f32::from),
+        }
+    }
+
     /// Standard telemetry: registers (SPEC §2.1), unit time, temperatures (not modelled:
-    /// 20 °C), power (not modelled: zeros).
-    fn standard_tm(&self, s: &DeviceSample, now: SimTime) -> StandardTm {
-        let mut st = self.mode as u32 & status::MODE_MASK;
-        if self.hil_mask != 0 {
-            st |= status::HIL_ACTIVE;
-        }
-        if self.clock.set {
-            st |= status::TIME_SET;
-        }
-        if s.star_tracker.valid {
-            st |= status::ST_VALID;
-        }
-        if self.mtq_suspended.iter().any(|&b| b) {
-            st |= status::MTQ_SUSPENDED;
-        }
-        let (error, livelihood) = registers(s);
-        let ms = self.clock.ms(now);
+    /// 20 °C), power.
+    fn standard_tm(&self, s: &DeviceSample, sim: &Simulation) -> StandardTm {
+        let fw = sim.unit();
+        let now = sim.time();
+        let ms = fw.clock().ms(now);
         StandardTm {
-            status: st,
-            error,
-            control_status: 0,
-            control_error: 0,
-            livelihood,
+            status: fw.status_register(now),
+            error: self.error_latched | fw.error_register(&s.faults, now),
+            control_status: fw.control_status(),
+            control_error: fw.control_error(),
+            livelihood: livelihood(s, fw.unpowered_mask(now)),
             epoch_s: u32::try_from(ms / 1000).unwrap_or(u32::MAX),
             epoch_ms: (ms % 1000) as u16,
             temp_gyro1_c: 20,
@@ -481,15 +724,36 @@ impl UnitHandler {
             temp_rw_y_c: 20,
             temp_rw_z_c: 20,
             temp_st200_c: 20,
-            power: tm::power_status(),
+            power: self.power(s, sim),
         }
     }
 
-    fn set_member(&mut self, cmd: &Command, m: Member, ms: u64) -> Result<Response, ErrorReply> {
+    fn power(&self, s: &DeviceSample, sim: &Simulation) -> iadcs_protocol::unit::PowerStatus {
+        let fw = sim.unit();
+        tm::power_status(&fw.config().power, fw.power_on(), s, &self.mtq_max_am2)
+    }
+
+    /// Latches the error register after a step (device failures stay set until
+    /// `ClearErrorRegister`).
+    pub fn after_step(&mut self, sim: &Simulation) {
+        if let Some(s) = sim.last_sample() {
+            self.error_latched |= sim.unit().error_register(&s.faults, sim.time());
+        }
+    }
+
+    fn set_member(
+        &mut self,
+        cmd: &Command,
+        m: Member,
+        ms: u64,
+        sim: &mut Simulation,
+    ) -> Result<Response, ErrorReply> {
         if ms == 0 {
             return Err(out_of_range(0));
         }
         self.member_ms[m as usize] = ms;
+        let now = sim.time();
+        sim.unit_mut().set_member_interval(m, ms, now);
         Self::ack(cmd)
     }
 
@@ -588,16 +852,17 @@ impl UnitHandler {
         self.mtq_target_t[i] = now;
     }
 
-    fn rod(&self, i: usize) -> Dipole {
+    fn rod(&self, i: usize, sim: &Simulation) -> Dipole {
         Dipole {
-            ma_m2: self.mtq_target_ma_m2[i],
+            ma_m2: self.rod_targets(sim)[i],
         }
     }
 
-    /// Hands the rod targets (zero where suspended) to the plant.
+    /// Hands the direct rod targets (zero where suspended) to the plant.
     fn apply_mtq(&self, sim: &mut Simulation) {
+        let sus = sim.unit().mtq_suspended();
         let m = [0, 1, 2].map(|i| {
-            if self.mtq_suspended[i] {
+            if sus[i] {
                 0.0
             } else {
                 f64::from(self.mtq_target_ma_m2[i]) * 1e-3
@@ -613,13 +878,15 @@ impl UnitHandler {
         d: Dipole,
         sim: &mut Simulation,
     ) -> Result<Response, ErrorReply> {
-        self.actuators_free()?;
+        Self::torquers_free(sim)?;
         self.check_dipole(i, d.ma_m2, 0)?;
         self.set_rod(i, d.ma_m2, sim.time());
         self.apply_mtq(sim);
         Self::ack(cmd)
     }
 
+    /// Suspend / resume: allowed in every mode but Safe (a loop's rods are zeroed while
+    /// suspended, status bit 11).
     fn suspend(
         &mut self,
         cmd: &Command,
@@ -627,13 +894,13 @@ impl UnitHandler {
         suspend: bool,
         sim: &mut Simulation,
     ) -> Result<Response, ErrorReply> {
-        self.actuators_free()?;
-        for (s, r) in self.mtq_suspended.iter_mut().zip(rods) {
-            if r {
-                *s = suspend;
-            }
+        if sim.unit().mode() == OperationMode::Safe {
+            return Err(err(ErrorCode::NotAllowedInMode, OperationMode::Safe as u16));
         }
-        self.apply_mtq(sim);
+        sim.unit_mut().set_suspended(rods, suspend);
+        if !sim.unit().owns_torquers() {
+            self.apply_mtq(sim);
+        }
         Self::ack(cmd)
     }
 
@@ -662,7 +929,7 @@ impl UnitHandler {
         c: WheelCommand,
         sim: &mut Simulation,
     ) -> Result<Response, ErrorReply> {
-        self.actuators_free()?;
+        Self::wheels_free(sim)?;
         if !sim.set_wheel_command(i, c) {
             return Err(err(
                 ErrorCode::DeviceFailure,
@@ -679,7 +946,7 @@ impl UnitHandler {
         s: RwSpeed,
         sim: &mut Simulation,
     ) -> Result<Response, ErrorReply> {
-        self.actuators_free()?;
+        Self::wheels_free(sim)?;
         self.check_speed(i, s.rpm, 0)?;
         self.set_wheel(cmd, i, speed_cmd(s.rpm), sim)
     }
@@ -691,7 +958,7 @@ impl UnitHandler {
         rpmps: i16,
         sim: &mut Simulation,
     ) -> Result<Response, ErrorReply> {
-        self.actuators_free()?;
+        Self::wheels_free(sim)?;
         self.check_accel(i, rpmps, 0)?;
         self.set_wheel(cmd, i, accel_cmd(rpmps), sim)
     }
@@ -702,24 +969,17 @@ impl UnitHandler {
         }
     }
 
-    /// Actuators off: torquers to zero, wheels idle (Safe, a reset).
-    fn actuators_off(&mut self, sim: &mut Simulation) {
+    /// Software reset: registers to their power-up values, actuators off, subscriptions gone,
+    /// the unit `Busy` while it boots.
+    fn reset(&mut self, sim: &mut Simulation) {
         let now = sim.time();
+        sim.unit_mut().reset(now);
+        self.relax_ms = (sim.unit().relax_time_s() * 1e3).round() as i16;
+        self.subs = [None; MAX_SUBSCRIPTIONS];
         for i in 0..3 {
             self.set_rod(i, 0, now);
-            sim.set_wheel_command(i, WheelCommand::Idle);
         }
-        self.apply_mtq(sim);
-    }
-
-    /// Software reset: registers to their power-up values, actuators off, subscriptions gone.
-    fn reset(&mut self, sim: &mut Simulation) {
-        self.mode = OperationMode::Idle;
-        self.mtq_suspended = [false; 3];
-        self.relax_ms = 0;
-        self.hil_mask = 0;
-        self.subs = [None; MAX_SUBSCRIPTIONS];
-        self.actuators_off(sim);
+        self.error_latched = 0;
     }
 }
 
@@ -758,31 +1018,10 @@ fn accel_cmd(rpmps: i16) -> WheelCommand {
     }
 }
 
-/// Error and livelihood registers (SPEC §2.1, HIL bit numbering) from a device sample: a
-/// device is in error while it has an active fault, and alive while it produced a valid frame
-/// (sensors) or is not switched off (actuators).
-fn registers(s: &DeviceSample) -> (u32, u32) {
-    let bit = |id: DeviceId| -> u32 {
-        match id {
-            DeviceId::Gyro1 => hil::GYRO1,
-            DeviceId::Gyro2 => hil::GYRO2,
-            DeviceId::Magnetometer => hil::MAG,
-            DeviceId::StarTracker => hil::ST,
-            DeviceId::MtqX => hil::MTQ[0],
-            DeviceId::MtqY => hil::MTQ[1],
-            DeviceId::MtqZ => hil::MTQ[2],
-            DeviceId::RwX => hil::RW[0],
-            DeviceId::RwY => hil::RW[1],
-            DeviceId::RwZ => hil::RW[2],
-            DeviceId::Unit => 0,
-        }
-    };
-    let mut error = 0;
-    for (f, id) in s.faults.iter().zip(DeviceId::DEVICES) {
-        if *f != crate::devices::faults::FaultFlags::NONE {
-            error |= bit(id);
-        }
-    }
+/// The livelihood register (SPEC §2.1, HIL bit numbering): a sensor is alive while it gives
+/// valid frames, an actuator while it is not off; a device the unit switched off or that is
+/// still booting (`unpowered`) is not.
+fn livelihood(s: &DeviceSample, unpowered: u32) -> u32 {
     let mut alive = 0;
     for (ok, b) in [
         (s.gyro1.valid, hil::GYRO1),
@@ -800,5 +1039,5 @@ fn registers(s: &DeviceSample) -> (u32, u32) {
             alive |= hil::RW[i];
         }
     }
-    (error, alive)
+    alive & !unpowered
 }

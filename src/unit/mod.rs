@@ -9,9 +9,13 @@
 
 use serde::Deserialize;
 
+pub mod config;
 pub mod detumble;
+pub mod firmware;
 pub mod handler;
+pub mod pointing;
 pub mod tm;
+pub mod view;
 
 pub use detumble::{Detumble, DetumblePhase};
 
@@ -48,32 +52,46 @@ pub enum BdotLaw {
     MaximumGain,
 }
 
-/// `[controller]`: the in-process closed loop.
-#[derive(Debug, Clone, PartialEq, Deserialize)]
+/// `[controller]`: which of the unit's modes an in-process run (`adcs-hil simulate`, no link)
+/// starts in. The controllers themselves, and their parameters, are the unit's (`[unit]`).
+#[derive(Debug, Clone, PartialEq, Deserialize, Default)]
 #[serde(deny_unknown_fields, default)]
 pub struct ControllerConfig {
-    /// `none` (actuators idle) or `bdot` (`adcs-hil simulate --controller` overrides it).
+    /// `none` (the unit idles: actuators off) or `bdot` (the unit's Detumbling mode from t = 0;
+    /// `adcs-hil simulate --controller` overrides it).
     pub mode: ControllerMode,
+}
+
+impl ControllerConfig {
+    pub fn validate(&self) -> Result<(), Vec<(String, String)>> {
+        Ok(())
+    }
+}
+
+/// `[unit.detumble]`: the unit's Detumbling mode (B-dot, paper eq. 14, §6).
+#[derive(Debug, Clone, PartialEq, Deserialize)]
+#[serde(deny_unknown_fields, default)]
+pub struct DetumbleConfig {
     /// `proportional` (paper eq. 14 with its gain k_det, the form the paper identifies PicSat's
     /// detumbling with, §6.1) or `maximum_gain` (bang-bang, the unit's Detumble mode).
     pub bdot_law: BdotLaw,
     /// Proportional gain k_det per S axis, A·m²·s/T (paper eq. 14, which is written in the
     /// principal frame A: a gain diagonal in A must be permuted onto S, A being a permutation
     /// of S for PicSat; PicSat's identified value is not published). Default: 0.2 A·m² at dB/dt = 1e-6 T/s (a 30 µT field turning at
-    /// 2 deg/s), so the law saturates only above the tip-off rate.
+    /// 2 deg/s), so the law saturates only above the tip-off rate. `SetBdotGain` sets all three.
     pub bdot_gain_am2s_per_t: [f64; 3],
     /// Control cycle, s (assumed 1 s; the unit's control update interval is configurable,
     /// OPS-SAT ran its pointing loop at 0.2 s, `iadcs/BasePointingConfig.java`).
     pub control_period_s: f64,
     /// Torquers off at the start of each cycle before the magnetometer is read, s (the
     /// iADCS "MTQ relax time", `IFineADCS.java`; assumed 0.1 s = 5 coil time constants).
+    /// `SetMtqRelaxTime` overrides it.
     pub mtq_relax_time_s: f64,
 }
 
-impl Default for ControllerConfig {
+impl Default for DetumbleConfig {
     fn default() -> Self {
         Self {
-            mode: ControllerMode::None,
             bdot_law: BdotLaw::Proportional,
             bdot_gain_am2s_per_t: [2.0e5; 3],
             control_period_s: 1.0,
@@ -82,7 +100,7 @@ impl Default for ControllerConfig {
     }
 }
 
-impl ControllerConfig {
+impl DetumbleConfig {
     pub fn validate(&self) -> Result<(), Vec<(String, String)>> {
         let mut v = Vec::new();
         for (i, k) in self.bdot_gain_am2s_per_t.iter().enumerate() {

@@ -15,7 +15,7 @@
 
 use iadcs_protocol::unit::{
     ActuatorTm, AttitudeTm, ExtActuatorTm, ExtAttitudeTm, ExtSensorTm, GyroRateTm, MagneticTm,
-    PowerStatus, RwTargetMode, SensorTm, WheelTm,
+    PowerRail, PowerStatus, RwTargetMode, SensorTm, WheelTm,
 };
 use nalgebra::{UnitQuaternion, Vector3};
 
@@ -50,6 +50,11 @@ impl UnitClock {
         ms.max(0) as u64
     }
 
+    /// The simulation time (ns) at which the clock reads `unit_ms`.
+    pub fn sim_ns_at(&self, unit_ms: u64) -> i64 {
+        (i64::try_from(unit_ms).unwrap_or(i64::MAX) - self.offset_ms).saturating_mul(1_000_000)
+    }
+
     /// `SetDateTime(seconds, millis)` received at simulation time `now`.
     pub fn set_to(&mut self, unit_ms: u64, now: SimTime) {
         self.offset_ms = unit_ms as i64 - now.as_ns().div_euclid(1_000_000);
@@ -72,7 +77,7 @@ fn f32x3(v: &Vector3<f64>, k: f64) -> [f32; 3] {
     [(v.x * k) as f32, (v.y * k) as f32, (v.z * k) as f32]
 }
 
-fn wire_q(q: &UnitQuaternion<f64>) -> [f32; 4] {
+pub fn wire_q(q: &UnitQuaternion<f64>) -> [f32; 4] {
     [q.w as f32, q.i as f32, q.j as f32, q.k as f32]
 }
 
@@ -86,11 +91,11 @@ pub fn sat_i16(x: f64) -> i16 {
 }
 
 /// `SensorTm` (`AA 35`): the latest reading of every sensor, in its own frame.
-pub fn sensor_tm(s: &DeviceSample, clock: &UnitClock) -> SensorTm {
+pub fn sensor_tm(s: &DeviceSample, clock: &UnitClock, accel_mps2: [f32; 3]) -> SensorTm {
     let st_ms = clock.ms(s.star_tracker.t_meas);
     SensorTm {
         mag_ut: f32x3(&s.magnetometer.value.b_m_t, 1e6),
-        accel_mps2: [0.0; 3],
+        accel_mps2,
         gyro1_mdps: f32x3(&s.gyro1.value.omega_g_radps, 1e3_f64.to_degrees()),
         gyro2_mdps: f32x3(&s.gyro2.value.omega_g_radps, 1e3_f64.to_degrees()),
         st_time_s: st_ms / 1000,
@@ -100,11 +105,16 @@ pub fn sensor_tm(s: &DeviceSample, clock: &UnitClock) -> SensorTm {
 }
 
 /// `ExtSensorTm` (`AA 38`): the sensor telemetry and each sensor's own sample time.
-pub fn ext_sensor_tm(s: &DeviceSample, clock: &UnitClock) -> ExtSensorTm {
+pub fn ext_sensor_tm(
+    s: &DeviceSample,
+    clock: &UnitClock,
+    accel_mps2: [f32; 3],
+    accel_t: SimTime,
+) -> ExtSensorTm {
     ExtSensorTm {
-        sensor: sensor_tm(s, clock),
+        sensor: sensor_tm(s, clock, accel_mps2),
         mag_ms: clock.ms(s.magnetometer.t_meas),
-        accel_ms: 0,
+        accel_ms: clock.ms(accel_t),
         gyro1_ms: clock.ms(s.gyro1.t_meas),
         gyro2_ms: clock.ms(s.gyro2.t_meas),
         sun_ms: [0; 6],
@@ -216,10 +226,48 @@ pub fn magnetic_tm(s: &DeviceSample, clock: &UnitClock) -> MagneticTm {
     }
 }
 
-/// Power rails: not modelled (zeros).
-pub fn power_status() -> PowerStatus {
-    iadcs_protocol::codec::decode(iadcs_protocol::CommandId::new(0xAA, 0x33), &[0u8; 24])
-        .expect("24 zero bytes are a PowerStatus")
+/// The four rails (`PowerStatus`): voltage as configured, power from what is on — the logic
+/// always, the star tracker while switched on, each rod in proportion to its commanded |dipole|,
+/// each wheel drive while on plus its mechanical power |τ_motor·ω| over its efficiency — and
+/// current = power / voltage. Estimates (`[unit.power]`), not a circuit model.
+pub fn power_status(
+    p: &super::config::PowerConfig,
+    on: [bool; 4],
+    s: &DeviceSample,
+    mtq_max_am2: &[f64; 3],
+) -> PowerStatus {
+    let mtq_w: f64 = (0..3)
+        .map(|i| {
+            p.mtq_power_at_max_w * (s.mtq_cmd_am2[i].abs() / mtq_max_am2[i].max(1e-12)).min(1.0)
+        })
+        .sum();
+    let rw_w: f64 = if on[0] {
+        s.wheels
+            .iter()
+            .map(|w| {
+                p.wheel_idle_power_w
+                    + (w.tau_motor_nm * w.speed_true_radps).abs() / p.wheel_efficiency
+            })
+            .sum()
+    } else {
+        0.0
+    };
+    let st_w = if on[1] { p.st_power_w } else { 0.0 };
+    let rail = |w: f64, v: f64| {
+        let w = if w.is_finite() { w.max(0.0) } else { 0.0 };
+        PowerRail {
+            current_ma: (w / v.max(1e-3) * 1e3).round().min(f64::from(u16::MAX)) as u16,
+            power_mw: (w * 1e3).round().min(f64::from(u16::MAX)) as u16,
+            voltage_mv: (v * 1e3).round().min(f64::from(u16::MAX)) as u16,
+        }
+    };
+    let v = p.rail_voltage_v;
+    PowerStatus {
+        mtq: rail(mtq_w, v[0]),
+        st200: rail(st_w, v[1]),
+        adcs_3v3: rail(p.logic_power_w, v[2]),
+        rw: rail(rw_w, v[3]),
+    }
 }
 
 #[cfg(test)]
@@ -246,6 +294,5 @@ mod tests {
         assert_eq!(sat_i16(-1e9), i16::MIN);
         assert_eq!(sat_i16(f64::NAN), 0);
         assert_eq!(sat_i16(-2.5), -3);
-        assert_eq!(power_status().rw.power_mw, 0);
     }
 }
