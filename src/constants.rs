@@ -25,6 +25,9 @@ pub const GM_MOON_M3S2: f64 = 4.902_800_118_457_551e12;
 /// 2010, TN36 §5.4.4, the derivative of the Earth rotation angle eq. 5.15).
 pub const OMEGA_EARTH_NOMINAL_RADPS: f64 = 7.292_115_146_706_979e-5;
 
+/// Speed of light in vacuum, m s⁻¹ (exact by the SI definition of the metre, 17th CGPM 1983).
+pub const SPEED_OF_LIGHT_MPS: f64 = 299_792_458.0;
+
 /// Astronomical unit, m (IAU 2012 Resolution B2).
 pub const AU_M: f64 = 149_597_870_700.0;
 /// Nominal solar radius, m (IAU 2015 Resolution B3).

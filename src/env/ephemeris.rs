@@ -125,6 +125,16 @@ pub fn sun_pv_gcrf(epoch: Epoch) -> (Vector3<f64>, Vector3<f64>) {
     sun_pv_tdb(tdb_ns(epoch))
 }
 
+/// The Earth's barycentric position (m) and velocity (m/s), BCRS axes (= GCRF's), from the
+/// same SOFA `epv00` evaluation as the Sun: its barycentric part, 4.6 km / 1.4 mm/s RMS and
+/// 13.4 km / 4.9 mm/s at most against JPL DE405 over 1900–2100 (SOFA `epv00` note 4). `None`
+/// outside 1900–2100, where `epv00` refuses the date.
+pub fn earth_pv_bcrs(epoch: Epoch) -> Option<(Vector3<f64>, Vector3<f64>)> {
+    let (a, b) = jd_parts(tdb_ns(epoch));
+    sofars::eph::epv00(a, b)
+        .map(|(_, pvb)| (from_au(pvb[0], 1.0), from_au(pvb[1], 1.0 / SECONDS_PER_DAY)))
+}
+
 /// Moon geocentric GCRF position (m) and velocity (m/s), direct.
 pub fn moon_pv_gcrf(epoch: Epoch) -> (Vector3<f64>, Vector3<f64>) {
     moon_pv_tdb(tdb_ns(epoch))

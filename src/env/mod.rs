@@ -1,5 +1,7 @@
-//! Environment models: gravity, geomagnetic field, atmosphere, ephemerides, eclipse, space weather.
+//! Environment models: gravity, geomagnetic field, atmosphere, ephemerides, eclipse, space weather;
+//! the apparent direction of a star (aberration).
 
+pub mod aberration;
 pub mod atmosphere;
 pub mod domain;
 pub mod eclipse;
