@@ -20,6 +20,7 @@ use crate::dynamics::surfaces::{SolarPressure, SurfacesConfig, PICSAT_COM_S_M};
 use crate::env::atmosphere::AtmosphereConfig;
 use crate::env::eclipse::EclipseConfig;
 use crate::env::magnetic::MagneticFieldConfig;
+use crate::payload::PayloadConfig;
 use crate::unit::ControllerConfig;
 use nalgebra::{Matrix3, Vector3};
 use serde::Deserialize;
@@ -168,6 +169,8 @@ sections! {
     devices: DevicesConfig,
     /// The in-process closed loop (none, or the B-dot detumble of paper §6).
     controller: ControllerConfig,
+    /// The payload telescope: its line of sight in S and its science target (ICRS).
+    payload: PayloadConfig,
     /// The daemon's links (UDP, UART, CAN) to the flight software.
     links: LinksConfig,
     /// The daemon's step thread: clock mode and real-time scheduling.

@@ -32,6 +32,7 @@ pub mod dynamics;
 pub mod env;
 pub mod frames;
 pub mod link;
+pub mod payload;
 pub mod pcapng;
 pub mod record;
 pub mod rt;

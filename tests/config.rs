@@ -254,6 +254,44 @@ fn environment_sections_are_located() {
     assert_eq!(e.issues()[0].line, line_of(&text, "local_solar_time"));
 }
 
+/// `[payload]`: the boresight must be a finite, non-zero unit vector (to 1e-3, then normalised)
+/// and the target a place on the sky, each error at its file, line and key.
+#[test]
+fn payload_boresight_and_target_are_located() {
+    for (line, says) in [
+        ("boresight_s = [0.0, 0.0, 2.0]", "norm is 2"),
+        ("boresight_s = [0.0, 0.0, 0.0]", "non-zero"),
+        ("boresight_s = [0.0, nan, 1.0]", "finite"),
+        ("boresight_s = [0.0, 0.0, 0.99]", "unit vector"),
+    ] {
+        let text = edit("boresight_s", line);
+        let e = reject(&text);
+        let issue = &e.issues()[0];
+        assert_eq!(issue.key, "payload.boresight_s", "{e}");
+        assert_eq!(issue.line, line_of(&text, line), "{e}");
+        assert!(issue.message.contains(says), "{line}: {e}");
+        assert!(e.to_string().starts_with("picsat-edit.toml:"), "{e}");
+    }
+    for (prefix, line) in [
+        ("target_dec_deg", "target_dec_deg = -91.0"),
+        ("target_ra_deg", "target_ra_deg = 360.0"),
+        ("target_pm_dec_masyr", "target_pm_dec_masyr = inf"),
+    ] {
+        let text = edit(prefix, line);
+        let e = reject(&text);
+        assert_eq!(e.issues()[0].key, format!("payload.{prefix}"), "{e}");
+        assert_eq!(e.issues()[0].line, line_of(&text, line), "{e}");
+    }
+    // four decimals are a unit vector, normalised on use
+    let text = edit("boresight_s", "boresight_s = [0.7071, 0.0, 0.7071]");
+    let c = config::from_str(&text, "picsat-edit.toml").unwrap();
+    let b = c.payload.boresight_s();
+    assert!(
+        (b.norm() - 1.0).abs() < 1e-15 && (b.x - b.z).abs() < 1e-15,
+        "{b}"
+    );
+}
+
 /// A run length beyond ten years (or a typo like 1e10 s, which would overflow the nanosecond
 /// step count) is refused naming the key; `simulate --duration` refuses it likewise.
 #[test]
