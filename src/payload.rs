@@ -208,9 +208,9 @@ mod tests {
             assert_eq!(e[0].0, "boresight_s");
             assert!(e[0].1.contains(what), "{b:?}: {}", e[0].1);
         }
-        // four decimals pass, and are normalised
+        // within 1e-3 of unit norm passes (norm 1.00024), normalised
         let p = PayloadConfig {
-            boresight_s: [0.7071, 0.0, 0.7071],
+            boresight_s: [0.6, 0.0, 0.8003],
             ..PayloadConfig::default()
         };
         p.validate().unwrap();

@@ -153,6 +153,7 @@ mod tests {
     }
 
     #[test]
+    #[allow(clippy::excessive_precision)] // SOFA's test vectors, verbatim
     fn matches_sofa_ab_and_ldsun() {
         // SOFA's own test vectors (t_sofa_c.c, t_ab and t_ldsun), through sofars
         let pnat = [
