@@ -1,7 +1,13 @@
 //! The recorder of a batch run: CSV files in one directory.
 //!
-//! - `truth.csv`: the plant truth (t, GCRF r and v, `q_a_i` scalar first, `omega_a`, wheel
-//!   momenta), every `output.truth_step_s`.
+//! - `truth.csv`: the plant truth, every `output.truth_step_s`: `t_s`, GCRF position and
+//!   velocity (`x_m … vz_mps`), the attitude `q_a_i` scalar first (`q0…q3`: GCRF → A, the
+//!   principal axes), `omega_a` (`wx_radps …`: rate of A in A), the wheel momenta (`h1_nms …`),
+//!   then the body attitude in the structural frame `q_s_i = q_a_s⁻¹ ⊗ q_a_i` scalar first
+//!   (`qs0…qs3`: GCRF → S, `v_s = q_s_i * v_i`; the sign of the product, not canonicalised) and
+//!   the payload boresight in GCRF `q_s_i⁻¹ * boresight_s` (`bore_x,bore_y,bore_z`, a unit
+//!   vector; `[payload] boresight_s`), so the pointing error follows from the truth alone
+//!   ([`crate::payload::boresight_error_rad`]). [`TRUTH_HEADER`] is the header.
 //! - `devices.csv`: what the devices reported and did, every `output.devices_step_s` (SI, each
 //!   sensor in its own frame): per sensor its reading, measurement time (`*_t_meas_s`), frame
 //!   sequence number, valid and fresh flags and its active faults; per magnetorquer rod the
@@ -28,9 +34,11 @@ use crate::devices::reaction_wheel::{WheelCommand, WheelMode};
 use crate::devices::star_tracker::StMode;
 use crate::devices::DeviceId;
 use crate::dynamics::plant::Truth;
+use crate::dynamics::spacecraft::{Spacecraft, SpacecraftError};
 use crate::frames::quat_to_wire;
 use crate::simulation::{DeviceSample, N_WHEELS};
 use crate::time::s_from_ns;
+use nalgebra::{UnitQuaternion, Vector3};
 
 pub mod escape;
 pub mod row_file;
@@ -77,8 +85,34 @@ pub struct RecordSummary {
     pub fault_events: (PathBuf, u64),
 }
 
+/// What a `truth.csv` row needs beside the plant's [`Truth`]: the structural frame and the
+/// payload boresight in it.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct TruthGeometry {
+    /// S → A (`v_a = q_a_s * v_s`, paper eq. A5).
+    pub q_a_s: UnitQuaternion<f64>,
+    /// The payload boresight in S (unit vector).
+    pub boresight_s: Vector3<f64>,
+}
+
+impl TruthGeometry {
+    /// The geometry of a scenario: `q_a_s` of its spacecraft (as the plant is built,
+    /// [`Spacecraft::from_config`]) and its `[payload] boresight_s`, normalised.
+    pub fn from_config(c: &crate::config::Config) -> Result<Self, SpacecraftError> {
+        Ok(Self {
+            q_a_s: Spacecraft::from_config(&c.spacecraft, &c.devices)?.q_a_s,
+            boresight_s: c.payload.boresight_s(),
+        })
+    }
+}
+
+/// The `truth.csv` header (the module docs say what each column is).
+pub const TRUTH_HEADER: &str = "t_s,x_m,y_m,z_m,vx_mps,vy_mps,vz_mps,q0,q1,q2,q3,\
+    wx_radps,wy_radps,wz_radps,h1_nms,h2_nms,h3_nms,qs0,qs1,qs2,qs3,bore_x,bore_y,bore_z";
+
 /// The CSV recorder of one run.
 pub struct Recorder {
+    geometry: TruthGeometry,
     truth: RowFile,
     devices: RowFile,
     events: RowFile,
@@ -203,22 +237,18 @@ fn wheel_cmd(c: WheelCommand) -> (&'static str, f64) {
 impl Recorder {
     /// Prepares the run folder `dir` ([`run_folder::prepare`]: created if needed, refused if
     /// it holds anything but a previous run, which `force` replaces) and creates the files.
-    pub fn open_run(dir: &Path, force: bool) -> Result<Self, OpenError> {
+    pub fn open_run(dir: &Path, force: bool, geometry: TruthGeometry) -> Result<Self, OpenError> {
         run_folder::prepare(dir, &[TRUTH_CSV, DEVICES_CSV, FAULT_EVENTS_CSV], force)?;
-        Ok(Self::create(dir)?)
+        Ok(Self::create(dir, geometry)?)
     }
 
-    /// Creates `dir` (if needed) and the three files with their headers, overwriting them.
-    pub fn create(dir: &Path) -> Result<Self, RecordError> {
+    /// Creates `dir` (if needed) and the three files with their headers, overwriting them;
+    /// `geometry` gives the truth rows' S-frame columns.
+    pub fn create(dir: &Path, geometry: TruthGeometry) -> Result<Self, RecordError> {
         std::fs::create_dir_all(dir).map_err(|e| RecordError::new(dir, e))?;
-        let mut th = String::from(
-            "t_s,x_m,y_m,z_m,vx_mps,vy_mps,vz_mps,q0,q1,q2,q3,wx_radps,wy_radps,wz_radps",
-        );
-        for i in 0..N_WHEELS {
-            th.push_str(&format!(",h{}_nms", i + 1));
-        }
         Ok(Self {
-            truth: RowFile::create(dir.join(TRUTH_CSV), &th)?,
+            geometry,
+            truth: RowFile::create(dir.join(TRUTH_CSV), TRUTH_HEADER)?,
             devices: RowFile::create(dir.join(DEVICES_CSV), &devices_header())?,
             events: RowFile::create(dir.join(FAULT_EVENTS_CSV), "t_s,device,fault,event")?,
             prev_faults: [FaultFlags::NONE; 10],
@@ -228,6 +258,9 @@ impl Recorder {
     /// One `truth.csv` row.
     pub fn truth(&mut self, t: &Truth) -> Result<(), RecordError> {
         let q = quat_to_wire(&t.q_a_i);
+        let q_s_i = crate::payload::q_s_i(&t.q_a_i, &self.geometry.q_a_s);
+        let qs = quat_to_wire(&q_s_i);
+        let bore = crate::payload::boresight_gcrf(&q_s_i, &self.geometry.boresight_s);
         self.truth.row(|w| {
             write!(
                 w,
@@ -250,7 +283,11 @@ impl Recorder {
             for h in &t.h_wheels_nms[..N_WHEELS] {
                 write!(w, ",{h}")?;
             }
-            Ok(())
+            write!(
+                w,
+                ",{},{},{},{},{},{},{}",
+                qs[0], qs[1], qs[2], qs[3], bore.x, bore.y, bore.z
+            )
         })
     }
 
@@ -404,6 +441,16 @@ impl Recorder {
 #[cfg(test)]
 mod tests {
     use super::*;
+
+    #[test]
+    fn truth_header_has_a_column_per_wheel() {
+        let cols: Vec<&str> = TRUTH_HEADER.split(',').collect();
+        assert_eq!(cols.len(), 24);
+        for i in 1..=N_WHEELS {
+            assert!(cols.contains(&format!("h{i}_nms").as_str()), "{i}");
+        }
+        assert!(!TRUTH_HEADER.contains(' '));
+    }
 
     #[test]
     fn header_names_are_unique_and_prefixed() {

@@ -367,7 +367,7 @@ fn simulate_writes_truth_and_summary() {
     let mut lines = text.lines();
     assert_eq!(
         lines.next(),
-        Some("t_s,x_m,y_m,z_m,vx_mps,vy_mps,vz_mps,q0,q1,q2,q3,wx_radps,wy_radps,wz_radps,h1_nms,h2_nms,h3_nms")
+        Some("t_s,x_m,y_m,z_m,vx_mps,vy_mps,vz_mps,q0,q1,q2,q3,wx_radps,wy_radps,wz_radps,h1_nms,h2_nms,h3_nms,qs0,qs1,qs2,qs3,bore_x,bore_y,bore_z")
     );
     let rows: Vec<Vec<f64>> = lines
         .map(|l| l.split(',').map(|x| x.parse().unwrap()).collect())

@@ -9,7 +9,7 @@
 //! cases every run; the seed and the case are printed on failure.
 
 use adcs_hil::config::{self, LoadedConfig};
-use adcs_hil::record::Recorder;
+use adcs_hil::record::{Recorder, TruthGeometry};
 use adcs_hil::scenario;
 use adcs_hil::simulation::Simulation;
 use rand_core::{RngCore, SeedableRng};
@@ -68,6 +68,7 @@ const KEYS: &[&str] = &[
     "devices.rw_z.speed_loop_kp_per_s",
     "controller.bdot_gain_am2s_per_t[0]",
     "controller.control_period_s",
+    "payload.boresight_s[1]",
 ];
 
 struct Rng(Xoshiro256PlusPlus);
@@ -213,7 +214,8 @@ fn random_configs_check_config_ok_means_simulate_runs_sanely() {
         ok += 1;
         // simulate: 10 s (or the whole attitude steps of it), recording
         let out = dir.join(format!("out{case}"));
-        let mut rec = Recorder::create(&out).unwrap();
+        let mut rec =
+            Recorder::create(&out, TruthGeometry::from_config(&loaded.config).unwrap()).unwrap();
         let dt_ns = sim.plant().attitude_step_ns();
         let n = (10_000_000_000 + dt_ns - 1) / dt_ns;
         rec.truth(&sim.truth()).unwrap();

@@ -9,7 +9,7 @@
 //! (`adcs_hil::record::run_folder`).
 
 use super::signal;
-use adcs_hil::record::{Escaped, RecordError, Recorder};
+use adcs_hil::record::{Escaped, RecordError, Recorder, TruthGeometry};
 use adcs_hil::scenario;
 use adcs_hil::simulation::Simulation;
 use adcs_hil::time::ns_from_s;
@@ -79,7 +79,7 @@ pub fn run(a: Args) -> Result<()> {
         tracing::warn!("{w}");
     }
     let mut sim = Simulation::from_parts(c, built.spacecraft, built.plant, a.controller)?;
-    let mut rec = Recorder::open_run(&a.out, a.force)?;
+    let mut rec = Recorder::open_run(&a.out, a.force, TruthGeometry::from_config(c)?)?;
     signal::install();
 
     let dt_ns = sim.plant().attitude_step_ns();

@@ -286,7 +286,7 @@ pub fn start(loaded: &LoadedConfig, opts: Options) -> Result<Daemon, StartError>
     crate::record::run_folder::prepare(&opts.out, recorder::FILES, opts.force)?;
     let dir = opts.out.clone();
     write_run_toml(&dir, loaded, &opts, dt_ns, build_s)?;
-    let run_rec = recorder::RunRecorder::create(&dir)?;
+    let run_rec = recorder::RunRecorder::create(&dir, truth_geometry(c)?)?;
 
     let mut rt_warnings_main = Vec::new();
     let dma_latency = if opts.cpu_dma_latency_zero {
@@ -570,6 +570,13 @@ pub fn build_unit(
     let sim = Simulation::from_parts(c, built.spacecraft, built.plant, Some(ControllerMode::None))?;
     let unit = UnitHandler::new(c, &sim);
     Ok((sim, unit))
+}
+
+/// The S frame and payload boresight of `truth.csv`'s rows.
+pub(crate) fn truth_geometry(
+    c: &crate::config::Config,
+) -> Result<crate::record::TruthGeometry, StartError> {
+    crate::record::TruthGeometry::from_config(c).map_err(|e| StartError::Other(e.to_string()))
 }
 
 fn stepper_sim_ns(s: &stepper::DaemonStepper) -> i64 {

@@ -23,7 +23,7 @@ use std::time::{Duration, Instant};
 use super::messages::{CommandRecord, RecordMsg};
 use crate::pcapng::{self, Direction, PcapngWriter};
 use crate::record::row_file::RowFile;
-use crate::record::{RecordError, Recorder};
+use crate::record::{RecordError, Recorder, TruthGeometry};
 
 pub const COMMANDS_CSV: &str = "commands.csv";
 pub const WIRE_PCAPNG: &str = "wire.pcapng";
@@ -218,10 +218,11 @@ pub fn hex(bytes: &[u8]) -> String {
 }
 
 impl RunRecorder {
-    /// Creates the files in `dir` (an empty or prepared run folder).
-    pub fn create(dir: &Path) -> Result<Self, RecordError> {
+    /// Creates the files in `dir` (an empty or prepared run folder); `geometry` gives the
+    /// truth rows' S-frame columns.
+    pub fn create(dir: &Path, geometry: TruthGeometry) -> Result<Self, RecordError> {
         Ok(RunRecorder {
-            rec: Recorder::create(dir)?,
+            rec: Recorder::create(dir, geometry)?,
             commands: RowFile::create(dir.join(COMMANDS_CSV), COMMANDS_HEADER)?,
             capture: Capture::create(dir)?,
             report: RecorderReport::default(),

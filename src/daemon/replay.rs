@@ -174,7 +174,7 @@ pub fn replay(dir: &Path, scratch: &Path) -> Result<Verdict, StartError> {
     let n_steps = (crate::time::ns_from_s(last_t_s) / meta.attitude_step_ns).max(0) as u64;
 
     crate::record::run_folder::prepare(scratch, super::recorder::FILES, true)?;
-    let mut rec = RunRecorder::create(scratch)?;
+    let mut rec = RunRecorder::create(scratch, super::truth_geometry(&loaded.config)?)?;
     let (rec_tx, mut rec_rx) = rtrb::RingBuffer::new(4096);
     let (out_tx, mut out_rx) = rtrb::RingBuffer::<Output>::new(4096);
     let mut out = Outbox::new(out_tx);
