@@ -6,25 +6,33 @@
 //! astropy's ICRS → GCRS (Urban & Seidelmann 2013, *Explanatory Supplement*, 3rd ed., §7.2):
 //!
 //! 1. [`Star::unit_vector_icrs`]: the catalogue direction at J2000.0 moved by the proper
-//!    motion, linearly in the tangent plane (no parallax, no radial velocity: for β Pictoris,
-//!    ϖ = 51.4 mas moves it by ≤ 0.05″ over the year and the perspective acceleration of its
-//!    +20 km/s is ~1e-4″ by 2030; the second-order term of the linear motion is ~1e-10 rad).
+//!    motion, linearly in the tangent plane. No parallax and no radial velocity: for β
+//!    Pictoris ϖ = 51.4 mas (Hipparcos) moves it by up to 0.05″ over the year, the largest
+//!    term left out; the perspective acceleration of its +20 km/s is ~1e-4″ by 2030 and the
+//!    second-order term of the linear motion ~1e-10 rad.
 //! 2. [`sun_deflection`]: the Sun bends the light away from itself by
 //!    `(2GM☉/c²r) cot(θ/2)`: 4.07 mas at θ = 90° from the Sun at 1 au, 1.75″ at the limb
-//!    (Klioner 2003 eq. 70; Expl. Suppl. 3rd ed. eq. 7.63; SOFA `iauLd`/`iauLdsun`). The
-//!    Earth's own deflection for an observer at 505 km (≤ 0.6 mas near the limb, 0.26 mas
-//!    at 90°) and the planets' (µas away from their limbs) are left out, as by astropy's GCRS.
+//!    (Klioner 2003, AJ 125, 1580, eq. 70; Expl. Suppl. 3rd ed. eq. 7.63; SOFA
+//!    `iauLd`/`iauLdsun`). The Earth's own deflection for an observer at 505 km
+//!    (`(2GM⊕/c²d) cot(θ/2)`: ≤ 0.4 mas for a star above the limb, 0.27 mas at 90° from the
+//!    nadir) and the planets' (µas away from their limbs) are left out, as by astropy's GCRS.
 //! 3. [`apparent_direction`]: special-relativistic aberration by the observer's velocity with
 //!    respect to the solar-system barycentre, the Earth's barycentric velocity
-//!    ([`earth_barycentric_velocity_mps`], ~30 km/s: ≤ 20.5″) plus the spacecraft's GCRF
+//!    ([`earth_barycentric_velocity_mps`], ~30 km/s: ≤ 20.6″) plus the spacecraft's GCRF
 //!    velocity (~7.6 km/s at 505 km: ≤ 5.2″).
 //!
-//! [`apparent_star_gcrf`] runs the three. Against astropy 8.0.3 (GCRS with `obsgeoloc`,
-//! `obsgeovel`; `tests/aberration.rs` on β Pictoris at 10 epochs of 2026-2027 from a 505 km
-//! SSO, `tests/data/aberration_beta_pic.csv`): see that test for the measured agreement, at the
-//! µas level; the accuracy is that of the Earth's velocity (SOFA `epv00`, ≤ 4.9 mm/s against
-//! DE405: ≤ 3.4 µas). Without step 2 ([`apparent_direction`] on the catalogue direction) the
-//! result is off by the deflection, ≤ 4.1 mas for a star ≥ 90° from the Sun (≤ 8.3 mas at 45°).
+//! [`apparent_star_gcrf`] runs the three. Measured against astropy 8.0.3 (ICRS → GCRS with the
+//! spacecraft as `obsgeoloc`/`obsgeovel`, the 'builtin' = `epv00` ephemeris;
+//! `tests/aberration.rs`, β Pictoris at 12 epochs of 2026-2027 from a 505 km SSO,
+//! `tests/data/aberration_beta_pic.csv`): ≤ 0.47 µas (2.3e-12 rad) from the spacecraft, ≤ 0.42
+//! µas geocentric — all of it SOFA `iauAb`'s Sun-potential term, which [`apparent_direction`]
+//! leaves out; the proper motion agrees with erfa `pmsafe` to 1e-7 mas and the Earth's velocity
+//! with astropy's to 2e-7 m/s. The aberration there is 15.6-23.6″ (orbital part 1.2-5.2″).
+//! The model's own accuracy is that of the Earth's velocity (SOFA `epv00`, ≤ 4.9 mm/s against
+//! DE405: ≤ 3.4 µas) and of what it leaves out (above: the parallax, ≤ 51 mas for β Pic, then
+//! the Earth's deflection, ≤ 0.4 mas). Without step 2 ([`apparent_direction`] on the ICRS
+//! direction) the result is off by the Sun's deflection: ≤ 4.1 mas for a star ≥ 90° from the
+//! Sun, 9.8 mas at 45° (3.2-5.3 mas for β Pictoris, 74-106° from the Sun).
 //!
 //! Frames: ICRS, BCRS and GCRF share their axes (IAU 2000 Resolution B1.3; the GCRS is
 //! kinematically non-rotating with respect to the BCRS), so a direction is the same vector in
