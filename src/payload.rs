@@ -158,8 +158,10 @@ pub fn boresight_gcrf(q_s_i: &UnitQuaternion<f64>, boresight_s: &Vector3<f64>) -
 
 /// Angle (rad, 0 … π) between the boresight `boresight_s` (S) carried by the attitude `q_s_i`
 /// (GCRF → S) and the target's apparent direction in GCRF (any non-zero length;
-/// [`crate::env::aberration::apparent_direction`]): the pointing error of a truth row. By
-/// `atan2(|a × b|, a · b)`, accurate at small angles (acos loses half the digits there).
+/// [`crate::env::aberration::apparent_star_gcrf`] for a star seen from the row's r and v): the
+/// pointing error of a truth row, with `q_s_i` from its `qs0…qs3` (or [`q_s_i`] of its
+/// `q_a_i`). By `atan2(|a × b|, a · b)`, accurate at small angles (acos loses half the digits
+/// there).
 pub fn boresight_error_rad(
     q_s_i: &UnitQuaternion<f64>,
     boresight_s: &Vector3<f64>,
