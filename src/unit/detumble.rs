@@ -42,6 +42,9 @@ pub struct Detumble {
     cycle_start_ns: i64,
     /// The next update starts a cycle at its own time (a mode entry).
     restart_pending: bool,
+    /// Residual dipole subtracted from the law's command, S, A·m².
+    residual_comp_s_am2: Vector3<f64>,
+    rod_max_am2: [f64; 3],
     phase: DetumblePhase,
     /// Magnetometer frame → S.
     r_s_m: Matrix3<f64>,
@@ -76,6 +79,8 @@ impl Detumble {
             relax_ns: ns_from_s(c.mtq_relax_time_s),
             cycle_start_ns: 0,
             restart_pending: false,
+            residual_comp_s_am2: Vector3::from(c.residual_dipole_compensation_s_am2),
+            rod_max_am2: [0, 1, 2].map(|i| rods[i].1.max_dipole_am2),
             phase: DetumblePhase::Relax,
             r_s_m: unit_quaternion_wxyz(&devices.magnetometer.mount_q_sensor_s)
                 .inverse()
@@ -154,9 +159,15 @@ impl Detumble {
             let m = self
                 .bdot
                 .update([b_s.x, b_s.y, b_s.z], mag.t_meas.as_seconds());
-            let m_s = Vector3::from(m);
-            for (c, a) in self.cmd_am2.iter_mut().zip(self.rod_axes_s.iter()) {
-                *c = a.dot(&m_s);
+            // The law's dipole less the spacecraft's own residual dipole (compensation).
+            let m_s = Vector3::from(m) - self.residual_comp_s_am2;
+            for ((c, a), max) in self
+                .cmd_am2
+                .iter_mut()
+                .zip(self.rod_axes_s.iter())
+                .zip(self.rod_max_am2)
+            {
+                *c = a.dot(&m_s).clamp(-max, max);
             }
             self.phase = DetumblePhase::Actuate;
         }

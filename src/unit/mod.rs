@@ -87,6 +87,10 @@ pub struct DetumbleConfig {
     /// iADCS "MTQ relax time", `IFineADCS.java`; assumed 0.1 s = 5 coil time constants).
     /// `SetMtqRelaxTime` overrides it.
     pub mtq_relax_time_s: f64,
+    /// The spacecraft's residual magnetic dipole as identified on the ground or in orbit
+    /// (paper §5, eq. 13: m_mag), in S, A·m², subtracted from every B-dot command so that the
+    /// rods cancel it while they actuate. Default 0 (no compensation).
+    pub residual_dipole_compensation_s_am2: [f64; 3],
 }
 
 impl Default for DetumbleConfig {
@@ -96,6 +100,7 @@ impl Default for DetumbleConfig {
             bdot_gain_am2s_per_t: [2.0e5; 3],
             control_period_s: 1.0,
             mtq_relax_time_s: 0.1,
+            residual_dipole_compensation_s_am2: [0.0; 3],
         }
     }
 }
@@ -129,6 +134,14 @@ impl DetumbleConfig {
                     self.control_period_s, self.mtq_relax_time_s
                 ),
             ));
+        }
+        for (i, m) in self.residual_dipole_compensation_s_am2.iter().enumerate() {
+            if !(m.is_finite() && m.abs() <= 10.0) {
+                v.push((
+                    format!("residual_dipole_compensation_s_am2[{i}]"),
+                    format!("must be finite and within ±10 A·m², got {m}"),
+                ));
+            }
         }
         if v.is_empty() {
             Ok(())
