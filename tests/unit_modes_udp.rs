@@ -35,10 +35,22 @@ fn standard(obc: &mut Obc) -> StandardTm {
 /// Flies `ModeDetumbling` for the scenario's 3 h; returns (first time below 0.2 deg/s, the
 /// per-hour (max, mean) of |ω|, deg/s) from the recorded truth.
 fn detumble(name: &str, law: &str) -> (Option<f64>, Vec<(f64, f64)>) {
+    detumble_with(name, law, DETUMBLE, "", 3)
+}
+
+/// As [`detumble`] with `extra` config, `detumble` keys of `[unit.detumble]` and `hours` of
+/// flight.
+fn detumble_with(
+    name: &str,
+    law: &str,
+    extra: &str,
+    detumble: &str,
+    hours: usize,
+) -> (Option<f64>, Vec<(f64, f64)>) {
     let dir = scratch(name);
     let cfg = config(
         &dir,
-        &format!("{DETUMBLE}\n[unit.detumble]\nbdot_law = \"{law}\"\n"),
+        &format!("{extra}\n[unit.detumble]\nbdot_law = \"{law}\"\n{detumble}\n"),
     );
     let d = Daemon::start(&cfg, &dir.join("run"), &["--clock", "lockstep"]);
     let mut obc = Obc::new(&d);
@@ -57,8 +69,8 @@ fn detumble(name: &str, law: &str) -> (Option<f64>, Vec<(f64, f64)>) {
         obc.unit(C::ModeDetumbling(w)),
         R::Ack(Op::ModeDetumbling.id())
     );
-    // 3 h in 60 s chunks, polling the registers and the sensors between them.
-    for k in 0..180 {
+    // In 60 s chunks, polling the registers and the sensors between them.
+    for k in 0..60 * hours {
         obc.step(600);
         let st = standard(&mut obc);
         assert_eq!(
@@ -74,7 +86,7 @@ fn detumble(name: &str, law: &str) -> (Option<f64>, Vec<(f64, f64)>) {
     obc.stop();
     let (_, status) = d.wait();
     assert!(status.success());
-    let rows = common::csv::Table::read_path(&dir.join("run/truth.csv"), 10_802);
+    let rows = common::csv::Table::read_path(&dir.join("run/truth.csv"), 3600 * hours + 2);
     let t = rows.column("t_s");
     let (wx, wy, wz) = (
         rows.column("wx_radps"),
@@ -82,7 +94,8 @@ fn detumble(name: &str, law: &str) -> (Option<f64>, Vec<(f64, f64)>) {
         rows.column("wz_radps"),
     );
     let mut first = None;
-    let mut hours = vec![(0.0f64, 0.0f64, 0usize); 3];
+    let n_hours = hours;
+    let mut hours = vec![(0.0f64, 0.0f64, 0usize); n_hours];
     for i in 0..t.len() {
         let w = (wx[i] * wx[i] + wy[i] * wy[i] + wz[i] * wz[i])
             .sqrt()
@@ -91,7 +104,7 @@ fn detumble(name: &str, law: &str) -> (Option<f64>, Vec<(f64, f64)>) {
         if first.is_none() && w < 0.2 {
             first = Some(t[i]);
         }
-        let h = ((t[i] / 3600.0) as usize).min(2);
+        let h = ((t[i] / 3600.0) as usize).min(n_hours - 1);
         let e = &mut hours[h];
         if w > e.0 {
             e.0 = w;
@@ -117,6 +130,31 @@ fn mode_detumbling_proportional_removes_the_tipoff() {
     assert!(hours[2].0 < 0.5, "third hour max {} deg/s", hours[2].0);
     assert!(hours[2].1 < 0.35, "third hour mean {} deg/s", hours[2].1);
     assert!(hours[2].1 < hours[0].1 / 2.0);
+}
+
+/// Without the residual dipole's compass torque (or with it cancelled), the unit's proportional
+/// B-dot at a lower gain (2.5e4 A·m²·s/T: a 3500 s damping time, which smooths the field's
+/// fast turns near the poles instead of following them) brings PicSat below 0.2 deg/s and
+/// keeps it there: what the B-dot law can do, and what PicSat's own dipole prevents.
+#[test]
+fn mode_detumbling_without_the_residual_dipole_stays_below_the_star_trackers_limit() {
+    let extra = "
+[scenario]
+duration_s = 21600.0
+[output]
+truth_step_s = 1.0
+devices_step_s = 60.0
+[disturbances]
+residual_dipole = false
+";
+    let gain = "bdot_gain_am2s_per_t = [2.5e4, 2.5e4, 2.5e4]";
+    let (first, hours) = detumble_with("detumble-nores", "proportional", extra, gain, 6);
+    let first = first.expect("never below 0.2 deg/s");
+    // Measured: below at 3923 s, hours 3-6 max 0.178 deg/s.
+    assert!(first < 2.0 * 3600.0, "first below 0.2 deg/s at {first} s");
+    for (h, (max, _)) in hours.iter().enumerate().skip(2) {
+        assert!(*max < 0.2, "hour {}: max {max} deg/s", h + 1);
+    }
 }
 
 #[test]
