@@ -1,7 +1,8 @@
 //! Support shared by the integration tests (each test file is its own crate and includes this
 //! module with `mod common;`): NaN-safe maxima (`check`), the CSV reader that checks row
 //! counts (`csv`), the reference files (`data`, `orekit`, `frames`), the counting allocator
-//! (`alloc`), and the device-statistics helpers (`allan`, `gyro`).
+//! (`alloc`), the device-statistics helpers (`allan`, `gyro`), and the in-process unit fixture
+//! (`unit`).
 #![allow(dead_code)]
 pub mod alloc;
 // Index loops over several arrays at once (the users that include only `gyro` lint it too).
@@ -17,3 +18,4 @@ pub mod gyro;
 pub mod msis;
 pub mod orekit;
 pub mod series;
+pub mod unit;
