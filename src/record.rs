@@ -228,6 +228,7 @@ fn wheel_mode(m: WheelMode) -> &'static str {
 fn wheel_cmd(c: WheelCommand) -> (&'static str, f64) {
     match c {
         WheelCommand::Idle => ("idle", 0.0),
+        WheelCommand::Brake => ("brake", 0.0),
         WheelCommand::Speed { radps } => ("speed", radps),
         WheelCommand::Acceleration { radps2 } => ("acceleration", radps2),
         WheelCommand::Torque { nm } => ("torque", nm),

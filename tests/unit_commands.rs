@@ -398,11 +398,6 @@ fn telemetry_reads_are_busy_before_the_first_step_and_answer_after() {
 /// A wheel speed read before the first step has no measurement to report; it must not report
 /// a speed the wheel does not have.
 #[test]
-#[ignore = "BUG: GetSpeedAllRws and GetRwX/Y/ZSpeed answer 0 rpm before the first step \
-            (src/unit/handler.rs dispatch: `self.last(sim).map_or([0; 3], ..)` and \
-            `wheel_speed`: `map_or(0, ..)`) instead of Busy like every other telemetry read \
-            (and like the same GetSpeedAllRws served through `telemetry()` for a \
-            subscription): with wheels spinning at start-up the unit reports 0 rpm"]
 fn wheel_speed_reads_are_busy_before_the_first_step() {
     // wheel X spinning at start-up (1 mN·m·s = 1667 rpm)
     let mut u = Unit::with(|c| c.attitude.wheel_momentum_nms = vec![1e-3, 0.0, 0.0]);
@@ -572,11 +567,16 @@ fn power_cycle_of_the_wheels_refuses_their_commands_until_booted() {
     u.ack(power(PowerSwitch::Off, 0b0001));
     u.step();
     for c in wheel_commands() {
-        assert_eq!(
-            u.send(c),
-            Err(device(hil::RW[0])),
-            "{c:?} with the wheels off"
-        );
+        // The addressed wheel's bit (the all-wheel commands: the first, X).
+        let name = format!("{c:?}");
+        let bit = if name.starts_with("SetRwY") {
+            hil::RW[1]
+        } else if name.starts_with("SetRwZ") {
+            hil::RW[2]
+        } else {
+            hil::RW[0]
+        };
+        assert_eq!(u.send(c), Err(device(bit)), "{c:?} with the wheels off");
     }
     // a pointing mode needs the wheels
     assert_eq!(
@@ -627,12 +627,6 @@ fn power_cycle_of_the_wheels_refuses_their_commands_until_booted() {
 /// The error register after the wheels' boot: a commanded power cycle is not a failure at any
 /// step, including the one on which the boot ends.
 #[test]
-#[ignore = "BUG: the step on which a device's boot ends latches an error: \
-            UnitHandler::after_step (src/unit/handler.rs) takes Firmware::error_register with \
-            sim.time() (the end of the step) while the sample's fault flags are from the step's \
-            start, where Firmware::tick_power (src/unit/firmware.rs) had not yet cleared the \
-            PowerCycle fault; unpowered_mask(end) no longer excuses it, so the wheels' error \
-            bits 17-19 latch until ClearErrorRegister (same for the star tracker, bit 20)"]
 fn power_cycle_latches_no_error_when_the_boot_ends() {
     let rw_bits = hil::RW[0] | hil::RW[1] | hil::RW[2];
     let mut latched = Vec::new();
@@ -659,10 +653,6 @@ fn power_cycle_latches_no_error_when_the_boot_ends() {
 }
 
 #[test]
-#[ignore = "BUG: with the wheels switched off, SetRwYSpeed/SetRwZSpeed (and Y/Z Accel, Sleep) \
-            answer DeviceFailure detail 17 (wheel X's bit) instead of the addressed wheel's \
-            18/19 (SPEC §2: detail = the addressed device's HIL bit): Firmware::wheels_free \
-            (src/unit/firmware.rs) always refuses with `hil::RW[0]`"]
 fn per_wheel_commands_with_the_wheels_off_name_the_addressed_wheel() {
     let mut u = Unit::new();
     u.step();
@@ -687,12 +677,6 @@ fn per_wheel_commands_with_the_wheels_off_name_the_addressed_wheel() {
 
 /// SPEC §2.1: the livelihood register has a bit per device that answered in the last cycle.
 #[test]
-#[ignore = "BUG: a sensor that stopped answering stays alive: after 2 s of a Dropout fault (no \
-            frames) on gyro 1 and the star tracker, livelihood still has bits 6 and 20 (and the \
-            error register has them too), and the same for the magnetometer's bit 4; \
-            `livelihood` (src/unit/handler.rs) tests the held frame's `valid` flag (gyros, \
-            magnetometer) and `star_tracker.seq > 0`, which stay \
-            true when the frames stop, instead of whether the device answered in the last cycle"]
 fn a_sensor_without_frames_is_not_alive() {
     let mut u = Unit::at_rest();
     u.run_s(12.0);
@@ -1495,12 +1479,6 @@ fn subscriptions_push_each_telemetry_as_its_own_response() {
 /// SPEC §2: every `Get…` that returns data and takes no parameters can be subscribed (the
 /// crate's `check::subscribable`, which also admits `Identify`).
 #[test]
-#[ignore = "BUG: Subscribe of GetHilStatus, GetAccel, GetSunSensors, GetMtqX/Y/ZDipole, \
-            GetRwX/Y/ZSpeed, GetRwX/Y/ZId, GetBdotGain, GetSunPointingStatus, \
-            GetTargetPointingStatus and Identify is answered OutOfRange detail 0 although \
-            SPEC §2/§6.4 and the crate's Subscription::check accept them: the handler's \
-            PUSHABLE list (src/unit/handler.rs) holds only 16 of the subscribable commands, \
-            and `telemetry()` cannot serve the others"]
 fn every_subscribable_command_can_be_subscribed() {
     let mut u = Unit::new();
     u.step();
@@ -1523,18 +1501,17 @@ fn every_subscribable_command_can_be_subscribed() {
         u.pushes.clear();
         u.step();
         let p = u.pushes_of(op);
+        if op == Op::GetSunSensors {
+            // PicSat has no sun sensors: without HIL values there is nothing to push.
+            assert_eq!(p.len(), 0, "{op:?} pushed");
+            continue;
+        }
         assert_eq!(p.len(), 1, "{op:?} pushed");
     }
     assert!(refused.is_empty(), "refused: {refused:?}");
 }
 
 #[test]
-#[ignore = "BUG: a 17th subscription is not answered Busy detail 0 (SPEC §2: Busy's detail is \
-            0; §2 'one more is answered Busy'): no 17th can be accepted today because the \
-            handler refuses every subscribable ID outside its 16-entry PUSHABLE list with \
-            OutOfRange 0 (see every_subscribable_command_can_be_subscribed), and the full-table \
-            branch of UnitHandler::subscribe (src/unit/handler.rs) answers Busy with detail 16 \
-            (MAX_SUBSCRIPTIONS) instead of 0"]
 fn a_17th_subscription_is_busy() {
     let mut u = Unit::new();
     u.step();
@@ -1949,7 +1926,11 @@ fn set_sleep_all_rws_puts_every_wheel_to_sleep() {
     for mode in [SleepMode::Coast, SleepMode::PassiveBrake] {
         u.ack(C::SetSleepAllRws(RwSleep { mode }));
         u.step();
-        assert_eq!(plant_wheels(&u), [WheelCommand::Idle; 3], "{mode:?}");
+        let want = match mode {
+            SleepMode::Coast => WheelCommand::Idle,
+            SleepMode::PassiveBrake => WheelCommand::Brake,
+        };
+        assert_eq!(plant_wheels(&u), [want; 3], "{mode:?}");
         let a = get!(u, GetActuatorTm);
         assert!(a.wheels.iter().all(|w| w.mode == RwTargetMode::Sleep));
         assert_eq!(a.wheels.map(|w| w.target), [0; 3]);
@@ -1964,10 +1945,6 @@ fn set_sleep_all_rws_puts_every_wheel_to_sleep() {
 /// `SleepMode::PassiveBrake` (SPEC `SleepMode`) brakes the wheel; `Coast` lets it run down
 /// under friction alone.
 #[test]
-#[ignore = "BUG: SetSleepAllRws/SetRwXSleep ignore the sleep mode: PassiveBrake and Coast are \
-            both WheelCommand::Idle (src/unit/handler.rs dispatch `C::SetSleepAllRws(_)`, \
-            `C::SetRwXSleep(_)`), so a braked wheel coasts exactly like a coasting one (the wheel \
-            model has no brake: src/devices/reaction_wheel.rs)"]
 fn passive_brake_stops_a_wheel_faster_than_coasting() {
     let mut speeds = Vec::new();
     for mode in [SleepMode::Coast, SleepMode::PassiveBrake] {

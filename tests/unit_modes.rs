@@ -404,14 +404,6 @@ fn a_start_time_in_the_past_starts_now() {
 /// The reported targets after a loop ends (`Stop` or the window's end) are the rods' real
 /// targets: 0, as the plant has them.
 #[test]
-#[ignore = "BUG: after Detumbling ends by its Stop or its window's stop_ms, GetDipoleAllMtqs \
-            (and GetActuatorTm) report the direct dipole commanded before the loop started \
-            while the plant's rods are at 0, and the next SuspendAllMtqs/ResumeAllMtqs drives \
-            the rods with that stale dipole: the Stop branches of UnitHandler (src/unit/\
-            handler.rs mode_window, ModeSunPointing, ModeTargetPointing) call \
-            Firmware::stop_mode and the window's end is Firmware::control's enter_plain \
-            (src/unit/firmware.rs); neither zeroes UnitHandler::mtq_target_ma_m2 (only \
-            plain_mode does), which `rod_targets` and `apply_mtq` use once no loop owns the rods"]
 fn a_loop_that_ends_leaves_no_stale_rod_target() {
     let mut stale = Vec::new();
     for by_window in [false, true] {

@@ -42,13 +42,21 @@ pub enum WheelCommand {
     Acceleration { radps2: f64 },
     /// Open-loop motor torque, N·m.
     Torque { nm: f64 },
+    /// Passive brake (the unit's sleep mode `PassiveBrake`): the windings shorted, a braking
+    /// torque proportional to the speed, −J ω / [`PASSIVE_BRAKE_TIME_S`], within the motor's
+    /// limit.
+    Brake,
 }
+
+/// Time constant of the passive brake, s (ESTIMATE: the RW210's winding constants are not
+/// published; 5 s, an order of magnitude faster than coasting on friction).
+pub const PASSIVE_BRAKE_TIME_S: f64 = 5.0;
 
 impl WheelCommand {
     /// Whether its value (if any) is finite.
     pub fn is_finite(&self) -> bool {
         match *self {
-            WheelCommand::Idle => true,
+            WheelCommand::Idle | WheelCommand::Brake => true,
             WheelCommand::Speed { radps } => radps.is_finite(),
             WheelCommand::Acceleration { radps2 } => radps2.is_finite(),
             WheelCommand::Torque { nm } => nm.is_finite(),
@@ -246,6 +254,7 @@ impl ReactionWheel {
         } else {
             match self.cmd {
                 WheelCommand::Idle => (0.0, WheelMode::Idle),
+                WheelCommand::Brake => (-self.j_kgm2 * w / PASSIVE_BRAKE_TIME_S, WheelMode::Idle),
                 WheelCommand::Torque { nm } => (nm, WheelMode::Torque),
                 WheelCommand::Speed { radps } => {
                     let w_ref = radps.clamp(-self.w_max_radps, self.w_max_radps);
@@ -264,7 +273,8 @@ impl ReactionWheel {
             }
         };
         let tau_cmd = tau_cmd.clamp(-self.t_max_nm, self.t_max_nm);
-        if mode == WheelMode::Idle || mode == WheelMode::Off {
+        let braking = mode == WheelMode::Idle && self.cmd == WheelCommand::Brake;
+        if (mode == WheelMode::Idle && !braking) || mode == WheelMode::Off {
             self.tau_motor_nm = 0.0;
         } else if self.tau_m_s > 0.0 {
             // First-order motor lag, exact for a command held over the step.

@@ -114,6 +114,9 @@ struct Power {
     boot_until_ns: [Option<i64>; 4],
     /// The unit's own boot after a reset or a power cycle of itself: commands `Busy` until.
     unit_busy_until_ns: i64,
+    /// After a boot ends the device's power-off flag may still be in the step's sample: the
+    /// error register ignores it until then.
+    grace_until_ns: [i64; 3],
 }
 
 /// `PowerCycle` device bits.
@@ -320,7 +323,7 @@ impl Firmware {
         if self.clock.set {
             st |= status::TIME_SET;
         }
-        if self.view.is_some_and(|v| v.star_tracker.valid) {
+        if self.sensors_alive(t) & hil::ST != 0 {
             st |= status::ST_VALID;
         }
         if self.mtq_suspended.iter().any(|&b| b) {
@@ -345,6 +348,35 @@ impl Firmware {
 
     fn loop_running(&self, t: i64) -> bool {
         self.owns_torquers() && !self.window.armed(t) && !self.window.ended(t)
+    }
+
+    /// Sensors (HIL-register bits) whose reported frame is valid and recent: measured within
+    /// three update periods (the member's or the device's, whichever is longer) and 0.5 s
+    /// (a tracker's latency) of `t`. A sensor that stopped answering is not alive.
+    pub fn sensors_alive(&self, t: SimTime) -> u32 {
+        let Some(v) = self.view.as_ref() else {
+            return 0;
+        };
+        let t = t.as_ns();
+        let fresh = |valid: bool, t_meas: SimTime, c: &MemberClock| {
+            let p = c.interval_ns.max(c.device_period_ns);
+            valid && t - t_meas.as_ns() <= 3 * p + 500_000_000
+        };
+        let c = &self.clocks;
+        let mut m = 0;
+        if fresh(v.gyro1.valid, v.gyro1.t_meas, &c.gyro1) {
+            m |= hil::GYRO1;
+        }
+        if fresh(v.gyro2.valid, v.gyro2.t_meas, &c.gyro2) {
+            m |= hil::GYRO2;
+        }
+        if fresh(v.magnetometer.valid, v.magnetometer.t_meas, &c.magnetometer) {
+            m |= hil::MAG;
+        }
+        if fresh(v.star_tracker.valid, v.star_tracker.t_meas, &c.star_tracker) {
+            m |= hil::ST;
+        }
+        m
     }
 
     /// Devices the unit switched off or that are still booting, as HIL-register bits.
@@ -401,12 +433,13 @@ impl Firmware {
 
     /// Direct wheel commands: refused in Safe, while a loop owns the wheels, and while the
     /// wheels are switched off or booting.
-    pub fn wheels_free(&self, t: SimTime) -> Result<(), Refusal> {
+    pub fn wheels_free(&self, t: SimTime, wheel: usize) -> Result<(), Refusal> {
         if self.mode == OperationMode::Safe || self.owns_wheels() {
             return Err(Refusal::Mode(self.mode));
         }
-        if self.unpowered_mask(t) & hil::RW[0] != 0 {
-            return Err(Refusal::Device(hil::RW[0].trailing_zeros()));
+        let bit = hil::RW[wheel.min(2)];
+        if self.unpowered_mask(t) & bit != 0 {
+            return Err(Refusal::Device(bit.trailing_zeros()));
         }
         Ok(())
     }
@@ -590,11 +623,12 @@ impl Firmware {
             &[DeviceId::StarTracker],
             &[],
         ];
-        for i in 0..3 {
+        for (i, ids) in ids.iter().enumerate() {
             if let Some(b) = self.power.boot_until_ns[i] {
                 if t >= b {
                     self.power.boot_until_ns[i] = None;
-                    for &d in ids[i] {
+                    self.power.grace_until_ns[i] = t + 1_000_000_000;
+                    for &d in *ids {
                         devices.clear(d, FaultTag::PowerCycle);
                     }
                 }
@@ -605,7 +639,14 @@ impl Firmware {
     /// The error register: devices with an active fault, except the power-off the unit
     /// itself commanded.
     pub fn error_register(&self, faults: &[FaultFlags; 10], t: SimTime) -> u32 {
-        let unpowered = self.unpowered_mask(t);
+        let mut unpowered = self.unpowered_mask(t);
+        let g = self.power.grace_until_ns;
+        if t.as_ns() < g[0] {
+            unpowered |= hil::RW[0] | hil::RW[1] | hil::RW[2];
+        }
+        if t.as_ns() < g[1] {
+            unpowered |= hil::ST;
+        }
         let mut error = 0;
         for (f, id) in faults.iter().zip(DeviceId::DEVICES) {
             let b = device_bit(id);

@@ -178,7 +178,12 @@ impl UnitHandler {
     /// Direct wheel commands: refused in Safe, while a loop owns the wheels, and while the
     /// wheels are off or booting.
     fn wheels_free(sim: &Simulation) -> Result<(), ErrorReply> {
-        sim.unit().wheels_free(sim.time()).map_err(refused)
+        sim.unit().wheels_free(sim.time(), 0).map_err(refused)
+    }
+
+    /// As [`Self::wheels_free`] for wheel `i` (its own bit in a `DeviceFailure`).
+    fn wheel_free(sim: &Simulation, i: usize) -> Result<(), ErrorReply> {
+        sim.unit().wheels_free(sim.time(), i).map_err(refused)
     }
 
     /// A start/stop window on the unit clock as simulation time: 0 = now / never; a start in
@@ -206,6 +211,7 @@ impl UnitHandler {
 
     /// A `Start`/`Stop` of a mode with a window.
     fn mode_window(
+        &mut self,
         cmd: &Command,
         mode: OperationMode,
         w: &ModeWindow,
@@ -231,7 +237,16 @@ impl UnitHandler {
             ),
         }
         .map_err(refused)?;
+        self.loop_took_torquers(now);
         Self::ack(cmd)
+    }
+
+    /// A loop owns the torquers now: the direct targets are gone (they do not come back when
+    /// the loop ends; the rods are then at 0).
+    fn loop_took_torquers(&mut self, now: SimTime) {
+        for i in 0..3 {
+            self.set_rod(i, 0, now);
+        }
     }
 
     fn dispatch(
@@ -396,9 +411,7 @@ impl UnitHandler {
                 self.wheels(sim, rpm.map(speed_cmd))?;
                 Self::ack(cmd)
             }
-            C::GetSpeedAllRws => Ok(Response::GetSpeedAllRws(RwSpeeds {
-                rpm: self.last(sim).map_or([0; 3], tm::wheel_rpm),
-            })),
+            C::GetSpeedAllRws => self.telemetry(cmd.op(), sim),
             C::SetAccAllRws(a) => {
                 Self::wheels_free(sim)?;
                 for (i, v) in a.rpmps.iter().enumerate() {
@@ -407,23 +420,21 @@ impl UnitHandler {
                 self.wheels(sim, a.rpmps.map(accel_cmd))?;
                 Self::ack(cmd)
             }
-            C::SetSleepAllRws(_) => {
+            C::SetSleepAllRws(m) => {
                 Self::wheels_free(sim)?;
-                self.wheels(sim, [WheelCommand::Idle; 3])?;
+                self.wheels(sim, [sleep_cmd(m.mode); 3])?;
                 Self::ack(cmd)
             }
             C::SetRwXSpeed(s) => self.set_wheel_speed(cmd, 0, s, sim),
             C::SetRwYSpeed(s) => self.set_wheel_speed(cmd, 1, s, sim),
             C::SetRwZSpeed(s) => self.set_wheel_speed(cmd, 2, s, sim),
-            C::GetRwXSpeed => Ok(Response::GetRwXSpeed(self.wheel_speed(0, sim))),
-            C::GetRwYSpeed => Ok(Response::GetRwYSpeed(self.wheel_speed(1, sim))),
-            C::GetRwZSpeed => Ok(Response::GetRwZSpeed(self.wheel_speed(2, sim))),
+            C::GetRwXSpeed | C::GetRwYSpeed | C::GetRwZSpeed => self.telemetry(cmd.op(), sim),
             C::SetRwXAccel(a) => self.set_wheel_accel(cmd, 0, a.rpmps, sim),
             C::SetRwYAccel(a) => self.set_wheel_accel(cmd, 1, a.rpmps, sim),
             C::SetRwZAccel(a) => self.set_wheel_accel(cmd, 2, a.rpmps, sim),
-            C::SetRwXSleep(_) => self.set_wheel(cmd, 0, WheelCommand::Idle, sim),
-            C::SetRwYSleep(_) => self.set_wheel(cmd, 1, WheelCommand::Idle, sim),
-            C::SetRwZSleep(_) => self.set_wheel(cmd, 2, WheelCommand::Idle, sim),
+            C::SetRwXSleep(m) => self.set_wheel(cmd, 0, sleep_cmd(m.mode), sim),
+            C::SetRwYSleep(m) => self.set_wheel(cmd, 1, sleep_cmd(m.mode), sim),
+            C::SetRwZSleep(m) => self.set_wheel(cmd, 2, sleep_cmd(m.mode), sim),
             C::GetRwXId => Ok(Response::GetRwXId(RwId { id: WHEEL_ID[0] })),
             C::GetRwYId => Ok(Response::GetRwYId(RwId { id: WHEEL_ID[1] })),
             C::GetRwZId => Ok(Response::GetRwZId(RwId { id: WHEEL_ID[2] })),
@@ -439,10 +450,8 @@ impl UnitHandler {
             C::ModeIdle => self.plain_mode(cmd, OperationMode::Idle, sim),
             C::ModeMeasurement => self.plain_mode(cmd, OperationMode::Measurement, sim),
             C::ModeSafe => self.plain_mode(cmd, OperationMode::Safe, sim),
-            C::ModeDetumbling(w) => Self::mode_window(cmd, OperationMode::Detumbling, &w, sim),
-            C::ModeNadirPointing(w) => {
-                Self::mode_window(cmd, OperationMode::NadirPointing, &w, sim)
-            }
+            C::ModeDetumbling(w) => self.mode_window(cmd, OperationMode::Detumbling, &w, sim),
+            C::ModeNadirPointing(w) => self.mode_window(cmd, OperationMode::NadirPointing, &w, sim),
             C::ModeSunPointing(p) => {
                 if p.start == StartStop::Stop {
                     sim.unit_mut()
@@ -460,6 +469,7 @@ impl UnitHandler {
                         now,
                     )
                     .map_err(refused)?;
+                self.loop_took_torquers(now);
                 Self::ack(cmd)
             }
             C::ModeTargetPointing(p) => {
@@ -486,6 +496,7 @@ impl UnitHandler {
                         now,
                     )
                     .map_err(refused)?;
+                self.loop_took_torquers(now);
                 Self::ack(cmd)
             }
             C::GetStandardTm
@@ -522,10 +533,6 @@ impl UnitHandler {
             }
         }
         Self::ack(cmd)
-    }
-
-    fn last<'a>(&self, sim: &'a Simulation) -> Option<&'a DeviceSample> {
-        sim.last_sample()
     }
 
     /// The last step's sample with the sensors as the unit reports them (member intervals,
@@ -623,6 +630,28 @@ impl UnitHandler {
                     millis: (ms % 1000) as u16,
                 })
             }
+            Op::GetRwXSpeed => Response::GetRwXSpeed(RwSpeed {
+                rpm: tm::wheel_rpm(s)[0],
+            }),
+            Op::GetRwYSpeed => Response::GetRwYSpeed(RwSpeed {
+                rpm: tm::wheel_rpm(s)[1],
+            }),
+            Op::GetRwZSpeed => Response::GetRwZSpeed(RwSpeed {
+                rpm: tm::wheel_rpm(s)[2],
+            }),
+            Op::GetMtqXDipole => Response::GetMtqXDipole(Dipole { ma_m2: rods[0] }),
+            Op::GetMtqYDipole => Response::GetMtqYDipole(Dipole { ma_m2: rods[1] }),
+            Op::GetMtqZDipole => Response::GetMtqZDipole(Dipole { ma_m2: rods[2] }),
+            Op::GetRwXId => Response::GetRwXId(RwId { id: WHEEL_ID[0] }),
+            Op::GetRwYId => Response::GetRwYId(RwId { id: WHEEL_ID[1] }),
+            Op::GetRwZId => Response::GetRwZId(RwId { id: WHEEL_ID[2] }),
+            Op::GetHilStatus => Response::GetHilStatus(HilStatus {
+                mask: fw.hil_mask(),
+            }),
+            Op::GetBdotGain => Response::GetBdotGain(BdotGain {
+                gain: fw.bdot_gain() as f32,
+            }),
+            Op::Identify => Response::Identify(Identity { name: IDENTITY }),
             Op::GetSunPointingStatus => Response::GetSunPointingStatus(self.sun_status(s, sim)),
             Op::GetTargetPointingStatus => {
                 Response::GetTargetPointingStatus(self.target_status(s, sim))
@@ -708,10 +737,10 @@ impl UnitHandler {
         let ms = fw.clock().ms(now);
         StandardTm {
             status: fw.status_register(now),
-            error: self.error_latched | fw.error_register(&s.faults, now),
+            error: self.error_latched | fw.error_register(&s.faults, s.t),
             control_status: fw.control_status(),
             control_error: fw.control_error(),
-            livelihood: livelihood(s, fw.unpowered_mask(now)),
+            livelihood: livelihood(s, fw.sensors_alive(now), fw.unpowered_mask(now)),
             epoch_s: u32::try_from(ms / 1000).unwrap_or(u32::MAX),
             epoch_ms: (ms % 1000) as u16,
             temp_gyro1_c: 20,
@@ -737,7 +766,7 @@ impl UnitHandler {
     /// `ClearErrorRegister`).
     pub fn after_step(&mut self, sim: &Simulation) {
         if let Some(s) = sim.last_sample() {
-            self.error_latched |= sim.unit().error_register(&s.faults, sim.time());
+            self.error_latched |= sim.unit().error_register(&s.faults, s.t);
         }
     }
 
@@ -766,7 +795,7 @@ impl UnitHandler {
     ) -> Result<Response, ErrorReply> {
         let op = Op::from_id(s.telemetry).ok_or(out_of_range(0))?;
         let readable = op.has_response_data() && op.request().size() == 0;
-        if !readable || !PUSHABLE.contains(&op) {
+        if !readable {
             return Err(out_of_range(0));
         }
         // One subscription per command ID; the unit pushes to one peer: a Subscribe from
@@ -798,7 +827,7 @@ impl UnitHandler {
                 self.subs[i] = Some(entry);
                 Self::ack(cmd)
             }
-            None => Err(err(ErrorCode::Busy, MAX_SUBSCRIPTIONS as u16)),
+            None => Err(err(ErrorCode::Busy, 0)),
         }
     }
 
@@ -929,7 +958,7 @@ impl UnitHandler {
         c: WheelCommand,
         sim: &mut Simulation,
     ) -> Result<Response, ErrorReply> {
-        Self::wheels_free(sim)?;
+        Self::wheel_free(sim, i)?;
         if !sim.set_wheel_command(i, c) {
             return Err(err(
                 ErrorCode::DeviceFailure,
@@ -946,7 +975,7 @@ impl UnitHandler {
         s: RwSpeed,
         sim: &mut Simulation,
     ) -> Result<Response, ErrorReply> {
-        Self::wheels_free(sim)?;
+        Self::wheel_free(sim, i)?;
         self.check_speed(i, s.rpm, 0)?;
         self.set_wheel(cmd, i, speed_cmd(s.rpm), sim)
     }
@@ -958,15 +987,9 @@ impl UnitHandler {
         rpmps: i16,
         sim: &mut Simulation,
     ) -> Result<Response, ErrorReply> {
-        Self::wheels_free(sim)?;
+        Self::wheel_free(sim, i)?;
         self.check_accel(i, rpmps, 0)?;
         self.set_wheel(cmd, i, accel_cmd(rpmps), sim)
-    }
-
-    fn wheel_speed(&self, i: usize, sim: &Simulation) -> RwSpeed {
-        RwSpeed {
-            rpm: sim.last_sample().map_or(0, |s| tm::wheel_rpm(s)[i]),
-        }
     }
 
     /// Software reset: registers to their power-up values, actuators off, subscriptions gone,
@@ -983,28 +1006,16 @@ impl UnitHandler {
     }
 }
 
-/// The telemetry a subscription may push (reads without parameters, from the device sample).
-const PUSHABLE: &[Op] = &[
-    Op::GetStandardTm,
-    Op::GetExtendedTm,
-    Op::GetPowerStatus,
-    Op::GetSensorTm,
-    Op::GetActuatorTm,
-    Op::GetAttitudeTm,
-    Op::GetExtSensorTm,
-    Op::GetExtActuatorTm,
-    Op::GetExtAttitudeTm,
-    Op::GetMagneticTm,
-    Op::GetGyro1Rate,
-    Op::GetGyro2Rate,
-    Op::GetMagField,
-    Op::GetSpeedAllRws,
-    Op::GetDipoleAllMtqs,
-    Op::GetDateTime,
-];
-
 /// The wheels' IDs (`GetRwXId`…): "RW" and the axis.
 const WHEEL_ID: [u32; 3] = [0x5257_0000, 0x5257_0001, 0x5257_0002];
+
+/// A sleep mode as a wheel command: coast = motor off; passive brake = windings shorted.
+fn sleep_cmd(m: iadcs_protocol::unit::SleepMode) -> WheelCommand {
+    match m {
+        iadcs_protocol::unit::SleepMode::Coast => WheelCommand::Idle,
+        iadcs_protocol::unit::SleepMode::PassiveBrake => WheelCommand::Brake,
+    }
+}
 
 fn speed_cmd(rpm: i16) -> WheelCommand {
     WheelCommand::Speed {
@@ -1019,20 +1030,10 @@ fn accel_cmd(rpmps: i16) -> WheelCommand {
 }
 
 /// The livelihood register (SPEC §2.1, HIL bit numbering): a sensor is alive while it gives
-/// valid frames, an actuator while it is not off; a device the unit switched off or that is
-/// still booting (`unpowered`) is not.
-fn livelihood(s: &DeviceSample, unpowered: u32) -> u32 {
-    let mut alive = 0;
-    for (ok, b) in [
-        (s.gyro1.valid, hil::GYRO1),
-        (s.gyro2.valid, hil::GYRO2),
-        (s.magnetometer.valid, hil::MAG),
-        (s.star_tracker.seq > 0, hil::ST),
-    ] {
-        if ok {
-            alive |= b;
-        }
-    }
+/// valid, recent frames (`sensors`, from the firmware), an actuator while it is not off; a
+/// device the unit switched off or that is still booting (`unpowered`) is not.
+fn livelihood(s: &DeviceSample, sensors: u32, unpowered: u32) -> u32 {
+    let mut alive = sensors;
     for i in 0..3 {
         alive |= hil::MTQ[i];
         if s.wheels[i].mode != crate::devices::reaction_wheel::WheelMode::Off {

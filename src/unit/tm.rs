@@ -154,7 +154,9 @@ impl WheelTarget {
                 mode: RwTargetMode::Acceleration,
                 value: sat_i16(radps2 * RPM_PER_RADPS),
             },
-            WheelCommand::Idle | WheelCommand::Torque { .. } => WheelTarget::SLEEP,
+            WheelCommand::Idle | WheelCommand::Brake | WheelCommand::Torque { .. } => {
+                WheelTarget::SLEEP
+            }
         }
     }
 }
