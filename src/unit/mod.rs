@@ -10,6 +10,7 @@
 use serde::Deserialize;
 
 pub mod detumble;
+pub mod estimator;
 pub mod handler;
 pub mod tm;
 
