@@ -12,6 +12,7 @@ use serde::Deserialize;
 pub mod detumble;
 pub mod estimator;
 pub mod handler;
+pub mod pointing;
 pub mod tm;
 
 pub use detumble::{Detumble, DetumblePhase};
