@@ -21,9 +21,10 @@
 //!    filtered ("dirty") derivative of φ, first order at `rate_filter_radps`. Not the gyro rate:
 //!    the gyro's white rate noise (ARW 8.7e-5 rad/√s, 2.8e-4 rad/s per 0.1 s frame on PicSat)
 //!    would enter the torque through Kd at every frequency and shake the body by
-//!    σ² = ζ σ_v² / ω_n (a second-order loop driven by white rate noise: ~35" rms per axis at
-//!    the default gains), while the derivative of the estimated attitude carries the tracker's
-//!    corrections that cancel the low-frequency part of that noise. A step of φ larger than
+//!    σ² = ζ σ_v² / ω_n (a second-order loop driven by white rate noise: 36" rms per axis at
+//!    the default gains; flown on PicSat, 83" rms of boresight error over an orbit instead of
+//!    19"), while the derivative of the estimated attitude carries the tracker's corrections
+//!    that cancel the low-frequency part of that noise. A step of φ larger than
 //!    the slew limit allows (a tracker frame after a long gap moving the estimate by degrees,
 //!    a new target) restarts the filter from the gyro rate instead ([`JUMP_RAD`]).
 //! 4. **PID per S axis** ([`AttitudePid`]): `τ = −Kp φ − Kd φ̇ − Ki ∫φ`, written as the
@@ -32,7 +33,10 @@
 //!    while ω_c is inside the limit; an eigen-axis slew at a bounded rate outside, so the
 //!    tracker keeps tracking). Anti-windup: the integral is clamped (`integral_limit_nm` of
 //!    Ki∫φ per axis) and frozen while the torque saturates or the slew rate limit is active
-//!    (conditional integration, Åström & Hägglund 1995 §3.5).
+//!    (conditional integration, Åström & Hägglund 1995 §3.5), and on an axis whose P torque
+//!    `Kp φ` exceeds the clamp (integral separation: such an error is a transient the
+//!    integral could not cancel anyway, not a disturbance offset; it halves the overshoot at
+//!    the end of a slew).
 //! 5. **Euler's equation** (paper eq. 1 / A15: `I ω̇ + ω × (I ω + h_w) = τ_ext − ḣ_w`): the
 //!    wheels' body torque is `τ_pid + ω × (I ω + h_w) − τ_mtq`, with ω = ω_target + φ̇ and
 //!    `h_w` from the measured wheel speeds; `τ_mtq = m × B` is the torquers' torque, fed forward
@@ -416,7 +420,13 @@ impl AttitudePid {
             w_c *= self.max_rate_radps / n;
         }
         if !saturated && !self.rate_limited {
-            self.integral_s_rad_s += att_err_s_rad * dt_s;
+            for i in 0..3 {
+                // Integral separation: only an error whose P torque the integral could cancel
+                // (|Kp φ| within the clamp) is a disturbance offset; a larger one is a transient.
+                if (g.kp_nm_per_rad[i] * att_err_s_rad[i]).abs() <= self.integral_limit_nm {
+                    self.integral_s_rad_s[i] += att_err_s_rad[i] * dt_s;
+                }
+            }
         }
         for i in 0..3 {
             let ki = g.ki_nm_per_rad_s[i];
