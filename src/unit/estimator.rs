@@ -1,7 +1,7 @@
 //! The unit's attitude and gyro-bias estimator: a multiplicative extended Kalman filter (MEKF)
 //! on gyro 1 and the star tracker, in the body frame S (Lefferts, Markley & Shuster 1982;
 //! Markley & Crassidis 2014, *Fundamentals of Spacecraft Attitude Determination and Control*,
-//! "M&C" below, §6.2, Table 6.3).
+//! "M&C" below, §6.2.4 and its MEKF summary, Table 6.3).
 //!
 //! # State and conventions
 //! The global state is the attitude `q_s_i` (nalgebra, `v_s = q_s_i * v_i`) and the gyro bias
@@ -10,7 +10,7 @@
 //! `δb = b_true − b̂`. A body turning at `ω` (S axes) propagates as
 //! `q(t + Δ) = exp(−ω Δ) ⊗ q(t)` (a fixed inertial vector seen from the turning body turns
 //! backwards), which gives the error dynamics `δθ̇ = −[ω̂×] δθ + δb + η_v`, `δḃ = η_u` (the
-//! left-error form of M&C eq. 6.76 in this sign convention).
+//! M&C §6.2.4 error dynamics in this sign convention: their `−Δβ` becomes `+δb` here).
 //!
 //! # Propagation (each gyro frame)
 //! `ω̂ = ω̃_s − b̂` with the gyro reading rotated from its frame into S by its mounting; the
@@ -36,8 +36,8 @@
 //! with `q_st_a = q_st_s · q_a_s⁻¹`. Innovation `z = log(q_meas ⊗ q̂⁻¹)` (rotation vector, the
 //! short way), `H = [I 0]`, measurement covariance `R_s = R_s_st diag(σ_x², σ_y², σ_z²)
 //! R_s_stᵀ` (the tracker's cross- and about-boresight noise rotated from its frame into S),
-//! `K = P Hᵀ (H P Hᵀ + R)⁻¹` (M&C eq. 6.79), the Joseph form `P ← (I − KH) P (I − KH)ᵀ + K R Kᵀ`,
-//! and the multiplicative reset `q̂ ← exp(δθ̂) ⊗ q̂`, `b̂ ← b̂ + δb̂` (M&C eq. 6.80-6.81). An
+//! `K = P Hᵀ (H P Hᵀ + R)⁻¹` (M&C Table 6.3), the Joseph form `P ← (I − KH) P (I − KH)ᵀ + K R Kᵀ`,
+//! and the multiplicative reset `q̂ ← exp(δθ̂) ⊗ q̂`, `b̂ ← b̂ + δb̂` (M&C Table 6.3). An
 //! innovation whose squared Mahalanobis distance `zᵀ S⁻¹ z` exceeds the gate is rejected; after
 //! a run of rejected frames the filter re-initialises its attitude from the tracker.
 //!
@@ -229,7 +229,7 @@ impl EstimatorParams {
         let rrw = Vector3::from(g.rate_random_walk_radps_per_sqrt_s);
         // Stationary Gauss-Markov σ_b from the bias instability (gyro module docs).
         let sigma_gm = bi / GM_ADEV_PEAK_FACTOR;
-        // σ_u² = 2 σ_b² / T: the Gauss-Markov driving noise (Maybeck 1979 eq. 4-110), + K².
+        // σ_u² = 2 σ_b² / T: the Gauss-Markov driving noise (Maybeck 1979 §4.9), + K².
         let u2 = sigma_gm.map(|s| 2.0 * s * s / tau) + rrw.component_mul(&rrw);
         let sig_st = Vector3::from(e.st_sigma_rad.unwrap_or([
             st.cross_boresight_sigma_rad,
@@ -634,7 +634,7 @@ impl Estimator {
             return StUse::Gated;
         }
         self.rejected_run = 0;
-        // K = P Hᵀ S⁻¹ (M&C eq. 6.79), H = [I 0].
+        // K = P Hᵀ S⁻¹ (M&C Table 6.3), H = [I 0].
         let pht = c.p.fixed_view::<6, 3>(0, 0).into_owned();
         let k = pht * s_inv;
         let dx = k * z;
@@ -646,7 +646,7 @@ impl Estimator {
         }
         let p = ikh * c.p * ikh.transpose() + k * self.p.st_cov_s * k.transpose();
         c.p = (p + p.transpose()) * 0.5;
-        // Multiplicative reset (M&C eq. 6.80-6.81).
+        // Multiplicative reset (M&C Table 6.3).
         let dth = Vector3::new(dx[0], dx[1], dx[2]);
         c.q_s_i = UnitQuaternion::from_scaled_axis(dth) * c.q_s_i;
         c.bias_s_radps += Vector3::new(dx[3], dx[4], dx[5]);

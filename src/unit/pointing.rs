@@ -33,7 +33,7 @@
 //!    while ω_c is inside the limit; an eigen-axis slew at a bounded rate outside, so the
 //!    tracker keeps tracking). Anti-windup: the integral is clamped (`integral_limit_nm` of
 //!    Ki∫φ per axis) and frozen while the torque saturates or the slew rate limit is active
-//!    (conditional integration, Åström & Hägglund 1995 §3.5), and on an axis whose P torque
+//!    (conditional integration, Åström & Hägglund 1995, ch. 3 "Integrator windup"), and on an axis whose P torque
 //!    `Kp φ` exceeds the clamp (integral separation: such an error is a transient the
 //!    integral could not cancel anyway, not a disturbance offset; it halves the overshoot at
 //!    the end of a slew).
@@ -46,7 +46,7 @@
 //!    Coulomb 1e-6 N·m on PicSat, the size of the disturbances). If a rotor torque exceeds
 //!    `max_wheel_torque_fraction` of its limit the PID part is scaled down as a vector (the
 //!    direction is kept) and the tick counts as saturated.
-//! 6. **Momentum dumping** (Camillo & Markley 1980; Sidi 1997 §7.5): `m = k (h_err × B) / |B|²`
+//! 6. **Momentum dumping** (Camillo & Markley 1980; Sidi 1997 ch. 7): `m = k (h_err × B) / |B|²`
 //!    with `h_err = h_w − h_target`, which gives the body the torque `m × B = −k h_err⊥B`, the
 //!    wheels absorbing it (their momentum moves toward the target). Clipped as a vector to the
 //!    rods' limits, quantized to the rods' command quantum. **Duty cycle**: every
@@ -70,6 +70,23 @@
 //! `estimate_valid_sigma_rad`), also through `Converging` stretches; when the estimate becomes
 //! invalid it commands nothing and waits to start again, restarting its integral, derivative
 //! and target.
+//!
+//! # Performance on PicSat (`tests/unit_pointing.rs`, PicSat's sensors as configured)
+//! - Boresight +Z_S on a target the tracker sees all orbit (the orbit pole): 18.6" rms, 57"
+//!   max over an orbit on the truth (18.3 … 18.9" rms over six seeds). β Pic while the tracker
+//!   tracks: 17.9" rms (16.6 … 17.6" for other seeds).
+//! - What limits it is the estimate, not the loop: 18.5" rms per cross-boresight axis (the
+//!   filter's σ 18": the steady state (σ_v σ_n √Δt)^½ = 15.5" at the tracker's time, plus
+//!   the 0.2 s latency propagated on the gyro). The loop filters its high-frequency part but
+//!   follows its low-frequency part, whose level is about twice the tracker's white noise
+//!   (the tracker noise plus the gyro bias' random walk, both seen through the filter):
+//!   ~10" per axis through the loop's 0.14 Hz noise bandwidth. The disturbances (mostly the
+//!   residual dipole, ~1e-6 N·m turning twice per orbit) add ~8" through the integral.
+//!   ω_n from 0.15 to 0.3 rad/s gives 18.6 … 22.6"; 0.1 rad/s 65" (disturbances), 0.4 rad/s
+//!   23-25" (noise). Two gyros averaged, or a tracker off the payload axis, would be the levers.
+//! - Without tracker frames (β Pic is hidden from the boresight tracker by the Earth for 43 %
+//!   of each orbit) the estimate drifts with the gyro bias, held at its last value (σ_b ≈
+//!   7.9e-5 rad/s): 9° by the end of a 2450 s gap.
 //!
 //! Timing: the caller may hand the outputs of the step before (a unit reading its sensors and
 //! commanding the next step); the tracker latency is compensated in the estimator, the
@@ -907,7 +924,7 @@ impl Pointing {
             }
             self.b_s_t = b_s;
             let h_err = h_w_s - self.h_target_s;
-            // Camillo & Markley 1980 (Sidi eq. 7.5.4): m = k (h_err × B) / |B|².
+            // Camillo & Markley 1980 (Sidi 1997 ch. 7): m = k (h_err × B) / |B|².
             let m_s = h_err.cross(&b_s) * (self.cfg.dump_gain_per_s / b2);
             let mut rods = self.rod_alloc * m_s;
             let mut scale: f64 = 1.0;
