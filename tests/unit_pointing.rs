@@ -417,8 +417,13 @@ fn holds_the_orbit_pole_for_an_orbit() {
     report("orbit pole", &r);
     check_wheels(&c, &r);
     assert_eq!(r.invalid_calls, 0);
-    assert!(r.untracked.n() == 0, "the tracker lost the pole");
-    assert!(r.holding_s > ORBIT_S - 1.0, "Holding {} s", r.holding_s);
+    // Only the odd frame with fewer than 3 stars (Poisson, mean 15: ~1 in 26 000 frames).
+    assert!(
+        r.tracker_invalid_s < 10.0,
+        "the tracker lost the pole for {} s",
+        r.tracker_invalid_s
+    );
+    assert!(r.holding_s > ORBIT_S - 10.0, "Holding {} s", r.holding_s);
     assert!(
         r.all.rms() < 30.0 * ARCSEC,
         "rms {}\"",
