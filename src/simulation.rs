@@ -52,6 +52,9 @@ pub enum SimulationError {
     Scenario(#[from] ScenarioError),
     #[error(transparent)]
     Devices(#[from] DeviceError),
+    /// The unit's controllers could not be built from the config.
+    #[error("the unit's controllers: {0}")]
+    Unit(String),
     #[error("the plant has no environment attached (the magnetometer and star tracker need it)")]
     NoAmbient,
     #[error("the plant stopped: {0}")]
@@ -155,7 +158,8 @@ impl Simulation {
             - hifitime::Duration::from_nanoseconds(plant.time_ns() as f64))
         .to_unix_milliseconds()
         .round() as i64;
-        let mut unit = Firmware::new(c, &devices, spacecraft.q_a_s, epoch_unix_ms);
+        let mut unit = Firmware::new(c, &devices, spacecraft.q_a_s, epoch_unix_ms)
+            .map_err(SimulationError::Unit)?;
         if mode == ControllerMode::Bdot {
             // The in-process detumble is the unit's own Detumbling mode, from t = 0.
             unit.start_detumbling(Window::NOW)

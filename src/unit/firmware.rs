@@ -138,6 +138,18 @@ pub struct Firmware {
     pointing: super::pointing::Pointing,
     pointing_state: iadcs_protocol::unit::PointingState,
     pointing_error_rad: f64,
+    /// The pointing loop's last output (its estimate and target), while a pointing mode runs.
+    pointing_out: Option<super::pointing::PointingOutput>,
+    /// Wheel speeds held while a pointing mode waits for the star tracker (rad/s).
+    hold_speeds: Option<[f64; 3]>,
+    /// Since when the estimate is acquired and the error below `hold_error_rad`.
+    on_target_since_ns: Option<i64>,
+    /// The error low-passed over `hold_settle_s` (the state's criterion: the instantaneous
+    /// estimate carries the tracker's noise) and the time it was last updated.
+    err_filt: Option<(f64, i64)>,
+    /// The payload's line of sight in S (`[payload] boresight_s`): Target pointing's error is
+    /// this axis's angle from where the target attitude puts it (the roll about it is free).
+    boresight_s: Vector3<f64>,
     /// `None` before the first step.
     view: Option<SensorView>,
     clocks: SensorClocks,
@@ -177,7 +189,7 @@ impl Firmware {
         devices: &Devices,
         q_a_s: UnitQuaternion<f64>,
         epoch_unix_ms: i64,
-    ) -> Self {
+    ) -> Result<Self, String> {
         let d = &c.devices;
         let period = |s: f64| ns_from_s(s).max(1);
         let clocks = SensorClocks {
@@ -207,16 +219,26 @@ impl Firmware {
             q_st_s: q_st_a * q_a_s,
         };
         let wheels = d.wheels();
-        Self {
+        Ok(Self {
             cfg: c.unit.clone(),
             mode: OperationMode::Idle,
             window: Window::NOW,
             target: None,
             clock: UnitClock::at_epoch(epoch_unix_ms),
             detumble: Detumble::new(&c.unit.detumble, d),
-            pointing: super::pointing::Pointing::new(&c.unit.pointing, c),
+            pointing: super::pointing::Pointing::new(&c.unit.pointing, c).map_err(|e| {
+                e.iter()
+                    .map(|(k, m)| format!("unit.pointing.{k}: {m}"))
+                    .collect::<Vec<_>>()
+                    .join("; ")
+            })?,
             pointing_state: iadcs_protocol::unit::PointingState::Off,
             pointing_error_rad: 0.0,
+            pointing_out: None,
+            hold_speeds: None,
+            on_target_since_ns: None,
+            err_filt: None,
+            boresight_s: c.payload.boresight_s(),
             view: None,
             clocks,
             mounts,
@@ -231,7 +253,7 @@ impl Firmware {
             control_error: 0,
             refused_wheel_commands: 0,
             wheel_capacity_nms: [0, 1, 2].map(|i| wheels[i].1.max_momentum_nms),
-        }
+        })
     }
 
     // ---------------------------------------------------------------- state read by telemetry
@@ -268,6 +290,20 @@ impl Firmware {
 
     pub fn pointing(&self) -> &super::pointing::Pointing {
         &self.pointing
+    }
+
+    /// The pointing loop's attitude estimate (`q_s_i`, ω in S) while one is engaged.
+    pub fn pointing_estimate(&self) -> Option<(UnitQuaternion<f64>, Vector3<f64>)> {
+        self.pointing_out
+            .filter(|o| o.estimate_valid && self.owns_wheels())
+            .map(|o| (o.q_s_i, o.omega_s_radps))
+    }
+
+    /// The pointing loop's current target attitude (`q_s_i`).
+    pub fn pointing_target(&self) -> Option<UnitQuaternion<f64>> {
+        self.pointing_out
+            .filter(|_| self.owns_wheels())
+            .map(|o| o.q_target_s_i)
     }
 
     pub fn pointing_state(&self) -> iadcs_protocol::unit::PointingState {
@@ -452,6 +488,8 @@ impl Firmware {
         self.mode = to;
         self.window = Window::NOW;
         self.target = None;
+        self.pointing_out = None;
+        self.hold_speeds = None;
         self.pointing_state = iadcs_protocol::unit::PointingState::Off;
         if had_loop || matches!(to, OperationMode::Idle | OperationMode::Safe) {
             self.off_pending = true;
@@ -489,6 +527,10 @@ impl Firmware {
         }
         if self.mode != mode {
             self.pointing.reset();
+            self.pointing_out = None;
+            self.hold_speeds = None;
+            self.err_filt = None;
+            self.on_target_since_ns = None;
             self.pointing_state = iadcs_protocol::unit::PointingState::WaitingForStarTracker;
         }
         self.mode = mode;
@@ -777,10 +819,7 @@ impl Firmware {
                     .unwrap_or(q_start_s_i);
                 Guidance::Inertial { q_s_i: q }
             }
-            Some(PointingTarget::Sun { axis_s }) => Guidance::AxisTo {
-                axis_s,
-                dir_gcrf: (eph.sun_gcrf_m - eph.r_gcrf_m).normalize(),
-            },
+            Some(PointingTarget::Sun { axis_s }) => Guidance::Sun { axis_s },
             Some(PointingTarget::Nadir { axis_s }) => Guidance::Nadir { axis_s },
             None => return ([0.0; 3], [Some(WheelCommand::Idle); 3]),
         };
@@ -792,9 +831,9 @@ impl Firmware {
         };
         let inp = PointingInput {
             t: s.t,
-            gyro1: &view.gyro1,
-            star_tracker: &view.star_tracker,
-            magnetometer: &view.magnetometer,
+            gyro1: view.gyro1,
+            star_tracker: view.star_tracker,
+            magnetometer: view.magnetometer,
             wheel_speed_radps: speeds,
             r_gcrf_m: eph.r_gcrf_m,
             v_gcrf_mps: eph.v_gcrf_mps,
@@ -802,38 +841,76 @@ impl Firmware {
         };
         let (g_ok, m_ok) = (view.gyro1.valid, view.magnetometer.valid);
         let out = self.pointing.update(&inp, &guidance);
+        self.pointing_out = Some(out);
         if !g_ok {
             self.control_error |= control_error::NO_GYRO;
         }
         if !m_ok {
             self.control_error |= control_error::NO_MAG;
         }
+        // The error: the boresight's for Target pointing (its roll is free), else the axis's.
+        let err = match guidance {
+            Guidance::Inertial { .. } => {
+                let b = &self.boresight_s;
+                (out.q_s_i.inverse() * b).angle(&(out.q_target_s_i.inverse() * b))
+            }
+            _ => out.axis_error_rad,
+        };
+        // Holding: the estimate acquired and on target (its own error estimate, low-passed over
+        // the settle time) for that long.
+        let pc = &self.cfg.pointing;
+        let tau = pc.hold_settle_s.max(1e-3);
+        let filt = match self.err_filt {
+            Some((f, t0)) if out.state == Ps::Holding => {
+                let a = (crate::time::s_from_ns(t - t0) / tau).min(1.0);
+                f + (err - f) * a
+            }
+            _ => err,
+        };
+        self.err_filt = Some((filt, t));
+        let on_target = out.state == Ps::Holding && filt < pc.hold_error_rad;
+        if !on_target {
+            self.on_target_since_ns = None;
+        }
+        let since = on_target.then(|| *self.on_target_since_ns.get_or_insert(t));
         self.pointing_state = match out.state {
             Ps::WaitingForStarTracker => PointingState::WaitingForStarTracker,
-            Ps::Converging => PointingState::Converging,
-            Ps::Holding => PointingState::Holding,
+            _ if since.is_some_and(|s0| t - s0 >= ns_from_s(pc.hold_settle_s)) => {
+                PointingState::Holding
+            }
+            _ => PointingState::Converging,
         };
         match self.pointing_state {
             PointingState::WaitingForStarTracker => {
                 self.control_error |= control_error::NO_ST_SOLUTION;
                 self.pointing_error_rad = 0.0;
                 self.loop_wheel_nm = [0.0; 3];
-                return ([0.0; 3], [Some(WheelCommand::Idle); 3]);
+                // The wheels hold their speeds (their momentum stays in them, not in the
+                // body, while the loop cannot run).
+                let hold = *self.hold_speeds.get_or_insert(speeds);
+                return (
+                    [0.0; 3],
+                    hold.map(|radps| Some(WheelCommand::Speed { radps })),
+                );
             }
             PointingState::Holding => {
+                self.hold_speeds = None;
                 self.control_status |= control_status::POINTING | control_status::HOLDING
             }
-            _ => self.control_status |= control_status::POINTING,
+            _ => {
+                self.hold_speeds = None;
+                self.control_status |= control_status::POINTING
+            }
         }
-        self.pointing_error_rad = out.axis_error_rad;
-        if out.mtq_am2.iter().any(|m| *m != 0.0) {
+        self.pointing_error_rad = err;
+        if out.mtq_dipole_am2.iter().any(|m| *m != 0.0) {
             self.control_status |= control_status::DUMPING;
         }
         self.loop_wheel_nm = out.wheel_torque_nm;
         let wheels = out
             .wheel_torque_nm
             .map(|nm| Some(WheelCommand::Torque { nm }));
-        (out.mtq_am2, wheels)
+        (out.mtq_dipole_am2, wheels)
     }
 
     /// Records that a wheel refused a loop's command (control error bit 3).

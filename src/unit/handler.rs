@@ -673,13 +673,11 @@ impl UnitHandler {
     /// tracker's last solution and gyro 1 (both as reported) in S.
     fn attitude_tm(&self, s: &DeviceSample, sim: &Simulation) -> iadcs_protocol::unit::AttitudeTm {
         let fw = sim.unit();
-        if let Some((q_s_i, omega_s)) = fw.pointing().estimate_s() {
-            if fw.owns_wheels() {
-                return iadcs_protocol::unit::AttitudeTm {
-                    q: tm::wire_q(&q_s_i),
-                    omega_radps: [0, 1, 2].map(|i| omega_s[i] as f32),
-                };
-            }
+        if let Some((q_s_i, omega_s)) = fw.pointing_estimate() {
+            return iadcs_protocol::unit::AttitudeTm {
+                q: tm::wire_q(&q_s_i),
+                omega_radps: [0, 1, 2].map(|i| omega_s[i] as f32),
+            };
         }
         tm::attitude_tm(s, &self.mounting)
     }
@@ -688,10 +686,9 @@ impl UnitHandler {
         let fw = sim.unit();
         let att = self.attitude_tm(s, sim);
         let q_target = match (fw.mode(), fw.target()) {
-            (OperationMode::TargetPointing, Some(PointingTarget::Attitude { .. })) => fw
-                .pointing()
-                .target_s_i()
-                .map_or([0.0; 4], |q| tm::wire_q(&q)),
+            (OperationMode::TargetPointing, Some(PointingTarget::Attitude { .. })) => {
+                fw.pointing_target().map_or([0.0; 4], |q| tm::wire_q(&q))
+            }
             _ => [0.0; 4],
         };
         let state = if fw.mode() == OperationMode::TargetPointing {
@@ -720,7 +717,7 @@ impl UnitHandler {
         let q = unit_q(att.q);
         let t = sim.truth();
         let sun = crate::env::ephemeris::sun_gcrf_m(sim.epoch()) - t.r_gcrf_m;
-        let valid = s.star_tracker.valid || sim.unit().pointing().estimate_s().is_some();
+        let valid = s.star_tracker.valid || sim.unit().pointing_estimate().is_some();
         let sun_s = q * sun.normalize();
         SunPointingStatus {
             sun_b: [0, 1, 2].map(|i| sun_s[i] as f32),

@@ -11,6 +11,7 @@ use serde::Deserialize;
 
 pub mod config;
 pub mod detumble;
+pub mod estimator;
 pub mod firmware;
 pub mod handler;
 pub mod pointing;
