@@ -20,7 +20,7 @@
 //! Building the plant takes about a second, and `Simulation` is not `Clone`: one
 //! [`DaemonStepper`] lives across inputs (the plant moves on), rebuilt before its simulation
 //! time would leave the span the models were checked over. Each input starts from a fresh
-//! unit handler (registers, subscriptions, mode at power-up) with every live fault cleared, so a
+//! unit (its firmware and handler: registers, subscriptions, mode, HIL, power at power-up) with every live fault cleared, so a
 //! crashing input mostly reproduces on its own (the plant's attitude and time still carry over).
 
 #![allow(dead_code)]
@@ -131,6 +131,10 @@ impl Harness {
 
     /// A fresh unit (power-up registers, no subscriptions) and no live faults.
     fn reset(&mut self) {
+        self.st
+            .sim
+            .power_up_unit(&self.loaded.config)
+            .expect("the config built the unit once");
         self.st.unit = UnitHandler::new(&self.loaded.config, &self.st.sim);
         let clear = sim::Command::ClearFault(sim::FaultHandle {
             id: sim::ALL_FAULTS,

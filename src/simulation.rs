@@ -409,6 +409,27 @@ impl Simulation {
         &mut self.unit
     }
 
+    /// The unit as at power-up (a fresh firmware from the config, every device it had switched
+    /// off switched on again at once): for tools that reuse one simulation across sessions.
+    pub fn power_up_unit(&mut self, c: &Config) -> Result<(), SimulationError> {
+        let epoch_unix_ms = (self.plant.epoch()
+            - hifitime::Duration::from_nanoseconds(self.plant.time_ns() as f64))
+        .to_unix_milliseconds()
+        .round() as i64;
+        self.unit = Firmware::new(c, &self.devices, self.spacecraft.q_a_s, epoch_unix_ms)
+            .map_err(SimulationError::Unit)?;
+        for d in [
+            DeviceId::RwX,
+            DeviceId::RwY,
+            DeviceId::RwZ,
+            DeviceId::StarTracker,
+        ] {
+            self.devices
+                .clear(d, crate::devices::faults::FaultTag::PowerCycle);
+        }
+        Ok(())
+    }
+
     /// The unit and the devices together (power switching).
     pub fn unit_and_devices_mut(&mut self) -> (&mut Firmware, &mut Devices) {
         (&mut self.unit, &mut self.devices)
