@@ -15,6 +15,7 @@ use iadcs_protocol::unit::{
     TargetPointing,
 };
 use iadcs_protocol::{ErrorCode, ErrorReply};
+use nalgebra::Vector3;
 
 const MODES: [M; 7] = [
     M::Idle,
@@ -642,4 +643,86 @@ fn hil_fields_in_consecutive_cycles_give_exactly_minus_k_delta_b_over_dt() {
     let s2 = run_bdot(&mut u, 1, |_, _| {});
     assert_eq!(s2[0].m_am2, [0.0; 3]);
     assert_eq!(s2[0].reported_ma_m2, [0; 3]);
+}
+
+/// The angle of a body axis (S) from a GCRF direction on the truth attitude, arcsec.
+fn truth_axis_error_arcsec(u: &Unit, axis_s: Vector3<f64>, dir_gcrf: Vector3<f64>) -> f64 {
+    let t = u.sim.truth();
+    let q_s_i = u.sim.spacecraft().q_a_s.inverse() * t.q_a_i;
+    (q_s_i.inverse() * axis_s).angle(&dir_gcrf).to_degrees() * 3600.0
+}
+
+/// Runs `s` seconds and returns the rms and max of `err()` over its last `tail` seconds.
+fn settle(u: &mut Unit, s: f64, tail: f64, mut err: impl FnMut(&Unit) -> f64) -> (f64, f64) {
+    let steps = (s * 1e9 / u.dt_ns() as f64).round() as usize;
+    let from = steps - (tail * 1e9 / u.dt_ns() as f64).round() as usize;
+    let (mut sum2, mut n, mut worst) = (0.0, 0usize, 0.0f64);
+    for k in 0..steps {
+        u.step();
+        if k >= from {
+            let e = err(u);
+            assert!(e.is_finite(), "step {k}: {e}");
+            sum2 += e * e;
+            n += 1;
+            if e > worst {
+                worst = e;
+            }
+        }
+    }
+    ((sum2 / n as f64).sqrt(), worst)
+}
+
+/// Nadir pointing turns `[unit] nadir_axis_s` (−Z_S) to the Earth's centre from the star
+/// tracker's attitude and the on-board orbit, measured on the truth.
+#[test]
+fn nadir_pointing_turns_its_axis_to_the_earth() {
+    let mut u = Unit::at_rest();
+    u.step();
+    u.ack(C::ModeNadirPointing(ModeWindow {
+        start: StartStop::Start,
+        start_ms: 0,
+        stop_ms: 0,
+    }));
+    let axis = Vector3::from(u.sim.unit().config().nadir_axis_s);
+    let (rms, max) = settle(&mut u, 2400.0, 600.0, |u| {
+        truth_axis_error_arcsec(u, axis, -u.sim.truth().r_gcrf_m)
+    });
+    println!("nadir pointing, last 600 s of 2400 s: rms {rms:.1}\", max {max:.1}\"");
+    assert_eq!(
+        u.sim.unit().pointing_state(),
+        iadcs_protocol::unit::PointingState::Holding
+    );
+    assert!(rms < 60.0 && max < 300.0, "rms {rms}\", max {max}\"");
+}
+
+/// Sun pointing turns the commanded axis (+X_S: across the tracker's line of sight, which
+/// the Sun would blind) to the Sun, from the star tracker's attitude and the Sun ephemeris
+/// (PicSat has no sun sensors), measured on the truth.
+#[test]
+fn sun_pointing_turns_its_axis_to_the_sun() {
+    let mut u = Unit::at_rest();
+    u.step();
+    u.ack(C::ModeSunPointing(SunPointing {
+        start: StartStop::Start,
+        start_ms: 0,
+        stop_ms: 0,
+        actuator: SunActuator::Rw,
+        target_sun_b: [1.0, 0.0, 0.0],
+    }));
+    let (rms, max) = settle(&mut u, 2400.0, 600.0, |u| {
+        let sun = adcs_hil::env::ephemeris::sun_gcrf_m(u.sim.epoch()) - u.sim.truth().r_gcrf_m;
+        truth_axis_error_arcsec(u, Vector3::x(), sun)
+    });
+    println!("sun pointing, last 600 s of 2400 s: rms {rms:.1}\", max {max:.1}\"");
+    let s = match u.send(C::GetSunPointingStatus) {
+        Ok(Response::GetSunPointingStatus(s)) => s,
+        r => panic!("{r:?}"),
+    };
+    assert_eq!(s.valid, 1);
+    assert!(
+        f64::from(s.sun_b[0]) > 0.999,
+        "the Sun on +X_S: {:?}",
+        s.sun_b
+    );
+    assert!(rms < 300.0 && max < 900.0, "rms {rms}\", max {max}\"");
 }

@@ -93,8 +93,9 @@ pub struct UnitConfig {
     /// Power switching and consumption.
     pub power: PowerConfig,
     /// The body axis (S, unit vector) Nadir pointing turns toward the Earth's centre; the
-    /// rotation about it puts the axis nearest the velocity along the velocity (ESTIMATE: +Z_S;
-    /// PicSat flew no nadir mode).
+    /// rotation about it puts the axis nearest the velocity along the velocity (ESTIMATE: −Z_S,
+    /// so that the star tracker, which looks along +Z_S, sees the sky and not the Earth; PicSat
+    /// flew no nadir mode).
     pub nadir_axis_s: [f64; 3],
 }
 
@@ -104,7 +105,7 @@ impl Default for UnitConfig {
             detumble: DetumbleConfig::default(),
             pointing: Default::default(),
             power: PowerConfig::default(),
-            nadir_axis_s: [0.0, 0.0, 1.0],
+            nadir_axis_s: [0.0, 0.0, -1.0],
         }
     }
 }
