@@ -204,7 +204,7 @@ pub fn run(a: Args) -> Result<()> {
         );
     }
     let controller = if sim.detumble().is_some() {
-        "B-dot detumble (in-process)"
+        "the unit's Detumbling mode (B-dot, in-process)"
     } else {
         "none (actuators idle)"
     };

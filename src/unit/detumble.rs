@@ -97,7 +97,17 @@ impl Detumble {
         self.bdot.reset();
         self.phase = DetumblePhase::Relax;
         self.restart_pending = true;
-        self.cmd_am2 = [0.0; 3];
+        self.cmd_am2 = self.compensation_am2();
+    }
+
+    /// The rod commands of the residual-dipole compensation alone (each rod clipped).
+    fn compensation_am2(&self) -> [f64; 3] {
+        let m_s = -self.residual_comp_s_am2;
+        [0, 1, 2].map(|i| {
+            self.rod_axes_s[i]
+                .dot(&m_s)
+                .clamp(-self.rod_max_am2[i], self.rod_max_am2[i])
+        })
     }
 
     /// The proportional gain per S axis, A·m²·s/T (`SetBdotGain`).
@@ -144,7 +154,9 @@ impl Detumble {
             let cycles = (t - self.cycle_start_ns) / self.period_ns;
             self.cycle_start_ns += cycles * self.period_ns;
             self.phase = DetumblePhase::Relax;
-            self.cmd_am2 = [0.0; 3];
+            // The law's dipole off; the residual-dipole compensation stays on: constant, its
+            // field at the magnetometer is a constant offset that the first difference cancels.
+            self.cmd_am2 = self.compensation_am2();
         }
         let sample_after = self.cycle_start_ns + self.relax_ns;
         if self.phase == DetumblePhase::Relax && t >= sample_after {
