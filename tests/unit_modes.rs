@@ -656,20 +656,16 @@ fn truth_axis_error_arcsec(u: &Unit, axis_s: Vector3<f64>, dir_gcrf: Vector3<f64
 fn settle(u: &mut Unit, s: f64, tail: f64, mut err: impl FnMut(&Unit) -> f64) -> (f64, f64) {
     let steps = (s * 1e9 / u.dt_ns() as f64).round() as usize;
     let from = steps - (tail * 1e9 / u.dt_ns() as f64).round() as usize;
-    let (mut sum2, mut n, mut worst) = (0.0, 0usize, 0.0f64);
+    let (mut sum2, mut worst) = (0.0, common::check::Worst::new("axis error, arcsec"));
     for k in 0..steps {
         u.step();
         if k >= from {
             let e = err(u);
-            assert!(e.is_finite(), "step {k}: {e}");
+            worst.push(e);
             sum2 += e * e;
-            n += 1;
-            if e > worst {
-                worst = e;
-            }
         }
     }
-    ((sum2 / n as f64).sqrt(), worst)
+    ((sum2 / worst.count() as f64).sqrt(), worst.finite_max())
 }
 
 /// Nadir pointing turns `[unit] nadir_axis_s` (−Z_S) to the Earth's centre from the star

@@ -13,6 +13,7 @@
 
 mod common;
 
+use common::check::Worst;
 use common::daemon::{config, scratch, Daemon, Obc};
 use iadcs_protocol::unit::{Command as C, Response as R, *};
 
@@ -95,24 +96,24 @@ fn detumble_with(
     );
     let mut first = None;
     let n_hours = hours;
-    let mut hours = vec![(0.0f64, 0.0f64, 0usize); n_hours];
+    let mut hours: Vec<(Worst, f64)> = (0..n_hours)
+        .map(|h| (Worst::new(format!("|ω| in hour {}, deg/s", h + 1)), 0.0))
+        .collect();
     for i in 0..t.len() {
         let w = (wx[i] * wx[i] + wy[i] * wy[i] + wz[i] * wz[i])
             .sqrt()
             .to_degrees();
-        assert!(w.is_finite(), "row {i}: |ω| = {w}");
+        let h = ((t[i] / 3600.0) as usize).min(n_hours - 1);
+        hours[h].0.push(w);
+        hours[h].1 += w;
         if first.is_none() && w < 0.2 {
             first = Some(t[i]);
         }
-        let h = ((t[i] / 3600.0) as usize).min(n_hours - 1);
-        let e = &mut hours[h];
-        if w > e.0 {
-            e.0 = w;
-        }
-        e.1 += w;
-        e.2 += 1;
     }
-    let hours: Vec<(f64, f64)> = hours.iter().map(|h| (h.0, h.1 / h.2 as f64)).collect();
+    let hours: Vec<(f64, f64)> = hours
+        .iter()
+        .map(|(w, sum)| (w.finite_max(), sum / w.count() as f64))
+        .collect();
     println!("{law}: first below 0.2 deg/s at {first:?} s");
     for (i, (max, mean)) in hours.iter().enumerate() {
         println!(

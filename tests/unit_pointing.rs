@@ -186,7 +186,8 @@ impl Stats {
         assert!(self.n() > 0);
         (self.sum2 / self.n() as f64).sqrt()
     }
-    fn max(&self) -> f64 {
+    /// The maximum (the values were checked finite as they came: [`Worst::push`]).
+    fn finite_max(&self) -> f64 {
         self.max.finite_max()
     }
 }
@@ -287,7 +288,7 @@ fn report(name: &str, r: &OrbitRun) {
             println!(
                 "{name}: {what}: rms {:.2}\" max {:.2}\" over {:.0} s",
                 s.rms() / ARCSEC,
-                s.max() / ARCSEC,
+                s.finite_max() / ARCSEC,
                 s.n() as f64 * 0.1
             );
         } else {
@@ -384,7 +385,7 @@ fn holds_beta_pictoris_for_an_orbit() {
         "estimate invalid in {} calls",
         r.invalid_calls
     );
-    assert!(r.untracked.max() < 20.0_f64.to_radians());
+    assert!(r.untracked.finite_max() < 20.0_f64.to_radians());
     assert!(r.tracked.n() > 20_000, "tracked {} samples", r.tracked.n());
     assert!(
         r.tracked.rms() < 30.0 * ARCSEC,
@@ -596,7 +597,7 @@ fn saturated_slew_settles_without_windup() {
          overshoot {:.0}\", then rms {:.1}\" max {:.1}\"; |Ki ∫φ| max {:.2e} N·m (clamp {lim:.0e})",
         overshoot.finite_max() / ARCSEC,
         settled.rms() / ARCSEC,
-        settled.max() / ARCSEC,
+        settled.finite_max() / ARCSEC,
         integral.finite_max()
     );
     assert!(saturated > 500, "the slew did not saturate ({saturated})");
@@ -608,7 +609,7 @@ fn saturated_slew_settles_without_windup() {
     // The braking at 1.4e-4 rad/s² from the 0.1 deg/s slew overshoots by a few arcmin; a
     // wound-up integral would add its clamp, 1e-5 N·m / Kp ≈ 17'.
     assert!(overshoot.finite_max() < 600.0 * ARCSEC);
-    assert!(settled.rms() < 40.0 * ARCSEC && settled.max() < 150.0 * ARCSEC);
+    assert!(settled.rms() < 40.0 * ARCSEC && settled.finite_max() < 150.0 * ARCSEC);
 }
 
 #[test]
@@ -781,11 +782,11 @@ fn nadir_and_sun_guidance_converge() {
         "nadir (−Z_S), 1000 s after 1000 s: axis error rms {:.1}\" max {:.1}\"; +X_S to the \
          velocity rms {:.1}\" max {:.1}\"",
         err.rms() / ARCSEC,
-        err.max() / ARCSEC,
+        err.finite_max() / ARCSEC,
         along.rms() / ARCSEC,
-        along.max() / ARCSEC
+        along.finite_max() / ARCSEC
     );
-    assert!(err.rms() < 60.0 * ARCSEC && err.max() < 300.0 * ARCSEC);
+    assert!(err.rms() < 60.0 * ARCSEC && err.finite_max() < 300.0 * ARCSEC);
     assert!(along.rms() < 300.0 * ARCSEC);
 
     // The Sun on +X_S (the tracker 90° from it).
@@ -813,9 +814,9 @@ fn nadir_and_sun_guidance_converge() {
     println!(
         "Sun on +X_S, 400 s after 400 s: rms {:.1}\" max {:.1}\"",
         err.rms() / ARCSEC,
-        err.max() / ARCSEC
+        err.finite_max() / ARCSEC
     );
     // +X_S is across the tracker's boresight: its error includes the roll about Z_S, known
     // to ~75" only (the tracker's 200" about its boresight).
-    assert!(err.rms() < 120.0 * ARCSEC && err.max() < 400.0 * ARCSEC);
+    assert!(err.rms() < 120.0 * ARCSEC && err.finite_max() < 400.0 * ARCSEC);
 }

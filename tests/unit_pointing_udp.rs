@@ -23,6 +23,7 @@ mod common;
 
 use adcs_hil::config;
 use adcs_hil::env::aberration;
+use common::check::Worst;
 use common::daemon::{config as write_config, scratch, Daemon, Obc};
 use iadcs_protocol::unit::{Command as C, Response as R, *};
 use nalgebra::{UnitQuaternion, Vector3};
@@ -107,7 +108,7 @@ fn target_pointing_holds_beta_pictoris_within_30_arcsec_rms_over_an_orbit() {
     // Then one orbit, polled every 10 s, the target re-commanded every 10 min (the annual
     // aberration's drift). An interval counts as held when the unit reported Holding at both
     // of its ends.
-    let mut worst_est = 0.0f64;
+    let mut worst_est = Worst::new("the unit's error estimate while Holding, rad");
     let mut held: Vec<(f64, f64)> = Vec::new();
     let (mut prev_t, mut prev_hold) = (t_hold, true);
     let n = (ORBIT_S / 10.0).ceil() as u32;
@@ -120,11 +121,7 @@ fn target_pointing_holds_beta_pictoris_within_30_arcsec_rms_over_an_orbit() {
         let s = target_status(&mut obc);
         let hold = s.state == PointingState::Holding;
         if hold {
-            let e = f64::from(s.error_rad);
-            assert!(e.is_finite());
-            if e > worst_est {
-                worst_est = e;
-            }
+            worst_est.push(f64::from(s.error_rad));
             if prev_hold {
                 held.push((prev_t, t_s));
             }
@@ -149,7 +146,7 @@ fn target_pointing_holds_beta_pictoris_within_30_arcsec_rms_over_an_orbit() {
     let (bx, by, bz) = (col("bore_x"), col("bore_y"), col("bore_z"));
     let epoch0 = c.scenario.epoch().unwrap();
     let star = c.payload.target();
-    let (mut sum2, mut n_rows, mut worst) = (0.0, 0usize, 0.0f64);
+    let (mut sum2, mut worst) = (0.0, Worst::new("held boresight error, arcsec"));
     let (mut sum2_all, mut n_all) = (0.0, 0usize);
     for i in 0..t.len() {
         if t[i] < t_hold || t[i] > t_hold + ORBIT_S {
@@ -171,11 +168,9 @@ fn target_pointing_holds_beta_pictoris_within_30_arcsec_rms_over_an_orbit() {
             continue;
         }
         sum2 += e * e;
-        n_rows += 1;
-        if e > worst {
-            worst = e;
-        }
+        worst.push(e);
     }
+    let (n_rows, worst) = (worst.count(), worst.finite_max());
     assert!(
         n_all as f64 >= ORBIT_S - 2.0,
         "{n_all} truth rows in the orbit"
@@ -186,7 +181,7 @@ fn target_pointing_holds_beta_pictoris_within_30_arcsec_rms_over_an_orbit() {
         "target pointing: held from t = {t_hold:.0} s; over the next orbit the unit held for \
          {held_s:.0} s ({n_rows} rows): rms {rms:.1}\", max {worst:.1}\" (its own estimate \
          peaked at {:.1}\"); the whole orbit, Earth occultation included: rms {rms_all:.0}\"",
-        worst_est.to_degrees() * 3600.0
+        worst_est.finite_max().to_degrees() * 3600.0
     );
     // The tracker sees β Pic for ~57 % of the orbit; the unit holds for most of it.
     assert!(held_s > 0.4 * ORBIT_S, "held for {held_s} s only");
