@@ -89,6 +89,13 @@ fn sanitize<T: Copy>(o: &mut SensorOutput<T>, finite: bool, zero: T, count: &mut
     }
 }
 
+/// The scenario epoch (simulation time 0) as Unix ms: the unit clock at power-up.
+fn epoch_unix_ms(plant: &Plant<EarthContext>) -> i64 {
+    (plant.epoch() - hifitime::Duration::from_nanoseconds(plant.time_ns() as f64))
+        .to_unix_milliseconds()
+        .round() as i64
+}
+
 /// Everything the devices produced in one step, and the commands they got (SI, sensor frames).
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub struct DeviceSample {
@@ -154,11 +161,7 @@ impl Simulation {
         let devices = Devices::new(&c.devices, &spacecraft.q_a_s, c.scenario.seed)?;
         let last_rejected = plant.rejected_steps();
         let mode = controller.unwrap_or(c.controller.mode);
-        let epoch_unix_ms = (plant.epoch()
-            - hifitime::Duration::from_nanoseconds(plant.time_ns() as f64))
-        .to_unix_milliseconds()
-        .round() as i64;
-        let mut unit = Firmware::new(c, &devices, spacecraft.q_a_s, epoch_unix_ms)
+        let mut unit = Firmware::new(c, &devices, spacecraft.q_a_s, epoch_unix_ms(&plant))
             .map_err(SimulationError::Unit)?;
         if mode == ControllerMode::Bdot {
             // The in-process detumble is the unit's own Detumbling mode, from t = 0.
@@ -412,18 +415,13 @@ impl Simulation {
     /// The unit as at power-up (a fresh firmware from the config, every device it had switched
     /// off switched on again at once): for tools that reuse one simulation across sessions.
     pub fn power_up_unit(&mut self, c: &Config) -> Result<(), SimulationError> {
-        let epoch_unix_ms = (self.plant.epoch()
-            - hifitime::Duration::from_nanoseconds(self.plant.time_ns() as f64))
-        .to_unix_milliseconds()
-        .round() as i64;
-        self.unit = Firmware::new(c, &self.devices, self.spacecraft.q_a_s, epoch_unix_ms)
+        let epoch_ms = epoch_unix_ms(&self.plant);
+        self.unit = Firmware::new(c, &self.devices, self.spacecraft.q_a_s, epoch_ms)
             .map_err(SimulationError::Unit)?;
-        for d in [
-            DeviceId::RwX,
-            DeviceId::RwY,
-            DeviceId::RwZ,
-            DeviceId::StarTracker,
-        ] {
+        for &d in crate::unit::firmware::SWITCHED
+            .iter()
+            .flat_map(|ids| ids.iter())
+        {
             self.devices
                 .clear(d, crate::devices::faults::FaultTag::PowerCycle);
         }

@@ -119,6 +119,14 @@ struct Power {
     grace_until_ns: [i64; 3],
 }
 
+/// The devices behind `PowerCycle` bits 0-2: the wheels, the star tracker, the sun sensors
+/// (PicSat has none).
+pub const SWITCHED: [&[DeviceId]; 3] = [
+    &[DeviceId::RwX, DeviceId::RwY, DeviceId::RwZ],
+    &[DeviceId::StarTracker],
+    &[],
+];
+
 /// `PowerCycle` device bits.
 pub mod power_bits {
     pub const WHEELS: u8 = 1 << 0;
@@ -631,12 +639,7 @@ impl Firmware {
             ns_from_s(self.cfg.power.st_boot_s),
             0,
         ];
-        let ids: [&[DeviceId]; 3] = [
-            &[DeviceId::RwX, DeviceId::RwY, DeviceId::RwZ],
-            &[DeviceId::StarTracker],
-            &[],
-        ];
-        for i in 0..3 {
+        for (i, ids) in SWITCHED.iter().enumerate() {
             if bits & (1 << i) == 0 {
                 continue;
             }
@@ -646,7 +649,7 @@ impl Firmware {
             } else if !on && !self.power.off[i] {
                 self.power.off[i] = true;
                 self.power.boot_until_ns[i] = None;
-                for &d in ids[i] {
+                for &d in *ids {
                     // The device model's power-off: its frames stop, a wheel's drive drops.
                     let _ = devices.inject(d, FaultKind::PowerCycle);
                 }
@@ -660,12 +663,7 @@ impl Firmware {
     /// Boots finished by `t` power their devices on (called at the start of each step).
     pub fn tick_power(&mut self, t: SimTime, devices: &mut Devices) {
         let t = t.as_ns();
-        let ids: [&[DeviceId]; 3] = [
-            &[DeviceId::RwX, DeviceId::RwY, DeviceId::RwZ],
-            &[DeviceId::StarTracker],
-            &[],
-        ];
-        for (i, ids) in ids.iter().enumerate() {
+        for (i, ids) in SWITCHED.iter().enumerate() {
             if let Some(b) = self.power.boot_until_ns[i] {
                 if t >= b {
                     self.power.boot_until_ns[i] = None;
@@ -746,10 +744,7 @@ impl Firmware {
         let mut act = Actuation::default();
         if self.off_pending {
             self.off_pending = false;
-            act.mtq_am2 = Some([0.0; 3]);
-            act.wheels = [Some(WheelCommand::Idle); 3];
-            self.loop_mtq_am2 = [0.0; 3];
-            self.loop_wheel_nm = [0.0; 3];
+            act = self.all_off();
         }
         self.control_status = 0;
         self.control_error = 0;
@@ -760,11 +755,7 @@ impl Firmware {
             // The window closed: the loop stops, the unit idles.
             let _ = self.enter_plain(OperationMode::Idle);
             self.off_pending = false;
-            act.mtq_am2 = Some([0.0; 3]);
-            act.wheels = [Some(WheelCommand::Idle); 3];
-            self.loop_mtq_am2 = [0.0; 3];
-            self.loop_wheel_nm = [0.0; 3];
-            return act;
+            return self.all_off();
         }
         if self.window.armed(t) {
             self.control_status |= control_status::ARMED;
@@ -793,6 +784,16 @@ impl Firmware {
         self.loop_mtq_am2 = mtq;
         act.mtq_am2 = Some(mtq);
         act
+    }
+
+    /// Every actuator off (torquers 0, wheels idle), and the loops' commands forgotten.
+    fn all_off(&mut self) -> Actuation {
+        self.loop_mtq_am2 = [0.0; 3];
+        self.loop_wheel_nm = [0.0; 3];
+        Actuation {
+            mtq_am2: Some([0.0; 3]),
+            wheels: [Some(WheelCommand::Idle); 3],
+        }
     }
 
     /// The pointing modes' step: guidance for the mode, then the estimator and controller.

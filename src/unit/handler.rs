@@ -716,7 +716,9 @@ impl UnitHandler {
         let att = self.attitude_tm(s, sim);
         let q = unit_q(att.q);
         let t = sim.truth();
-        let sun = crate::env::ephemeris::sun_gcrf_m(sim.epoch()) - t.r_gcrf_m;
+        // The step's Sun (the environment sample), not a fresh ephemeris evaluation.
+        let sun_gcrf = sim.plant().ambient().map_or(Vector3::x(), |a| a.sun_gcrf_m);
+        let sun = sun_gcrf - t.r_gcrf_m;
         let valid = s.star_tracker.valid || sim.unit().pointing_estimate().is_some();
         let sun_s = q * sun.normalize();
         SunPointingStatus {
