@@ -18,8 +18,9 @@
 //!   and whatever injected it (schedule, live control channel, a `unit` fault forwarded to each
 //!   device): `t_s,device,fault,event` with event `injected` or `cleared`.
 //!
-//! Every file has its header and only whole rows ([`row_file`]), after an error, a signal or
-//! a kill; a full disk costs at most the rows not yet flushed. The run folder holds only the
+//! Every file has its header and only whole rows ([`row_file`]), after an error or a signal;
+//! after a `kill -9` inside a write the file may also end in a torn row without its newline,
+//! which readers drop ([`row_file::whole_rows`]); a full disk costs at most the rows not yet flushed. The run folder holds only the
 //! run's files ([`run_folder`]). Every write error is returned (with the file's path, once),
 //! never dropped; [`Recorder::flush`] pushes buffered rows to the files (the caller flushes
 //! before reporting an error that stops a run midway, so the rows up to it are kept, and at
@@ -45,8 +46,8 @@ pub mod row_file;
 pub mod run_folder;
 
 pub use escape::{escaped, shown, Escaped};
-pub use row_file::RowBuffer;
 use row_file::RowFile;
+pub use row_file::{whole_rows, RowBuffer};
 pub use run_folder::FolderError;
 
 /// A write to one of the recorder's files failed. The message names the file and the cause

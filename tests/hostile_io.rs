@@ -2,7 +2,8 @@
 //! outputs, closed pipes and odd CSV or user text. Each test runs the command of the issue's
 //! reproducer and checks the exit status, the message (said once, naming the file and cause)
 //! and the files: every CSV has its header and only whole rows (every line ends with `\n` and
-//! has the header's field count), and an existing output survives a failed run.
+//! has the header's field count; after SIGKILL the last may be a torn fragment of a row, which
+//! readers drop), and an existing output survives a failed run.
 
 mod common;
 
@@ -28,12 +29,19 @@ fn s(p: &Path) -> &str {
 
 /// Checks that `path` is a CSV of whole rows with `header` fields; returns its data rows.
 fn whole_csv(path: &Path) -> Vec<Vec<String>> {
+    whole_csv_torn(path, false)
+}
+
+/// As [`whole_csv`]; with `torn_ok` (after SIGKILL, which can stop write(2) between pages)
+/// the file may end in a fragment of one row without its newline, which must be shorter than
+/// a row and is not returned (readers drop it: `adcs_hil::record::whole_rows`).
+fn whole_csv_torn(path: &Path, torn_ok: bool) -> Vec<Vec<String>> {
     let text = std::fs::read_to_string(path).unwrap_or_else(|e| panic!("{}: {e}", path.display()));
+    let (text, torn) = adcs_hil::record::whole_rows(&text);
     assert!(
-        text.ends_with('\n'),
-        "{}: the last line is cut: {:?}",
+        torn.is_empty() || torn_ok,
+        "{}: the last line is cut: {torn:?}",
         path.display(),
-        &text[text.len().saturating_sub(80)..]
     );
     let mut lines = text.lines();
     let header = lines
@@ -45,6 +53,11 @@ fn whole_csv(path: &Path) -> Vec<Vec<String>> {
         path.display()
     );
     let n = header.split(',').count();
+    assert!(
+        torn.split(',').count() <= n,
+        "{}: the torn tail has more fields than a row: {torn:?}",
+        path.display()
+    );
     lines
         .enumerate()
         .map(|(i, l)| {
@@ -64,7 +77,12 @@ fn whole_csv(path: &Path) -> Vec<Vec<String>> {
 
 /// The three files of a run folder, each whole.
 fn whole_run(dir: &Path) -> [Vec<Vec<String>>; 3] {
-    ["truth.csv", "devices.csv", "fault_events.csv"].map(|f| whole_csv(&dir.join(f)))
+    whole_run_torn(dir, false)
+}
+
+/// As [`whole_run`], each file allowed a torn last row (see [`whole_csv_torn`]).
+fn whole_run_torn(dir: &Path, torn_ok: bool) -> [Vec<Vec<String>>; 3] {
+    ["truth.csv", "devices.csv", "fault_events.csv"].map(|f| whole_csv_torn(&dir.join(f), torn_ok))
 }
 
 /// picsat.toml with every row recorded (0.1 s) and a text replacement.
@@ -193,7 +211,7 @@ fn a_kill_leaves_every_file_whole_with_its_header() {
     child.kill().unwrap(); // SIGKILL: no handler runs
     let status = child.wait().unwrap();
     assert_eq!(status.signal(), Some(libc::SIGKILL));
-    let [truth, devices, _] = whole_run(&out);
+    let [truth, devices, _] = whole_run_torn(&out, true);
     // the rows flushed every second are there
     assert!(
         truth.len() > 10 && !devices.is_empty(),

@@ -100,7 +100,7 @@ fn unhex(s: &str) -> Option<Vec<u8>> {
 /// Reads `commands.csv` (every row checked; a malformed row is an error naming it).
 pub fn read_commands(dir: &Path) -> Result<Vec<Recorded>, StartError> {
     let path = dir.join(COMMANDS_CSV);
-    let text = std::fs::read_to_string(&path).map_err(|e| bad(&path, 0, e))?;
+    let text = read_whole_rows(&path)?;
     let mut v = Vec::new();
     for (i, line) in text.lines().enumerate().skip(1) {
         let f: Vec<&str> = line.split(',').collect();
@@ -140,8 +140,25 @@ pub fn read_commands(dir: &Path) -> Result<Vec<Recorded>, StartError> {
 
 /// The truth rows of a `truth.csv` (header dropped).
 fn truth_rows(path: &Path) -> Result<Vec<String>, StartError> {
-    let text = std::fs::read_to_string(path).map_err(|e| bad(path, 0, e))?;
+    let text = read_whole_rows(path)?;
     Ok(text.lines().skip(1).map(str::to_string).collect())
+}
+
+/// A recorded CSV's whole rows; a row torn by a `kill -9` (no newline) is dropped and logged.
+fn read_whole_rows(path: &Path) -> Result<String, StartError> {
+    let mut text = std::fs::read_to_string(path).map_err(|e| bad(path, 0, e))?;
+    let (whole, torn) = crate::record::whole_rows(&text);
+    if !torn.is_empty() {
+        let line = whole.lines().count() + 1;
+        tracing::warn!(
+            "{}:{line}: the last row has no newline (the recorder was killed while writing \
+             it); dropped {} bytes",
+            path.display(),
+            torn.len()
+        );
+        text.truncate(whole.len());
+    }
+    Ok(text)
 }
 
 /// Replays `dir` into `scratch` (created; a previous replay there is replaced) and compares.

@@ -6,6 +6,13 @@
 //! written when the file is created, so the file always has it. When a write fails (a full
 //! disk writes part of the buffer, then fails) the file is truncated back to the rows written
 //! before, and every later write returns the same error without touching the file.
+//!
+//! One case no writer can close: Linux's write(2) to a regular file copies page by page and
+//! returns early when a fatal signal is pending (`generic_perform_write`), so a `kill -9`
+//! that lands inside a write leaves a prefix of the buffer, and the file may then end in a
+//! fragment of a row without its newline. A row is therefore whole exactly when its newline
+//! is in the file: [`whole_rows`] splits a file's text into its whole rows and such a torn
+//! tail, and every reader of recorded CSV goes through it.
 
 use std::fs::File;
 use std::io::Write;
@@ -168,9 +175,25 @@ impl RowFile {
     }
 }
 
+/// Splits the text of a recorded CSV into its whole rows (every line that ends in `\n`,
+/// header included) and a torn tail: the fragment of the row a `kill -9` cut (see the module
+/// docs), empty for a file its writer closed.
+pub fn whole_rows(text: &str) -> (&str, &str) {
+    let end = text.rfind('\n').map_or(0, |i| i + 1);
+    text.split_at(end)
+}
+
 #[cfg(test)]
 mod tests {
     use super::*;
+
+    #[test]
+    fn a_torn_tail_is_split_off_and_whole_rows_are_kept() {
+        assert_eq!(whole_rows("a,b\n1,2\n3,"), ("a,b\n1,2\n", "3,"));
+        assert_eq!(whole_rows("a,b\n1,2\n"), ("a,b\n1,2\n", ""));
+        assert_eq!(whole_rows("a,"), ("", "a,"));
+        assert_eq!(whole_rows(""), ("", ""));
+    }
 
     #[test]
     fn a_full_device_is_an_error_naming_the_file_and_the_cause_once() {

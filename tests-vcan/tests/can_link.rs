@@ -310,8 +310,12 @@ fn an_interface_that_goes_down_and_up_is_served_again() {
         wait_stats(&link, "up again", |s| s.link_up == k);
         single_frame_round_trip(&iface, false, &link);
     }
+    // Four single-frame answers, two FCs and the 12-frame response; the dropped one never.
+    // The link counts a frame after write(2) returns, which can be after the peer read it.
+    wait_stats(&link, "every written frame counted", |s| {
+        s.tx_frames >= 4 + 2 + 12
+    });
     let s = link.stats();
     println!("{s:#?}");
-    // Four single-frame answers, two FCs and the 12-frame response; the dropped one never.
     assert_eq!(s.tx_frames, 4 + 2 + 12);
 }
