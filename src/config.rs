@@ -29,9 +29,11 @@ use std::fmt;
 use std::ops::Range;
 use std::path::Path;
 
+pub mod builtin;
 pub mod include;
 pub mod links;
 pub mod plausible;
+pub mod reference;
 pub use links::{LinksConfig, RtConfig};
 pub use plausible::fmt_num;
 
@@ -393,10 +395,13 @@ impl ScenarioConfig {
 #[derive(Debug, Clone, PartialEq, Deserialize)]
 #[serde(deny_unknown_fields)]
 pub struct OrbitConfig {
+    /// The initial orbit as osculating Keplerian elements (one of `keplerian`, `state`, `tle`).
     #[serde(default)]
     pub keplerian: Option<KeplerianConfig>,
+    /// The initial orbit as a GCRF state vector (one of `keplerian`, `state`, `tle`).
     #[serde(default)]
     pub state: Option<StateVectorConfig>,
+    /// The initial orbit from a TLE through SGP4 (one of `keplerian`, `state`, `tle`).
     #[serde(default)]
     pub tle: Option<TleConfig>,
     /// Run a start whose osculating perigee is below [`MIN_PERIGEE_ALT_M`] (sub-orbital: it
@@ -502,10 +507,15 @@ pub fn check_orbit_state(
 pub struct KeplerianConfig {
     /// Semi-major axis minus the WGS84 equatorial radius 6378137 m (altitude of a circular orbit), m.
     pub altitude_m: f64,
+    /// Eccentricity, 0 ≤ e < 1.
     pub eccentricity: f64,
+    /// Inclination to the GCRF equator, deg.
     pub inclination_deg: f64,
+    /// Right ascension of the ascending node, deg.
     pub raan_deg: f64,
+    /// Argument of perigee, deg (undefined for e = 0: any value).
     pub arg_perigee_deg: f64,
+    /// True anomaly at the epoch, deg.
     pub true_anomaly_deg: f64,
 }
 
@@ -526,7 +536,9 @@ impl Default for KeplerianConfig {
 #[derive(Debug, Clone, PartialEq, Deserialize)]
 #[serde(deny_unknown_fields)]
 pub struct StateVectorConfig {
+    /// Position in GCRF at the epoch, m.
     pub r_gcrf_m: [f64; 3],
+    /// Velocity in GCRF at the epoch, m/s.
     pub v_gcrf_mps: [f64; 3],
 }
 
@@ -534,7 +546,9 @@ pub struct StateVectorConfig {
 #[derive(Debug, Clone, PartialEq, Deserialize)]
 #[serde(deny_unknown_fields)]
 pub struct TleConfig {
+    /// The TLE's first line (69 characters, with its checksum).
     pub line1: String,
+    /// The TLE's second line.
     pub line2: String,
 }
 
@@ -670,11 +684,15 @@ pub enum GravityModelConfig {
 pub struct ForcesConfig {
     /// `point-mass`, `j2` or `harmonics` (EGM2008 to `gravity_degree` × `gravity_order`).
     pub gravity: GravityModelConfig,
+    /// Highest degree n of the harmonics (≤ the file's; paper A.7.2: 70).
     pub gravity_degree: usize,
+    /// Highest order m of the harmonics (≤ `gravity_degree`).
     pub gravity_order: usize,
     /// ICGEM `.gfc`/`.gfc.gz` relative to the config file; empty = the embedded EGM2008 70×70.
     pub gravity_file: String,
+    /// The Sun as a third body (eq. A26).
     pub sun: bool,
+    /// The Moon as a third body (eq. A26).
     pub moon: bool,
     /// Atmospheric drag (eq. A24): `[atmosphere]` density on the `[surface_forces]` geometry.
     pub drag: bool,
@@ -841,6 +859,7 @@ impl IntegrationConfig {
 #[derive(Debug, Clone, PartialEq, Deserialize)]
 #[serde(deny_unknown_fields, default)]
 pub struct SpacecraftConfig {
+    /// Total mass, kg (drag and SRP accelerations).
     pub mass_kg: f64,
     /// Inertia about the CoM, in S (symmetric, positive definite), kg·m².
     pub inertia_s_kgm2: [[f64; 3]; 3],
@@ -1097,9 +1116,9 @@ fn absent_sections(doc: &toml::de::DeTable) -> Vec<&'static str> {
 /// Reads, parses and validates a config file (and the bases it names: [`include`]).
 pub fn load(path: &Path) -> Result<LoadedConfig, ConfigError> {
     let file = path.display().to_string();
-    let text = std::fs::read_to_string(path).map_err(|e| ConfigError::Io {
+    let text = builtin::read(path).map_err(|message| ConfigError::Io {
         file: file.clone(),
-        message: e.to_string(),
+        message,
     })?;
     let (config, sources) = parse(path, text)?;
     Ok(LoadedConfig {

@@ -581,3 +581,23 @@ fn a_base_in_another_directory_keeps_its_file_paths() {
         Ok(_) => panic!("built with a bad coefficient file"),
     }
 }
+
+#[test]
+fn a_builtin_config_is_the_file_of_hil_config_with_its_bases_wherever_the_binary_runs() {
+    let dir = Path::new(env!("CARGO_MANIFEST_DIR")).join("hil-config");
+    for name in ["picsat", "oils-udp"] {
+        let from_file = config::load(&dir.join(format!("{name}.toml"))).unwrap();
+        let builtin = config::load(Path::new(&format!("builtin:{name}"))).unwrap();
+        assert_eq!(builtin.config, from_file.config, "{name}");
+    }
+    // oils-udp stands on picsat: the builtin chain names both.
+    let b = config::load(Path::new("builtin:oils-udp.toml")).unwrap();
+    assert_eq!(b.bases(), ["builtin:picsat.toml"]);
+    let e = config::load(Path::new("builtin:nope"))
+        .unwrap_err()
+        .to_string();
+    assert!(
+        e.contains("builtin:nope") && e.contains("there are builtin:picsat"),
+        "{e}"
+    );
+}

@@ -93,7 +93,7 @@ impl Sources {
             let written = value.map_err(|()| {
                 fail("must be a string: the path of the base file, relative to this file".into())
             })?;
-            let next = path.parent().unwrap_or(Path::new("")).join(written);
+            let next = super::builtin::base_of(&path, written);
             let names = |extra: &Path| {
                 sources
                     .iter()
@@ -111,7 +111,7 @@ impl Sources {
                     names(&next)
                 )));
             }
-            let text = std::fs::read_to_string(&next)
+            let text = super::builtin::read(&next)
                 .map_err(|e| fail(format!("cannot read {}: {e}", next.display())))?;
             let rel_dir = src
                 .rel_dir
