@@ -417,3 +417,78 @@ fn run_can_opens_the_interface_or_says_why_not() {
         "is not a bit rate",
     );
 }
+
+/// The subcommands `adcs-hil --help` lists.
+fn subcommands() -> Vec<String> {
+    let o = run(&["--help"]);
+    assert!(o.status.success());
+    let text = String::from_utf8_lossy(&o.stdout).to_string();
+    let list = text
+        .split("Commands:")
+        .nth(1)
+        .expect("a Commands: section")
+        .split("\n\n")
+        .next()
+        .unwrap()
+        .to_string();
+    list.lines()
+        .filter_map(|l| l.split_whitespace().next().map(str::to_string))
+        .filter(|c| c != "help")
+        .collect()
+}
+
+#[test]
+fn every_subcommand_has_help_with_an_example_and_its_examples_name_real_subcommands() {
+    let subs = subcommands();
+    assert!(subs.len() >= 7, "{subs:?}");
+    for sub in &subs {
+        let o = run(&[sub, "--help"]);
+        assert!(o.status.success(), "{sub} --help: {}", stderr(&o));
+        let help = String::from_utf8_lossy(&o.stdout).to_string();
+        assert!(
+            help.contains("Example"),
+            "`adcs-hil {sub} --help` has no example:\n{help}"
+        );
+        // Every example line starts with the binary and names this subcommand.
+        let examples: Vec<&str> = help
+            .lines()
+            .map(str::trim)
+            .filter(|l| l.starts_with("adcs-hil "))
+            .collect();
+        assert!(
+            examples
+                .iter()
+                .any(|e| e.split_whitespace().nth(1) == Some(sub.as_str())),
+            "{sub}: no `adcs-hil {sub} …` example line"
+        );
+        for e in examples {
+            let named = e.split_whitespace().nth(1).unwrap_or("");
+            assert!(
+                subs.iter().any(|s| s == named),
+                "{sub}: example `{e}` names no subcommand"
+            );
+        }
+    }
+}
+
+#[test]
+fn the_help_examples_of_check_config_and_simulate_run() {
+    // The examples that need no daemon and take a second: each must exit 0.
+    let dir = tmp("examples");
+    let o = run(&["check-config", "builtin:oils-udp"]);
+    assert!(o.status.success(), "{}", stderr(&o));
+    let o = run(&[
+        "simulate",
+        "builtin:picsat",
+        "--controller",
+        "bdot",
+        "--duration",
+        "5",
+        "--out",
+        dir.join("detumble").to_str().unwrap(),
+        "--force",
+    ]);
+    assert!(o.status.success(), "{}", stderr(&o));
+    let o = run(&["simulate", PICSAT, "--torque-budget", "--duration", "20"]);
+    assert!(o.status.success(), "{}", stderr(&o));
+}

@@ -440,3 +440,43 @@ fn the_schema_walk_finds_nested_tables_arrays_of_tables_and_choices() {
     assert_eq!(unit("devices.rw_x.axis_s"), "—");
     assert_eq!(unit("unit.power.rail_voltage_v"), "V");
 }
+
+#[test]
+fn docs_faults_md_covers_every_config_fault_kind_and_every_wire_fault_kind() {
+    let faults = std::fs::read_to_string(Path::new(ROOT).join("docs/faults.md")).unwrap();
+    let keys = schema();
+    let Some(Kind::Choice(kinds)) = keys
+        .iter()
+        .find(|k| k.path == "devices.faults[].fault.kind")
+        .map(|k| k.kind.clone())
+    else {
+        panic!("no fault kind in the schema")
+    };
+    for k in &kinds {
+        assert!(
+            faults.contains(&format!("| `{k}` |")),
+            "docs/faults.md lacks `{k}`"
+        );
+    }
+    // The wire's kinds: SPEC.md's FaultKind table (`| `0x01` | 1 | `StuckOutput` |`).
+    let spec = std::fs::read_to_string(Path::new(ROOT).join("protocol/SPEC.md")).unwrap();
+    let table = spec
+        .split("#### `FaultKind`")
+        .nth(1)
+        .expect("SPEC.md has the FaultKind table")
+        .split("\n#")
+        .next()
+        .unwrap();
+    let wire: Vec<&str> = table
+        .lines()
+        .filter(|l| l.starts_with("| `0x"))
+        .filter_map(|l| l.split('`').nth(3))
+        .collect();
+    assert!(wire.len() >= 20, "{wire:?}");
+    for w in wire {
+        assert!(
+            faults.contains(&format!("`{w}` (0x")),
+            "docs/faults.md lacks wire kind {w}"
+        );
+    }
+}

@@ -5,8 +5,11 @@ use anyhow::Result;
 use std::path::PathBuf;
 
 #[derive(Debug, clap::Args)]
+#[command(
+    after_help = "Examples:\n  adcs-hil check-config hil-config/picsat.toml\n  adcs-hil check-config builtin:oils-udp      # a config compiled into the binary\n\nEvery key: docs/config.md."
+)]
 pub struct Args {
-    /// Scenario TOML file.
+    /// Scenario TOML file, or `builtin:NAME` (picsat, oils-udp, bench-uart, bench-can, ci-vcan).
     pub file: PathBuf,
 }
 

@@ -65,7 +65,12 @@ point; empty lines and `#` lines are skipped; utc is ISO 8601 (2018-01-22T00:00:
   igrf       reads utc,lat_deg,lon_deg,alt_km; writes them + b_north_nt,b_east_nt,b_down_nt,b_total_nt,decimal_year
   msis       reads utc,lat_deg,lon_deg,alt_km,f107,f107a,ap [+ ap_array]; writes them + doy,ut_s,lst_h,rho_kgm3,t_k,t_exo_k
   sun, moon  reads utc; writes utc,x_m,y_m,z_m (GCRF)
---out is written whole or not at all (an existing file is kept when the run fails) and may not be the input.";
+--out is written whole or not at all (an existing file is kept when the run fails) and may not be the input.
+
+Examples:
+  adcs-hil env igrf --csv points.csv --out b.csv
+  adcs-hil env msis --csv points.csv --out rho.csv
+  adcs-hil env sun --csv times.csv --out sun.csv";
 
 #[derive(Debug, clap::Args)]
 #[command(after_help = COLUMNS)]

@@ -43,6 +43,9 @@ use std::path::PathBuf;
 
 #[derive(Debug, clap::Args)]
 #[command(allow_negative_numbers = true)]
+#[command(
+    after_help = "Examples:\n  adcs-hil propagate --config hil-config/picsat.toml --duration 86400 --out eph.csv\n  adcs-hil propagate --epoch 2018-01-22T00:00:00Z --r-gcrf 6883137,0,0 --v-gcrf 0,-986.7,7545.7 \\\n      --duration 86400 --output-step 60 --forces grav:70x70,sun,moon --out eph.csv"
+)]
 #[command(group(clap::ArgGroup::new("source").required(true).args(["r_gcrf", "tle1", "config"])))]
 pub struct Args {
     /// Start epoch, ISO 8601 UTC (required with --r-gcrf; optional with a TLE).

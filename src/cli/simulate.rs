@@ -19,8 +19,11 @@ use std::path::PathBuf;
 use std::time::{Duration, Instant};
 
 #[derive(Debug, clap::Args)]
+#[command(
+    after_help = "Examples:\n  adcs-hil simulate hil-config/picsat.toml --out out/picsat          # one orbit, actuators idle\n  adcs-hil simulate builtin:picsat --controller bdot --duration 7200 --out out/detumble --force\n  adcs-hil simulate hil-config/picsat.toml --torque-budget           # the paper's Figure 13 as a table"
+)]
 pub struct Args {
-    /// Scenario TOML file.
+    /// Scenario TOML file, or `builtin:NAME` (e.g. `builtin:picsat`).
     pub file: PathBuf,
     /// Output folder (created if needed). It must be new, empty, or hold a previous run,
     /// which only `--force` replaces; a folder with other files is refused.
