@@ -2,7 +2,7 @@
 //! module with `mod common;`): NaN-safe maxima (`check`), the CSV reader that checks row
 //! counts (`csv`), the reference files (`data`, `orekit`, `frames`), the counting allocator
 //! (`alloc`), the device-statistics helpers (`allan`, `gyro`), and the in-process unit fixture
-//! (`unit`).
+//! (`unit`), tshark with the Lua dissector (`wireshark`).
 #![allow(dead_code)]
 pub mod alloc;
 // Index loops over several arrays at once (the users that include only `gyro` lint it too).
@@ -21,3 +21,4 @@ pub mod orekit;
 pub mod pty;
 pub mod series;
 pub mod unit;
+pub mod wireshark;

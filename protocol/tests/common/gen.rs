@@ -742,3 +742,145 @@ pub fn c_harness_gen() -> String {
     s.push_str("    default: return IADCS_E_UNKNOWN;\n    }\n}\n");
     s
 }
+
+// ------------------------------------------------------------------------------ Wireshark
+
+fn lua_str(s: &str) -> String {
+    let mut o = String::from("\"");
+    for c in s.trim().chars() {
+        match c {
+            '"' => o.push_str("\\\""),
+            '\\' => o.push_str("\\\\"),
+            '\n' => o.push_str("\\n"),
+            c => o.push(c),
+        }
+    }
+    o.push('"');
+    o
+}
+
+/// The Lua name of a field's element type: a primitive's (`u16`, `f32` …) or a named type's.
+fn lua_ty(t: &Ty) -> &'static str {
+    match t.shape {
+        Shape::Prim(p) => p.name(),
+        Shape::Enum(_) | Shape::Struct(_) => t.name,
+    }
+}
+
+/// A payload as the Lua table names it: `nil` (none), or a type name (a top-level array or
+/// primitive gets its element type and count).
+fn lua_payload(t: &Ty) -> String {
+    if t.size() == 0 {
+        return "nil".into();
+    }
+    match (t.shape, t.count) {
+        (Shape::Struct(_), 1) => lua_str(t.name),
+        _ => format!("{{ ty = {}, count = {} }}", lua_str(lua_ty(t)), t.count),
+    }
+}
+
+const LUA_BANNER: &str = "-- GENERATED from the iadcs-protocol crate's layout tables by protocol/tests/common/gen.rs.\n-- Do not edit: run `IADCS_BLESS=1 cargo test -p iadcs-protocol` to regenerate. Byte layouts:\n-- protocol/SPEC.md. Loaded by iadcs.lua (the dissector) from its own folder.\n";
+
+/// `protocol/wireshark/iadcs_fields.lua`: every payload type (fields in wire order with type,
+/// count, unit and description), every enumeration, and both command tables, for the
+/// dissector `protocol/wireshark/iadcs.lua`.
+pub fn wireshark_lua() -> String {
+    let mut s = format!("{LUA_BANNER}\nlocal M = {{}}\n\n");
+    s.push_str("-- Payload structs: fields in wire order (big-endian, no padding).\nM.types = {\n");
+    for t in all_types() {
+        let Shape::Struct(fields) = t.shape else {
+            continue;
+        };
+        writeln!(
+            s,
+            "  [{}] = {{ size = {}, doc = {}, fields = {{",
+            lua_str(t.name),
+            t.size(),
+            lua_str(t.doc)
+        )
+        .unwrap();
+        for f in fields {
+            writeln!(
+                s,
+                "    {{ name = {}, ty = {}, count = {}, unit = {}, doc = {} }},",
+                lua_str(f.name),
+                lua_str(lua_ty(&f.ty)),
+                f.ty.count,
+                lua_str(f.unit),
+                lua_str(f.doc)
+            )
+            .unwrap();
+        }
+        s.push_str("  } },\n");
+    }
+    s.push_str("}\n\n-- Enumerations (one byte): value → name.\nM.enums = {\n");
+    for t in all_types() {
+        let Shape::Enum(values) = t.shape else {
+            continue;
+        };
+        write!(s, "  [{}] = {{", lua_str(t.name)).unwrap();
+        for (v, n) in values {
+            write!(s, " [0x{v:02X}] = {},", lua_str(n)).unwrap();
+        }
+        s.push_str(" },\n");
+    }
+    s.push_str("}\n\n");
+    let ops = |s: &mut String, name: &str, rows: Vec<(u16, &str, Ty, Ty, &str)>| {
+        writeln!(
+            s,
+            "-- {name}: command ID (group << 8 | cmd) → name, request and response payloads.\nM.{name} = {{"
+        )
+        .unwrap();
+        for (id, n, req, resp, d) in rows {
+            writeln!(
+                s,
+                "  [0x{id:04X}] = {{ name = {}, request = {}, response = {}, doc = {} }},",
+                lua_str(n),
+                lua_payload(&req),
+                lua_payload(&resp),
+                lua_str(d)
+            )
+            .unwrap();
+        }
+        s.push_str("}\n\n");
+    };
+    ops(
+        &mut s,
+        "unit",
+        unit::Op::ALL
+            .iter()
+            .map(|o| {
+                (
+                    o.id().to_u16(),
+                    o.name(),
+                    o.request(),
+                    o.response(),
+                    o.doc(),
+                )
+            })
+            .collect(),
+    );
+    ops(
+        &mut s,
+        "sim",
+        sim::Op::ALL
+            .iter()
+            .map(|o| {
+                (
+                    o.id().to_u16(),
+                    o.name(),
+                    o.request(),
+                    o.response(),
+                    o.doc(),
+                )
+            })
+            .collect(),
+    );
+    writeln!(
+        s,
+        "-- The payload of every Error message.\nM.error_reply = {}\n\nreturn M",
+        lua_payload(&ErrorReply::TY)
+    )
+    .unwrap();
+    s
+}

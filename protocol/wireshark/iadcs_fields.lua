@@ -1,0 +1,426 @@
+-- GENERATED from the iadcs-protocol crate's layout tables by protocol/tests/common/gen.rs.
+-- Do not edit: run `IADCS_BLESS=1 cargo test -p iadcs-protocol` to regenerate. Byte layouts:
+-- protocol/SPEC.md. Loaded by iadcs.lua (the dissector) from its own folder.
+
+local M = {}
+
+-- Payload structs: fields in wire order (big-endian, no padding).
+M.types = {
+  ["Identity"] = { size = 8, doc = "Identification string (8 bytes, ASCII, e.g. `iADCS100`).", fields = {
+    { name = "name", ty = "u8", count = 8, unit = "", doc = "ASCII characters." },
+  } },
+  ["DateTime"] = { size = 6, doc = "Date and time of the unit clock (6 bytes).", fields = {
+    { name = "seconds", ty = "u32", count = 1, unit = "s", doc = "Whole seconds since 1970-01-01 00:00:00 UTC." },
+    { name = "millis", ty = "u16", count = 1, unit = "ms", doc = "Milliseconds." },
+  } },
+  ["PowerCycle"] = { size = 2, doc = "Switch devices on or off (2 bytes).", fields = {
+    { name = "state", ty = "PowerSwitch", count = 1, unit = "", doc = "On (0x55) or off (0xAA)." },
+    { name = "devices", ty = "u8", count = 1, unit = "", doc = "Devices: bit 0 wheels, bit 1 star tracker, bit 2 sun sensors, bit 3 iADCS." },
+  } },
+  ["StandardTm"] = { size = 60, doc = "Standard telemetry (60 bytes): registers, unit time, temperatures, power (`AA 31`).", fields = {
+    { name = "status", ty = "u32", count = 1, unit = "", doc = "Status register (bits in `status::`)." },
+    { name = "error", ty = "u32", count = 1, unit = "", doc = "Error register (device bits as the HIL mask)." },
+    { name = "control_status", ty = "u32", count = 1, unit = "", doc = "Control status register." },
+    { name = "control_error", ty = "u32", count = 1, unit = "", doc = "Control error register." },
+    { name = "livelihood", ty = "u32", count = 1, unit = "", doc = "Livelihood register: one bit per device that answered in the last cycle (HIL mask bits)." },
+    { name = "epoch_s", ty = "u32", count = 1, unit = "s", doc = "Unit time, whole seconds since 1970-01-01 UTC." },
+    { name = "epoch_ms", ty = "u16", count = 1, unit = "ms", doc = "Unit time, milliseconds part." },
+    { name = "temp_gyro1_c", ty = "i8", count = 1, unit = "degC", doc = "Gyro 1 temperature." },
+    { name = "temp_gyro2_c", ty = "i8", count = 1, unit = "degC", doc = "Gyro 2 temperature." },
+    { name = "temp_mtq_x_c", ty = "i8", count = 1, unit = "degC", doc = "Magnetorquer X temperature." },
+    { name = "temp_mtq_y_c", ty = "i8", count = 1, unit = "degC", doc = "Magnetorquer Y temperature." },
+    { name = "temp_mtq_z_c", ty = "i8", count = 1, unit = "degC", doc = "Magnetorquer Z temperature." },
+    { name = "temp_cpu_c", ty = "i8", count = 1, unit = "degC", doc = "Control processor temperature." },
+    { name = "temp_rw_x_c", ty = "i8", count = 1, unit = "degC", doc = "Reaction wheel X temperature." },
+    { name = "temp_rw_y_c", ty = "i8", count = 1, unit = "degC", doc = "Reaction wheel Y temperature." },
+    { name = "temp_rw_z_c", ty = "i8", count = 1, unit = "degC", doc = "Reaction wheel Z temperature." },
+    { name = "temp_st200_c", ty = "i8", count = 1, unit = "degC", doc = "Star tracker temperature." },
+    { name = "power", ty = "PowerStatus", count = 1, unit = "", doc = "Power status." },
+  } },
+  ["PowerStatus"] = { size = 24, doc = "Power status (24 bytes): four rails (`AA 33`).", fields = {
+    { name = "mtq", ty = "PowerRail", count = 1, unit = "", doc = "Magnetorquer rail." },
+    { name = "st200", ty = "PowerRail", count = 1, unit = "", doc = "Star tracker rail." },
+    { name = "adcs_3v3", ty = "PowerRail", count = 1, unit = "", doc = "iADCS 3.3 V rail." },
+    { name = "rw", ty = "PowerRail", count = 1, unit = "", doc = "Reaction wheel rail." },
+  } },
+  ["PowerRail"] = { size = 6, doc = "One supply rail in the power status (6 bytes).", fields = {
+    { name = "current_ma", ty = "u16", count = 1, unit = "mA", doc = "Current." },
+    { name = "power_mw", ty = "u16", count = 1, unit = "mW", doc = "Power." },
+    { name = "voltage_mv", ty = "u16", count = 1, unit = "mV", doc = "Voltage." },
+  } },
+  ["ExtendedTm"] = { size = 183, doc = "Extended telemetry (183 bytes): standard + sensor + actuator + attitude (`AA 32`).", fields = {
+    { name = "standard", ty = "StandardTm", count = 1, unit = "", doc = "Standard telemetry." },
+    { name = "sensor", ty = "SensorTm", count = 1, unit = "", doc = "Sensor telemetry." },
+    { name = "actuator", ty = "ActuatorTm", count = 1, unit = "", doc = "Actuator telemetry." },
+    { name = "attitude", ty = "AttitudeTm", count = 1, unit = "", doc = "Attitude telemetry." },
+  } },
+  ["SensorTm"] = { size = 74, doc = "Sensor telemetry (74 bytes): the latest reading of every sensor (`AA 35`).", fields = {
+    { name = "mag_ut", ty = "f32", count = 3, unit = "uT", doc = "Magnetic field, body frame." },
+    { name = "accel_mps2", ty = "f32", count = 3, unit = "m/s2", doc = "Accelerometer, body frame." },
+    { name = "gyro1_mdps", ty = "f32", count = 3, unit = "mdeg/s", doc = "Gyro 1 rate, body frame." },
+    { name = "gyro2_mdps", ty = "f32", count = 3, unit = "mdeg/s", doc = "Gyro 2 rate, body frame." },
+    { name = "st_time_s", ty = "u64", count = 1, unit = "s", doc = "Star tracker solution time, whole seconds since 1970-01-01 UTC (unit clock)." },
+    { name = "st_time_ms", ty = "u16", count = 1, unit = "ms", doc = "Star tracker solution time, milliseconds part." },
+    { name = "st_q", ty = "f32", count = 4, unit = "", doc = "Star tracker attitude quaternion q_b_i, scalar first." },
+  } },
+  ["ActuatorTm"] = { size = 21, doc = "Actuator telemetry (21 bytes): wheels X, Y, Z and magnetorquer targets (`AA 36`).", fields = {
+    { name = "wheels", ty = "WheelTm", count = 3, unit = "", doc = "Reaction wheels X, Y, Z." },
+    { name = "mtq_target_ma_m2", ty = "i16", count = 3, unit = "mA.m2", doc = "Magnetorquer dipole targets X, Y, Z." },
+  } },
+  ["WheelTm"] = { size = 5, doc = "One reaction wheel in the actuator telemetry (5 bytes).", fields = {
+    { name = "speed_rpm", ty = "i16", count = 1, unit = "rpm", doc = "Measured speed." },
+    { name = "target", ty = "i16", count = 1, unit = "", doc = "Last target: rpm in speed mode, rpm/s in acceleration mode." },
+    { name = "mode", ty = "RwTargetMode", count = 1, unit = "", doc = "What `target` is." },
+  } },
+  ["AttitudeTm"] = { size = 28, doc = "Attitude telemetry (28 bytes): the unit's attitude estimate (`AA 37`).", fields = {
+    { name = "q", ty = "f32", count = 4, unit = "", doc = "Estimated attitude q_b_i, scalar first." },
+    { name = "omega_radps", ty = "f32", count = 3, unit = "rad/s", doc = "Estimated body rate." },
+  } },
+  ["ExtSensorTm"] = { size = 154, doc = "Extended sensor telemetry (154 bytes): sensor telemetry + per-sensor time stamps (`AA 38`).", fields = {
+    { name = "sensor", ty = "SensorTm", count = 1, unit = "", doc = "Sensor telemetry." },
+    { name = "mag_ms", ty = "u64", count = 1, unit = "ms", doc = "Magnetometer sample time (unit clock, ms since 1970)." },
+    { name = "accel_ms", ty = "u64", count = 1, unit = "ms", doc = "Accelerometer sample time." },
+    { name = "gyro1_ms", ty = "u64", count = 1, unit = "ms", doc = "Gyro 1 sample time." },
+    { name = "gyro2_ms", ty = "u64", count = 1, unit = "ms", doc = "Gyro 2 sample time." },
+    { name = "sun_ms", ty = "u64", count = 6, unit = "ms", doc = "Sun sensors 1–6 sample times." },
+  } },
+  ["ExtActuatorTm"] = { size = 53, doc = "Extended actuator telemetry (53 bytes): actuator telemetry + time stamps (`AA 39`).", fields = {
+    { name = "actuator", ty = "ActuatorTm", count = 1, unit = "", doc = "Actuator telemetry." },
+    { name = "rw_ms", ty = "u64", count = 1, unit = "ms", doc = "Wheel speed measurement time." },
+    { name = "mtq_ms", ty = "u64", count = 3, unit = "ms", doc = "Magnetorquer X, Y, Z target times." },
+  } },
+  ["ExtAttitudeTm"] = { size = 36, doc = "Extended attitude telemetry (36 bytes): attitude telemetry + star tracker time (`AA 3A`).", fields = {
+    { name = "attitude", ty = "AttitudeTm", count = 1, unit = "", doc = "Attitude telemetry." },
+    { name = "st_ms", ty = "u64", count = 1, unit = "ms", doc = "Star tracker solution time." },
+  } },
+  ["MagneticTm"] = { size = 32, doc = "Magnetic telemetry (32 bytes): measured and final (possibly emulated) field (`AA 3B`).", fields = {
+    { name = "measured_ut", ty = "f32", count = 3, unit = "uT", doc = "Field measured by the magnetometer, body frame." },
+    { name = "final_ut", ty = "f32", count = 3, unit = "uT", doc = "Field the controllers use (emulated from the model when rotating too fast)." },
+    { name = "time_ms", ty = "u64", count = 1, unit = "ms", doc = "Sample time." },
+  } },
+  ["MemberInterval"] = { size = 9, doc = "Update interval of one member (9 bytes).", fields = {
+    { name = "member", ty = "Member", count = 1, unit = "", doc = "The member." },
+    { name = "interval_ms", ty = "u64", count = 1, unit = "ms", doc = "Interval." },
+  } },
+  ["MemberSelect"] = { size = 1, doc = "Select a member (1 byte).", fields = {
+    { name = "member", ty = "Member", count = 1, unit = "", doc = "The member." },
+  } },
+  ["Interval64"] = { size = 8, doc = "A 64-bit interval (8 bytes).", fields = {
+    { name = "interval_ms", ty = "u64", count = 1, unit = "ms", doc = "Interval." },
+  } },
+  ["HilStatus"] = { size = 4, doc = "HIL status register (4 bytes; bits in [`hil`]).", fields = {
+    { name = "mask", ty = "u32", count = 1, unit = "", doc = "Device bits." },
+  } },
+  ["Subscription"] = { size = 6, doc = "Subscribe to a telemetry frame (6 bytes): the unit pushes the response of `telemetry` as a `Telemetry` message every `interval_ms` of simulation time; 0 cancels that subscription. The push period is not the sample period of the values (each member's update interval): a push carries the latest samples with their own time stamps.", fields = {
+    { name = "telemetry", ty = "CommandId", count = 1, unit = "", doc = "A Get… command with return data and no request parameters (not `GetMemberUpdateInterval`)." },
+    { name = "interval_ms", ty = "u32", count = 1, unit = "ms", doc = "Push period; 0 = stop, else 1–3600000." },
+  } },
+  ["CommandId"] = { size = 2, doc = "A two-byte command ID (group, command).", fields = {
+    { name = "group", ty = "u8", count = 1, unit = "", doc = "command group" },
+    { name = "cmd", ty = "u8", count = 1, unit = "", doc = "command within the group" },
+  } },
+  ["SunSensors"] = { size = 96, doc = "HIL or reading: all six sun sensors (96 bytes).", fields = {
+    { name = "sensors", ty = "SunSensorValue", count = 6, unit = "", doc = "Sensors 1–6." },
+  } },
+  ["SunSensorValue"] = { size = 16, doc = "One sun sensor value (16 bytes).", fields = {
+    { name = "vector", ty = "f32", count = 3, unit = "", doc = "Sun unit vector, body frame." },
+    { name = "intensity", ty = "f32", count = 1, unit = "", doc = "Intensity, 0–1 (0: the Sun is not seen, the vector is then 0 or any)." },
+  } },
+  ["RwSpeeds"] = { size = 6, doc = "Speeds of all wheels (6 bytes).", fields = {
+    { name = "rpm", ty = "i16", count = 3, unit = "rpm", doc = "X, Y, Z." },
+  } },
+  ["RwAccels"] = { size = 6, doc = "Accelerations of all wheels (6 bytes).", fields = {
+    { name = "rpmps", ty = "i16", count = 3, unit = "rpm/s", doc = "X, Y, Z." },
+  } },
+  ["RwSleep"] = { size = 1, doc = "Sleep mode of one or all wheels (1 byte).", fields = {
+    { name = "mode", ty = "SleepMode", count = 1, unit = "", doc = "Sleep mode." },
+  } },
+  ["Dipoles"] = { size = 6, doc = "Dipoles of all magnetorquers (6 bytes).", fields = {
+    { name = "ma_m2", ty = "i16", count = 3, unit = "mA.m2", doc = "X, Y, Z." },
+  } },
+  ["RelaxTime"] = { size = 2, doc = "Magnetorquer relax time (2 bytes): the time an MTQ needs to build up or destroy its field; the magnetometer samples after the MTQs have been off this long. Negative: out of range.", fields = {
+    { name = "ms", ty = "i16", count = 1, unit = "ms", doc = "Relax time." },
+  } },
+  ["Dipole"] = { size = 2, doc = "Dipole of one magnetorquer (2 bytes).", fields = {
+    { name = "ma_m2", ty = "i16", count = 1, unit = "mA.m2", doc = "Dipole." },
+  } },
+  ["RwSpeed"] = { size = 2, doc = "Speed of one wheel (2 bytes).", fields = {
+    { name = "rpm", ty = "i16", count = 1, unit = "rpm", doc = "Speed." },
+  } },
+  ["RwAccel"] = { size = 2, doc = "Acceleration of one wheel (2 bytes).", fields = {
+    { name = "rpmps", ty = "i16", count = 1, unit = "rpm/s", doc = "Acceleration." },
+  } },
+  ["RwId"] = { size = 4, doc = "Wheel identifier (4 bytes).", fields = {
+    { name = "id", ty = "u32", count = 1, unit = "", doc = "Wheel ID." },
+  } },
+  ["Quaternion"] = { size = 16, doc = "HIL: star tracker quaternion (16 bytes).", fields = {
+    { name = "q", ty = "f32", count = 4, unit = "", doc = "q_b_i, scalar first." },
+  } },
+  ["GyroRate"] = { size = 12, doc = "HIL: gyro rate (12 bytes).", fields = {
+    { name = "radps", ty = "f32", count = 3, unit = "rad/s", doc = "Rate, body frame." },
+  } },
+  ["GyroRateTm"] = { size = 20, doc = "Gyro reading with its time (20 bytes).", fields = {
+    { name = "radps", ty = "f32", count = 3, unit = "rad/s", doc = "Rate, body frame." },
+    { name = "time_ms", ty = "u64", count = 1, unit = "ms", doc = "Sample time." },
+  } },
+  ["Interval32"] = { size = 4, doc = "A 32-bit interval (4 bytes).", fields = {
+    { name = "interval_ms", ty = "u32", count = 1, unit = "ms", doc = "Interval." },
+  } },
+  ["Accel"] = { size = 12, doc = "HIL or reading: acceleration (12 bytes).", fields = {
+    { name = "mps2", ty = "f32", count = 3, unit = "m/s2", doc = "Acceleration, body frame." },
+  } },
+  ["MagField"] = { size = 12, doc = "HIL or reading: magnetic field (12 bytes).", fields = {
+    { name = "tesla", ty = "f32", count = 3, unit = "T", doc = "Field, body frame." },
+  } },
+  ["BdotGain"] = { size = 4, doc = "B-dot controller gain (4 bytes).", fields = {
+    { name = "gain", ty = "f32", count = 1, unit = "A.m2.s/T", doc = "Gain k in m = -k dB/dt." },
+  } },
+  ["ModeWindow"] = { size = 17, doc = "Start/stop a mode in a time window (17 bytes): Detumbling, Nadir pointing.", fields = {
+    { name = "start", ty = "StartStop", count = 1, unit = "", doc = "Start or stop." },
+    { name = "start_ms", ty = "u64", count = 1, unit = "ms", doc = "Start time (unit clock); 0 = now." },
+    { name = "stop_ms", ty = "u64", count = 1, unit = "ms", doc = "Stop time (unit clock); 0 = never." },
+  } },
+  ["SunPointing"] = { size = 30, doc = "Sun pointing parameters (30 bytes).", fields = {
+    { name = "start", ty = "StartStop", count = 1, unit = "", doc = "Start or stop." },
+    { name = "start_ms", ty = "u64", count = 1, unit = "ms", doc = "Start time; 0 = now." },
+    { name = "stop_ms", ty = "u64", count = 1, unit = "ms", doc = "Stop time; 0 = never." },
+    { name = "actuator", ty = "SunActuator", count = 1, unit = "", doc = "Actuators." },
+    { name = "target_sun_b", ty = "f32", count = 3, unit = "", doc = "Body axis to point at the Sun (unit vector)." },
+  } },
+  ["SunPointingStatus"] = { size = 25, doc = "Sun pointing status (25 bytes).", fields = {
+    { name = "sun_b", ty = "f32", count = 3, unit = "", doc = "Measured Sun vector, body frame." },
+    { name = "valid", ty = "u8", count = 1, unit = "", doc = "Sun vector valid (0/1)." },
+    { name = "actuator_rpm", ty = "f32", count = 3, unit = "rpm", doc = "Actuator command, body frame (wheel speed)." },
+  } },
+  ["TargetPointing"] = { size = 49, doc = "Target pointing parameters (49 bytes): slew from `q_start_i` at `start_ms` to `q_stop_i` at `stop_ms` at constant rate; `q_start_i == q_stop_i` holds an inertial target attitude.", fields = {
+    { name = "start", ty = "StartStop", count = 1, unit = "", doc = "Start or stop." },
+    { name = "start_ms", ty = "u64", count = 1, unit = "ms", doc = "Start time; 0 = now." },
+    { name = "stop_ms", ty = "u64", count = 1, unit = "ms", doc = "Stop time; 0 = never." },
+    { name = "q_start_i", ty = "f32", count = 4, unit = "", doc = "Target q_b_i at start, scalar first." },
+    { name = "q_stop_i", ty = "f32", count = 4, unit = "", doc = "Target q_b_i at stop, scalar first." },
+  } },
+  ["TargetPointingStatus"] = { size = 61, doc = "Target pointing status (61 bytes): ESA's four fields, then the loop's state and its own estimate of the boresight pointing error (ours).", fields = {
+    { name = "omega_radps", ty = "f32", count = 3, unit = "rad/s", doc = "Body rate." },
+    { name = "q", ty = "f32", count = 4, unit = "", doc = "Attitude q_b_i." },
+    { name = "q_target", ty = "f32", count = 4, unit = "", doc = "Current target q_b_i." },
+    { name = "rw_rpm", ty = "f32", count = 3, unit = "rpm", doc = "Wheel speeds." },
+    { name = "state", ty = "PointingState", count = 1, unit = "", doc = "The control loop's state." },
+    { name = "error_rad", ty = "f32", count = 1, unit = "rad", doc = "The unit's estimate of the boresight's angle from the target (from its attitude estimate, not the truth); 0 while not engaged." },
+  } },
+  ["SimStatus"] = { size = 32, doc = "Simulation status (32 bytes).", fields = {
+    { name = "state", ty = "RunState", count = 1, unit = "", doc = "Run state." },
+    { name = "clock", ty = "ClockMode", count = 1, unit = "", doc = "Clock mode." },
+    { name = "t_ns", ty = "u64", count = 1, unit = "ns", doc = "Simulation time since the scenario epoch." },
+    { name = "steps", ty = "u64", count = 1, unit = "", doc = "Steps taken." },
+    { name = "speed", ty = "f32", count = 1, unit = "", doc = "Speed factor: 1 realtime, K scaled, 0 fast and lockstep." },
+    { name = "overruns", ty = "u32", count = 1, unit = "", doc = "Step-deadline overruns." },
+    { name = "active_faults", ty = "u16", count = 1, unit = "", doc = "Active faults." },
+    { name = "link_errors", ty = "u32", count = 1, unit = "", doc = "Frames dropped as malformed on all links." },
+  } },
+  ["StepCount"] = { size = 4, doc = "Step N (4 bytes).", fields = {
+    { name = "steps", ty = "u32", count = 1, unit = "", doc = "Steps to take." },
+  } },
+  ["SimTime"] = { size = 8, doc = "Run until a simulation time (8 bytes).", fields = {
+    { name = "t_ns", ty = "u64", count = 1, unit = "ns", doc = "Simulation time since the scenario epoch." },
+  } },
+  ["SpeedFactor"] = { size = 4, doc = "Speed factor (4 bytes).", fields = {
+    { name = "factor", ty = "f32", count = 1, unit = "", doc = "× real time: 0 = fast, 1 = realtime, else scaled (0.01–1000)." },
+  } },
+  ["ClockSetting"] = { size = 5, doc = "Clock mode and speed (5 bytes): `SetClockMode`.", fields = {
+    { name = "mode", ty = "ClockMode", count = 1, unit = "", doc = "Clock mode." },
+    { name = "speed", ty = "f32", count = 1, unit = "", doc = "K of `Scaled` (× real time, 0.01–1000); senders write 0 for the other modes, receivers ignore it." },
+  } },
+  ["Timing"] = { size = 56, doc = "The step thread's timing (56 bytes): wall time since the run started and the lateness of its paced steps (all 0 before the first paced step).", fields = {
+    { name = "wall_ns", ty = "u64", count = 1, unit = "ns", doc = "Wall time since the first step was allowed." },
+    { name = "samples", ty = "u64", count = 1, unit = "", doc = "Paced steps measured." },
+    { name = "p50_ns", ty = "u64", count = 1, unit = "ns", doc = "Median lateness." },
+    { name = "p99_ns", ty = "u64", count = 1, unit = "ns", doc = "99th percentile lateness." },
+    { name = "p999_ns", ty = "u64", count = 1, unit = "ns", doc = "99.9th percentile lateness." },
+    { name = "max_ns", ty = "u64", count = 1, unit = "ns", doc = "Largest lateness." },
+    { name = "resyncs", ty = "u32", count = 1, unit = "", doc = "Deadline resynchronisations (a step so late that pacing restarted from now)." },
+    { name = "dropped", ty = "u32", count = 1, unit = "", doc = "Outputs and events the step thread dropped on a full queue." },
+  } },
+  ["LinkSelect"] = { size = 1, doc = "Which link's counters to read (1 byte): 0 unit UDP, 1 control UDP, 2 UART, 3 CAN.", fields = {
+    { name = "link", ty = "u8", count = 1, unit = "", doc = "Link number." },
+  } },
+  ["LinkCounters"] = { size = 130, doc = "A link's cumulative counters (130 bytes).", fields = {
+    { name = "link", ty = "u8", count = 1, unit = "", doc = "Link number (as requested)." },
+    { name = "present", ty = "u8", count = 1, unit = "", doc = "1 when the daemon serves this link." },
+    { name = "frames_in", ty = "u64", count = 1, unit = "", doc = "Frames received (intact or not)." },
+    { name = "bytes_in", ty = "u64", count = 1, unit = "B", doc = "Bytes received." },
+    { name = "frames_out", ty = "u64", count = 1, unit = "", doc = "Frames sent." },
+    { name = "bytes_out", ty = "u64", count = 1, unit = "B", doc = "Bytes sent." },
+    { name = "crc_errors", ty = "u64", count = 1, unit = "", doc = "Frames dropped for a bad CRC." },
+    { name = "unknown_ids", ty = "u64", count = 1, unit = "", doc = "Requests with an unknown command ID (answered UnknownCommand)." },
+    { name = "malformed", ty = "u64", count = 1, unit = "", doc = "Frames dropped as malformed (framing: length, version, flags, stuffing)." },
+    { name = "bad_payload", ty = "u64", count = 1, unit = "", doc = "Requests refused for their payload (wrong length, value out of range)." },
+    { name = "wrong_kind", ty = "u64", count = 1, unit = "", doc = "Messages of a kind the daemon does not take." },
+    { name = "wrong_set", ty = "u64", count = 1, unit = "", doc = "Messages of the other set on this port." },
+    { name = "queue_drops", ty = "u64", count = 1, unit = "", doc = "Requests dropped on a full step-thread queue." },
+    { name = "send_errors", ty = "u64", count = 1, unit = "", doc = "Frames that could not be sent." },
+    { name = "isotp_timeouts", ty = "u64", count = 1, unit = "", doc = "ISO-TP receptions abandoned." },
+    { name = "peers_seen", ty = "u64", count = 1, unit = "", doc = "Distinct peers seen." },
+    { name = "link_down", ty = "u64", count = 1, unit = "", doc = "Times the link went down (peer vanished, device unplugged, interface down)." },
+    { name = "capture_drops", ty = "u64", count = 1, unit = "", doc = "Frames the capture could not keep (its queue full)." },
+  } },
+  ["ActiveFaults"] = { size = 44, doc = "Active faults of every device (44 bytes): one bit per fault kind the device holds.", fields = {
+    { name = "flags", ty = "u32", count = 10, unit = "", doc = "Gyro 1, gyro 2, magnetometer, star tracker, MTQ X, Y, Z, RW X, Y, Z: the simulator's fault-slot bits (its recorder names them)." },
+    { name = "live", ty = "u32", count = 1, unit = "", doc = "Live faults injected through `InjectFault` and not yet ended." },
+  } },
+  ["FaultSpec"] = { size = 35, doc = "A fault to inject (35 bytes).", fields = {
+    { name = "device", ty = "DeviceKind", count = 1, unit = "", doc = "Device class." },
+    { name = "index", ty = "u8", count = 1, unit = "", doc = "Device index within its class." },
+    { name = "kind", ty = "FaultKind", count = 1, unit = "", doc = "Fault kind." },
+    { name = "start_ns", ty = "u64", count = 1, unit = "ns", doc = "Start time (simulation time); 0 = now." },
+    { name = "duration_ns", ty = "u64", count = 1, unit = "ns", doc = "Duration; 0 = until cleared." },
+    { name = "params", ty = "f32", count = 4, unit = "", doc = "Kind-specific parameters (see [`FaultKind`])." },
+  } },
+  ["FaultHandle"] = { size = 2, doc = "Handle of an injected fault (2 bytes); 0xFFFF in ClearFault = all faults.", fields = {
+    { name = "id", ty = "u16", count = 1, unit = "", doc = "Fault id." },
+  } },
+  ["SnapshotRequest"] = { size = 4, doc = "Take a snapshot (4 bytes).", fields = {
+    { name = "tag", ty = "u32", count = 1, unit = "", doc = "Caller's tag, echoed back." },
+  } },
+  ["SnapshotInfo"] = { size = 20, doc = "Snapshot taken (20 bytes).", fields = {
+    { name = "tag", ty = "u32", count = 1, unit = "", doc = "The caller's tag." },
+    { name = "t_ns", ty = "u64", count = 1, unit = "ns", doc = "Simulation time of the snapshot." },
+    { name = "steps", ty = "u64", count = 1, unit = "", doc = "Step count at the snapshot." },
+  } },
+  ["ErrorReply"] = { size = 3, doc = "Error reply: the payload of every `Error` message. Its command ID is that of the failed command (for `UnknownCommand`, the unknown ID as received).", fields = {
+    { name = "code", ty = "ErrorCode", count = 1, unit = "", doc = "Why the command failed." },
+    { name = "detail", ty = "u16", count = 1, unit = "", doc = "Code-specific detail: expected length (BadLength), field byte offset (OutOfRange), current mode (NotAllowedInMode), else 0." },
+  } },
+}
+
+-- Enumerations (one byte): value → name.
+M.enums = {
+  ["PowerSwitch"] = { [0x55] = "On", [0xAA] = "Off", },
+  ["RwTargetMode"] = { [0x00] = "Speed", [0x01] = "Sleep", [0x02] = "Acceleration", },
+  ["Member"] = { [0x00] = "Gyro1", [0x01] = "Gyro2", [0x02] = "Magnetometer", [0x03] = "Accelerometer", [0x04] = "St200", [0x05] = "SunSensor", [0x06] = "Temperature", [0x07] = "Power", [0x08] = "Rws", [0x09] = "MtqRelax", [0x0A] = "Orbit", [0x0B] = "Acs", [0x0C] = "Control", [0x0D] = "HlMode", },
+  ["SleepMode"] = { [0x00] = "Coast", [0x01] = "PassiveBrake", },
+  ["StartStop"] = { [0x00] = "Stop", [0x01] = "Start", },
+  ["SunActuator"] = { [0x00] = "Rw", },
+  ["PointingState"] = { [0x00] = "Off", [0x01] = "WaitingForStarTracker", [0x02] = "Converging", [0x03] = "Holding", },
+  ["RunState"] = { [0x00] = "Running", [0x01] = "Paused", [0x02] = "Stepping", [0x03] = "Stopped", },
+  ["ClockMode"] = { [0x00] = "Realtime", [0x01] = "Lockstep", [0x02] = "Fast", [0x03] = "Scaled", },
+  ["DeviceKind"] = { [0x01] = "Gyro", [0x02] = "Magnetometer", [0x03] = "StarTracker", [0x04] = "ReactionWheel", [0x05] = "Magnetorquer", [0x06] = "Unit", [0x07] = "Accelerometer", [0x08] = "SunSensor", },
+  ["FaultKind"] = { [0x01] = "StuckOutput", [0x02] = "FrozenFrame", [0x03] = "BiasStep", [0x04] = "NoiseScale", [0x05] = "Dropout", [0x06] = "IntermittentDropout", [0x07] = "BitFlips", [0x08] = "ExtraLatency", [0x09] = "GyroSaturation", [0x10] = "WheelStuck", [0x11] = "WheelTorqueLoss", [0x12] = "WheelFrictionScale", [0x13] = "WheelReset", [0x20] = "MtqStuckOn", [0x21] = "MtqOpen", [0x30] = "StNeverAcquires", [0x31] = "StLosesTrack", [0x32] = "StWrongSolution", [0x40] = "UnitReset", [0x41] = "UnitPowerCycle", },
+  ["ErrorCode"] = { [0x01] = "UnknownCommand", [0x02] = "BadLength", [0x03] = "OutOfRange", [0x04] = "NotAllowedInMode", [0x05] = "Busy", [0x06] = "DeviceFailure", },
+  ["OperationMode"] = { [0x01] = "Idle", [0x02] = "Safe", [0x03] = "Measurement", [0x04] = "Detumbling", [0x05] = "SunPointing", [0x09] = "TargetPointing", [0x0B] = "NadirPointing", },
+}
+
+-- unit: command ID (group << 8 | cmd) → name, request and response payloads.
+M.unit = {
+  [0xAA01] = { name = "Identify", request = nil, response = "Identity", doc = "Identify the unit." },
+  [0xAA02] = { name = "SoftwareReset", request = nil, response = nil, doc = "Software reset of the unit." },
+  [0xAA03] = { name = "InterfaceReset", request = nil, response = nil, doc = "Reset of the host interface." },
+  [0xAA05] = { name = "SetDateTime", request = "DateTime", response = nil, doc = "Set the unit clock." },
+  [0xAA06] = { name = "GetDateTime", request = nil, response = "DateTime", doc = "Read the unit clock." },
+  [0xAA07] = { name = "PowerCycle", request = "PowerCycle", response = nil, doc = "Switch devices on or off." },
+  [0xAA31] = { name = "GetStandardTm", request = nil, response = "StandardTm", doc = "Standard telemetry." },
+  [0xAA32] = { name = "GetExtendedTm", request = nil, response = "ExtendedTm", doc = "Extended telemetry." },
+  [0xAA33] = { name = "GetPowerStatus", request = nil, response = "PowerStatus", doc = "Power status." },
+  [0xAA35] = { name = "GetSensorTm", request = nil, response = "SensorTm", doc = "Sensor telemetry." },
+  [0xAA36] = { name = "GetActuatorTm", request = nil, response = "ActuatorTm", doc = "Actuator telemetry." },
+  [0xAA37] = { name = "GetAttitudeTm", request = nil, response = "AttitudeTm", doc = "Attitude telemetry." },
+  [0xAA38] = { name = "GetExtSensorTm", request = nil, response = "ExtSensorTm", doc = "Extended sensor telemetry (per-sensor time stamps)." },
+  [0xAA39] = { name = "GetExtActuatorTm", request = nil, response = "ExtActuatorTm", doc = "Extended actuator telemetry." },
+  [0xAA3A] = { name = "GetExtAttitudeTm", request = nil, response = "ExtAttitudeTm", doc = "Extended attitude telemetry." },
+  [0xAA3B] = { name = "GetMagneticTm", request = nil, response = "MagneticTm", doc = "Magnetic telemetry." },
+  [0xAA41] = { name = "ClearErrorRegister", request = nil, response = nil, doc = "Clear the error register." },
+  [0xAA45] = { name = "SetMemberUpdateInterval", request = "MemberInterval", response = nil, doc = "Set a member's update interval." },
+  [0xAA46] = { name = "GetMemberUpdateInterval", request = "MemberSelect", response = "Interval64", doc = "Read a member's update interval." },
+  [0xAA50] = { name = "SetHilStatus", request = "HilStatus", response = nil, doc = "Set the HIL status register." },
+  [0xAA51] = { name = "GetHilStatus", request = nil, response = "HilStatus", doc = "Read the HIL status register." },
+  [0xAA60] = { name = "Subscribe", request = "Subscription", response = nil, doc = "Subscribe to (or cancel) pushed telemetry." },
+  [0xAA61] = { name = "UnsubscribeAll", request = nil, response = nil, doc = "Cancel every subscription." },
+  [0xAA81] = { name = "HilSetSunSensors", request = "SunSensors", response = nil, doc = "HIL: set all six sun sensors." },
+  [0xAA82] = { name = "GetSunSensors", request = nil, response = "SunSensors", doc = "Read all six sun sensors." },
+  [0xAA89] = { name = "SetSpeedAllRws", request = "RwSpeeds", response = nil, doc = "Set the speed of all wheels." },
+  [0xAA8A] = { name = "GetSpeedAllRws", request = nil, response = "RwSpeeds", doc = "Read the speed of all wheels." },
+  [0xAA8C] = { name = "SetAccAllRws", request = "RwAccels", response = nil, doc = "Set the acceleration of all wheels." },
+  [0xAA8D] = { name = "SetSleepAllRws", request = "RwSleep", response = nil, doc = "Put all wheels to sleep." },
+  [0xAA90] = { name = "SetDipoleAllMtqs", request = "Dipoles", response = nil, doc = "Set the dipole of all magnetorquers." },
+  [0xAA91] = { name = "GetDipoleAllMtqs", request = nil, response = "Dipoles", doc = "Read the dipole of all magnetorquers." },
+  [0xAA92] = { name = "SuspendAllMtqs", request = nil, response = nil, doc = "Suspend all magnetorquers." },
+  [0xAA93] = { name = "ResumeAllMtqs", request = nil, response = nil, doc = "Resume all magnetorquers." },
+  [0xAA96] = { name = "SetMtqRelaxTime", request = "RelaxTime", response = nil, doc = "Set the magnetorquer relax time." },
+  [0xAA97] = { name = "StopAllMtqs", request = nil, response = nil, doc = "Set all magnetorquer targets to zero." },
+  [0xA001] = { name = "SetMtqXDipole", request = "Dipole", response = nil, doc = "Set the dipole of MTQ X." },
+  [0xA002] = { name = "GetMtqXDipole", request = nil, response = "Dipole", doc = "Read the dipole of MTQ X." },
+  [0xA005] = { name = "SuspendMtqX", request = nil, response = nil, doc = "Suspend MTQ X." },
+  [0xA006] = { name = "ResumeMtqX", request = nil, response = nil, doc = "Resume MTQ X." },
+  [0xA009] = { name = "StopMtqX", request = nil, response = nil, doc = "Stop MTQ X." },
+  [0xA101] = { name = "SetMtqYDipole", request = "Dipole", response = nil, doc = "Set the dipole of MTQ Y." },
+  [0xA102] = { name = "GetMtqYDipole", request = nil, response = "Dipole", doc = "Read the dipole of MTQ Y." },
+  [0xA105] = { name = "SuspendMtqY", request = nil, response = nil, doc = "Suspend MTQ Y." },
+  [0xA106] = { name = "ResumeMtqY", request = nil, response = nil, doc = "Resume MTQ Y." },
+  [0xA109] = { name = "StopMtqY", request = nil, response = nil, doc = "Stop MTQ Y." },
+  [0xA201] = { name = "SetMtqZDipole", request = "Dipole", response = nil, doc = "Set the dipole of MTQ Z." },
+  [0xA202] = { name = "GetMtqZDipole", request = nil, response = "Dipole", doc = "Read the dipole of MTQ Z." },
+  [0xA205] = { name = "SuspendMtqZ", request = nil, response = nil, doc = "Suspend MTQ Z." },
+  [0xA206] = { name = "ResumeMtqZ", request = nil, response = nil, doc = "Resume MTQ Z." },
+  [0xA209] = { name = "StopMtqZ", request = nil, response = nil, doc = "Stop MTQ Z." },
+  [0xA301] = { name = "SetRwXSpeed", request = "RwSpeed", response = nil, doc = "Set the speed of RW X." },
+  [0xA302] = { name = "GetRwXSpeed", request = nil, response = "RwSpeed", doc = "Read the speed of RW X." },
+  [0xA303] = { name = "SetRwXAccel", request = "RwAccel", response = nil, doc = "Set the acceleration of RW X." },
+  [0xA308] = { name = "SetRwXSleep", request = "RwSleep", response = nil, doc = "Put RW X to sleep." },
+  [0xA320] = { name = "GetRwXId", request = nil, response = "RwId", doc = "Read the ID of RW X." },
+  [0xA401] = { name = "SetRwYSpeed", request = "RwSpeed", response = nil, doc = "Set the speed of RW Y." },
+  [0xA402] = { name = "GetRwYSpeed", request = nil, response = "RwSpeed", doc = "Read the speed of RW Y." },
+  [0xA403] = { name = "SetRwYAccel", request = "RwAccel", response = nil, doc = "Set the acceleration of RW Y." },
+  [0xA408] = { name = "SetRwYSleep", request = "RwSleep", response = nil, doc = "Put RW Y to sleep." },
+  [0xA420] = { name = "GetRwYId", request = nil, response = "RwId", doc = "Read the ID of RW Y." },
+  [0xA501] = { name = "SetRwZSpeed", request = "RwSpeed", response = nil, doc = "Set the speed of RW Z." },
+  [0xA502] = { name = "GetRwZSpeed", request = nil, response = "RwSpeed", doc = "Read the speed of RW Z." },
+  [0xA503] = { name = "SetRwZAccel", request = "RwAccel", response = nil, doc = "Set the acceleration of RW Z." },
+  [0xA508] = { name = "SetRwZSleep", request = "RwSleep", response = nil, doc = "Put RW Z to sleep." },
+  [0xA520] = { name = "GetRwZId", request = nil, response = "RwId", doc = "Read the ID of RW Z." },
+  [0xAB01] = { name = "HilSetStQuaternion", request = "Quaternion", response = nil, doc = "HIL: set the star tracker quaternion." },
+  [0xAB10] = { name = "SetStUpdateInterval", request = "Interval64", response = nil, doc = "Set the star tracker update interval." },
+  [0xC001] = { name = "HilSetGyro1Rate", request = "GyroRate", response = nil, doc = "HIL: set the gyro 1 rate." },
+  [0xC002] = { name = "GetGyro1Rate", request = nil, response = "GyroRateTm", doc = "Read gyro 1." },
+  [0xC010] = { name = "SetGyro1UpdateInterval", request = "Interval32", response = nil, doc = "Set the gyro 1 update interval." },
+  [0xC101] = { name = "HilSetGyro2Rate", request = "GyroRate", response = nil, doc = "HIL: set the gyro 2 rate." },
+  [0xC102] = { name = "GetGyro2Rate", request = nil, response = "GyroRateTm", doc = "Read gyro 2." },
+  [0xC110] = { name = "SetGyro2UpdateInterval", request = "Interval32", response = nil, doc = "Set the gyro 2 update interval." },
+  [0xC301] = { name = "HilSetAccel", request = "Accel", response = nil, doc = "HIL: set the accelerometer reading." },
+  [0xC302] = { name = "GetAccel", request = nil, response = "Accel", doc = "Read the accelerometer." },
+  [0xC601] = { name = "HilSetMagField", request = "MagField", response = nil, doc = "HIL: set the magnetometer reading." },
+  [0xC602] = { name = "GetMagField", request = nil, response = "MagField", doc = "Read the magnetometer." },
+  [0xC610] = { name = "SetMagUpdateInterval", request = "Interval32", response = nil, doc = "Set the magnetometer update interval." },
+  [0x3182] = { name = "SetBdotGain", request = "BdotGain", response = nil, doc = "Set the B-dot gain." },
+  [0x3183] = { name = "GetBdotGain", request = nil, response = "BdotGain", doc = "Read the B-dot gain." },
+  [0x3601] = { name = "ModeIdle", request = nil, response = nil, doc = "Enter Idle mode." },
+  [0x3602] = { name = "ModeSafe", request = nil, response = nil, doc = "Enter Safe mode." },
+  [0x3603] = { name = "ModeMeasurement", request = nil, response = nil, doc = "Enter Measurement mode." },
+  [0x3604] = { name = "ModeDetumbling", request = "ModeWindow", response = nil, doc = "Start/stop Detumbling (B-dot)." },
+  [0x3605] = { name = "ModeSunPointing", request = "SunPointing", response = nil, doc = "Start/stop Sun pointing." },
+  [0x3606] = { name = "GetSunPointingStatus", request = nil, response = "SunPointingStatus", doc = "Sun pointing status." },
+  [0x3609] = { name = "ModeTargetPointing", request = "TargetPointing", response = nil, doc = "Start/stop Target pointing (inertial target quaternion)." },
+  [0x360A] = { name = "GetTargetPointingStatus", request = nil, response = "TargetPointingStatus", doc = "Target pointing status." },
+  [0x360B] = { name = "ModeNadirPointing", request = "ModeWindow", response = nil, doc = "Start/stop Nadir pointing." },
+}
+
+-- sim: command ID (group << 8 | cmd) → name, request and response payloads.
+M.sim = {
+  [0xE001] = { name = "GetStatus", request = nil, response = "SimStatus", doc = "Simulation status." },
+  [0xE002] = { name = "Pause", request = nil, response = nil, doc = "Pause." },
+  [0xE003] = { name = "Resume", request = nil, response = nil, doc = "Resume." },
+  [0xE004] = { name = "Step", request = "StepCount", response = nil, doc = "Take N steps, then pause." },
+  [0xE005] = { name = "RunUntil", request = "SimTime", response = nil, doc = "Run until a simulation time, then pause." },
+  [0xE006] = { name = "SetSpeed", request = "SpeedFactor", response = nil, doc = "Set the speed factor (0 fast, 1 realtime, K scaled)." },
+  [0xE007] = { name = "SetClockMode", request = "ClockSetting", response = nil, doc = "Set the clock mode." },
+  [0xE008] = { name = "Stop", request = nil, response = nil, doc = "Stop the run (flush and exit, as at the end of its duration)." },
+  [0xE009] = { name = "GetTiming", request = nil, response = "Timing", doc = "The step thread's timing and lateness." },
+  [0xE00A] = { name = "GetLinkCounters", request = "LinkSelect", response = "LinkCounters", doc = "A link's counters." },
+  [0xE00B] = { name = "GetActiveFaults", request = nil, response = "ActiveFaults", doc = "Every device's active faults." },
+  [0xE010] = { name = "InjectFault", request = "FaultSpec", response = "FaultHandle", doc = "Inject a fault." },
+  [0xE011] = { name = "ClearFault", request = "FaultHandle", response = nil, doc = "Clear a fault (or all)." },
+  [0xE020] = { name = "Snapshot", request = "SnapshotRequest", response = "SnapshotInfo", doc = "Snapshot the state into the recording." },
+}
+
+-- The payload of every Error message.
+M.error_reply = "ErrorReply"
+
+return M
