@@ -10,6 +10,7 @@
 
 pub mod bus;
 pub mod cpus;
+pub mod daemon;
 pub mod isotp;
 pub mod known;
 pub mod proc;

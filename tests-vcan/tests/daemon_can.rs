@@ -17,180 +17,20 @@
 //! The test reads no repository file at run time: the configs and the client are embedded.
 
 use adcs_hil_vcan_tests::bus::Driver;
+use adcs_hil_vcan_tests::daemon::{env_path, hex, keep_run, scratch, udp_call, Daemon};
 use adcs_hil_vcan_tests::proc::Tool;
 use adcs_hil_vcan_tests::{artifacts_dir, can_if, canfd_if, if_stat};
 use iadcs_protocol::can::{self, Endpoint, Role};
-use iadcs_protocol::udp;
 use iadcs_protocol::unit::{Command as C, Message, Response as R};
 use serde_json::Value;
-use std::io::{BufRead, BufReader};
-use std::net::{SocketAddr, UdpSocket};
-use std::path::{Path, PathBuf};
-use std::process::{Child, Command, Stdio};
+use std::process::{Command, Stdio};
 use std::time::{Duration, Instant};
 
-const PICSAT: &str = include_str!("../../hil-config/picsat.toml");
 const CLIENT: &str = include_str!("../py/obc_client.py");
-
-fn env_path(var: &str, default: &str) -> PathBuf {
-    std::env::var_os(var).map_or_else(|| PathBuf::from(default), PathBuf::from)
-}
-
-fn daemon_bin() -> PathBuf {
-    env_path("ADCS_HIL_BIN", "/bin/adcs-hil")
-}
-
-/// A scratch folder with picsat.toml and a config over it (`extra` appended).
-fn scratch(name: &str, extra: &str) -> (PathBuf, PathBuf) {
-    let dir = std::env::temp_dir().join(format!("daemon-can-{name}"));
-    let _ = std::fs::remove_dir_all(&dir);
-    std::fs::create_dir_all(&dir).unwrap();
-    std::fs::write(dir.join("picsat.toml"), PICSAT).unwrap();
-    let cfg = dir.join("config.toml");
-    std::fs::write(&cfg, format!("base = \"picsat.toml\"\n{extra}")).unwrap();
-    (dir, cfg)
-}
-
-/// A running `adcs-hil run`; killed if dropped while running.
-struct Daemon {
-    child: Child,
-    control: SocketAddr,
-    unit: SocketAddr,
-    ready: String,
-    out: PathBuf,
-}
-
-impl Daemon {
-    fn start(cfg: &Path, out: &Path, args: &[&str]) -> Daemon {
-        let mut child = Command::new(daemon_bin())
-            .arg("run")
-            .arg(cfg)
-            .arg("--out")
-            .arg(out)
-            .args(["--unit-udp", "127.0.0.1:0", "--control-udp", "127.0.0.1:0"])
-            .args(args)
-            .env("RUST_LOG", "warn")
-            .stdout(Stdio::piped())
-            .stderr(Stdio::inherit())
-            .spawn()
-            .expect("start adcs-hil run");
-        let mut line = String::new();
-        BufReader::new(child.stdout.as_mut().unwrap())
-            .read_line(&mut line)
-            .expect("read the ready line");
-        assert!(line.starts_with("ready "), "no ready line: {line:?}");
-        let field = |k: &str| -> SocketAddr {
-            line.split_whitespace()
-                .find_map(|w| w.strip_prefix(k))
-                .unwrap_or_else(|| panic!("{k} in {line:?}"))
-                .parse()
-                .unwrap()
-        };
-        Daemon {
-            control: field("control-udp="),
-            unit: field("unit-udp="),
-            ready: line.trim().to_string(),
-            out: out.to_path_buf(),
-            child,
-        }
-    }
-
-    fn ctl(&self) -> Vec<String> {
-        vec![
-            daemon_bin().display().to_string(),
-            "ctl".into(),
-            "--control".into(),
-            self.control.to_string(),
-        ]
-    }
-
-    fn ctl_json(&self, args: &[&str]) -> Value {
-        let ctl = self.ctl();
-        let o = Command::new(&ctl[0])
-            .args(&ctl[1..])
-            .arg("--json")
-            .args(args)
-            .output()
-            .expect("adcs-hil ctl");
-        assert!(
-            o.status.success(),
-            "ctl {args:?}: {}",
-            String::from_utf8_lossy(&o.stderr)
-        );
-        serde_json::from_slice(&o.stdout).expect("ctl --json prints JSON")
-    }
-
-    /// `ctl stop`, then the daemon's exit and its summary.
-    fn stop(mut self) -> String {
-        self.ctl_json(&["stop"]);
-        let t0 = Instant::now();
-        loop {
-            if let Some(st) = self.child.try_wait().unwrap() {
-                let mut rest = String::new();
-                let _ =
-                    std::io::Read::read_to_string(self.child.stdout.as_mut().unwrap(), &mut rest);
-                assert!(st.success(), "daemon exit {st}: {rest}");
-                return rest;
-            }
-            assert!(
-                t0.elapsed() < Duration::from_secs(60),
-                "daemon did not stop"
-            );
-            std::thread::sleep(Duration::from_millis(20));
-        }
-    }
-}
-
-impl Drop for Daemon {
-    fn drop(&mut self) {
-        if self.child.try_wait().ok().flatten().is_none() {
-            let _ = self.child.kill();
-            let _ = self.child.wait();
-        }
-    }
-}
-
-/// A unit request over the daemon's UDP link (iadcs-protocol's UDP framing).
-fn udp_call(unit: SocketAddr, cmd: C) -> R {
-    let sock = UdpSocket::bind("127.0.0.1:0").unwrap();
-    sock.set_read_timeout(Some(Duration::from_secs(10)))
-        .unwrap();
-    let mut b = [0u8; udp::MAX_FRAME];
-    let n = udp::encode(&Message::Request(cmd), 7, 0, &mut b).unwrap();
-    sock.send_to(&b[..n], unit).unwrap();
-    loop {
-        let (n, _) = sock.recv_from(&mut b).expect("a UDP reply");
-        let (repr, msg) = udp::decode::<Message>(&b[..n]).expect("a UDP frame");
-        if repr.seq == 7 {
-            match msg {
-                Message::Response(r) => return r,
-                m => panic!("{cmd:?} over UDP: {m:?}"),
-            }
-        }
-    }
-}
-
-fn hex(b: &[u8]) -> String {
-    b.iter().map(|x| format!("{x:02x}")).collect()
-}
-
-/// Copies the run folder's files into `$VCAN_ARTIFACTS/<name>/`.
-fn keep_run(out: &Path, name: &str) -> PathBuf {
-    let dest = artifacts_dir().unwrap().join(name);
-    let _ = std::fs::remove_dir_all(&dest);
-    std::fs::create_dir_all(&dest).unwrap();
-    for e in std::fs::read_dir(out).unwrap() {
-        let e = e.unwrap();
-        if e.file_type().unwrap().is_file() {
-            std::fs::copy(e.path(), dest.join(e.file_name())).unwrap();
-        }
-    }
-    dest
-}
 
 /// Runs the python client against a lockstep daemon on `iface`.
 fn python_client(name: &str, iface: &str, fd: bool) {
-    let (dir, cfg) = scratch(name, "");
+    let (dir, cfg) = scratch(&format!("can-{name}"), "");
     let script = dir.join("obc_client.py");
     std::fs::write(&script, CLIENT).unwrap();
     let can = format!("{iface}@500000{}", if fd { ",fd" } else { "" });
@@ -322,7 +162,7 @@ fn num(v: &Value, k: &str) -> f64 {
 #[test]
 fn cangen_flood_while_realtime_keeps_the_step_rate_answers_every_request_counts_junk() {
     let iface = can_if();
-    let (dir, cfg) = scratch("flood", "");
+    let (dir, cfg) = scratch("can-flood", "");
     let d = Daemon::start(
         &cfg,
         &dir.join("run"),
