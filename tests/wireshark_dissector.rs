@@ -30,7 +30,7 @@ use common::wireshark::{abbrs, expected, fields, Value};
 use iadcs_protocol::can::{self, Endpoint, Role};
 use iadcs_protocol::layout::{Ty, Wire};
 use iadcs_protocol::unit::{Command as C, Dipoles, Op, Response as R};
-use iadcs_protocol::{sim, uart, udp, unit, ErrorReply, Kind, MessageSet};
+use iadcs_protocol::{sim, uart, udp, unit, ErrorReply, Kind};
 
 /// What one frame of the capture must decode to.
 struct Expect {
@@ -163,7 +163,7 @@ fn every_message_of_both_sets_decodes_field_by_field_on_udp_uart_and_can() {
                 &payload_ty(kind, op.request(), op.response()),
                 &payload[..n],
             );
-            let mut e = |frame, what: &str, crc| Expect {
+            let e = |frame, what: &str, crc| Expect {
                 frame,
                 what: format!("{what} {kind:?} {}", op.name()),
                 set: "unit",

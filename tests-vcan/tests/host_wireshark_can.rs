@@ -14,14 +14,16 @@ const DISSECTOR: &str = concat!(
     "/../protocol/wireshark/iadcs.lua"
 );
 
-/// (command, kind, field occurrences) of every frame the dissector decoded as a message.
+/// (command, kind, field occurrences) of every CAN frame the dissector decoded as a message.
 fn decoded(pcap: &std::path::Path, field: &str) -> Vec<(String, String, Vec<String>)> {
     let o = Command::new("tshark")
         .arg("-r")
         .arg(pcap)
         .arg("-X")
         .arg(format!("lua_script:{DISSECTOR}"))
-        .args(["-Y", "iadcs.command", "-T", "fields", "-E", "separator=|"])
+        // The CAN link's frames only (the test's own UDP poll is in the capture too).
+        .args(["-Y", "iadcs.command && frame.interface_name == \"can\""])
+        .args(["-T", "fields", "-E", "separator=|"])
         .args([
             "-E",
             "aggregator=;",

@@ -118,7 +118,8 @@ def main():
         unit.call(0x36, 0x03)  # ModeMeasurement
         for k in range(args.cycles):
             tm = sensor_tm(unit.call(0xAA, 0x35, size=74))  # GetSensorTm
-            want = [15 * (k + 1), -25 * (k + 1), 35 * (k + 1)]  # mA.m2
+            m = k % 4 + 1
+            want = [12 * m, -18 * m, 24 * m]  # mA.m2, within the rods' limits (Z: 100)
             unit.call(0xAA, 0x90, struct.pack(">3h", *want))  # SetDipoleAllMtqs
             got = list(struct.unpack(">3h", unit.call(0xAA, 0x91, size=6)))  # GetDipoleAllMtqs
             print(json.dumps({"cycle": k, "sensor": tm, "dipole_set_ma_m2": want,
