@@ -4,8 +4,9 @@
 //!   types the recorder uses) holding every message of both sets over UDP, every unit message
 //!   over the UART (the recorder's deframed form) and over CAN (classic and FD, single frames
 //!   and ISO-TP transfers made by the protocol crate's endpoints, flow control included):
-//!   every payload field must decode to the value the crate encoded, and a frame damaged after
-//!   its CRC was computed must be flagged;
+//!   every payload field must decode to the value the crate encoded; a frame damaged after its
+//!   CRC was computed, an unknown command, a wrong payload length, a NaN and an ISO-TP sequence
+//!   gap must each be flagged (expert info) on exactly that frame;
 //! - on the `wire.pcapng` the daemon recorded while a client set the torquer dipoles, read
 //!   them back and polled sensor telemetry over UDP and over a UART (a socat pty pair), and
 //!   sent one damaged datagram: the decoded fields must be the values sent and received.
@@ -226,6 +227,35 @@ fn every_message_of_both_sets_decodes_field_by_field_on_udp_uart_and_can() {
     let mut raw = uart_raw(Kind::Request, m.id(), &payload[..n]);
     *raw.last_mut().unwrap() ^= 0x01;
     let bad_uart = cap.packet(ifs[2], Direction::In, &raw);
+    // Well-framed message errors (good CRCs): an unknown command (AA FE), a SetDateTime of 5
+    // bytes instead of 6, a NaN in SetBdotGain; and an ISO-TP transfer whose second CF skips a
+    // sequence number.
+    let with_crc = |head: &[u8], payload: &[u8]| {
+        let mut d = head.to_vec();
+        d.extend_from_slice(&(payload.len() as u16).to_be_bytes());
+        d.extend_from_slice(payload);
+        let crc = iadcs_protocol::crc::crc32c(&d);
+        d.extend_from_slice(&crc.to_be_bytes());
+        d
+    };
+    let hdr = |g: u8, c: u8| [1u8, 0, 0, 9, 0, 0, 0, 0, 0, 0, 0, 0, g, c];
+    let unknown = cap.udp(ifs[0], obc, unit_port, &with_crc(&hdr(0xAA, 0xFE), &[]));
+    let short = cap.udp(
+        ifs[0],
+        obc,
+        unit_port,
+        &with_crc(&hdr(0xAA, 0x05), &[1, 2, 3, 4, 5]),
+    );
+    let nan = cap.udp(
+        ifs[0],
+        obc,
+        unit_port,
+        &with_crc(&hdr(0x31, 0x82), &f32::NAN.to_be_bytes()),
+    );
+    let isotp = |d: &[u8]| can::CanFrame::new(0x18DA_F130, true, d).unwrap();
+    cap.can(ifs[3], &isotp(&[0x10, 0x4D, 0x01, 0xAA, 0x35, 0, 0, 0]));
+    cap.can(ifs[3], &isotp(&[0x21, 0, 0, 0, 0, 0, 0, 0]));
+    let skipped = cap.can(ifs[3], &isotp(&[0x23, 0, 0, 0, 0, 0, 0, 0]));
     cap.w.flush().unwrap();
     drop(cap);
 
@@ -287,6 +317,16 @@ fn every_message_of_both_sets_decodes_field_by_field_on_udp_uart_and_can() {
     let flagged = fields(&path, &[], Some("iadcs.bad_crc"), &["frame.number".into()]);
     let flagged: Vec<String> = flagged.iter().map(|r| r[0].join("")).collect();
     assert_eq!(flagged, [bad_udp.to_string(), bad_uart.to_string()]);
+    for (expert, frame) in [
+        ("iadcs.unknown_command", unknown),
+        ("iadcs.bad_length", short),
+        ("iadcs.out_of_range", nan),
+        ("iadcs.isotp.out_of_order", skipped),
+    ] {
+        let f = fields(&path, &[], Some(expert), &["frame.number".into()]);
+        let f: Vec<String> = f.iter().map(|r| r[0].join("")).collect();
+        assert_eq!(f, [frame.to_string()], "frames flagged {expert}");
+    }
     eprintln!(
         "{} frames, {} messages, {isotp_transfers} ISO-TP transfers, {checked} field values compared",
         rows.len(),
