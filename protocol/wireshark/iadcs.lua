@@ -180,8 +180,10 @@ local function payload_type(op, kind)
     return op.response
 end
 
--- The message's kind, id and payload (`ptvb`, a tvb or nil when empty); adds the message
--- items to `tree` and the Info column. `payload_range` is where the payload sits in `tvb`.
+-- Adds a message of set `set_name` ("unit" or "sim") and `kind` to `tree` and the Info column:
+-- its group and cmd (ranges `group_r`, `cmd_r`), command name, and the payload of
+-- `payload_len` bytes at `payload_off` in `tvb`, field by field. `pad_ok`: the payload may be
+-- followed by padding (CAN FD single frames); otherwise its length must be the command's.
 local function add_message(tvb, pinfo, tree, set_name, kind, group_r, cmd_r, payload_off, payload_len, pad_ok)
     local set = set_name == "sim" and T.sim or T.unit
     local group, cmd = group_r:uint(), cmd_r:uint()
