@@ -34,6 +34,7 @@ pub mod frames;
 pub mod link;
 pub mod payload;
 pub mod pcapng;
+pub mod plot;
 pub mod record;
 pub mod rt;
 pub mod scenario;

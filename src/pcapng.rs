@@ -13,9 +13,13 @@
 //!   flag, length, FD flags, two reserved bytes, then the data ([`socketcan()`]).
 //! - UART frames: [`LINKTYPE_USER0`], the deframed bytes as received (a Lua dissector can be
 //!   attached with `DLT_USER` preferences).
+//!
+//! [`reader`] reads such a capture back (`adcs-hil plot`'s per-link frame rates).
 
 use std::io::{self, Write};
 use std::net::SocketAddrV4;
+
+pub mod reader;
 
 /// Raw IPv4 packets.
 pub const LINKTYPE_IPV4: u16 = 228;

@@ -44,6 +44,7 @@ use nalgebra::{UnitQuaternion, Vector3};
 pub mod escape;
 pub mod row_file;
 pub mod run_folder;
+pub mod table;
 
 pub use escape::{escaped, shown, Escaped};
 use row_file::RowFile;

@@ -12,7 +12,7 @@ use std::time::Duration;
 use adcs_fsw::config::FswConfig;
 use adcs_fsw::flight::Flight;
 use adcs_fsw::link::{parse_serial, parse_udp, Control, SerialLink, UdpLink, UnitLink};
-use adcs_fsw::run::{fly, summary_text, RunOptions};
+use adcs_fsw::run::{modes_csv, summary_text, RunOptions, Session};
 use clap::Parser;
 
 /// Reference ADCS flight software for the iADCS-100: B-dot detumble, MEKF, target pointing
@@ -44,6 +44,10 @@ struct Args {
     /// No live status line.
     #[arg(long)]
     quiet: bool,
+    /// With --control: write the mode changes to this CSV at the end (`t_s,event,mode,why`, at
+    /// simulation time; `adcs-hil plot` marks them), e.g. the run folder's modes.csv.
+    #[arg(long)]
+    modes: Option<PathBuf>,
     /// Reply timeout, s.
     #[arg(long, default_value_t = 2.0)]
     timeout: f64,
@@ -98,7 +102,23 @@ fn run(args: &Args) -> Result<(), String> {
         status: !args.quiet,
         ..RunOptions::default()
     };
-    let result = fly(&mut flight, link.as_mut(), control.as_mut(), &opts);
+    if args.modes.is_some() && control.is_none() {
+        return Err("--modes needs --control (the simulation time comes from lockstep)".into());
+    }
+    let result = Session::start(link.as_mut(), control.as_mut()).and_then(|mut s| {
+        let r = s.fly(
+            &mut flight,
+            link.as_mut(),
+            control.as_mut(),
+            opts.duration_s,
+            &opts,
+        );
+        if let (Some(path), Some(off)) = (&args.modes, s.sim_offset_ms()) {
+            std::fs::write(path, modes_csv(&flight, off))
+                .map_err(|e| format!("{}: {e}", path.display()))?;
+        }
+        r
+    });
     print!("{}", summary_text(&flight));
     if args.stop {
         if let Some(c) = control.as_mut() {

@@ -96,6 +96,11 @@ impl Session {
         })
     }
 
+    /// Lockstep: the unit clock's offset from the simulation time, ms (unit ms − sim ms).
+    pub fn sim_offset_ms(&self) -> Option<i64> {
+        self.offset_ms
+    }
+
     /// Simulated seconds since the first reading.
     pub fn elapsed_s(&self) -> f64 {
         self.start_ms
@@ -227,6 +232,35 @@ pub fn fly(
 ) -> Result<(), String> {
     let mut s = Session::start(link, control.as_deref_mut())?;
     s.fly(flight, link, control, opts.duration_s, opts)
+}
+
+/// The mode changes of a flight as CSV (`adcs-fsw --modes`, read by `adcs-hil plot`):
+/// `t_s,event,mode,why`, in time order, `t_s` the simulation time of the cycle (its unit time
+/// less `offset_ms`, [`Session::sim_offset_ms`]). `event` is `mode` for a mode change (`mode`
+/// the mode entered, `why` the reason, its commas replaced: the file is never quoted) or
+/// `converged` when pointing first converged; the first row is the mode it started in
+/// (`start`), ([`crate::flight::Summary::converged_ms`]).
+pub fn modes_csv(flight: &Flight, offset_ms: i64) -> String {
+    let sum = &flight.summary;
+    let mut rows: Vec<(i64, &str, &str, String)> = sum
+        .transitions
+        .iter()
+        .map(|(t, _, to, why)| (*t, "mode", to.name(), why.replace([',', '\n', '\r'], ";")))
+        .collect();
+    // the mode the flight started in, at its first cycle
+    let first = sum.transitions.first().map_or(flight.mode(), |t| t.1);
+    rows.push((sum.start_ms, "mode", first.name(), "start".to_string()));
+    if let Some(t) = sum.converged_ms {
+        let why = "own error estimate below the hold threshold".to_string();
+        rows.push((t, "converged", Mode::Pointing.name(), why));
+    }
+    rows.sort_by_key(|r| r.0); // stable: the start stays ahead of a change in its cycle
+    let mut s = String::from("t_s,event,mode,why\n");
+    for (t_ms, event, mode, why) in rows {
+        let t_s = (t_ms - offset_ms) as f64 * 1e-3;
+        s.push_str(&format!("{t_s},{event},{mode},{why}\n"));
+    }
+    s
 }
 
 /// How fast the unit clock runs against the wall clock, learnt from its readings (the

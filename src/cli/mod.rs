@@ -4,6 +4,7 @@ mod check_config;
 mod ctl;
 mod env;
 mod output;
+mod plot;
 mod propagate;
 mod replay;
 mod run;
@@ -40,6 +41,9 @@ enum Command {
     Replay(replay::Args),
     /// Control a running daemon over its control port (status, pause, step, faults, stop).
     Ctl(ctl::Args),
+    /// Draw a recorded run's figures (rates, pointing error, wheels, torquers, torque budget,
+    /// step lateness, link traffic) as PNG and SVG.
+    Plot(plot::Args),
 }
 
 fn init_tracing() {
@@ -66,6 +70,7 @@ pub fn run() -> ExitCode {
         Command::Run(a) => run::run(a),
         Command::Ctl(a) => ctl::run(a),
         Command::Replay(a) => replay::run(a),
+        Command::Plot(a) => plot::run(a),
     };
     match result {
         Ok(()) => ExitCode::SUCCESS,

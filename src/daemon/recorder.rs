@@ -29,6 +29,10 @@ pub const COMMANDS_CSV: &str = "commands.csv";
 pub const WIRE_PCAPNG: &str = "wire.pcapng";
 pub const LATENESS_CSV: &str = "lateness.csv";
 pub const COMMANDS_HEADER: &str = "step,t_s,set,peer,id,payload_hex";
+/// The flight software's mode changes (`adcs-fsw --modes`: `t_s,event,mode,why`), written into
+/// the run folder by the flight software, not the daemon; a run folder's file all the same
+/// (`--force` replaces it, `adcs-hil plot` marks its changes).
+pub const MODES_CSV: &str = "modes.csv";
 /// Every file a daemon run writes (the run folder's own files, for `--force`).
 pub const FILES: &[&str] = &[
     crate::record::TRUTH_CSV,
@@ -38,6 +42,7 @@ pub const FILES: &[&str] = &[
     WIRE_PCAPNG,
     LATENESS_CSV,
     super::RUN_TOML,
+    MODES_CSV,
 ];
 
 /// pcapng interfaces, in the order they are described.

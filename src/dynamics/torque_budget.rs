@@ -98,16 +98,22 @@ impl BudgetAccumulator {
         }
     }
 
-    pub fn push(&mut self, e: &AmbientSample) {
+    /// The four terms `K ⊙ T_i` of a sample, in [`TERM_NAMES`] order, then the total `T_dst`
+    /// (S, N·m): what [`BudgetAccumulator::push`] accumulates.
+    pub fn terms(&self, e: &AmbientSample) -> [Vector3<f64>; 5] {
         let t = &e.torques;
         let k = self.k_dst;
-        let terms = [
+        [
             k.component_mul(&t.residual_dipole_s_nm),
             k.component_mul(&t.gravity_gradient_s_nm),
             k.component_mul(&t.drag_s_nm),
             k.component_mul(&t.srp_s_nm),
             t.total_s_nm,
-        ];
+        ]
+    }
+
+    pub fn push(&mut self, e: &AmbientSample) {
+        let terms = self.terms(e);
         for (i, v) in terms.iter().enumerate() {
             let m = v.norm();
             self.sum2[i] += m * m;
@@ -158,10 +164,24 @@ pub fn run<E: ForceContextSource>(
     plant: &mut Plant<E>,
     duration_s: f64,
 ) -> Option<Result<TorqueBudget, OrbitFault>> {
+    run_observed(plant, duration_s, |_, _| {})
+}
+
+/// [`run`], handing `observe` each sample's time (ns) and its terms
+/// ([`BudgetAccumulator::terms`]) as they are accumulated (`adcs-hil plot` draws them).
+pub fn run_observed<E: ForceContextSource>(
+    plant: &mut Plant<E>,
+    duration_s: f64,
+    mut observe: impl FnMut(i64, &[Vector3<f64>; 5]),
+) -> Option<Result<TorqueBudget, OrbitFault>> {
     let models = plant.ambient_model()?;
     let d = models.disturbances();
     let mut acc = BudgetAccumulator::new(d.k_dst(), d.i_a_kgm2(), d.q_a_s());
-    acc.push(plant.ambient()?);
+    let mut push = |acc: &mut BudgetAccumulator, e: &AmbientSample| {
+        observe(e.t_ns, &acc.terms(e));
+        acc.push(e);
+    };
+    push(&mut acc, plant.ambient()?);
     let dt_ns = plant.attitude_step_ns();
     let n = (ns_from_s(duration_s) + dt_ns - 1) / dt_ns;
     let inputs = AttitudeInputs::default();
@@ -170,7 +190,7 @@ pub fn run<E: ForceContextSource>(
         if let Some(f) = plant.fault() {
             return Some(Err(f.clone()));
         }
-        acc.push(plant.ambient()?);
+        push(&mut acc, plant.ambient()?);
     }
     Some(Ok(acc.finish()))
 }
