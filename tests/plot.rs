@@ -258,6 +258,11 @@ fn the_lateness_figure_of_a_paced_closed_loop_run() {
         "{l} / {s}"
     );
     assert!(line(&out, "pointing_error").contains("whole run"), "{out}");
+    // 8 s: the tracker never acquires, so the rms window is empty (said, not NaN)
+    assert!(
+        line(&out, "pointing_error").contains("no truth row in the rms window"),
+        "{out}"
+    );
 }
 
 #[test]

@@ -90,6 +90,7 @@ impl Figure for Budget {
             .build_cartesian_2d(0.0..t_end / scale, (y.0..y.1 * 30.0).log_scale())?;
         chart
             .configure_mesh()
+            .light_line_style(RGBColor(236, 236, 236))
             .x_desc(xlabel)
             .y_desc("torque (N·m)")
             .axis_desc_style((FONT, LABEL_PX))
@@ -118,7 +119,7 @@ impl Figure for Budget {
                 .map(|(a, b)| (*a, *b))
                 .collect();
             chart
-                .draw_series(LineSeries::new(pts, colours[k].stroke_width(2)))?
+                .draw_series(LineSeries::new(pts, colours[k].stroke_width(1)))?
                 .label(format!(
                     "{name}: rms {:.2e}, max {:.2e}",
                     s.rms_nm, s.max_nm

@@ -94,6 +94,7 @@ impl Figure for Lateness {
             .build_cartesian_2d((x0..x1).log_scale(), (0.5..ymax).log_scale())?;
         chart
             .configure_mesh()
+            .light_line_style(RGBColor(236, 236, 236))
             .x_desc("lateness (µs)")
             .y_desc("steps per bucket")
             .axis_desc_style((FONT, LABEL_PX))

@@ -209,6 +209,7 @@ impl Figure for Links {
             .build_cartesian_2d(0.0..t_end / scale, 0.0..ymax)?;
         chart
             .configure_mesh()
+            .light_line_style(RGBColor(236, 236, 236))
             .x_desc(xlabel)
             .y_desc("frames/s")
             .axis_desc_style((FONT, LABEL_PX))
@@ -236,16 +237,23 @@ impl Figure for Links {
                             colour.stroke_width(2).into(),
                         ))?
                         .label(label)
-                        .legend(legend_line(colour));
+                        .legend(move |(x, y)| {
+                            PathElement::new(vec![(x, y), (x + 20, y)], colour.stroke_width(1))
+                        });
                 } else {
                     chart
                         .draw_series(LineSeries::new(pts, colour.mix(0.6).stroke_width(4)))?
                         .label(label)
-                        .legend(legend_line(colour));
+                        .legend(move |(x, y)| {
+                            PathElement::new(
+                                vec![(x, y), (x + 20, y)],
+                                colour.mix(0.6).stroke_width(5),
+                            )
+                        });
                 }
             }
         }
-        draw_legend(&mut chart, SeriesLabelPosition::LowerRight)?;
+        draw_legend(&mut chart, SeriesLabelPosition::MiddleRight)?;
         // errors
         let emax = self
             .links
@@ -271,6 +279,7 @@ impl Figure for Links {
             .build_cartesian_2d(0.0..t_end / scale, 0.0..emax)?;
         chart
             .configure_mesh()
+            .light_line_style(RGBColor(236, 236, 236))
             .x_desc(xlabel)
             .y_desc("per bin")
             .axis_desc_style((FONT, LABEL_PX))

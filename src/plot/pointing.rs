@@ -128,6 +128,18 @@ impl PointingError {
 
     /// The one-line summary `adcs-hil plot` prints (the test reads the rms from it).
     pub fn summary(&self) -> String {
+        if self.rms_rows == 0 {
+            return format!(
+                "pointing error: no truth row in the rms window (from t = {:.1} s, {}{})",
+                self.window.from_s,
+                self.window.why,
+                if self.window.tracker_valid_only {
+                    ", star tracker valid"
+                } else {
+                    ""
+                }
+            );
+        }
         format!(
             "pointing error rms {:.3} arcsec over {} truth rows from t = {:.1} s ({}{})",
             self.rms_arcsec,
@@ -174,6 +186,7 @@ impl Figure for PointingError {
             .build_cartesian_2d(0.0..t_end / scale, (y.0..y.1).log_scale())?;
         chart
             .configure_mesh()
+            .light_line_style(RGBColor(236, 236, 236))
             .x_desc(xlabel)
             .y_desc("boresight error (arcsec)")
             .axis_desc_style((FONT, LABEL_PX))

@@ -76,6 +76,7 @@ impl Figure for RateNorm<'_> {
             .build_cartesian_2d(0.0..r.t_end() / scale, (y.0..y.1).log_scale())?;
         chart
             .configure_mesh()
+            .light_line_style(RGBColor(236, 236, 236))
             .x_desc(xlabel)
             .y_desc("|ω| (deg/s)")
             .axis_desc_style((FONT, LABEL_PX))
@@ -86,7 +87,7 @@ impl Figure for RateNorm<'_> {
         draw_marks(&mut chart, &r.marks, scale, y)?;
         let colour = AXIS_COLOURS[2];
         for (k, run) in finite_runs(&t, &norm).into_iter().enumerate() {
-            let s = chart.draw_series(LineSeries::new(run, colour.stroke_width(2)))?;
+            let s = chart.draw_series(LineSeries::new(run, colour.stroke_width(1)))?;
             if k == 0 {
                 s.label("|ω|").legend(legend_line(colour));
             }
@@ -124,6 +125,7 @@ impl Figure for RateAxes<'_> {
             .build_cartesian_2d(0.0..r.t_end() / scale, y.0..y.1)?;
         chart
             .configure_mesh()
+            .light_line_style(RGBColor(236, 236, 236))
             .x_desc(xlabel)
             .y_desc("ω (deg/s)")
             .axis_desc_style((FONT, LABEL_PX))

@@ -19,8 +19,8 @@ pub struct Torquers {
     pub t_s: Vec<f64>,
     /// Actual dipole per rod, A·m².
     pub dipole_am2: [Vec<f64>; 3],
-    /// The largest `max_dipole_am2` of the three rods.
-    pub limit_am2: Option<f64>,
+    /// Each rod's `max_dipole_am2`.
+    pub limit_am2: Option<[f64; 3]>,
     pub marks: Vec<Mark>,
 }
 
@@ -37,9 +37,7 @@ impl Torquers {
             let v = d.numbers(&format!("{r}_dipole_am2"))?;
             dipole_am2[k] = idx.iter().map(|&i| v[i]).collect();
         }
-        let limit_am2 = config.and_then(|c| {
-            finite_range(c.devices.magnetorquers().map(|(_, m)| m.max_dipole_am2)).map(|r| r.1)
-        });
+        let limit_am2 = config.map(|c| c.devices.magnetorquers().map(|(_, m)| m.max_dipole_am2));
         Ok(Torquers {
             t_s: idx.iter().map(|&i| t[i]).collect(),
             dipole_am2,
@@ -61,7 +59,7 @@ impl Figure for Torquers {
         let t_end = self.t_s.last().copied().unwrap_or(1.0);
         let (scale, xlabel) = time_axis(t_end);
         let t: Vec<f64> = self.t_s.iter().map(|t| t / scale).collect();
-        let lim = self.limit_am2.into_iter().flat_map(|l| [l, -l]);
+        let lim = self.limit_am2.into_iter().flatten().flat_map(|l| [l, -l]);
         let y = padded(
             finite_range(self.dipole_am2.iter().flatten().copied().chain(lim))
                 .unwrap_or((-1.0, 1.0)),
@@ -76,6 +74,7 @@ impl Figure for Torquers {
             .build_cartesian_2d(0.0..t_end / scale, y.0..y.1)?;
         chart
             .configure_mesh()
+            .light_line_style(RGBColor(236, 236, 236))
             .x_desc(xlabel)
             .y_desc("dipole (A·m²)")
             .axis_desc_style((FONT, LABEL_PX))
@@ -94,16 +93,31 @@ impl Figure for Torquers {
             }
         }
         if let Some(l) = self.limit_am2 {
-            for sign in [1.0, -1.0] {
-                let s = chart.draw_series(DashedLineSeries::new(
-                    [(0.0, sign * l), (t_end / scale, sign * l)],
-                    8,
-                    5,
-                    LIMIT_COLOUR.stroke_width(2).into(),
-                ))?;
-                if sign > 0.0 {
-                    s.label(format!("limit ±{l} A·m²"))
-                        .legend(legend_line(LIMIT_COLOUR));
+            // one line per distinct limit, naming the rods it bounds
+            let mut done: Vec<f64> = Vec::new();
+            for (k, v) in l.iter().enumerate() {
+                if done.contains(v) {
+                    continue;
+                }
+                done.push(*v);
+                let rods: Vec<usize> = (0..3).filter(|j| l[*j] == *v).collect();
+                let colour = if rods.len() == 1 {
+                    AXIS_COLOURS[k]
+                } else {
+                    LIMIT_COLOUR
+                };
+                let names: Vec<&str> = rods.iter().map(|j| RODS[*j]).collect();
+                for sign in [1.0, -1.0] {
+                    let s = chart.draw_series(DashedLineSeries::new(
+                        [(0.0, sign * v), (t_end / scale, sign * v)],
+                        8,
+                        5,
+                        colour.stroke_width(2).into(),
+                    ))?;
+                    if sign > 0.0 {
+                        s.label(format!("limit ±{v} A·m² ({})", names.join(", ")))
+                            .legend(legend_line(colour));
+                    }
                 }
             }
         }

@@ -23,6 +23,8 @@ pub struct Panel {
     /// ± this, per wheel (the same for identical wheels: drawn once then).
     pub limit: Option<[f64; 3]>,
     pub y_desc: &'static str,
+    /// Unit of the values (the limit's label).
+    pub unit: &'static str,
     pub title: &'static str,
 }
 
@@ -57,6 +59,7 @@ impl Wheels {
                         [0, 1, 2].map(|k| w[k].1.max_momentum_nms / w[k].1.rotor_inertia_kgm2 / RPM)
                     }),
                     y_desc: "rotor speed (rpm)",
+                    unit: "rpm",
                     title: "Wheel speeds (true), limit h_max / J_rotor",
                 })
             }
@@ -76,6 +79,7 @@ impl Wheels {
                     values,
                     limit: wheels.map(|w| [0, 1, 2].map(|k| w[k].1.max_momentum_nms * 1e3)),
                     y_desc: "momentum (mN·m·s)",
+                    unit: "mN·m·s",
                     title: "Wheel momenta (truth), capacity h_max",
                 })
             }
@@ -114,6 +118,7 @@ where
         .build_cartesian_2d(0.0..t_end / scale, y.0..y.1)?;
     chart
         .configure_mesh()
+        .light_line_style(RGBColor(236, 236, 236))
         .x_desc(xlabel)
         .y_desc(p.y_desc)
         .axis_desc_style((FONT, LABEL_PX))
@@ -146,7 +151,8 @@ where
                     style.stroke_width(2).into(),
                 ))?;
                 if sign > 0.0 {
-                    s.label(format!("limit ±{v:.0}")).legend(legend_line(style));
+                    s.label(format!("limit ±{v:.0} {}", p.unit))
+                        .legend(legend_line(style));
                 }
             }
         }
