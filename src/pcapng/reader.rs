@@ -100,10 +100,8 @@ pub fn read(file: &[u8]) -> Result<Capture<'_>, ReadError> {
             what: what.to_string(),
         };
         match kind {
-            BLOCK_SHB => {
-                if body.len() < 16 || u32_at(body, 0) != super::BYTE_ORDER_MAGIC {
-                    return Err(bad("section header block: not little-endian"));
-                }
+            BLOCK_SHB if body.len() < 16 || u32_at(body, 0) != super::BYTE_ORDER_MAGIC => {
+                return Err(bad("section header block: not little-endian"));
             }
             BLOCK_IDB => {
                 if body.len() < 8 {
@@ -202,6 +200,9 @@ mod tests {
         let c = read(&file).unwrap();
         assert_eq!(c.packets.len(), 1);
         assert!(c.torn_bytes > 0);
-        assert_eq!(read(b"not a capture at all"), Err(ReadError::NotPcapng));
+        assert_eq!(
+            read(b"not a capture at all").err(),
+            Some(ReadError::NotPcapng)
+        );
     }
 }

@@ -117,7 +117,7 @@ impl Figure for Lateness {
                     [(v, 0.5), (v, ymax)],
                     6,
                     4,
-                    colours[k].stroke_width(2).into(),
+                    colours[k].stroke_width(2),
                 ))?
                 .label(format!("{name} {v:.1} µs"))
                 .legend(legend_line(colours[k]));

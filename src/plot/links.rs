@@ -230,12 +230,7 @@ impl Figure for Links {
                 let label = format!("{} {dir}", l.name);
                 if dashed {
                     chart
-                        .draw_series(DashedLineSeries::new(
-                            pts,
-                            6,
-                            4,
-                            colour.stroke_width(2).into(),
-                        ))?
+                        .draw_series(DashedLineSeries::new(pts, 6, 4, colour.stroke_width(2)))?
                         .label(label)
                         .legend(move |(x, y)| {
                             PathElement::new(vec![(x, y), (x + 20, y)], colour.stroke_width(1))

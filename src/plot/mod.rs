@@ -134,7 +134,9 @@ pub fn finite_runs(t: &[f64], v: &[f64]) -> Vec<Vec<(f64, f64)>> {
     let mut out = vec![Vec::new()];
     for (&a, &b) in t.iter().zip(v) {
         if a.is_finite() && b.is_finite() {
-            out.last_mut().map(|r| r.push((a, b)));
+            if let Some(r) = out.last_mut() {
+                r.push((a, b));
+            }
         } else if out.last().is_some_and(|r| !r.is_empty()) {
             out.push(Vec::new());
         }

@@ -112,7 +112,7 @@ impl Figure for Torquers {
                         [(0.0, sign * v), (t_end / scale, sign * v)],
                         8,
                         5,
-                        colour.stroke_width(2).into(),
+                        colour.stroke_width(2),
                     ))?;
                     if sign > 0.0 {
                         s.label(format!("limit ±{v} A·m² ({})", names.join(", ")))

@@ -70,9 +70,9 @@ impl Wheels {
                 let t = tr.numbers("t_s")?;
                 let idx = decimated(t.len(), MAX_POINTS);
                 let mut values: [Vec<f64>; 3] = Default::default();
-                for k in 0..3 {
+                for (k, values) in values.iter_mut().enumerate() {
                     let v = tr.numbers(&format!("h{}_nms", k + 1))?;
-                    values[k] = idx.iter().map(|&i| v[i] * 1e3).collect();
+                    *values = idx.iter().map(|&i| v[i] * 1e3).collect();
                 }
                 Some(Panel {
                     t_s: idx.iter().map(|&i| t[i]).collect(),
@@ -148,7 +148,7 @@ where
                     [(0.0, sign * v), (t_end / scale, sign * v)],
                     8,
                     5,
-                    style.stroke_width(2).into(),
+                    style.stroke_width(2),
                 ))?;
                 if sign > 0.0 {
                     s.label(format!("limit ±{v:.0} {}", p.unit))
