@@ -301,6 +301,11 @@ fn a_malformed_csv_names_file_and_line_a_torn_row_is_dropped_and_missing_inputs_
         line(&out, "links").contains("skipped (no wire.pcapng"),
         "{out}"
     );
+    // without --out the figures go beside the run folder, which holds only the run's files
+    let (_, err, ok) = plot(&[run.to_str().unwrap()]);
+    assert!(ok, "{err}");
+    check_figure(&dir.join("sim-plots"), "rate_norm");
+    assert!(!run.join("plots").exists() && !run.join("rate_norm.png").exists());
     // with the scenario given, the pointing error and the budget are drawn
     let (out, err, ok) = plot(&[
         run.to_str().unwrap(),

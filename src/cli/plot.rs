@@ -23,12 +23,13 @@ use std::path::PathBuf;
   links           frames per simulated second and errors per link (wire.pcapng)\n\
 A figure whose inputs the folder lacks is skipped with a note; a malformed file is an error \
 naming it and the row. The scenario comes from run.toml (daemon runs) or --config.",
-    after_help = "Example:\n  scripts/run --out out/closed-loop --duration 4000\n  adcs-hil plot out/closed-loop --out out/closed-loop/plots"
+    after_help = "Example:\n  scripts/run --out out/closed-loop --duration 4000\n  adcs-hil plot out/closed-loop            # figures in out/closed-loop-plots/"
 )]
 pub struct Args {
     /// The run folder.
     pub dir: PathBuf,
-    /// Where the figures go (default: RUN_DIR/plots; created if needed).
+    /// Where the figures go (default: RUN_DIR-plots beside the run folder, which holds only
+    /// the run's files; created if needed).
     #[arg(long)]
     pub out: Option<PathBuf>,
     /// The scenario the run flew (default: run.toml's `config`; `simulate` folders need it
@@ -38,7 +39,11 @@ pub struct Args {
 }
 
 pub fn run(a: Args) -> Result<()> {
-    let out = a.out.clone().unwrap_or_else(|| a.dir.join("plots"));
+    let out = a.out.clone().unwrap_or_else(|| {
+        let mut name = a.dir.file_name().unwrap_or_default().to_os_string();
+        name.push("-plots");
+        a.dir.with_file_name(name)
+    });
     let folder = RunFolder::read(&a.dir, a.config.as_deref())?;
     for o in plot_all(&folder, &out)? {
         match o {

@@ -11,8 +11,8 @@ use super::{LABEL_PX, LIMIT_COLOUR, MARK_COLOUR, TICK_PX};
 use crate::record::table::Table;
 
 pub struct Lateness {
-    /// `(lower µs, upper µs, count)` per non-empty bucket (an overflow bucket's upper bound
-    /// is drawn at twice its lower one).
+    /// `(lower µs, upper µs, count)` per non-empty bucket, the upper bound exclusive (the
+    /// file's inclusive one + 1 ns; an overflow bucket's is drawn at twice its lower one).
     pub buckets: Vec<(f64, f64, u64)>,
     pub count: u64,
     /// p50, p99, p99.9 in µs (bucket upper bounds).
@@ -54,7 +54,8 @@ impl Lateness {
             for &(_, hi, c) in &buckets {
                 seen += c;
                 if seen >= rank {
-                    return hi;
+                    // the bucket's inclusive upper bound, as `quantile_ns` gives it
+                    return hi - 1e-3;
                 }
             }
             f64::NAN
