@@ -308,3 +308,65 @@ impl Figure for Links {
 
 /// Height of the rates panel, px (the errors panel takes the rest).
 const SIZE_TOP: u32 = 380;
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::pcapng::{ipv4_udp, PcapngWriter, LINKTYPE_IPV4};
+    use iadcs_protocol::udp::Repr;
+    use iadcs_protocol::CommandId;
+
+    /// A unit-UDP frame of `kind` at `t_s`, inside its IPv4/UDP header.
+    fn frame(kind: Kind, payload: &[u8]) -> Vec<u8> {
+        let repr = Repr {
+            kind,
+            sim: false,
+            seq: 7,
+            sim_time_ns: 0,
+            id: CommandId {
+                group: 0xAA,
+                cmd: 0x31,
+            },
+        };
+        let mut f = vec![0u8; 256];
+        let n = repr.emit(payload, &mut f).unwrap();
+        f.truncate(n);
+        let a = "127.0.0.1:5000".parse().unwrap();
+        let mut out = Vec::new();
+        ipv4_udp(a, a, &f, &mut out);
+        out
+    }
+
+    #[test]
+    fn counts_frames_per_bin_bad_frames_in_and_error_replies_out() {
+        let mut w = PcapngWriter::new(Vec::new(), "test").unwrap();
+        w.interface(LINKTYPE_IPV4, "unit-udp").unwrap();
+        w.interface(LINKTYPE_IPV4, "control-udp").unwrap();
+        let s = 1_000_000_000i64;
+        let ok = frame(Kind::Request, &[]);
+        let mut bad = ok.clone();
+        let last = bad.len() - 1;
+        bad[last] ^= 0xFF; // CRC
+        let err = frame(Kind::Error, &[1, 0, 0]);
+        for k in 0..300 {
+            w.packet(0, 0, k * s, Direction::In, &ok).unwrap();
+            w.packet(0, 0, k * s, Direction::Out, &frame(Kind::Response, &[]))
+                .unwrap();
+        }
+        w.packet(0, 0, 10 * s, Direction::In, &bad).unwrap();
+        w.packet(0, 0, 250 * s, Direction::Out, &err).unwrap();
+        let file = w.into_inner();
+        let l = Links::from_capture("wire.pcapng", &file).unwrap().unwrap();
+        assert_eq!(l.bin_s, 2.0); // 299 s / 200 bins → 1.5 s, rounded up to 2
+        assert_eq!(l.links.len(), 1, "the control link carried nothing");
+        let u = &l.links[0];
+        assert_eq!(u.frames_in.iter().sum::<u64>(), 301);
+        assert_eq!(u.frames_out.iter().sum::<u64>(), 301);
+        assert_eq!(u.frames_in[0], 2);
+        assert_eq!(u.frames_in[5], 3, "two good, one bad at 10 s");
+        assert_eq!(u.bad_in[5], 1);
+        assert_eq!(u.errors_out[125], 1);
+        assert_eq!((l.bad_in, l.errors_out, l.frames), (1, 1, 602));
+        assert!(l.summary().contains("1 bad frames in, 1 error replies out"));
+    }
+}
