@@ -370,6 +370,19 @@ wire_struct! {
     }
 }
 
+wire_struct! {
+    /// The attitude at a glance (9 bytes): the unit's mode, the true body rate and the unit's
+    /// pointing error, as the step thread last published them.
+    pub struct AdcsSummary {
+        /// The unit's operation mode (a unit-set `OperationMode` value, §6).
+        mode: u8 = "",
+        /// |ω|, the magnitude of the true body rate (the plant's, not the unit's estimate).
+        omega_radps: f32 = "rad/s",
+        /// The unit's own pointing error estimate (0 while no pointing mode is engaged).
+        pointing_error_rad: f32 = "rad",
+    }
+}
+
 /// Handle value of ClearFault that clears every fault.
 pub const ALL_FAULTS: u16 = 0xFFFF;
 
@@ -396,6 +409,8 @@ message_set! {
     (0xE0, 0x0A) GetLinkCounters(LinkSelect) -> LinkCounters;
     /// Every device's active faults.
     (0xE0, 0x0B) GetActiveFaults -> ActiveFaults;
+    /// The unit's mode, |ω| and pointing error.
+    (0xE0, 0x0C) GetAdcs -> AdcsSummary;
     /// Inject a fault.
     (0xE0, 0x10) InjectFault(FaultSpec) -> FaultHandle;
     /// Clear a fault (or all).

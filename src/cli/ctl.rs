@@ -88,7 +88,7 @@ fn key(s: &str) -> String {
         .to_ascii_lowercase()
 }
 
-fn device_kind(s: &str) -> Result<sim::DeviceKind> {
+pub(super) fn device_kind(s: &str) -> Result<sim::DeviceKind> {
     let k = key(s);
     sim::DeviceKind::VALUES
         .iter()
@@ -100,7 +100,7 @@ fn device_kind(s: &str) -> Result<sim::DeviceKind> {
         })
 }
 
-fn fault_kind(s: &str) -> Result<sim::FaultKind> {
+pub(super) fn fault_kind(s: &str) -> Result<sim::FaultKind> {
     let k = key(s);
     sim::FaultKind::VALUES
         .iter()
@@ -119,8 +119,28 @@ fn ns(s: f64, what: &str) -> Result<u64> {
     Ok((s * 1e9).round() as u64)
 }
 
-/// A control-port client.
-struct Client {
+/// The daemon answered a request with an Error reply (it is there: `top` shows it and goes
+/// on).
+#[derive(Debug)]
+pub(super) struct Refused {
+    op: &'static str,
+    reply: iadcs_protocol::ErrorReply,
+}
+
+impl std::fmt::Display for Refused {
+    fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
+        write!(
+            f,
+            "the daemon refused {}: {:?} (detail {})",
+            self.op, self.reply.code, self.reply.detail
+        )
+    }
+}
+
+impl std::error::Error for Refused {}
+
+/// A control-port client (also `adcs-hil top`'s).
+pub(super) struct Client {
     sock: UdpSocket,
     to: SocketAddr,
     seq: u16,
@@ -128,7 +148,7 @@ struct Client {
 }
 
 impl Client {
-    fn new(to: SocketAddr, timeout_s: f64) -> Result<Self> {
+    pub(super) fn new(to: SocketAddr, timeout_s: f64) -> Result<Self> {
         let local: SocketAddr = if to.is_ipv4() {
             "0.0.0.0:0".parse()?
         } else {
@@ -147,7 +167,7 @@ impl Client {
     }
 
     /// Sends `cmd`, returns the reply and the simulation time in its header.
-    fn call(&mut self, cmd: C) -> Result<(R, u64)> {
+    pub(super) fn call(&mut self, cmd: C) -> Result<(R, u64)> {
         self.seq = self.seq.wrapping_add(1);
         let mut buf = [0u8; udp::MAX_FRAME];
         let n = udp::encode(&Message::Request(cmd), self.seq, 0, &mut buf)?;
@@ -189,12 +209,11 @@ impl Client {
             }
             return match msg {
                 Message::Response(r) => Ok((r, repr.sim_time_ns)),
-                Message::Error(id, e) => Err(anyhow!(
-                    "the daemon refused {}: {:?} (detail {})",
-                    sim::Op::from_id(id).map_or("the request", |o| o.name()),
-                    e.code,
-                    e.detail
-                )),
+                Message::Error(id, e) => Err(Refused {
+                    op: sim::Op::from_id(id).map_or("the request", |o| o.name()),
+                    reply: e,
+                }
+                .into()),
                 other => Err(anyhow!("unexpected reply {other:?}")),
             };
         }
@@ -309,36 +328,96 @@ pub fn run(a: Args) -> Result<()> {
     Ok(())
 }
 
-fn status(c: &mut Client, json: bool) -> Result<()> {
-    let (R::GetStatus(st), _) = c.call(C::GetStatus)? else {
-        bail!("unexpected reply to GetStatus");
-    };
-    let (R::GetTiming(tm), _) = c.call(C::GetTiming)? else {
-        bail!("unexpected reply to GetTiming");
-    };
-    let mut links = Vec::new();
-    for i in 0..4u8 {
-        if let (R::GetLinkCounters(l), _) =
-            c.call(C::GetLinkCounters(sim::LinkSelect { link: i }))?
-        {
-            if l.present == 1 {
-                links.push(l);
+/// Everything `status` and `top` show, read in one round of requests.
+pub(super) struct Snapshot {
+    pub st: sim::SimStatus,
+    pub tm: sim::Timing,
+    /// The links the daemon serves.
+    pub links: Vec<sim::LinkCounters>,
+    pub faults: sim::ActiveFaults,
+    pub adcs: sim::AdcsSummary,
+}
+
+/// Link names by `LinkCounters::link`.
+pub(super) const LINK_NAMES: [&str; 4] = ["unit-udp", "control-udp", "serial", "can"];
+
+impl Snapshot {
+    pub(super) fn read(c: &mut Client) -> Result<Self> {
+        let (R::GetStatus(st), _) = c.call(C::GetStatus)? else {
+            bail!("unexpected reply to GetStatus");
+        };
+        let (R::GetTiming(tm), _) = c.call(C::GetTiming)? else {
+            bail!("unexpected reply to GetTiming");
+        };
+        let mut links = Vec::new();
+        for i in 0..4u8 {
+            if let (R::GetLinkCounters(l), _) =
+                c.call(C::GetLinkCounters(sim::LinkSelect { link: i }))?
+            {
+                if l.present == 1 {
+                    links.push(l);
+                }
             }
         }
+        let (R::GetActiveFaults(faults), _) = c.call(C::GetActiveFaults)? else {
+            bail!("unexpected reply to GetActiveFaults");
+        };
+        let (R::GetAdcs(adcs), _) = c.call(C::GetAdcs)? else {
+            bail!("unexpected reply to GetAdcs");
+        };
+        Ok(Snapshot {
+            st,
+            tm,
+            links,
+            faults,
+            adcs,
+        })
     }
-    let (R::GetActiveFaults(f), _) = c.call(C::GetActiveFaults)? else {
-        bail!("unexpected reply to GetActiveFaults");
-    };
-    let sim_s = st.t_ns as f64 * 1e-9;
-    let wall_s = tm.wall_ns as f64 * 1e-9;
-    let rtf = if wall_s > 0.0 { sim_s / wall_s } else { 0.0 };
-    let names = ["unit-udp", "control-udp", "serial", "can"];
-    let faults: Vec<(DeviceId, Vec<&str>)> = DeviceId::DEVICES
-        .iter()
-        .zip(f.flags)
-        .filter(|(_, b)| *b != 0)
-        .map(|(d, b)| (*d, fault_names(b)))
-        .collect();
+
+    pub(super) fn sim_s(&self) -> f64 {
+        self.st.t_ns as f64 * 1e-9
+    }
+
+    pub(super) fn wall_s(&self) -> f64 {
+        self.tm.wall_ns as f64 * 1e-9
+    }
+
+    /// Simulated seconds per wall second since the run started (0 before it has).
+    pub(super) fn real_time_factor(&self) -> f64 {
+        let w = self.wall_s();
+        if w > 0.0 {
+            self.sim_s() / w
+        } else {
+            0.0
+        }
+    }
+
+    /// Every device holding a fault, with the fault names.
+    pub(super) fn fault_list(&self) -> Vec<(DeviceId, Vec<&'static str>)> {
+        DeviceId::DEVICES
+            .iter()
+            .zip(self.faults.flags)
+            .filter(|(_, b)| *b != 0)
+            .map(|(d, b)| (*d, fault_names(b)))
+            .collect()
+    }
+
+    /// The unit's mode by name (its wire value when the unit set has no such mode).
+    pub(super) fn mode_name(&self) -> String {
+        match iadcs_protocol::unit::OperationMode::from_u8(self.adcs.mode) {
+            Some(m) => format!("{m:?}"),
+            None => format!("0x{:02X}", self.adcs.mode),
+        }
+    }
+}
+
+fn status(c: &mut Client, json: bool) -> Result<()> {
+    let snap = Snapshot::read(c)?;
+    let (st, tm, links, f, a) = (&snap.st, &snap.tm, &snap.links, &snap.faults, &snap.adcs);
+    let (sim_s, wall_s, rtf) = (snap.sim_s(), snap.wall_s(), snap.real_time_factor());
+    let names = LINK_NAMES;
+    let faults = snap.fault_list();
+    let mode = snap.mode_name();
     if json {
         let mut s = format!(
             "{{\"state\":{},\"clock\":{},\"speed\":{},\"sim_time_s\":{sim_s},\"wall_time_s\":{wall_s},\"real_time_factor\":{rtf},\"steps\":{},\"overruns\":{},\"resyncs\":{},\"lateness_ns\":{{\"samples\":{},\"p50\":{},\"p99\":{},\"p999\":{},\"max\":{}}},\"links\":{{",
@@ -375,7 +454,13 @@ fn status(c: &mut Client, json: bool) -> Result<()> {
             })
             .collect();
         s.push_str(&fs.join(","));
-        s.push_str(&format!("}},\"live_faults\":{}}}", f.live));
+        s.push_str(&format!(
+            "}},\"live_faults\":{},\"adcs\":{{\"mode\":{},\"omega_radps\":{},\"pointing_error_rad\":{}}}}}",
+            f.live,
+            json_str(&mode),
+            a.omega_radps,
+            a.pointing_error_rad
+        ));
         println!("{s}");
         return Ok(());
     }
@@ -385,12 +470,17 @@ fn status(c: &mut Client, json: bool) -> Result<()> {
     );
     println!("sim time         {sim_s:.3} s after {} steps", st.steps);
     println!("wall time        {wall_s:.3} s, real-time factor {rtf:.3}");
+    println!(
+        "adcs             mode {mode}, |ω| {:.3e} rad/s, pointing error {:.3}°",
+        a.omega_radps,
+        f64::from(a.pointing_error_rad).to_degrees()
+    );
     let us = |n: u64| n as f64 * 1e-3;
     println!(
         "lateness         p50 {:.1} µs, p99 {:.1} µs, p99.9 {:.1} µs, max {:.1} µs ({} paced steps); overruns {}, resyncs {}",
         us(tm.p50_ns), us(tm.p99_ns), us(tm.p999_ns), us(tm.max_ns), tm.samples, st.overruns, tm.resyncs
     );
-    for l in &links {
+    for l in links {
         println!(
             "link {:<11} in {} frames / {} B, out {} frames / {} B; crc {}, unknown id {}, malformed {}, bad payload {}, wrong kind {}, wrong set {}, queue drops {}, send errors {}, ISO-TP timeouts {}, peers {}, down {}",
             names[usize::from(l.link)], l.frames_in, l.bytes_in, l.frames_out, l.bytes_out, l.crc_errors,

@@ -9,6 +9,7 @@ mod replay;
 mod run;
 pub mod signal;
 mod simulate;
+mod top;
 mod torque_budget;
 
 use clap::{Parser, Subcommand};
@@ -40,6 +41,9 @@ enum Command {
     Replay(replay::Args),
     /// Control a running daemon over its control port (status, pause, step, faults, stop).
     Ctl(ctl::Args),
+    /// A live view of a running daemon (sim time, rates, links, faults); keys pause, step and
+    /// inject faults.
+    Top(top::Args),
 }
 
 fn init_tracing() {
@@ -65,6 +69,7 @@ pub fn run() -> ExitCode {
         Command::Env(a) => env::run(a),
         Command::Run(a) => run::run(a),
         Command::Ctl(a) => ctl::run(a),
+        Command::Top(a) => top::run(a),
         Command::Replay(a) => replay::run(a),
     };
     match result {

@@ -63,6 +63,11 @@ pub struct Shared {
     pub links: [LinkCounters; 4],
     /// Which links the daemon serves.
     pub present: [AtomicBool; 4],
+    /// The unit's operation mode (its wire value), after the last step.
+    adcs_mode: AtomicU32,
+    /// |ω| (true, rad/s) and the unit's pointing error (rad) after the last step, as f32 bits.
+    omega_radps_bits: AtomicU32,
+    pointing_error_rad_bits: AtomicU32,
 }
 
 impl Shared {
@@ -97,6 +102,26 @@ impl Shared {
         iadcs_protocol::sim::ActiveFaults {
             flags: std::array::from_fn(|i| self.fault_flags[i].load(Ordering::Relaxed)),
             live: self.live_faults.load(Ordering::Relaxed),
+        }
+    }
+
+    /// Publishes the attitude at a glance (the step thread, once a step: three stores).
+    pub fn set_adcs(&self, mode: u8, omega_radps: f64, pointing_error_rad: f64) {
+        self.adcs_mode.store(u32::from(mode), Ordering::Relaxed);
+        let bits = |x: f64| (x as f32).to_bits();
+        self.omega_radps_bits
+            .store(bits(omega_radps), Ordering::Relaxed);
+        self.pointing_error_rad_bits
+            .store(bits(pointing_error_rad), Ordering::Relaxed);
+    }
+
+    /// `GetAdcs`.
+    pub fn adcs_tm(&self) -> iadcs_protocol::sim::AdcsSummary {
+        let f = |a: &AtomicU32| f32::from_bits(a.load(Ordering::Relaxed));
+        iadcs_protocol::sim::AdcsSummary {
+            mode: self.adcs_mode.load(Ordering::Relaxed) as u8,
+            omega_radps: f(&self.omega_radps_bits),
+            pointing_error_rad: f(&self.pointing_error_rad_bits),
         }
     }
 

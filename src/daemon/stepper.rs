@@ -45,6 +45,12 @@ pub struct DaemonStepper {
     link_ber: f32,
 }
 
+/// The unit's mode, |ω| and pointing error for `GetAdcs` and the live status line.
+fn publish_adcs(shared: &Shared, sim: &Simulation) {
+    let fw = sim.unit();
+    shared.set_adcs(fw.mode() as u8, sim.rate_radps(), fw.pointing_error_rad());
+}
+
 /// The highest finite bit error rate of a sample's devices.
 fn sample_ber(s: &crate::simulation::DeviceSample) -> f32 {
     let mut r = [
@@ -78,6 +84,7 @@ impl DaemonStepper {
         shared: Arc<Shared>,
     ) -> Self {
         shared.set_sim_ns(sim.time().as_ns());
+        publish_adcs(&shared, &sim);
         let dt_ns = sim.plant().attitude_step_ns();
         let every = |s: f64| (ns_from_s(s) / dt_ns).max(1) as u64;
         DaemonStepper {
@@ -229,6 +236,7 @@ impl Stepper for DaemonStepper {
         }
         let sim_ns = self.sim.time().as_ns();
         self.shared.set_sim_ns(sim_ns);
+        publish_adcs(&self.shared, &self.sim);
         let live = self.sim.fault_control().0.len() as u32;
         self.shared.live_faults.store(live, Ordering::Relaxed);
         let seq = &mut self.push_seq;

@@ -529,6 +529,11 @@ impl UdpIo {
                 let msg = sim::Message::Response(sim::Response::GetActiveFaults(f));
                 self.send(Port::Control, &msg, seq, from);
             }
+            C::GetAdcs => {
+                let a = self.ctx.shared.adcs_tm();
+                let msg = sim::Message::Response(sim::Response::GetAdcs(a));
+                self.send(Port::Control, &msg, seq, from);
+            }
             C::InjectFault(_) | C::ClearFault(_) | C::Snapshot(_) => {
                 self.drain_unit();
                 let req = Request {

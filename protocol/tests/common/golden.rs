@@ -79,6 +79,8 @@ pub const TIMING: &str = "000000003B9ACA00 00000000000003E8 00000000000005DC 000
 pub const LINKSELECT: &str = "02";
 pub const LINKCOUNTERS: &str = "02 01 0000000000000001 0000000000000002 0000000000000003 0000000000000004 0000000000000005 0000000000000006 0000000000000007 0000000000000008 0000000000000009 000000000000000A 000000000000000B 000000000000000C 000000000000000D 000000000000000E 000000000000000F 0000000000000010";
 pub const ACTIVEFAULTS: &str = "00000001 00000000 00000000 00000008 00000000 00000000 00000000 00000000 00000000 00010000 00000002";
+/// Mode 0x09 (TargetPointing), |ω| 0.25 rad/s, error −0.5 rad (a sign the encoder must keep).
+pub const ADCSSUMMARY: &str = "09 3E800000 BF000000";
 pub const FAULTSPEC: &str =
     "01 01 03 0000000000000000 00000002540BE400 3E000000 00000000 BE000000 00000000";
 pub const FAULTHANDLE: &str = "0007";
@@ -700,6 +702,15 @@ pub fn sim_cases() -> Vec<(sim::Message, String)> {
                 live: 2,
             })),
             s(ACTIVEFAULTS),
+        ),
+        (Q(C::GetAdcs), s("")),
+        (
+            P(R::GetAdcs(AdcsSummary {
+                mode: 0x09,
+                omega_radps: 0.25,
+                pointing_error_rad: -0.5,
+            })),
+            s(ADCSSUMMARY),
         ),
         (Q(C::InjectFault(fault)), s(FAULTSPEC)),
         (P(R::InjectFault(FaultHandle { id: 7 })), s(FAULTHANDLE)),

@@ -124,6 +124,7 @@ pub const SIM_IDS: &[(&str, u8, u8)] = &[
     ("GetTiming", 0xE0, 0x09),
     ("GetLinkCounters", 0xE0, 0x0A),
     ("GetActiveFaults", 0xE0, 0x0B),
+    ("GetAdcs", 0xE0, 0x0C),
     ("InjectFault", 0xE0, 0x10),
     ("ClearFault", 0xE0, 0x11),
     ("Snapshot", 0xE0, 0x20),

@@ -1,0 +1,196 @@
+//! `adcs-hil top` in a real terminal: a detached `tmux` session (120 × 40) runs it against a
+//! daemon in real time. Two screen captures a second apart show the simulation time
+//! advancing; the keys `f` `1` inject the menu's first fault (gyro 1 bias step), which then
+//! appears in top's fault list and in the daemon's own status (`ctl --json status`); `q`
+//! quits. A second top sees its daemon killed and says so on a restored screen.
+//!
+//! tmux comes from `scripts/setup`. Each test gets its own tmux server (`-L`), so nothing
+//! touches a user's sessions; the server and the daemon are ended by drop guards.
+
+mod common;
+
+use std::process::Command;
+use std::time::{Duration, Instant};
+
+use common::daemon::{config, scratch, Daemon};
+use common::exe::{run, stdout, EXE};
+
+/// A tmux server of its own with one detached session running `cmd`; killed when dropped.
+struct Tmux {
+    socket: String,
+}
+
+impl Tmux {
+    fn start(name: &str, cmd: &str) -> Tmux {
+        let t = Tmux {
+            socket: format!("adcs-hil-test-{}-{name}", std::process::id()),
+        };
+        let o = t
+            .tmux(&["new-session", "-d", "-x", "120", "-y", "40", "-s", "t", cmd])
+            .unwrap_or_else(|e| panic!("tmux not found ({e}); scripts/setup installs it"));
+        assert!(
+            o.status.success(),
+            "tmux new-session: {}",
+            String::from_utf8_lossy(&o.stderr)
+        );
+        // Keep the pane (and what top printed last) after top exits.
+        t.ok(&["set-option", "-t", "t", "remain-on-exit", "on"]);
+        t
+    }
+
+    fn tmux(&self, args: &[&str]) -> std::io::Result<std::process::Output> {
+        Command::new("tmux")
+            .args(["-L", &self.socket, "-f", "/dev/null"])
+            .args(args)
+            .env_remove("TMUX")
+            .output()
+    }
+
+    fn ok(&self, args: &[&str]) -> String {
+        let o = self.tmux(args).expect("run tmux");
+        assert!(
+            o.status.success(),
+            "tmux {args:?}: {}",
+            String::from_utf8_lossy(&o.stderr)
+        );
+        String::from_utf8_lossy(&o.stdout).into_owned()
+    }
+
+    /// The pane's screen as text.
+    fn capture(&self) -> String {
+        self.ok(&["capture-pane", "-p", "-t", "t"])
+    }
+
+    /// The screen with the lines scrolled off it.
+    fn capture_with_history(&self) -> String {
+        self.ok(&["capture-pane", "-p", "-t", "t", "-S", "-100"])
+    }
+
+    fn keys(&self, keys: &str) {
+        self.ok(&["send-keys", "-t", "t", keys]);
+    }
+
+    /// Whether the pane's process has exited.
+    fn dead(&self) -> bool {
+        self.ok(&["display-message", "-p", "-t", "t", "#{pane_dead}"])
+            .trim()
+            == "1"
+    }
+
+    /// The first capture (within 20 s) for which `f` gives `Some`.
+    fn wait_for<T>(&self, what: &str, f: impl Fn(&str) -> Option<T>) -> T {
+        let t0 = Instant::now();
+        loop {
+            let screen = self.capture();
+            if let Some(v) = f(&screen) {
+                return v;
+            }
+            assert!(
+                t0.elapsed() < Duration::from_secs(20),
+                "no {what} on the screen within 20 s:\n{screen}"
+            );
+            std::thread::sleep(Duration::from_millis(100));
+        }
+    }
+}
+
+impl Drop for Tmux {
+    fn drop(&mut self) {
+        let _ = self.tmux(&["kill-server"]);
+    }
+}
+
+/// The `sim time X s` top shows.
+fn sim_time(screen: &str) -> Option<f64> {
+    let rest = screen.split("sim time ").nth(1)?;
+    rest.split_whitespace().next()?.parse().ok()
+}
+
+fn top_cmd(d: &Daemon) -> String {
+    format!("{EXE} top --control {}", d.control)
+}
+
+#[test]
+fn top_shows_time_advancing_and_injects_a_fault_from_the_keyboard() {
+    let dir = scratch("top");
+    let cfg = config(&dir, "");
+    let d = Daemon::start(&cfg, &dir.join("run"), &["--clock", "realtime"]);
+    let tmux = Tmux::start("top", &top_cmd(&d));
+    let t1 = tmux.wait_for("sim time", sim_time);
+    std::thread::sleep(Duration::from_millis(1500));
+    let t2 = tmux.wait_for("later sim time", |s| sim_time(s).filter(|t| *t > t1));
+    println!("sim time {t1} s, then {t2} s");
+    assert!(t2 - t1 >= 1.0, "realtime: {t1} s then {t2} s, 1.5 s apart");
+    let screen = tmux.capture();
+    for want in [
+        "real-time factor",
+        "mode Idle",
+        "|ω|",
+        "pointing error",
+        "lateness p50",
+        "unit-udp",
+        "control-udp",
+        "active faults",
+        "none",
+    ] {
+        assert!(screen.contains(want), "no `{want}` in:\n{screen}");
+    }
+    assert!(!screen.contains("gyro1: bias_step"), "{screen}");
+
+    tmux.keys("f");
+    tmux.wait_for("fault menu", |s| {
+        s.contains("inject a fault ").then_some(())
+    });
+    tmux.keys("1");
+    let screen = tmux.wait_for("the injected fault", |s| {
+        s.contains("gyro1: bias_step").then(|| s.to_string())
+    });
+    assert!(screen.contains("inject gyro 1: bias step"), "{screen}");
+    assert!(screen.contains("live injected faults: 1"), "{screen}");
+    // The daemon holds it (not only the screen).
+    let c = d.control.to_string();
+    let o = run(&["ctl", "--control", &c, "--json", "status"]);
+    let j: serde_json::Value = serde_json::from_str(stdout(&o).trim()).unwrap();
+    assert_eq!(j["active_faults"]["gyro1"][0], "bias_step", "{j}");
+
+    tmux.keys("c");
+    tmux.wait_for("the cleared fault list", |s| {
+        (!s.contains("gyro1: bias_step") && s.contains("live injected faults: 0")).then_some(())
+    });
+    tmux.keys("q");
+    let t0 = Instant::now();
+    while !tmux.dead() {
+        assert!(
+            t0.elapsed() < Duration::from_secs(10),
+            "top did not quit on q"
+        );
+        std::thread::sleep(Duration::from_millis(50));
+    }
+}
+
+#[test]
+fn top_says_so_when_the_daemon_goes_away() {
+    let dir = scratch("top-gone");
+    let cfg = config(&dir, "");
+    let mut d = Daemon::start(&cfg, &dir.join("run"), &["--clock", "realtime"]);
+    let tmux = Tmux::start("gone", &format!("{} --timeout 1", top_cmd(&d)));
+    tmux.wait_for("sim time", sim_time);
+    d.child.kill().unwrap();
+    d.child.wait().unwrap();
+    let t0 = Instant::now();
+    let screen = loop {
+        let s = tmux.capture_with_history();
+        if s.contains("stopped answering") {
+            break s;
+        }
+        assert!(t0.elapsed() < Duration::from_secs(20), "no message:\n{s}");
+        std::thread::sleep(Duration::from_millis(100));
+    };
+    // The alternate screen is gone: top's view is no longer drawn.
+    assert!(!screen.contains("real-time factor"), "{screen}");
+    let t0 = Instant::now();
+    while !tmux.dead() {
+        assert!(t0.elapsed() < Duration::from_secs(10), "top did not exit");
+        std::thread::sleep(Duration::from_millis(50));
+    }
+}
