@@ -1,8 +1,8 @@
 //! `adcs-hil top` in a real terminal: a detached `tmux` session (120 × 40) runs it against a
 //! daemon in real time. Two screen captures a second apart show the simulation time
 //! advancing; the keys `f` `1` inject the menu's first fault (gyro 1 bias step), which then
-//! appears in top's fault list and in the daemon's own status (`ctl --json status`); `q`
-//! quits. A second top sees its daemon killed and says so on a restored screen.
+//! appears in top's fault list and in the daemon's own status (`ctl --json status`); `c`
+//! clears it; `p` pauses (the time stands still), `s` takes one step, `p` resumes; `q` quits. A second top sees its daemon killed and says so on a restored screen.
 //!
 //! tmux comes from `scripts/setup`. Each test gets its own tmux server (`-L`), so nothing
 //! touches a user's sessions; the server and the daemon are ended by drop guards.
@@ -156,6 +156,29 @@ fn top_shows_time_advancing_and_injects_a_fault_from_the_keyboard() {
     tmux.keys("c");
     tmux.wait_for("the cleared fault list", |s| {
         (!s.contains("gyro1: bias_step") && s.contains("live injected faults: 0")).then_some(())
+    });
+    // p pauses: the time stands still; s takes one 0.1 s step; p resumes.
+    tmux.keys("p");
+    let t3 = tmux.wait_for("the paused state", |s| {
+        s.contains("state Paused").then(|| sim_time(s)).flatten()
+    });
+    std::thread::sleep(Duration::from_millis(600));
+    assert_eq!(
+        sim_time(&tmux.capture()),
+        Some(t3),
+        "paused, yet the time moved"
+    );
+    tmux.keys("s");
+    let t4 = tmux.wait_for("the step", |s| {
+        s.contains("step 1: ok").then(|| sim_time(s)).flatten()
+    });
+    assert!(
+        common::check::rel_close(t4 - t3, 0.1, 1e-6, 0.0),
+        "one step from {t3} s gave {t4} s"
+    );
+    tmux.keys("p");
+    tmux.wait_for("the resumed run", |s| {
+        (s.contains("state Running") && sim_time(s).is_some_and(|t| t > t4)).then_some(())
     });
     tmux.keys("q");
     let t0 = Instant::now();
