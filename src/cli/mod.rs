@@ -4,6 +4,7 @@ mod check_config;
 mod ctl;
 mod env;
 mod output;
+mod progress;
 mod propagate;
 mod replay;
 mod run;

@@ -445,6 +445,8 @@ pub fn run(a: Args) -> Result<()> {
         }
     };
     let last = n_out + u64::from(end_row);
+    // Not over the CSV when it goes to stdout.
+    let mut bar = super::progress::Progress::shown_if(a.out.is_some(), "propagate", a.duration);
     let mut k = 1u64;
     while k <= last {
         if let Some(sig) = signal::pending() {
@@ -464,6 +466,7 @@ pub fn run(a: Args) -> Result<()> {
             Err(f) => bail!("propagation stopped: {f}; {}", w.left()),
         };
         let t_end = seg.t0_s + seg.h_s;
+        bar.set(t_end);
         while k <= last {
             let t = t_row(k);
             if t > t_end + 1e-9 {
@@ -478,6 +481,7 @@ pub fn run(a: Args) -> Result<()> {
             k += 1;
         }
     }
+    bar.finish();
     let rows = w.commit()?;
     if let Some(p) = &a.out {
         tracing::info!("wrote {rows} rows to {}", adcs_hil::record::shown(p));

@@ -182,12 +182,26 @@ pub fn run(a: Args) -> Result<()> {
         d.out().display()
     );
     let stop = d.stop_flag();
+    // On a terminal: a bar for a fixed-duration run that is not paced by the wall clock; a
+    // live status line otherwise (both read atomics the step thread publishes).
+    let mut bar = match a.duration {
+        Some(t) if clock != ClockMode::Realtime => Some(super::progress::Progress::new("run", t)),
+        _ => None,
+    };
+    let mut line = super::progress::StatusLine::new();
     while !d.finished() {
         if signal::pending().is_some() {
             stop.store(true, std::sync::atomic::Ordering::Relaxed);
         }
+        match &mut bar {
+            Some(b) => b.set(d.live().sim_ns as f64 * 1e-9),
+            None if line.due() => line.show(status_line(&d.live(), clock)),
+            None => {}
+        }
         std::thread::sleep(Duration::from_millis(20));
     }
+    drop(bar);
+    line.finish();
     let out = d.out().to_path_buf();
     let s = d.wait()?;
     print_summary(&s, &out);
@@ -203,6 +217,40 @@ pub fn run(a: Args) -> Result<()> {
         );
     }
     Ok(())
+}
+
+/// The live status line: mode, |ω|, pointing error, link counters, lateness p99.
+fn status_line(l: &daemon::Live, clock: ClockMode) -> String {
+    let sim_s = l.sim_ns as f64 * 1e-9;
+    let rtf = if l.wall_s > 0.0 {
+        sim_s / l.wall_s
+    } else {
+        0.0
+    };
+    let mode = iadcs_protocol::unit::OperationMode::from_u8(l.adcs.mode)
+        .map_or_else(|| format!("0x{:02X}", l.adcs.mode), |m| format!("{m:?}"));
+    let mut s = format!(
+        "t {sim_s:.1} s x{rtf:.2} ({clock})  {mode}  |ω| {:.2e} rad/s  err {:.2}°",
+        l.adcs.omega_radps,
+        f64::from(l.adcs.pointing_error_rad).to_degrees()
+    );
+    for (name, c) in &l.links {
+        s.push_str(&format!(
+            "  {name} {}/{} err {} drop {}",
+            c.frames_in,
+            c.frames_out,
+            c.errors(),
+            c.queue_drops + c.send_errors
+        ));
+    }
+    match l.lateness_p99_ns {
+        Some(p) => s.push_str(&format!("  p99 {:.1} µs", p as f64 * 1e-3)),
+        None => s.push_str("  p99 -"),
+    }
+    if l.live_faults > 0 {
+        s.push_str(&format!("  faults {}", l.live_faults));
+    }
+    s
 }
 
 fn print_summary(s: &Summary, out: &std::path::Path) {

@@ -95,6 +95,7 @@ pub fn run(a: Args) -> Result<()> {
     let mut stats = RunStats::new(c.devices.star_tracker.max_rate_radps);
     stats.rate(0.0, sim.rate_radps());
     let started = Instant::now();
+    let mut bar = super::progress::Progress::new("simulate", duration_s);
 
     let mut last_truth_ns = None;
     // (signal, steps taken) when a stop signal ended the run early.
@@ -150,6 +151,7 @@ pub fn run(a: Args) -> Result<()> {
                     rec.devices(&s)?;
                 }
                 stats.rate(sim.time().as_seconds(), sim.rate_radps());
+                bar.set(sim.time().as_seconds());
                 if k >= n_steps - n_steps / 10 {
                     stats.tail_sum += sim.rate_radps();
                     stats.tail_n += 1;
@@ -158,6 +160,7 @@ pub fn run(a: Args) -> Result<()> {
         }
         Ok(())
     })();
+    bar.finish();
     if let Err(e) = run {
         // Keep what was recorded up to the failure. A failing flush is reported too, unless
         // the failure was a write (the disk is full: its cause is said once, first).

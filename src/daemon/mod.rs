@@ -30,7 +30,7 @@ use crate::link::serial::SerialConfig;
 use crate::rt::clock::{ClockMode, MonotonicClock, Pacer};
 use crate::rt::lateness::LatenessHistogram;
 use crate::rt::sched::{self, RtRequest};
-use crate::rt::step_loop::{LoopStatus, StepLoop, StopReason, Wake};
+use crate::rt::step_loop::{LoopGauges, LoopStatus, StepLoop, StopReason, Wake};
 use crate::simulation::Simulation;
 use crate::unit::handler::UnitHandler;
 use crate::unit::ControllerMode;
@@ -63,6 +63,8 @@ pub struct Shared {
     pub links: [LinkCounters; 4],
     /// Which links the daemon serves.
     pub present: [AtomicBool; 4],
+    /// The step loop's live figures (lateness p99).
+    pub gauges: Arc<LoopGauges>,
     /// The unit's operation mode (its wire value), after the last step.
     adcs_mode: AtomicU32,
     /// |ω| (true, rad/s) and the unit's pointing error (rad) after the last step, as f32 bits.
@@ -249,6 +251,22 @@ pub struct Summary {
     pub to_wire_pushed: LatenessHistogram,
 }
 
+/// What a running daemon shows on its live status line: read from the atomics the step
+/// thread and the links publish, never from the step thread itself.
+#[derive(Debug, Clone)]
+pub struct Live {
+    pub sim_ns: i64,
+    /// Wall time since the run started.
+    pub wall_s: f64,
+    pub adcs: iadcs_protocol::sim::AdcsSummary,
+    /// Lateness p99 of the paced steps so far, ns (`None` before the first).
+    pub lateness_p99_ns: Option<u64>,
+    /// Every served link's counters.
+    pub links: Vec<(&'static str, LinkStats)>,
+    /// Live injected faults.
+    pub live_faults: u32,
+}
+
 /// A running daemon.
 pub struct Daemon {
     pub ready: Ready,
@@ -419,6 +437,7 @@ pub fn start(loaded: &LoadedConfig, opts: Options) -> Result<Daemon, StartError>
         let clock = opts.clock;
         let rt = opts.rt;
         let spin = opts.lockstep_spin;
+        let gauges = shared.gauges.clone();
         let end_ns = opts.duration_s.map(crate::time::ns_from_s);
         std::thread::Builder::new()
             .name("step".into())
@@ -461,7 +480,8 @@ pub fn start(loaded: &LoadedConfig, opts: Options) -> Result<Daemon, StartError>
                     end_ns,
                 )
                 .notify(notify)
-                .spin(spin);
+                .spin(spin)
+                .gauges(gauges);
                 lp.run();
                 let lateness = lp.lateness().clone();
                 lp.stepper.finish();
@@ -640,6 +660,20 @@ impl Daemon {
         &self.out
     }
 
+    /// The live figures (cheap: relaxed loads).
+    pub fn live(&self) -> Live {
+        let sh = &self.shared;
+        let samples = sh.gauges.samples.load(Ordering::Relaxed);
+        Live {
+            sim_ns: sh.sim_ns(),
+            wall_s: self.started.elapsed().as_secs_f64(),
+            adcs: sh.adcs_tm(),
+            lateness_p99_ns: (samples > 0).then(|| sh.gauges.p99_ns.load(Ordering::Relaxed)),
+            links: served_links(sh, self.serial_present, self.can_present),
+            live_faults: sh.live_faults.load(Ordering::Relaxed),
+        }
+    }
+
     /// Whether the dispatcher has seen the run end.
     pub fn finished(&self) -> bool {
         self.dispatcher.is_finished()
@@ -673,16 +707,7 @@ impl Daemon {
             .join()
             .map_err(|_| StartError::Other("the recorder thread panicked".into()))?;
         write_lateness(&self.out, &step.lateness)?;
-        let mut links = Vec::new();
-        for (i, name) in links::LINK_NAMES.iter().enumerate() {
-            if i == links::SERIAL && !self.serial_present {
-                continue;
-            }
-            if i == links::CAN && !self.can_present {
-                continue;
-            }
-            links.push((*name, self.shared.links[i].snapshot()));
-        }
+        let links = served_links(&self.shared, self.serial_present, self.can_present);
         Ok(Summary {
             reason,
             status,
@@ -701,6 +726,18 @@ impl Daemon {
             to_wire_pushed,
         })
     }
+}
+
+/// The counters of the links a run serves, by name.
+fn served_links(shared: &Shared, serial: bool, can: bool) -> Vec<(&'static str, LinkStats)> {
+    let mut links = Vec::new();
+    for (i, name) in links::LINK_NAMES.iter().enumerate() {
+        if (i == links::SERIAL && !serial) || (i == links::CAN && !can) {
+            continue;
+        }
+        links.push((*name, shared.links[i].snapshot()));
+    }
+    links
 }
 
 /// `lateness.csv`: the histogram's non-empty buckets.

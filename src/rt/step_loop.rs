@@ -12,7 +12,7 @@
 //! applies the command before that step. A `Step(n)` / `RunUntil(t)` is answered (an
 //! [`Event::StepsDone`] event) when its steps are done, with the new simulation time.
 
-use std::sync::atomic::{AtomicBool, Ordering};
+use std::sync::atomic::{AtomicBool, AtomicU64, Ordering};
 use std::sync::Arc;
 use std::thread::Thread;
 use std::time::Duration;
@@ -85,6 +85,20 @@ pub enum Event {
         status: LoopStatus,
     },
 }
+
+/// Figures the loop publishes for a live display (`adcs-hil run`'s status line): relaxed
+/// atomics, refreshed at most every [`GAUGE_PERIOD_NS`] of wall time, so that the quantile's
+/// scan of the histogram stays off most steps.
+#[derive(Debug, Default)]
+pub struct LoopGauges {
+    /// 99th-percentile lateness of the paced steps so far, ns (0 before the first).
+    pub p99_ns: AtomicU64,
+    /// Paced steps measured.
+    pub samples: AtomicU64,
+}
+
+/// How often [`LoopGauges`] is refreshed, ns of wall time.
+pub const GAUGE_PERIOD_NS: u64 = 200_000_000;
 
 /// A snapshot of the loop's counters.
 #[derive(Clone, Copy, Debug, PartialEq)]
@@ -195,6 +209,8 @@ pub struct StepLoop<S: Stepper, C: TimeSource> {
     run_until_ns: Option<i64>,
     /// How long to park when idle before looking at the stop flag again.
     idle_park: Duration,
+    /// Where to publish the live figures, and when they were last published (wall ns).
+    gauges: Option<(Arc<LoopGauges>, u64)>,
     /// Lockstep: how long to spin on the queues before parking (a parked thread takes a
     /// futex wake-up, tens of µs, to see the next `Step`).
     spin: Duration,
@@ -231,6 +247,7 @@ impl<S: Stepper, C: TimeSource> StepLoop<S, C> {
             run_until_ns: None,
             idle_park: Duration::from_millis(5),
             spin: Duration::ZERO,
+            gauges: None,
         }
     }
 
@@ -238,6 +255,27 @@ impl<S: Stepper, C: TimeSource> StepLoop<S, C> {
     pub fn spin(mut self, d: Duration) -> Self {
         self.spin = d;
         self
+    }
+
+    /// Publish the live figures to `g` (lateness p99, at most every [`GAUGE_PERIOD_NS`]).
+    pub fn gauges(mut self, g: Arc<LoopGauges>) -> Self {
+        self.gauges = Some((g, 0));
+        self
+    }
+
+    /// After a paced step: refreshes the gauges if their period has passed.
+    fn publish_gauges(&mut self) {
+        let Some((g, last)) = &mut self.gauges else {
+            return;
+        };
+        let now = self.pacer.clock().now_ns();
+        if now.saturating_sub(*last) < GAUGE_PERIOD_NS {
+            return;
+        }
+        *last = now;
+        let p99 = self.lateness.quantile_ns(0.99).unwrap_or(0);
+        g.p99_ns.store(p99, Ordering::Relaxed);
+        g.samples.store(self.lateness.count(), Ordering::Relaxed);
     }
 
     /// Whether a control message or a request is waiting.
@@ -423,6 +461,7 @@ impl<S: Stepper, C: TimeSource> StepLoop<S, C> {
             let tick = self.pacer.wait(next_ns);
             if paced {
                 self.lateness.record(tick.lateness_ns);
+                self.publish_gauges();
             }
             if let Err(e) = self.stepper.step(&mut self.outputs) {
                 self.wake_consumer();
