@@ -9,96 +9,11 @@
 
 mod common;
 
-use std::process::Command;
 use std::time::{Duration, Instant};
 
 use common::daemon::{config, scratch, Daemon};
 use common::exe::{run, stdout, EXE};
-
-/// A tmux server of its own with one detached session running `cmd`; killed when dropped.
-struct Tmux {
-    socket: String,
-}
-
-impl Tmux {
-    fn start(name: &str, cmd: &str) -> Tmux {
-        let t = Tmux {
-            socket: format!("adcs-hil-test-{}-{name}", std::process::id()),
-        };
-        let o = t
-            .tmux(&["new-session", "-d", "-x", "120", "-y", "40", "-s", "t", cmd])
-            .unwrap_or_else(|e| panic!("tmux not found ({e}); scripts/setup installs it"));
-        assert!(
-            o.status.success(),
-            "tmux new-session: {}",
-            String::from_utf8_lossy(&o.stderr)
-        );
-        // Keep the pane (and what top printed last) after top exits.
-        t.ok(&["set-option", "-t", "t", "remain-on-exit", "on"]);
-        t
-    }
-
-    fn tmux(&self, args: &[&str]) -> std::io::Result<std::process::Output> {
-        Command::new("tmux")
-            .args(["-L", &self.socket, "-f", "/dev/null"])
-            .args(args)
-            .env_remove("TMUX")
-            .output()
-    }
-
-    fn ok(&self, args: &[&str]) -> String {
-        let o = self.tmux(args).expect("run tmux");
-        assert!(
-            o.status.success(),
-            "tmux {args:?}: {}",
-            String::from_utf8_lossy(&o.stderr)
-        );
-        String::from_utf8_lossy(&o.stdout).into_owned()
-    }
-
-    /// The pane's screen as text.
-    fn capture(&self) -> String {
-        self.ok(&["capture-pane", "-p", "-t", "t"])
-    }
-
-    /// The screen with the lines scrolled off it.
-    fn capture_with_history(&self) -> String {
-        self.ok(&["capture-pane", "-p", "-t", "t", "-S", "-100"])
-    }
-
-    fn keys(&self, keys: &str) {
-        self.ok(&["send-keys", "-t", "t", keys]);
-    }
-
-    /// Whether the pane's process has exited.
-    fn dead(&self) -> bool {
-        self.ok(&["display-message", "-p", "-t", "t", "#{pane_dead}"])
-            .trim()
-            == "1"
-    }
-
-    /// The first capture (within 20 s) for which `f` gives `Some`.
-    fn wait_for<T>(&self, what: &str, f: impl Fn(&str) -> Option<T>) -> T {
-        let t0 = Instant::now();
-        loop {
-            let screen = self.capture();
-            if let Some(v) = f(&screen) {
-                return v;
-            }
-            assert!(
-                t0.elapsed() < Duration::from_secs(20),
-                "no {what} on the screen within 20 s:\n{screen}"
-            );
-            std::thread::sleep(Duration::from_millis(100));
-        }
-    }
-}
-
-impl Drop for Tmux {
-    fn drop(&mut self) {
-        let _ = self.tmux(&["kill-server"]);
-    }
-}
+use common::tmux::Tmux;
 
 /// The `sim time X s` top shows.
 fn sim_time(screen: &str) -> Option<f64> {

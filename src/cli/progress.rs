@@ -67,6 +67,7 @@ impl Progress {
                 .unwrap_or_else(|_| ProgressStyle::default_bar());
             b.set_style(style);
             b.set_prefix(what.to_string());
+            b.set_message(format!("sim 0.0 / {total_s:.1} s"));
             b
         });
         Progress {
@@ -85,11 +86,12 @@ impl Progress {
         }
         let wall = self.started.elapsed().as_secs_f64();
         let rtf = if wall > 0.0 { sim_s / wall } else { 0.0 };
-        b.set_position((sim_s * 1e3).max(0.0) as u64);
+        // The message first: a position change draws (with the message as it is then).
         b.set_message(format!(
             "sim {sim_s:.1} / {:.1} s  x{rtf:.1} real time",
             self.total_s
         ));
+        b.set_position((sim_s * 1e3).max(0.0) as u64);
     }
 
     /// Erases the bar.

@@ -345,6 +345,9 @@ pub fn start(loaded: &LoadedConfig, opts: Options) -> Result<Daemon, StartError>
         None
     };
     let shared = Arc::new(Shared::default());
+    // The live figures hold the initial state from the start (not zeros until the first step).
+    shared.set_sim_ns(sim.time().as_ns());
+    stepper::publish_adcs(&shared, &sim);
     shared.present[links::UNIT_UDP].store(opts.unit_udp.is_some(), Ordering::Relaxed);
     shared.present[links::CONTROL_UDP].store(true, Ordering::Relaxed);
     shared.present[links::SERIAL].store(opts.serial.is_some(), Ordering::Relaxed);

@@ -46,7 +46,7 @@ pub struct DaemonStepper {
 }
 
 /// The unit's mode, |ω| and pointing error for `GetAdcs` and the live status line.
-fn publish_adcs(shared: &Shared, sim: &Simulation) {
+pub(crate) fn publish_adcs(shared: &Shared, sim: &Simulation) {
     let fw = sim.unit();
     shared.set_adcs(fw.mode() as u8, sim.rate_radps(), fw.pointing_error_rad());
 }

@@ -20,4 +20,5 @@ pub mod msis;
 pub mod orekit;
 pub mod pty;
 pub mod series;
+pub mod tmux;
 pub mod unit;
