@@ -443,3 +443,38 @@ fn ctl_drives_a_running_daemon_with_text_and_json_output() {
     assert!(st.success());
     assert!(summary.contains("stopped by a Stop command"), "{summary}");
 }
+
+/// `GetAdcs` (through `ctl --json status`): the unit's mode and the true |ω| the recording
+/// holds for the same step (f32 on the wire: within 1e-6 relative), no pointing error while
+/// no pointing mode runs.
+#[test]
+fn ctl_status_reports_the_mode_and_the_recorded_body_rate() {
+    let dir = scratch("ctl-adcs");
+    let cfg = config(&dir, "[output]\ntruth_step_s = 0.1\n");
+    let d = Daemon::start(&cfg, &dir.join("run"), &["--clock", "lockstep"]);
+    let c = d.control.to_string();
+    let o = run(&["ctl", "--control", &c, "step", "30"]);
+    assert!(o.status.success(), "{}", common::exe::stderr(&o));
+    let o = run(&["ctl", "--control", &c, "--json", "status"]);
+    let j: serde_json::Value = serde_json::from_str(stdout(&o).trim()).unwrap();
+    let text = stdout(&run(&["ctl", "--control", &c, "status"]));
+    assert!(text.contains("adcs             mode Idle, |ω| "), "{text}");
+    assert!(run(&["ctl", "--control", &c, "stop"]).status.success());
+    let (_, st) = d.wait();
+    assert!(st.success());
+    assert_eq!(j["sim_time_s"], 3.0, "{j}");
+    assert_eq!(j["adcs"]["mode"], "Idle", "{j}");
+    assert_eq!(j["adcs"]["pointing_error_rad"], 0.0, "{j}");
+    let truth = common::csv::Table::read_path_unchecked(&dir.join("run").join("truth.csv"));
+    let last = truth.row(truth.len() - 1);
+    assert_eq!(last.f(truth.col("t_s")), 3.0);
+    let w: f64 = ["wx_radps", "wy_radps", "wz_radps"]
+        .iter()
+        .map(|k| last.f(truth.col(k)).powi(2))
+        .sum::<f64>()
+        .sqrt();
+    let got = j["adcs"]["omega_radps"].as_f64().unwrap_or(f64::NAN);
+    println!("|ω| {got} rad/s on the wire, {w} rad/s recorded");
+    assert!(w > 1e-3, "a tumbling start: |ω| {w}");
+    assert!(common::check::rel_close(got, w, 1e-6, 0.0), "{got} vs {w}");
+}

@@ -105,6 +105,15 @@ fn target_pointing_holds_beta_pictoris_within_30_arcsec_rms_over_an_orbit() {
         }
     }
     let t_hold = t_hold.expect("the unit never held the target in 100 min");
+    // The control port's `GetAdcs` says the same as the unit's own telemetry (same step).
+    let (r, _) = obc.control(iadcs_protocol::sim::Command::GetAdcs);
+    let iadcs_protocol::sim::Response::GetAdcs(a) = r else {
+        panic!("GetAdcs: {r:?}");
+    };
+    let s = target_status(&mut obc);
+    assert_eq!(a.mode, OperationMode::TargetPointing as u8);
+    assert_eq!(a.pointing_error_rad, s.error_rad);
+    assert!(a.pointing_error_rad > 0.0, "{a:?}");
     // Then one orbit, polled every 10 s, the target re-commanded every 10 min (the annual
     // aberration's drift). An interval counts as held when the unit reported Holding at both
     // of its ends.

@@ -38,7 +38,8 @@ pub struct Args {
 
 #[derive(Debug, clap::Subcommand)]
 pub enum What {
-    /// Sim time, wall time, real-time factor, lateness, link counters, active faults.
+    /// Sim time, wall time, real-time factor, the unit's mode, |ω| and pointing error,
+    /// lateness, link counters, active faults.
     Status,
     /// Pause a paced run.
     Pause,
