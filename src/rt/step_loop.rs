@@ -605,6 +605,51 @@ mod tests {
         v
     }
 
+    /// A realtime run of 0.5 s publishes its lateness p99 (at its first paced step, then every
+    /// 200 ms);
+    /// a fast run, which measures no lateness, publishes nothing.
+    #[test]
+    fn paced_steps_publish_the_lateness_gauges() {
+        for (mode, paced) in [(ClockMode::Realtime, true), (ClockMode::Fast, false)] {
+            let (_req_tx, req_rx) = rtrb::RingBuffer::<u32>::new(4);
+            let (_ctl_tx, ctl_rx) = rtrb::RingBuffer::new(4);
+            let (out_tx, _out_rx) = rtrb::RingBuffer::new(4);
+            let (ev_tx, _ev_rx) = rtrb::RingBuffer::new(4);
+            let stepper = Counter {
+                t_ns: 0,
+                dt_ns: 10_000_000,
+                fail_at_ns: None,
+                emit_steps: false,
+            };
+            let pacer = Pacer::new(MonotonicClock, mode, 0, 1_000_000_000);
+            let g = Arc::new(LoopGauges::default());
+            let stop = Arc::new(AtomicBool::new(false));
+            let mut l = StepLoop::new(
+                stepper,
+                pacer,
+                vec![req_rx],
+                ctl_rx,
+                out_tx,
+                ev_tx,
+                stop,
+                Some(500_000_000),
+            )
+            .gauges(g.clone());
+            assert_eq!(l.run(), StopReason::Duration);
+            let (n, p99) = (
+                g.samples.load(Ordering::Relaxed),
+                g.p99_ns.load(Ordering::Relaxed),
+            );
+            println!("{mode}: {n} samples published, p99 {p99} ns");
+            if paced {
+                assert!((1..=50).contains(&n), "{n}");
+                assert!(p99 > 0 && p99 <= l.lateness().max_ns(), "{p99}");
+            } else {
+                assert_eq!((n, p99), (0, 0));
+            }
+        }
+    }
+
     #[test]
     fn lockstep_handles_a_command_before_the_step_that_follows_it() {
         let mut h = start(ClockMode::Lockstep, None, None, 1024);
