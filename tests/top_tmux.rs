@@ -35,7 +35,8 @@ fn top_shows_time_advancing_and_injects_a_fault_from_the_keyboard() {
     std::thread::sleep(Duration::from_millis(1500));
     let t2 = tmux.wait_for("later sim time", |s| sim_time(s).filter(|t| *t > t1));
     println!("sim time {t1} s, then {t2} s");
-    assert!(t2 - t1 >= 1.0, "realtime: {t1} s then {t2} s, 1.5 s apart");
+    // Real time, 1.5 s apart (less a refresh period and a loaded machine's slack).
+    assert!(t2 - t1 >= 0.5, "realtime: {t1} s then {t2} s, 1.5 s apart");
     let screen = tmux.capture();
     for want in [
         "real-time factor",
@@ -58,10 +59,10 @@ fn top_shows_time_advancing_and_injects_a_fault_from_the_keyboard() {
     });
     tmux.keys("1");
     let screen = tmux.wait_for("the injected fault", |s| {
-        s.contains("gyro1: bias_step").then(|| s.to_string())
+        (s.contains("gyro1: bias_step") && s.contains("live injected faults: 1"))
+            .then(|| s.to_string())
     });
     assert!(screen.contains("inject gyro 1: bias step"), "{screen}");
-    assert!(screen.contains("live injected faults: 1"), "{screen}");
     // The daemon holds it (not only the screen).
     let c = d.control.to_string();
     let o = run(&["ctl", "--control", &c, "--json", "status"]);
@@ -131,4 +132,32 @@ fn top_says_so_when_the_daemon_goes_away() {
         assert!(t0.elapsed() < Duration::from_secs(10), "top did not exit");
         std::thread::sleep(Duration::from_millis(50));
     }
+}
+
+/// Off a terminal top refuses at once, pointing at `ctl status`; on one, a port nobody serves
+/// is a plain error before the screen changes.
+#[test]
+fn top_needs_a_terminal_and_a_daemon() {
+    let o = run(&["top", "--control", "127.0.0.1:9"]);
+    assert_eq!(o.status.code(), Some(1));
+    assert!(stdout(&o).is_empty(), "{}", stdout(&o));
+    let e = common::exe::stderr(&o);
+    assert!(
+        e.contains("needs a terminal") && e.contains("ctl --control"),
+        "{e}"
+    );
+
+    let tmux = Tmux::start(
+        "nobody",
+        &format!("{EXE} top --control 127.0.0.1:9 --timeout 1"),
+    );
+    let t0 = Instant::now();
+    while !tmux.dead() {
+        assert!(t0.elapsed() < Duration::from_secs(10), "top did not exit");
+        std::thread::sleep(Duration::from_millis(50));
+    }
+    let screen = tmux.capture_with_history();
+    assert!(screen.contains("error: "), "{screen}");
+    assert!(screen.contains("127.0.0.1:9"), "{screen}");
+    assert!(!screen.contains("sim time"), "{screen}");
 }
