@@ -194,7 +194,7 @@ pub fn run(a: Args) -> Result<()> {
             stop.store(true, std::sync::atomic::Ordering::Relaxed);
         }
         match &mut bar {
-            Some(b) => b.set(d.live().sim_ns as f64 * 1e-9),
+            Some(b) => b.set(d.sim_ns() as f64 * 1e-9),
             None if line.due() => line.show(status_line(&d.live(), clock)),
             None => {}
         }

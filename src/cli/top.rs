@@ -390,3 +390,37 @@ fn event_loop(term: &mut ratatui::DefaultTerminal, app: &mut App, period: Durati
         }
     }
 }
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use adcs_hil::devices::config::DevicesConfig;
+    use adcs_hil::devices::Devices;
+    use adcs_hil::link::control::map_fault;
+
+    /// Every menu entry names a device and a kind the simulator accepts, with parameters in
+    /// range (what the daemon checks before injecting).
+    #[test]
+    fn every_menu_fault_maps_to_a_device_fault() {
+        let d = Devices::new(
+            &DevicesConfig::default(),
+            &nalgebra::UnitQuaternion::identity(),
+            0,
+        )
+        .unwrap();
+        for f in MENU {
+            let spec = sim::FaultSpec {
+                device: device_kind(f.device).unwrap(),
+                index: f.index,
+                kind: fault_kind(f.kind).unwrap(),
+                start_ns: 0,
+                duration_ns: 0,
+                params: f.params,
+            };
+            if let Err(e) = map_fault(&spec, &d) {
+                panic!("{}: {e}", f.label);
+            }
+        }
+        assert!(MENU.len() <= 9, "one digit per entry");
+    }
+}

@@ -663,7 +663,12 @@ impl Daemon {
         &self.out
     }
 
-    /// The live figures (cheap: relaxed loads).
+    /// Simulation time the step thread reached, ns.
+    pub fn sim_ns(&self) -> i64 {
+        self.shared.sim_ns()
+    }
+
+    /// The live figures (relaxed loads, and a list of the served links).
     pub fn live(&self) -> Live {
         let sh = &self.shared;
         let samples = sh.gauges.samples.load(Ordering::Relaxed);
