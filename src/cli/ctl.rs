@@ -149,6 +149,11 @@ pub(super) struct Client {
 }
 
 impl Client {
+    /// The reply timeout.
+    pub(super) fn timeout(&self) -> Duration {
+        self.timeout
+    }
+
     pub(super) fn new(to: SocketAddr, timeout_s: f64) -> Result<Self> {
         let local: SocketAddr = if to.is_ipv4() {
             "0.0.0.0:0".parse()?
@@ -169,13 +174,18 @@ impl Client {
 
     /// Sends `cmd`, returns the reply and the simulation time in its header.
     pub(super) fn call(&mut self, cmd: C) -> Result<(R, u64)> {
+        self.call_within(cmd, self.timeout)
+    }
+
+    /// As [`Client::call`], waiting up to `timeout` for the reply.
+    pub(super) fn call_within(&mut self, cmd: C, timeout: Duration) -> Result<(R, u64)> {
         self.seq = self.seq.wrapping_add(1);
         let mut buf = [0u8; udp::MAX_FRAME];
         let n = udp::encode(&Message::Request(cmd), self.seq, 0, &mut buf)?;
         self.sock
             .send_to(&buf[..n], self.to)
             .with_context(|| format!("send to {}", self.to))?;
-        let deadline = Instant::now() + self.timeout;
+        let deadline = Instant::now() + timeout;
         let mut rx = [0u8; 2048];
         loop {
             let left = deadline.saturating_duration_since(Instant::now());
@@ -183,7 +193,7 @@ impl Client {
                 bail!(
                     "no reply from {} within {:?} (is `adcs-hil run` serving its control port there?)",
                     self.to,
-                    self.timeout
+                    timeout
                 );
             }
             self.sock.set_read_timeout(Some(left))?;

@@ -35,7 +35,7 @@ pub struct Args {
     /// Seconds to wait for a reply before deciding the daemon is gone.
     #[arg(long, default_value_t = 2.0)]
     pub timeout: f64,
-    /// Steps one `s` takes.
+    /// Steps one `s` takes (the view waits for them: in a paced mode, N steps of wall time).
     #[arg(long, default_value_t = 1)]
     pub step: u32,
 }
@@ -120,7 +120,12 @@ impl App {
 
     /// A request whose refusal is shown, not fatal (the daemon answered: it is there).
     fn act(&mut self, what: &str, cmd: C) -> Result<()> {
-        self.message = match self.client.call(cmd) {
+        let wait = self.client.timeout();
+        self.act_within(what, cmd, wait)
+    }
+
+    fn act_within(&mut self, what: &str, cmd: C, wait: Duration) -> Result<()> {
+        self.message = match self.client.call_within(cmd, wait) {
             Ok((r, t)) => match r {
                 R::InjectFault(h) => {
                     format!("{what}: handle {} at sim time {:.3} s", h.id, ns_s(t))
@@ -177,8 +182,23 @@ impl App {
                 }
             }
             KeyCode::Char('s') => {
+                // Answered when the steps are done: in a paced mode that takes n·dt/K of wall
+                // time (dt from the steps so far), on top of the usual wait.
                 let n = self.step;
-                self.act(&format!("step {n}"), C::Step(sim::StepCount { steps: n }))?;
+                let mut wait = self.client.timeout();
+                if let Some(s) = self
+                    .snap
+                    .as_ref()
+                    .filter(|s| s.st.steps > 0 && s.st.speed > 0.0)
+                {
+                    let dt_s = s.sim_s() / s.st.steps as f64;
+                    let paced_s = f64::from(n) * dt_s / f64::from(s.st.speed);
+                    if paced_s.is_finite() && paced_s < 1e6 {
+                        wait += Duration::from_secs_f64(paced_s);
+                    }
+                }
+                let cmd = C::Step(sim::StepCount { steps: n });
+                self.act_within(&format!("step {n}"), cmd, wait)?;
             }
             KeyCode::Char('f') => self.menu = true,
             KeyCode::Char('c') => self.act(
