@@ -5,11 +5,13 @@ mod ctl;
 mod env;
 mod output;
 mod plot;
+mod progress;
 mod propagate;
 mod replay;
 mod run;
 pub mod signal;
 mod simulate;
+mod top;
 mod torque_budget;
 
 use clap::{Parser, Subcommand};
@@ -44,6 +46,9 @@ enum Command {
     /// Draw a recorded run's figures (rates, pointing error, wheels, torquers, torque budget,
     /// step lateness, link traffic) as PNG and SVG.
     Plot(plot::Args),
+    /// A live view of a running daemon (sim time, rates, links, faults); keys pause, step and
+    /// inject faults.
+    Top(top::Args),
 }
 
 fn init_tracing() {
@@ -69,6 +74,7 @@ pub fn run() -> ExitCode {
         Command::Env(a) => env::run(a),
         Command::Run(a) => run::run(a),
         Command::Ctl(a) => ctl::run(a),
+        Command::Top(a) => top::run(a),
         Command::Replay(a) => replay::run(a),
         Command::Plot(a) => plot::run(a),
     };

@@ -20,5 +20,6 @@ pub mod msis;
 pub mod orekit;
 pub mod pty;
 pub mod series;
+pub mod tmux;
 pub mod unit;
 pub mod wireshark;
