@@ -22,6 +22,7 @@ use adcs_fsw::link::{Control, UdpLink};
 use adcs_fsw::run::{RunOptions, Session};
 use adcs_hil::config;
 use adcs_hil::env::aberration;
+use adcs_hil::record::whole_rows;
 use common::check::Worst;
 use common::daemon::{config as write_config, scratch, Daemon, Obc};
 use iadcs_protocol::sim::{self, DeviceKind, FaultKind, FaultSpec};
@@ -342,7 +343,12 @@ fn fsw_follows_a_paced_daemon_and_gives_up_when_it_vanishes() {
     );
     assert!(e.contains("without the unit"), "{e}");
     assert!(gone.elapsed() < Duration::from_secs(30));
-    let truth = common::csv::Table::read_path_unchecked(&dir.join("run/truth.csv"));
+    // SIGKILL: the rows of the last unflushed half second are gone, and the last row may be
+    // torn (`adcs_hil::record::whole_rows`).
+    let path = dir.join("run/truth.csv");
+    let text = std::fs::read_to_string(&path).unwrap();
+    let truth =
+        common::csv::Table::parse_unchecked(&path.display().to_string(), whole_rows(&text).0);
     let w = |i: usize| {
         Vector3::new(
             truth.column("wx_radps")[i],
@@ -352,7 +358,9 @@ fn fsw_follows_a_paced_daemon_and_gives_up_when_it_vanishes() {
         .norm()
     };
     let n = truth.len();
-    assert!(n >= 95, "{n} truth rows");
+    // 100 s flown, less what the recorder had not flushed: it flushes twice a second of wall
+    // time, 10 s of simulation at 20×, and one more row may be cut.
+    assert!(n >= 100 - 10 - 1, "{n} truth rows");
     assert!(
         w(n - 1) < w(0) - 0.01 * DEG,
         "B-dot did not slow the body: {} → {}",
