@@ -922,6 +922,9 @@ pub struct AttitudeConfig {
     pub tipoff_rate_degps: f64,
     /// Direction of the tip-off rate in A (normalised on use).
     pub tipoff_axis_a: [f64; 3],
+    /// The initial body rate per A axis, deg/s: when set it replaces `tipoff_rate_degps` ×
+    /// `tipoff_axis_a` (both then ignored). A campaign disperses the tip-off per axis with it.
+    pub tipoff_omega_a_degps: Option<[f64; 3]>,
     /// Initial wheel momenta of the RW X, Y, Z (`[devices.rw_*]`), N·m·s.
     pub wheel_momentum_nms: Vec<f64>,
 }
@@ -932,6 +935,7 @@ impl Default for AttitudeConfig {
             q_a_i: [1.0, 0.0, 0.0, 0.0],
             tipoff_rate_degps: 1.78,
             tipoff_axis_a: [0.6, -0.48, 0.64],
+            tipoff_omega_a_degps: None,
             wheel_momentum_nms: vec![0.0, 0.0, 0.0],
         }
     }
@@ -959,6 +963,14 @@ impl AttitudeConfig {
             "tipoff_axis_a",
             || "must be a non-zero vector".into(),
         );
+        for (i, w) in self.tipoff_omega_a_degps.iter().flatten().enumerate() {
+            check(
+                &mut v,
+                w.is_finite() && w.abs() < 3600.0,
+                &format!("tipoff_omega_a_degps[{i}]"),
+                || format!("must be in (-3600, 3600) deg/s, got {w}"),
+            );
+        }
         for (i, h) in self.wheel_momentum_nms.iter().enumerate() {
             check(
                 &mut v,
@@ -1075,6 +1087,67 @@ impl LoadedConfig {
             ))
         }
     }
+}
+
+impl LoadedConfig {
+    /// The merged document (the file over its bases, `base` dropped) as a TOML table, every
+    /// [`include::FILE_KEYS`] path made absolute: written out, it loads alone, from any
+    /// directory, to the same config (a campaign's per-run `config.toml`).
+    pub fn resolved_table(&self) -> Result<toml::Table, ConfigError> {
+        let merged = self.sources.merged()?;
+        let mut t = toml::Table::deserialize(toml::de::Deserializer::from(merged)).map_err(|e| {
+            let (at, key, message) = deser_issue(None, &e);
+            ConfigError::Invalid {
+                issues: vec![self.sources.issue(at, key, message)],
+            }
+        })?;
+        for key in include::FILE_KEYS {
+            let mut segs = key.split('.').peekable();
+            let mut table = &mut t;
+            while let Some(seg) = segs.next() {
+                if segs.peek().is_none() {
+                    if let Some(toml::Value::String(p)) = table.get_mut(seg) {
+                        if !p.is_empty() && Path::new(p.as_str()).is_relative() {
+                            let abs = self.base_dir.join(p.as_str());
+                            *p = std::fs::canonicalize(&abs)
+                                .unwrap_or(abs)
+                                .to_string_lossy()
+                                .into_owned();
+                        }
+                    }
+                } else {
+                    match table.get_mut(seg) {
+                        Some(toml::Value::Table(sub)) => table = sub,
+                        _ => break,
+                    }
+                }
+            }
+        }
+        Ok(t)
+    }
+}
+
+/// Deserialises and validates a config held as a TOML table (e.g. a resolved config with a
+/// campaign's dispersed values in it): the issues carry their dotted keys and `file`, but no
+/// line (the table has no text); the caller locates them in its own file.
+pub fn from_table(t: &toml::Table, file: &str) -> Result<Config, ConfigError> {
+    let issue = |key: String, message: String| ConfigIssue {
+        file: file.to_string(),
+        line: 0,
+        column: 0,
+        key,
+        message,
+    };
+    let c = Config::deserialize(toml::Value::Table(t.clone())).map_err(|e| {
+        let raw = e.message().trim().to_string();
+        ConfigError::Invalid {
+            issues: vec![issue("(document)".into(), raw)],
+        }
+    })?;
+    c.validate().map_err(|v| ConfigError::Invalid {
+        issues: v.into_iter().map(|(k, m)| issue(k, m)).collect(),
+    })?;
+    Ok(c)
 }
 
 /// The simulation sections of [`Config::SECTIONS`] (not [`DAEMON_SECTIONS`]) that `text` does

@@ -24,6 +24,7 @@
 //! * **truth** — the plant's state ([`dynamics::plant::Truth`]); **reading** / **output** — what
 //!   a device reports of it.
 
+pub mod campaign;
 pub mod config;
 pub mod constants;
 pub mod daemon;

@@ -241,14 +241,17 @@ pub fn propagator(
     )?)
 }
 
-/// The initial attitude of a config: `q_a_i`, tip-off rate along its axis, wheel momenta.
+/// The initial attitude of a config: `q_a_i`, tip-off rate along its axis (or per axis:
+/// `tipoff_omega_a_degps`), wheel momenta.
 pub fn initial_attitude(c: &Config) -> AttitudeState {
     let a = &c.attitude;
     let q = UnitQuaternion::new_normalize(Quaternion::new(
         a.q_a_i[0], a.q_a_i[1], a.q_a_i[2], a.q_a_i[3],
     ));
     let axis = Vector3::from(a.tipoff_axis_a);
-    let omega = if a.tipoff_rate_degps == 0.0 {
+    let omega = if let Some(w) = a.tipoff_omega_a_degps {
+        Vector3::from(w).map(f64::to_radians)
+    } else if a.tipoff_rate_degps == 0.0 {
         Vector3::zeros()
     } else {
         axis.normalize() * a.tipoff_rate_degps.to_radians()

@@ -505,3 +505,66 @@ impl Simulation {
         self.plant.attitude().omega_a_radps
     }
 }
+
+/// When the body rate settled below a limit (the detumble target: the star tracker's rate
+/// limit, paper §6): fed |ω| each step, it knows the first time below and the time from which
+/// it stayed below to the end. `simulate` prints it; a campaign run's detumble time is it.
+#[derive(Debug, Clone)]
+pub struct RateSettle {
+    limit_radps: f64,
+    /// First time |ω| was below the limit.
+    pub first_below_s: Option<f64>,
+    /// Last time |ω| was at or above the limit.
+    last_above_s: Option<f64>,
+    last_t_s: f64,
+}
+
+impl RateSettle {
+    pub fn new(limit_radps: f64) -> Self {
+        Self {
+            limit_radps,
+            first_below_s: None,
+            last_above_s: None,
+            last_t_s: 0.0,
+        }
+    }
+
+    /// |ω| = `w_radps` at `t_s`.
+    pub fn rate(&mut self, t_s: f64, w_radps: f64) {
+        if w_radps < self.limit_radps {
+            self.first_below_s.get_or_insert(t_s);
+        } else {
+            self.last_above_s = Some(t_s);
+        }
+        self.last_t_s = t_s;
+    }
+
+    /// From when on |ω| stayed below the limit to the end (`None` if it is above at the end).
+    pub fn settled_s(&self, end_s: f64) -> Option<f64> {
+        self.first_below_s?;
+        match self.last_above_s {
+            Some(t) if t >= end_s || t >= self.last_t_s => None,
+            Some(t) => self
+                .first_below_s
+                .map(|first| if first > t { first } else { t }),
+            None => self.first_below_s,
+        }
+    }
+}
+
+#[cfg(test)]
+mod settle_tests {
+    use super::RateSettle;
+
+    #[test]
+    fn settled_time() {
+        let mut s = RateSettle::new(1.0);
+        for (t, w) in [(0.0, 2.0), (1.0, 0.5), (2.0, 1.5), (3.0, 0.5), (4.0, 0.4)] {
+            s.rate(t, w);
+        }
+        assert_eq!(s.first_below_s, Some(1.0));
+        assert_eq!(s.settled_s(4.0), Some(2.0));
+        s.rate(5.0, 1.2);
+        assert_eq!(s.settled_s(5.0), None);
+    }
+}

@@ -1,5 +1,6 @@
 //! Subcommands, one file each. Errors are `anyhow` here only; the library uses `thiserror`.
 
+mod campaign;
 mod check_config;
 mod ctl;
 mod env;
@@ -40,6 +41,9 @@ enum Command {
     Replay(replay::Args),
     /// Control a running daemon over its control port (status, pause, step, faults, stop).
     Ctl(ctl::Args),
+    /// Monte Carlo campaign: N dispersed runs on all local cores or as a Slurm job array;
+    /// `campaign status DIR`, `campaign report DIR`.
+    Campaign(campaign::Args),
 }
 
 fn init_tracing() {
@@ -66,6 +70,7 @@ pub fn run() -> ExitCode {
         Command::Run(a) => run::run(a),
         Command::Ctl(a) => ctl::run(a),
         Command::Replay(a) => replay::run(a),
+        Command::Campaign(a) => campaign::run(a),
     };
     match result {
         Ok(()) => ExitCode::SUCCESS,

@@ -11,7 +11,7 @@
 use super::signal;
 use adcs_hil::record::{Escaped, RecordError, Recorder, TruthGeometry};
 use adcs_hil::scenario;
-use adcs_hil::simulation::Simulation;
+use adcs_hil::simulation::{RateSettle, Simulation};
 use adcs_hil::time::ns_from_s;
 use adcs_hil::unit::ControllerMode;
 use anyhow::Result;
@@ -93,7 +93,7 @@ pub fn run(a: Args) -> Result<()> {
     // The detumble target: the star tracker's rate limit (paper §6: 0.2 deg/s by default).
     let st_limit_degps = c.devices.star_tracker.max_rate_radps.to_degrees();
     let mut stats = RunStats::new(c.devices.star_tracker.max_rate_radps);
-    stats.rate(0.0, sim.rate_radps());
+    stats.settle.rate(0.0, sim.rate_radps());
     let started = Instant::now();
 
     let mut last_truth_ns = None;
@@ -149,7 +149,7 @@ pub fn run(a: Args) -> Result<()> {
                 if k % dev_every == 0 {
                     rec.devices(&s)?;
                 }
-                stats.rate(sim.time().as_seconds(), sim.rate_radps());
+                stats.settle.rate(sim.time().as_seconds(), sim.rate_radps());
                 if k >= n_steps - n_steps / 10 {
                     stats.tail_sum += sim.rate_radps();
                     stats.tail_n += 1;
@@ -224,7 +224,7 @@ pub fn run(a: Args) -> Result<()> {
         s0.omega_a_radps.norm().to_degrees(),
         s1.omega_a_radps.norm().to_degrees(),
     );
-    match (stats.first_below_s, stats.settled_s(sim_s)) {
+    match (stats.settle.first_below_s, stats.settle.settled_s(sim_s)) {
         (Some(first), Some(settled)) => println!(
             "  detumble         |ω| < {st_limit_degps:.3} deg/s (star-tracker limit) first at {first:.1} s, for good after {settled:.1} s"
         ),
@@ -285,13 +285,9 @@ pub fn run(a: Args) -> Result<()> {
 }
 
 struct RunStats {
-    limit_radps: f64,
     alt_min: f64,
     alt_max: f64,
-    first_below_s: Option<f64>,
-    /// Last time |ω| was at or above the limit.
-    last_above_s: Option<f64>,
-    last_t_s: f64,
+    settle: RateSettle,
     edges: usize,
     tail_sum: f64,
     tail_n: u64,
@@ -300,12 +296,9 @@ struct RunStats {
 impl RunStats {
     fn new(limit_radps: f64) -> Self {
         Self {
-            limit_radps,
             alt_min: f64::INFINITY,
             alt_max: f64::NEG_INFINITY,
-            first_below_s: None,
-            last_above_s: None,
-            last_t_s: 0.0,
+            settle: RateSettle::new(limit_radps),
             edges: 0,
             tail_sum: 0.0,
             tail_n: 0,
@@ -316,42 +309,5 @@ impl RunStats {
         self.alt_min = self.alt_min.min(alt_m);
         self.alt_max = self.alt_max.max(alt_m);
     }
-
-    fn rate(&mut self, t_s: f64, w_radps: f64) {
-        if w_radps < self.limit_radps {
-            self.first_below_s.get_or_insert(t_s);
-        } else {
-            self.last_above_s = Some(t_s);
-        }
-        self.last_t_s = t_s;
-    }
-
-    /// From when on |ω| stayed below the limit to the end (`None` if it is above at the end).
-    fn settled_s(&self, end_s: f64) -> Option<f64> {
-        self.first_below_s?;
-        match self.last_above_s {
-            Some(t) if t >= end_s || t >= self.last_t_s => None,
-            Some(t) => self
-                .first_below_s
-                .map(|first| if first > t { first } else { t }),
-            None => self.first_below_s,
-        }
-    }
 }
 
-#[cfg(test)]
-mod tests {
-    use super::RunStats;
-
-    #[test]
-    fn settled_time() {
-        let mut s = RunStats::new(1.0);
-        for (t, w) in [(0.0, 2.0), (1.0, 0.5), (2.0, 1.5), (3.0, 0.5), (4.0, 0.4)] {
-            s.rate(t, w);
-        }
-        assert_eq!(s.first_below_s, Some(1.0));
-        assert_eq!(s.settled_s(4.0), Some(2.0));
-        s.rate(5.0, 1.2);
-        assert_eq!(s.settled_s(5.0), None);
-    }
-}

@@ -5,6 +5,7 @@
 //! (`unit`).
 #![allow(dead_code)]
 pub mod alloc;
+pub mod campaign;
 // Index loops over several arrays at once (the users that include only `gyro` lint it too).
 #[allow(clippy::needless_range_loop)]
 pub mod allan;
