@@ -87,7 +87,7 @@ impl LoopKind {
 #[derive(Debug, Clone, Default, PartialEq, Serialize, Deserialize)]
 #[serde(deny_unknown_fields)]
 pub struct Requirements {
-    /// |ω| below the star tracker's rate limit for good within this time, s.
+    /// Detumbled (|ω| below the campaign's detumble rate to the end) within this time, s.
     pub detumble_time_max_s: Option<f64>,
     /// The first valid star-tracker frame within this time, s.
     pub acquisition_time_max_s: Option<f64>,
@@ -112,6 +112,8 @@ pub struct Manifest {
     #[serde(rename = "loop")]
     pub loop_kind: LoopKind,
     pub duration_s: f64,
+    /// Detumbled: |ω| below this to the end of the run, rad/s.
+    pub detumble_rate_radps: f64,
     pub requirements: Requirements,
 }
 

@@ -139,6 +139,48 @@ fn local_runs_replay_alone_repeat_across_thread_counts_and_resume() {
     let _ = std::fs::remove_dir_all(&d);
 }
 
+/// A run that fails is recorded with its error; the others are not held up; the campaign run
+/// again flies only the failed one. (The runs are flown one by one with `run-one`, what a Slurm
+/// array task calls, after a `--dry-run` made their folders; run 1's config is then broken.)
+#[test]
+fn a_failed_run_is_recorded_reported_and_flown_again() {
+    let d = tmp("failed");
+    let disp = write(&d, "short.toml", SHORT);
+    let a = d.join("a");
+    let o = run(&[
+        "campaign", PICSAT, "--dispersions", disp.to_str().unwrap(), "--runs", "3", "--out",
+        a.to_str().unwrap(), "--backend", "slurm", "--dry-run",
+    ]);
+    assert!(o.status.success(), "{}", stderr(&o));
+    assert!(stdout(&o).contains("#SBATCH --array=0-2\n"), "{}", stdout(&o));
+    let cfg = a.join("runs/0001/config.toml");
+    let text = std::fs::read_to_string(&cfg).unwrap();
+    std::fs::write(&cfg, text.replace("[spacecraft]", "[spacecraft]\nmass = 3.5")).unwrap();
+    for i in 0..3 {
+        let o = run(&["campaign", "run-one", a.to_str().unwrap(), "--index", &i.to_string()]);
+        assert_eq!(o.status.success(), i != 1, "run {i}: {}", stderr(&o));
+    }
+    let s = json(&a.join("runs/0001/summary.json"));
+    assert_eq!(s["status"], "failed");
+    let e = s["error"].as_str().unwrap();
+    assert!(e.contains("config.toml") && e.contains("mass_kg"), "{e}");
+    let o = run(&["campaign", "status", a.to_str().unwrap()]);
+    assert!(stdout(&o).contains("3 runs: 2 done, 1 failed, 0 missing"), "{}", stdout(&o));
+    let o = run(&["campaign", "report", a.to_str().unwrap()]);
+    assert!(o.status.success(), "{}", stderr(&o));
+    let r = json(&a.join("report/report.json"));
+    assert_eq!((r["completed"].as_u64(), r["failed"].as_u64()), (Some(2), Some(1)));
+    assert_eq!(r["worst"][0]["index"], 1);
+    let all = r["pass_rates"].as_array().unwrap().iter().find(|p| p["name"] == "all").unwrap();
+    assert_eq!(all["judged"], 3);
+    // Again, locally: only run 1 (its config drawn again) flies, and it now passes.
+    let o = campaign(&disp, 3, &a, 2);
+    assert!(o.status.success(), "{}", stderr(&o));
+    assert!(stdout(&o).contains("1 to fly"), "{}", stdout(&o));
+    assert_eq!(json(&a.join("runs/0001/summary.json"))["status"], "ok");
+    let _ = std::fs::remove_dir_all(&d);
+}
+
 /// Refused before any run: the error names the dispersions file, the line and the key.
 #[test]
 fn bad_dispersions_are_refused_before_any_run() {

@@ -4,6 +4,8 @@
 //! seed = 2026                   # campaign seed: run i's draws come from (seed, i, key)
 //! loop = "unit_detumble"        # the closed loop (see `LoopKind`)
 //! duration_s = 5683.0           # optional: overrides scenario.duration_s
+//! detumble_rate_degps = 0.5     # optional: detumbled = |ω| below it to the end (default: the
+//!                               # star tracker's rate limit, devices.star_tracker.max_rate_radps)
 //! noise_seed = "per_run"        # "per_run" (default): scenario.seed drawn per run; "fixed"
 //!
 //! [requirements]                # optional, each run judged against them (`Requirements`)
@@ -66,6 +68,7 @@ struct FileDe {
     #[serde(rename = "loop")]
     loop_kind: Spanned<String>,
     duration_s: Option<Spanned<f64>>,
+    detumble_rate_degps: Option<Spanned<f64>>,
     noise_seed: Option<Spanned<String>>,
     #[serde(default)]
     requirements: Requirements,
@@ -209,6 +212,8 @@ pub struct Dispersions {
     pub seed: u64,
     pub loop_kind: LoopKind,
     pub duration_s: Option<f64>,
+    /// The detumble threshold, deg/s (`None`: the star tracker's rate limit).
+    pub detumble_rate_degps: Option<f64>,
     /// scenario.seed drawn per run (else the config's).
     pub noise_seed_per_run: bool,
     pub requirements: Requirements,
@@ -427,6 +432,16 @@ impl Dispersions {
             }
             None => None,
         };
+        let detumble_rate_degps = match de.detumble_rate_degps {
+            Some(d) => {
+                let v = *d.get_ref();
+                if !(v.is_finite() && v > 0.0) {
+                    return Err(bad(d.span().start, "detumble_rate_degps", format!("must be finite and > 0, got {v}")));
+                }
+                Some(v)
+            }
+            None => None,
+        };
         let noise_seed_per_run = match de.noise_seed.as_ref().map(|s| s.get_ref().as_str()) {
             None | Some("per_run") => true,
             Some("fixed") => false,
@@ -635,6 +650,7 @@ impl Dispersions {
             seed: de.seed,
             loop_kind,
             duration_s,
+            detumble_rate_degps,
             noise_seed_per_run,
             requirements: de.requirements,
             dispersions,

@@ -39,11 +39,14 @@ pub struct Summary {
     pub loop_kind: LoopKind,
     /// Simulated time, s.
     pub simulated_s: f64,
-    /// |ω| below the star tracker's rate limit (`devices.star_tracker.max_rate_radps`, paper
-    /// §6: 0.2 deg/s) for good from this time on, s.
+    /// The detumble threshold (the campaign's `detumble_rate_degps`, by default the star
+    /// tracker's rate limit), deg/s.
+    pub detumble_rate_degps: f64,
+    /// |ω| below the detumble threshold from this time to the end of the run, s.
     pub detumble_time_s: Option<f64>,
-    /// |ω| below that limit for the first time, s.
-    pub first_below_limit_s: Option<f64>,
+    /// |ω| below the star tracker's rate limit (`devices.star_tracker.max_rate_radps`, paper
+    /// §6: 0.2 deg/s) for the first time, s.
+    pub first_below_st_limit_s: Option<f64>,
     /// The first valid star-tracker frame (lost-in-space solved), s.
     pub acquisition_time_s: Option<f64>,
     /// Pointing error rms and max after convergence, rad: only a pointing loop has them.
@@ -71,8 +74,9 @@ impl Summary {
             error: Some(error),
             loop_kind,
             simulated_s: 0.0,
+            detumble_rate_degps: 0.0,
             detumble_time_s: None,
-            first_below_limit_s: None,
+            first_below_st_limit_s: None,
             acquisition_time_s: None,
             pointing_rms_rad: None,
             pointing_max_rad: None,
@@ -130,9 +134,10 @@ pub fn fly(
     index: usize,
     loop_kind: LoopKind,
     duration_s: f64,
+    detumble_rate_radps: f64,
     req: &Requirements,
 ) -> Summary {
-    match fly_inner(loaded, index, loop_kind, duration_s, req) {
+    match fly_inner(loaded, index, loop_kind, duration_s, detumble_rate_radps, req) {
         Ok(s) => s,
         Err(e) => Summary::failed(index, loop_kind, e),
     }
@@ -143,6 +148,7 @@ fn fly_inner(
     index: usize,
     loop_kind: LoopKind,
     duration_s: f64,
+    detumble_rate_radps: f64,
     req: &Requirements,
 ) -> Result<Summary, String> {
     let c = &loaded.config;
@@ -154,9 +160,11 @@ fn fly_inner(
         .map_err(|e| e.to_string())?;
     let dt_ns = sim.plant().attitude_step_ns();
     let n_steps = (ns_from_s(duration_s) + dt_ns - 1) / dt_ns;
-    let mut settle = RateSettle::new(c.devices.star_tracker.max_rate_radps);
+    let mut settle = RateSettle::new(detumble_rate_radps);
+    let mut st_limit = RateSettle::new(c.devices.star_tracker.max_rate_radps);
     let w0 = sim.rate_radps();
     settle.rate(0.0, w0);
+    st_limit.rate(0.0, w0);
     let mut acquisition_s = None;
     let mut peak_h = 0.0_f64;
     let mut seen = [false; 10];
@@ -183,7 +191,9 @@ fn fly_inner(
                 peak_h = h.abs();
             }
         }
-        settle.rate(sim.time().as_seconds(), sim.rate_radps());
+        let (t, w) = (sim.time().as_seconds(), sim.rate_radps());
+        settle.rate(t, w);
+        st_limit.rate(t, w);
     }
     let end_s = sim.time().as_seconds();
     let mut summary = Summary {
@@ -192,8 +202,9 @@ fn fly_inner(
         error: None,
         loop_kind,
         simulated_s: end_s,
+        detumble_rate_degps: detumble_rate_radps.to_degrees(),
         detumble_time_s: settle.settled_s(end_s),
-        first_below_limit_s: settle.first_below_s,
+        first_below_st_limit_s: st_limit.first_below_s,
         acquisition_time_s: acquisition_s,
         pointing_rms_rad: None,
         pointing_max_rad: None,

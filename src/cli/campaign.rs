@@ -52,7 +52,8 @@ pub struct NewArgs {
     /// Local backend: runs at once (default: every core).
     #[arg(long)]
     jobs: Option<usize>,
-    /// Slurm: print the job script instead of submitting it.
+    /// Slurm: print the job script instead of submitting it (the runs' folders are made, as
+    /// for a submission; nothing is submitted).
     #[arg(long)]
     dry_run: bool,
     /// Slurm: wait for the job array to end (`sbatch --wait`).
@@ -116,7 +117,14 @@ fn fly_one(dir: &Path, m: &Manifest, index: usize) -> Summary {
     let cfg = run_dir(dir, index).join(RUN_CONFIG);
     let result = std::panic::catch_unwind(std::panic::AssertUnwindSafe(|| {
         match adcs_hil::config::load(&cfg) {
-            Ok(loaded) => fly::fly(&loaded, index, m.loop_kind, m.duration_s, &m.requirements),
+            Ok(loaded) => fly::fly(
+                &loaded,
+                index,
+                m.loop_kind,
+                m.duration_s,
+                m.detumble_rate_radps,
+                &m.requirements,
+            ),
             Err(e) => Summary::failed(index, m.loop_kind, e.to_string()),
         }
     }));
@@ -182,6 +190,10 @@ fn new_campaign(a: NewArgs) -> Result<()> {
         seed: disp.seed,
         loop_kind: disp.loop_kind,
         duration_s,
+        detumble_rate_radps: disp.detumble_rate_degps.map_or(
+            loaded.config.devices.star_tracker.max_rate_radps,
+            f64::to_radians,
+        ),
         requirements: disp.requirements.clone(),
     };
     // The folder: new, empty, or this campaign's.
@@ -332,6 +344,13 @@ fn local(dir: &Path, m: &Manifest, todo: &[usize], jobs: Option<usize>) -> Resul
         bail!("summaries not written: {}", write_errors.join("; "));
     }
     println!("  report: adcs-hil campaign report {}", shown(dir));
+    if !failed.is_empty() {
+        bail!(
+            "{} of {} runs failed (each recorded in its summary.json; the same command flies them again)",
+            failed.len(),
+            todo.len()
+        );
+    }
     Ok(())
 }
 

@@ -13,11 +13,13 @@ pub fn tmp(name: &str) -> PathBuf {
 }
 
 /// Short PicSat detumble runs (120 s each): tip-off, inertia, misalignment, gyro bias
-/// dispersed, one star-tracker fault in three runs, a requirement half of the runs can pass.
+/// dispersed, one star-tracker fault in three runs; detumbled below 1 deg/s (some runs reach
+/// it in 120 s), a requirement on the final rate.
 pub const SHORT: &str = r#"
 seed = 77
 loop = "unit_detumble"
 duration_s = 120.0
+detumble_rate_degps = 1.0
 
 [requirements]
 final_rate_max_degps = 1.5
