@@ -1095,12 +1095,13 @@ impl LoadedConfig {
     /// directory, to the same config (a campaign's per-run `config.toml`).
     pub fn resolved_table(&self) -> Result<toml::Table, ConfigError> {
         let merged = self.sources.merged()?;
-        let mut t = toml::Table::deserialize(toml::de::Deserializer::from(merged)).map_err(|e| {
-            let (at, key, message) = deser_issue(None, &e);
-            ConfigError::Invalid {
-                issues: vec![self.sources.issue(at, key, message)],
-            }
-        })?;
+        let mut t =
+            toml::Table::deserialize(toml::de::Deserializer::from(merged)).map_err(|e| {
+                let (at, key, message) = deser_issue(None, &e);
+                ConfigError::Invalid {
+                    issues: vec![self.sources.issue(at, key, message)],
+                }
+            })?;
         for key in include::FILE_KEYS {
             let mut segs = key.split('.').peekable();
             let mut table = &mut t;

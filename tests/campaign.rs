@@ -45,11 +45,19 @@ fn local_runs_replay_alone_repeat_across_thread_counts_and_resume() {
         // The dispersed tip-off is the run's initial rate.
         let w = &json(&a.join(format!("runs/{i:04}/dispersed.json")))["values"];
         let w0: f64 = (0..3)
-            .map(|k| w[format!("attitude.tipoff_omega_a_degps[{k}]")].as_f64().unwrap().powi(2))
+            .map(|k| {
+                w[format!("attitude.tipoff_omega_a_degps[{k}]")]
+                    .as_f64()
+                    .unwrap()
+                    .powi(2)
+            })
             .sum::<f64>()
             .sqrt();
         let got = v["initial_rate_degps"].as_f64().unwrap();
-        assert!(common::check::rel_close(got, w0, 1e-9, 0.0), "run {i}: {got} vs {w0}");
+        assert!(
+            common::check::rel_close(got, w0, 1e-9, 0.0),
+            "run {i}: {got} vs {w0}"
+        );
     }
     // Different runs, different draws and results.
     assert_ne!(sa[0], sa[1]);
@@ -80,7 +88,10 @@ fn local_runs_replay_alone_repeat_across_thread_counts_and_resume() {
         .and_then(|x| x.parse().ok())
         .unwrap_or_else(|| panic!("{line}"));
     let want = v["final_rate_degps"].as_f64().unwrap();
-    assert!((end - want).abs() <= 5e-5, "simulate {end} deg/s, summary {want}");
+    assert!(
+        (end - want).abs() <= 5e-5,
+        "simulate {end} deg/s, summary {want}"
+    );
     assert!(text.contains("Detumbling mode"), "{text}");
 
     // Resumed: nothing to do; a lost summary is flown again, to the same bytes.
@@ -95,7 +106,11 @@ fn local_runs_replay_alone_repeat_across_thread_counts_and_resume() {
     let other = write(&d, "other.toml", &SHORT.replace("seed = 77", "seed = 78"));
     let o = campaign(&other, 6, &a, 2);
     assert!(!o.status.success());
-    assert!(stderr(&o).contains("holds another campaign"), "{}", stderr(&o));
+    assert!(
+        stderr(&o).contains("holds another campaign"),
+        "{}",
+        stderr(&o)
+    );
 
     // The report: counts, a percentile recomputed from the summaries, the Wilson interval.
     let o = run(&["campaign", "report", a.to_str().unwrap()]);
@@ -105,7 +120,11 @@ fn local_runs_replay_alone_repeat_across_thread_counts_and_resume() {
     assert_eq!(r["completed"], 6);
     let mut fin: Vec<f64> = sa
         .iter()
-        .map(|s| serde_json::from_str::<serde_json::Value>(s).unwrap()["final_rate_degps"].as_f64().unwrap())
+        .map(|s| {
+            serde_json::from_str::<serde_json::Value>(s).unwrap()["final_rate_degps"]
+                .as_f64()
+                .unwrap()
+        })
         .collect();
     fin.sort_by(f64::total_cmp);
     let m = r["metrics"]
@@ -122,13 +141,27 @@ fn local_runs_replay_alone_repeat_across_thread_counts_and_resume() {
         .unwrap()["value"]
         .as_f64()
         .unwrap();
-    assert!(common::check::rel_close(p50, (fin[2] + fin[3]) / 2.0, 1e-12, 0.0), "{p50} vs {fin:?}");
+    assert!(
+        common::check::rel_close(p50, (fin[2] + fin[3]) / 2.0, 1e-12, 0.0),
+        "{p50} vs {fin:?}"
+    );
     let passed = fin.iter().filter(|w| **w <= 1.5).count();
-    let all = r["pass_rates"].as_array().unwrap().iter().find(|p| p["name"] == "all").unwrap();
+    let all = r["pass_rates"]
+        .as_array()
+        .unwrap()
+        .iter()
+        .find(|p| p["name"] == "all")
+        .unwrap();
     assert_eq!(all["passed"], passed);
-    let (lo, hi) = (all["wilson95"][0].as_f64().unwrap(), all["wilson95"][1].as_f64().unwrap());
+    let (lo, hi) = (
+        all["wilson95"][0].as_f64().unwrap(),
+        all["wilson95"][1].as_f64().unwrap(),
+    );
     let rate = passed as f64 / 6.0;
-    assert!(lo <= rate && rate <= hi && lo >= 0.0 && hi <= 1.0, "{lo} {rate} {hi}");
+    assert!(
+        lo <= rate && rate <= hi && lo >= 0.0 && hi <= 1.0,
+        "{lo} {rate} {hi}"
+    );
     for png in ["detumble_time_hist.png", "detumble_time_cdf.png"] {
         let p = a.join("report").join(png);
         if fin.iter().any(|w| *w < 0.2) {
@@ -148,16 +181,39 @@ fn a_failed_run_is_recorded_reported_and_flown_again() {
     let disp = write(&d, "short.toml", SHORT);
     let a = d.join("a");
     let o = run(&[
-        "campaign", PICSAT, "--dispersions", disp.to_str().unwrap(), "--runs", "3", "--out",
-        a.to_str().unwrap(), "--backend", "slurm", "--dry-run",
+        "campaign",
+        PICSAT,
+        "--dispersions",
+        disp.to_str().unwrap(),
+        "--runs",
+        "3",
+        "--out",
+        a.to_str().unwrap(),
+        "--backend",
+        "slurm",
+        "--dry-run",
     ]);
     assert!(o.status.success(), "{}", stderr(&o));
-    assert!(stdout(&o).contains("#SBATCH --array=0-2\n"), "{}", stdout(&o));
+    assert!(
+        stdout(&o).contains("#SBATCH --array=0-2\n"),
+        "{}",
+        stdout(&o)
+    );
     let cfg = a.join("runs/0001/config.toml");
     let text = std::fs::read_to_string(&cfg).unwrap();
-    std::fs::write(&cfg, text.replace("[spacecraft]", "[spacecraft]\nmass = 3.5")).unwrap();
+    std::fs::write(
+        &cfg,
+        text.replace("[spacecraft]", "[spacecraft]\nmass = 3.5"),
+    )
+    .unwrap();
     for i in 0..3 {
-        let o = run(&["campaign", "run-one", a.to_str().unwrap(), "--index", &i.to_string()]);
+        let o = run(&[
+            "campaign",
+            "run-one",
+            a.to_str().unwrap(),
+            "--index",
+            &i.to_string(),
+        ]);
         assert_eq!(o.status.success(), i != 1, "run {i}: {}", stderr(&o));
     }
     let s = json(&a.join("runs/0001/summary.json"));
@@ -165,13 +221,25 @@ fn a_failed_run_is_recorded_reported_and_flown_again() {
     let e = s["error"].as_str().unwrap();
     assert!(e.contains("config.toml") && e.contains("mass_kg"), "{e}");
     let o = run(&["campaign", "status", a.to_str().unwrap()]);
-    assert!(stdout(&o).contains("3 runs: 2 done, 1 failed, 0 missing"), "{}", stdout(&o));
+    assert!(
+        stdout(&o).contains("3 runs: 2 done, 1 failed, 0 missing"),
+        "{}",
+        stdout(&o)
+    );
     let o = run(&["campaign", "report", a.to_str().unwrap()]);
     assert!(o.status.success(), "{}", stderr(&o));
     let r = json(&a.join("report/report.json"));
-    assert_eq!((r["completed"].as_u64(), r["failed"].as_u64()), (Some(2), Some(1)));
+    assert_eq!(
+        (r["completed"].as_u64(), r["failed"].as_u64()),
+        (Some(2), Some(1))
+    );
     assert_eq!(r["worst"][0]["index"], 1);
-    let all = r["pass_rates"].as_array().unwrap().iter().find(|p| p["name"] == "all").unwrap();
+    let all = r["pass_rates"]
+        .as_array()
+        .unwrap()
+        .iter()
+        .find(|p| p["name"] == "all")
+        .unwrap();
     assert_eq!(all["judged"], 3);
     // Again, locally: only run 1 (its config drawn again) flies, and it now passes.
     let o = campaign(&disp, 3, &a, 2);

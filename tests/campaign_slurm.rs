@@ -61,18 +61,52 @@ fn slurm_job_array_gives_the_local_backends_summaries_and_report() {
     };
 
     // The script first (--dry-run): the array, the limit, the resources.
-    let o = campaign(&s, &["--backend", "slurm", "--dry-run", "--chunk", "3", "--max-running", "2", "--time", "00:10:00"]);
+    let o = campaign(
+        &s,
+        &[
+            "--backend",
+            "slurm",
+            "--dry-run",
+            "--chunk",
+            "3",
+            "--max-running",
+            "2",
+            "--time",
+            "00:10:00",
+        ],
+    );
     assert!(o.status.success(), "{}", stderr(&o));
     let script = stdout(&o);
     assert!(script.contains("#SBATCH --array=0-6%2\n"), "{script}");
     assert!(script.contains("#SBATCH --time=00:10:00\n"), "{script}");
     assert!(!s.join("slurm").join("jobs.txt").exists());
 
-    let o = campaign(&s, &["--backend", "slurm", "--wait", "--chunk", "3", "--max-running", "2", "--time", "00:10:00"]);
+    let o = campaign(
+        &s,
+        &[
+            "--backend",
+            "slurm",
+            "--wait",
+            "--chunk",
+            "3",
+            "--max-running",
+            "2",
+            "--time",
+            "00:10:00",
+        ],
+    );
     assert!(o.status.success(), "{}{}", stdout(&o), stderr(&o));
-    assert!(stdout(&o).contains("7 array tasks (20 runs)"), "{}", stdout(&o));
+    assert!(
+        stdout(&o).contains("7 array tasks (20 runs)"),
+        "{}",
+        stdout(&o)
+    );
     let st = adcs(&["campaign", "status", s.to_str().unwrap()]);
-    assert!(stdout(&st).contains("20 runs: 20 done, 0 failed, 0 missing"), "{}", stdout(&st));
+    assert!(
+        stdout(&st).contains("20 runs: 20 done, 0 failed, 0 missing"),
+        "{}",
+        stdout(&st)
+    );
     assert!(stdout(&st).contains("slurm jobs: "), "{}", stdout(&st));
 
     // Re-submitted: nothing missing, nothing submitted.
@@ -100,7 +134,11 @@ fn slurm_job_array_gives_the_local_backends_summaries_and_report() {
     std::fs::remove_file(s.join("runs/0011/summary.json")).unwrap();
     let o = campaign(&s, &["--backend", "slurm", "--wait"]);
     assert!(o.status.success(), "{}", stderr(&o));
-    assert!(stdout(&o).contains("1 array tasks (1 runs)"), "{}", stdout(&o));
+    assert!(
+        stdout(&o).contains("1 array tasks (1 runs)"),
+        "{}",
+        stdout(&o)
+    );
     assert_eq!(summaries(&s, 20), ls);
     let _ = std::fs::remove_dir_all(&d);
 }

@@ -1,6 +1,8 @@
 //! Every scenario file shipped in `hil-config/` loads and builds what `simulate` and the daemon
 //! build (a new file is covered by being there), and the daemon's configs take the PicSat
-//! spacecraft from `picsat.toml` (`base`), so PicSat's values have one source.
+//! spacecraft from `picsat.toml` (`base`), so PicSat's values have one source. The campaign
+//! dispersions files (`*-dispersions.toml`) check out against `picsat.toml` and draw runs
+//! whose configs build.
 
 use adcs_hil::config::{self, LoadedConfig};
 use adcs_hil::rt::clock::ClockMode;
@@ -8,7 +10,11 @@ use std::path::{Path, PathBuf};
 
 const DIR: &str = concat!(env!("CARGO_MANIFEST_DIR"), "/hil-config");
 
-fn toml_files() -> Vec<PathBuf> {
+fn is_dispersions(p: &Path) -> bool {
+    p.to_string_lossy().ends_with("-dispersions.toml")
+}
+
+fn all_toml_files() -> Vec<PathBuf> {
     let mut v: Vec<PathBuf> = std::fs::read_dir(DIR)
         .unwrap()
         .map(|e| e.unwrap().path())
@@ -16,6 +22,35 @@ fn toml_files() -> Vec<PathBuf> {
         .collect();
     v.sort();
     v
+}
+
+/// The scenario files (not the campaigns' dispersions files).
+fn toml_files() -> Vec<PathBuf> {
+    all_toml_files()
+        .into_iter()
+        .filter(|p| !is_dispersions(p))
+        .collect()
+}
+
+#[test]
+fn every_dispersions_file_checks_out_and_draws_runs_that_build() {
+    let picsat = load("picsat.toml");
+    let files: Vec<PathBuf> = all_toml_files()
+        .into_iter()
+        .filter(|p| is_dispersions(p))
+        .collect();
+    assert!(!files.is_empty(), "no *-dispersions.toml in hil-config/");
+    for f in &files {
+        let d = adcs_hil::campaign::dispersions::Dispersions::load(f, &picsat)
+            .unwrap_or_else(|e| panic!("{}: {e}", f.display()));
+        for i in [0, 1] {
+            let (draws, table) = d.draw(i).unwrap();
+            assert!(!draws.values.is_empty(), "{}", f.display());
+            let c = config::from_table(&table, "run").unwrap();
+            adcs_hil::scenario::build_plant_for(&c, Path::new(DIR), 10.0)
+                .unwrap_or_else(|e| panic!("{} run {i}: {e}", f.display()));
+        }
+    }
 }
 
 fn load(name: &str) -> LoadedConfig {

@@ -130,8 +130,15 @@ impl Apply {
 /// A distribution of one draw.
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub enum Dist {
-    Uniform { min: f64, max: f64 },
-    Normal { mean: f64, sigma: f64, truncate: Option<(f64, f64)> },
+    Uniform {
+        min: f64,
+        max: f64,
+    },
+    Normal {
+        mean: f64,
+        sigma: f64,
+        truncate: Option<(f64, f64)>,
+    },
 }
 
 impl Dist {
@@ -313,12 +320,22 @@ impl Dispersion {
     fn draw_names(&self) -> Vec<String> {
         let base = match self.apply {
             Apply::Set => self.key.clone(),
-            a => format!("{} {}", self.key, if a == Apply::Rotate { "rotation_rad" } else { a.name() }),
+            a => format!(
+                "{} {}",
+                self.key,
+                if a == Apply::Rotate {
+                    "rotation_rad"
+                } else {
+                    a.name()
+                }
+            ),
         };
         if self.n_draws() == 1 {
             vec![base]
         } else {
-            (0..self.n_draws()).map(|k| format!("{base}[{k}]")).collect()
+            (0..self.n_draws())
+                .map(|k| format!("{base}[{k}]"))
+                .collect()
         }
     }
 
@@ -347,9 +364,11 @@ impl Dispersion {
                 let _ = n;
                 Value::Array(v.iter().map(|c| Value::Float(*c)).collect())
             }
-            Shape::Vector(n) => {
-                Value::Array((0..n).map(|i| Value::Float(combine(el(i), xk(i)))).collect())
-            }
+            Shape::Vector(n) => Value::Array(
+                (0..n)
+                    .map(|i| Value::Float(combine(el(i), xk(i))))
+                    .collect(),
+            ),
             Shape::Matrix(n) => {
                 // Scale only: per axis, I'_ij = I_ij √(s_i s_j) (a congruence D I D with
                 // D = diag √s keeps the matrix symmetric and positive definite); else I s.
@@ -425,7 +444,10 @@ impl Dispersions {
                     return Err(bad(
                         d.span().start,
                         "duration_s",
-                        format!("must be in (0, {}] s, got {v}", config::fmt_num(config::MAX_DURATION_S)),
+                        format!(
+                            "must be in (0, {}] s, got {v}",
+                            config::fmt_num(config::MAX_DURATION_S)
+                        ),
                     ));
                 }
                 Some(v)
@@ -436,7 +458,11 @@ impl Dispersions {
             Some(d) => {
                 let v = *d.get_ref();
                 if !(v.is_finite() && v > 0.0) {
-                    return Err(bad(d.span().start, "detumble_rate_degps", format!("must be finite and > 0, got {v}")));
+                    return Err(bad(
+                        d.span().start,
+                        "detumble_rate_degps",
+                        format!("must be finite and > 0, got {v}"),
+                    ));
                 }
                 Some(v)
             }
@@ -455,13 +481,24 @@ impl Dispersions {
         };
         for (name, v) in [
             ("detumble_time_max_s", de.requirements.detumble_time_max_s),
-            ("acquisition_time_max_s", de.requirements.acquisition_time_max_s),
-            ("peak_wheel_momentum_max_nms", de.requirements.peak_wheel_momentum_max_nms),
+            (
+                "acquisition_time_max_s",
+                de.requirements.acquisition_time_max_s,
+            ),
+            (
+                "peak_wheel_momentum_max_nms",
+                de.requirements.peak_wheel_momentum_max_nms,
+            ),
             ("final_rate_max_degps", de.requirements.final_rate_max_degps),
         ] {
             if let Some(v) = v.filter(|v| !(v.is_finite() && *v >= 0.0)) {
-                let at = config::locate(&text, &format!("requirements.{name}")).map_or(0, |s| s.start);
-                return Err(bad(at, &format!("requirements.{name}"), format!("must be finite and ≥ 0, got {v}")));
+                let at =
+                    config::locate(&text, &format!("requirements.{name}")).map_or(0, |s| s.start);
+                return Err(bad(
+                    at,
+                    &format!("requirements.{name}"),
+                    format!("must be finite and ≥ 0, got {v}"),
+                ));
             }
         }
 
@@ -477,7 +514,9 @@ impl Dispersions {
                 )));
             }
             if key == "scenario.seed" {
-                return Err(fail(format!("{here}: the noise seed is set by `noise_seed = \"per_run\"`, not dispersed")));
+                return Err(fail(format!(
+                    "{here}: the noise seed is set by `noise_seed = \"per_run\"`, not dispersed"
+                )));
             }
             if dispersions.iter().any(|o: &Dispersion| o.key == key) {
                 return Err(fail(format!("{here}: dispersed twice")));
@@ -496,19 +535,27 @@ impl Dispersions {
             let dist = match d.dist.get_ref().as_str() {
                 "uniform" => {
                     let (Some(min), Some(max)) = (d.min, d.max) else {
-                        return Err(fail(format!("{here}: a uniform distribution needs `min` and `max`")));
+                        return Err(fail(format!(
+                            "{here}: a uniform distribution needs `min` and `max`"
+                        )));
                     };
                     if d.mean.is_some() || d.sigma.is_some() || d.truncate.is_some() {
-                        return Err(fail(format!("{here}: a uniform distribution takes `min` and `max` only")));
+                        return Err(fail(format!(
+                            "{here}: a uniform distribution takes `min` and `max` only"
+                        )));
                     }
                     if !(min.is_finite() && max.is_finite() && min < max) {
-                        return Err(fail(format!("{here}: needs finite min < max, got [{min}, {max}]")));
+                        return Err(fail(format!(
+                            "{here}: needs finite min < max, got [{min}, {max}]"
+                        )));
                     }
                     Dist::Uniform { min, max }
                 }
                 "normal" => {
                     let (Some(mean), Some(sigma)) = (d.mean, d.sigma) else {
-                        return Err(fail(format!("{here}: a normal distribution needs `mean` and `sigma`")));
+                        return Err(fail(format!(
+                            "{here}: a normal distribution needs `mean` and `sigma`"
+                        )));
                     };
                     if d.min.is_some() || d.max.is_some() {
                         return Err(fail(format!("{here}: a normal distribution is bounded by `truncate = [lo, hi]`, not min/max")));
@@ -529,9 +576,19 @@ impl Dispersions {
                         }
                         None => None,
                     };
-                    Dist::Normal { mean, sigma, truncate }
+                    Dist::Normal {
+                        mean,
+                        sigma,
+                        truncate,
+                    }
                 }
-                o => return Err(bad(d.dist.span().start, &key, format!("{here}: dist `{o}` is not known: uniform, normal"))),
+                o => {
+                    return Err(bad(
+                        d.dist.span().start,
+                        &key,
+                        format!("{here}: dist `{o}` is not known: uniform, normal"),
+                    ))
+                }
             };
 
             // The key against the schema and the config's value.
@@ -604,7 +661,9 @@ impl Dispersions {
                 _ => {}
             }
             if d.per_axis && shape == Shape::Scalar {
-                return Err(fail(format!("{here}: per_axis needs a vector or matrix value")));
+                return Err(fail(format!(
+                    "{here}: per_axis needs a vector or matrix value"
+                )));
             }
             let disp = Dispersion {
                 key: key.clone(),
@@ -616,7 +675,10 @@ impl Dispersions {
                 span: d.key.span(),
             };
             if disp.n_draws() > MAX_DRAWS {
-                return Err(fail(format!("{here}: {} draws per run; at most {MAX_DRAWS}", disp.n_draws())));
+                return Err(fail(format!(
+                    "{here}: {} draws per run; at most {MAX_DRAWS}",
+                    disp.n_draws()
+                )));
             }
             dispersions.push(disp);
         }
@@ -626,7 +688,11 @@ impl Dispersions {
             let p = *f.probability.get_ref();
             let at = f.probability.span().start;
             if !(0.0..=1.0).contains(&p) {
-                return Err(bad(at, "fault.probability", format!("must be in [0, 1], got {p}")));
+                return Err(bad(
+                    at,
+                    "fault.probability",
+                    format!("must be in [0, 1], got {p}"),
+                ));
             }
             let mut entry = Table::new();
             entry.insert("device".into(), Value::String(f.device.clone()));
@@ -634,7 +700,12 @@ impl Dispersions {
             if let Some(d) = f.duration_s {
                 entry.insert("duration_s".into(), Value::Float(d));
             }
-            let kind = f.fault.get("kind").and_then(|k| k.as_str()).unwrap_or("?").to_string();
+            let kind = f
+                .fault
+                .get("kind")
+                .and_then(|k| k.as_str())
+                .unwrap_or("?")
+                .to_string();
             entry.insert("fault".into(), Value::Table(f.fault));
             faults.push(FaultDraw {
                 probability: p,
@@ -712,9 +783,20 @@ impl Dispersions {
             let mut t = self.base.clone();
             push_fault(&mut t, f.entry.clone());
             if let Err(e) = config::from_table(&t, &self.file) {
-                let why = e.issues().iter().map(|i| format!("`{}` {}", i.key, i.message)).collect::<Vec<_>>().join("; ");
+                let why = e
+                    .issues()
+                    .iter()
+                    .map(|i| format!("`{}` {}", i.key, i.message))
+                    .collect::<Vec<_>>()
+                    .join("; ");
                 return Err(ConfigError::Invalid {
-                    issues: vec![issue(&self.file, &self.text, f.span.start, "fault", format!("the fault makes the config invalid: {why}"))],
+                    issues: vec![issue(
+                        &self.file,
+                        &self.text,
+                        f.span.start,
+                        "fault",
+                        format!("the fault makes the config invalid: {why}"),
+                    )],
                 }
                 .into());
             }
@@ -725,7 +807,13 @@ impl Dispersions {
     /// Run `index`'s draws and its resolved config (validated).
     pub fn draw(&self, index: usize) -> Result<(Draws, Table), CampaignError> {
         let mut t = self.base.clone();
-        let stream = |name: &str| DeviceRng::for_device(self.seed, &format!("campaign run {index} {name}"), Stream::Noise);
+        let stream = |name: &str| {
+            DeviceRng::for_device(
+                self.seed,
+                &format!("campaign run {index} {name}"),
+                Stream::Noise,
+            )
+        };
         let mut values = BTreeMap::new();
         for d in &self.dispersions {
             let mut rng = stream(&d.key);
@@ -740,6 +828,11 @@ impl Dispersions {
             }
             for (name, v) in d.draw_names().into_iter().zip(&x) {
                 values.insert(name, *v);
+            }
+            if d.apply == Apply::Set && d.n_draws() == 3 {
+                // A vector set per axis (the tip-off rate): its norm is a parameter too.
+                let n = x.iter().map(|v| v * v).sum::<f64>().sqrt();
+                values.insert(format!("|{}|", d.key), n);
             }
             set(&mut t, &d.key, d.value(&x));
         }
@@ -758,7 +851,11 @@ impl Dispersions {
                 .and_then(|v| v.as_integer())
                 .map_or(config::ScenarioConfig::default().seed, |s| s as u64)
         };
-        set(&mut t, "scenario.seed", Value::Integer(scenario_seed as i64));
+        set(
+            &mut t,
+            "scenario.seed",
+            Value::Integer(scenario_seed as i64),
+        );
         if let Some(d) = self.duration_s {
             set(&mut t, "scenario.duration_s", Value::Float(d));
         }
@@ -832,7 +929,11 @@ mod tests {
     use super::*;
 
     fn base() -> Table {
-        let l = config::load(Path::new(concat!(env!("CARGO_MANIFEST_DIR"), "/hil-config/picsat.toml"))).unwrap();
+        let l = config::load(Path::new(concat!(
+            env!("CARGO_MANIFEST_DIR"),
+            "/hil-config/picsat.toml"
+        )))
+        .unwrap();
         l.resolved_table().unwrap()
     }
 
@@ -861,7 +962,11 @@ mod tests {
         let d = parse("seed = 1\nloop = \"unit_detumble\"\n[[disperse]]\nkey = \"devices.mtq_x.axis_s\"\napply = \"rotate\"\ndist = \"normal\"\nmean = 0.0\nsigma = 0.01\ntruncate = [-0.03, 0.03]\nper_axis = true\n").unwrap();
         let (_, t) = d.draw(0).unwrap();
         let a = get(&t, "devices.mtq_x.axis_s").unwrap().as_array().unwrap();
-        let n: f64 = a.iter().map(|x| num(x).unwrap().powi(2)).sum::<f64>().sqrt();
+        let n: f64 = a
+            .iter()
+            .map(|x| num(x).unwrap().powi(2))
+            .sum::<f64>()
+            .sqrt();
         assert!((n - 1.0).abs() < 1e-12);
         assert!(num(&a[1]).unwrap() != 0.0 || num(&a[2]).unwrap() != 0.0);
     }

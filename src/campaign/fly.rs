@@ -109,7 +109,11 @@ fn judge(r: &Requirements, s: &Summary) -> Vec<Verdict> {
             });
         }
     };
-    add("detumble_time_max_s", r.detumble_time_max_s, s.detumble_time_s);
+    add(
+        "detumble_time_max_s",
+        r.detumble_time_max_s,
+        s.detumble_time_s,
+    );
     add(
         "acquisition_time_max_s",
         r.acquisition_time_max_s,
@@ -137,7 +141,14 @@ pub fn fly(
     detumble_rate_radps: f64,
     req: &Requirements,
 ) -> Summary {
-    match fly_inner(loaded, index, loop_kind, duration_s, detumble_rate_radps, req) {
+    match fly_inner(
+        loaded,
+        index,
+        loop_kind,
+        duration_s,
+        detumble_rate_radps,
+        req,
+    ) {
         Ok(s) => s,
         Err(e) => Summary::failed(index, loop_kind, e),
     }
@@ -187,7 +198,7 @@ fn fly_inner(
         }
         for h in &sim.plant().attitude().h_wheels_nms {
             // (not `max`: a NaN momentum must not vanish; the plant never holds one)
-            if !(h.abs() <= peak_h) {
+            if h.abs() > peak_h || h.is_nan() {
                 peak_h = h.abs();
             }
         }

@@ -13,7 +13,7 @@ fn err(path: &Path, e: impl std::fmt::Display) -> CampaignError {
 fn span(v: &[f64]) -> (f64, f64) {
     let lo = v.iter().copied().fold(f64::INFINITY, f64::min);
     let hi = v.iter().copied().fold(f64::NEG_INFINITY, f64::max);
-    if !(hi > lo) {
+    if hi.partial_cmp(&lo) != Some(std::cmp::Ordering::Greater) {
         return (lo - 1.0, lo + 1.0);
     }
     let pad = 0.05 * (hi - lo);
@@ -87,7 +87,10 @@ pub fn cdf(
     let root = BitMapBackend::new(path, (800, 500)).into_drawing_area();
     root.fill(&WHITE).map_err(|e| err(path, e))?;
     let mut chart = ChartBuilder::on(&root)
-        .caption(format!("{title}: empirical CDF ({n_all} runs)"), ("sans-serif", 22))
+        .caption(
+            format!("{title}: empirical CDF ({n_all} runs)"),
+            ("sans-serif", 22),
+        )
         .margin(15)
         .x_label_area_size(45)
         .y_label_area_size(55)

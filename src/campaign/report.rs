@@ -9,7 +9,8 @@
 //! * The requirement pass rate k/n with its Wilson score interval (Wilson 1927):
 //!   (k + z²/2)/(n + z²) ± z/(n + z²) √(k(n−k)/n + z²/4), z = 1.96.
 //! * The worst runs by detumble time with their dispersed values; per metric the most
-//!   influential dispersed parameter: the largest |Spearman ρ| (ranks, ties averaged).
+//!   influential dispersed parameter: the largest |Spearman ρ| (ranks, ties averaged) over at
+//!   least [`MIN_RUNS_FOR_INFLUENCE`] runs.
 
 use super::dispersions::Draws;
 use super::fly::{Status, Summary};
@@ -148,6 +149,9 @@ fn ranks(x: &[f64]) -> Vec<f64> {
     r
 }
 
+/// Fewest runs for a most-influential parameter (below it a rank correlation is noise).
+pub const MIN_RUNS_FOR_INFLUENCE: usize = 10;
+
 /// Spearman's ρ (Pearson on the ranks); `None` if either is constant.
 pub fn spearman(x: &[f64], y: &[f64]) -> Option<f64> {
     if x.len() != y.len() || x.len() < 3 {
@@ -174,7 +178,9 @@ pub const METRICS: [Metric; 7] = [
     ("acquisition_time_s", "s", |s| s.acquisition_time_s),
     ("pointing_rms_rad", "rad", |s| s.pointing_rms_rad),
     ("pointing_max_rad", "rad", |s| s.pointing_max_rad),
-    ("peak_wheel_momentum_nms", "N·m·s", |s| Some(s.peak_wheel_momentum_nms)),
+    ("peak_wheel_momentum_nms", "N·m·s", |s| {
+        Some(s.peak_wheel_momentum_nms)
+    }),
     ("final_rate_degps", "deg/s", |s| Some(s.final_rate_degps)),
 ];
 
@@ -192,12 +198,15 @@ fn metric_stats(
     sorted.sort_by(f64::total_cmp);
     let n = vals.len();
     let mean = (n > 0).then(|| vals.iter().sum::<f64>() / n as f64);
-    let std = mean.filter(|_| n > 1).map(|m| {
-        (vals.iter().map(|v| (v - m) * (v - m)).sum::<f64>() / (n - 1) as f64).sqrt()
+    let std = mean
+        .filter(|_| n > 1)
+        .map(|m| (vals.iter().map(|v| (v - m) * (v - m)).sum::<f64>() / (n - 1) as f64).sqrt());
+    let mean_ci95 = mean.zip(std).map(|(m, s)| {
+        (
+            m - Z95 * s / (n as f64).sqrt(),
+            m + Z95 * s / (n as f64).sqrt(),
+        )
     });
-    let mean_ci95 = mean
-        .zip(std)
-        .map(|(m, s)| (m - Z95 * s / (n as f64).sqrt(), m + Z95 * s / (n as f64).sqrt()));
     let finite: Vec<f64> = sorted.iter().copied().filter(|v| v.is_finite()).collect();
     // The parameter most tied to the metric, over the runs that have it.
     let mut params: BTreeMap<&str, (Vec<f64>, Vec<f64>)> = BTreeMap::new();
@@ -211,7 +220,10 @@ fn metric_stats(
         }
     }
     let mut best: Option<(String, f64)> = None;
-    for (k, (x, y)) in &params {
+    for (k, (x, y)) in params
+        .iter()
+        .filter(|(_, (x, _))| x.len() >= MIN_RUNS_FOR_INFLUENCE)
+    {
         if let Some(r) = spearman(x, y) {
             if best.as_ref().is_none_or(|(_, b)| r.abs() > b.abs()) {
                 best = Some((k.to_string(), r));
@@ -339,8 +351,14 @@ pub fn build(dir: &Path) -> Result<Report, CampaignError> {
                 status: s.status,
                 detumble_time_s: s.detumble_time_s,
                 error: s.error.clone(),
-                dispersed: draws[k].as_ref().map(|d| d.values.clone()).unwrap_or_default(),
-                faults: draws[k].as_ref().map(|d| d.faults.clone()).unwrap_or_default(),
+                dispersed: draws[k]
+                    .as_ref()
+                    .map(|d| d.values.clone())
+                    .unwrap_or_default(),
+                faults: draws[k]
+                    .as_ref()
+                    .map(|d| d.faults.clone())
+                    .unwrap_or_default(),
             }
         })
         .collect();
@@ -395,7 +413,9 @@ impl Report {
                 )
             }
         ));
-        s.push_str("## Requirements\n\n| requirement | passed | rate | Wilson 95 % |\n|---|---|---|---|\n");
+        s.push_str(
+            "## Requirements\n\n| requirement | passed | rate | Wilson 95 % |\n|---|---|---|---|\n",
+        );
         for p in &self.pass_rates {
             s.push_str(&format!(
                 "| {} | {}/{} | {} | {} |\n",
@@ -473,7 +493,10 @@ mod tests {
     fn wilson_matches_a_hand_value() {
         // 8 of 10: the formula by hand, (9.9207 ∓ 3.1363)/13.8415 = [0.4902, 0.9433].
         let (a, b) = wilson(8, 10).unwrap();
-        assert!((a - 0.4902).abs() < 1e-4 && (b - 0.9433).abs() < 1e-4, "{a} {b}");
+        assert!(
+            (a - 0.4902).abs() < 1e-4 && (b - 0.9433).abs() < 1e-4,
+            "{a} {b}"
+        );
     }
 
     #[test]

@@ -49,11 +49,7 @@ pub fn script(exe: &Path, dir: &Path, list: &Path, n_runs: usize, o: &SlurmOptio
     let _ = writeln!(s, "#SBATCH --job-name={}", o.job_name);
     let limit = o.concurrency.map_or(String::new(), |c| format!("%{c}"));
     let _ = writeln!(s, "#SBATCH --array=0-{}{limit}", tasks.saturating_sub(1));
-    let _ = writeln!(
-        s,
-        "#SBATCH --output={}/slurm/task-%A_%a.out",
-        dir.display()
-    );
+    let _ = writeln!(s, "#SBATCH --output={}/slurm/task-%A_%a.out", dir.display());
     let _ = writeln!(s, "#SBATCH --ntasks=1");
     let _ = writeln!(s, "#SBATCH --cpus-per-task={}", o.cpus_per_task);
     if let Some(t) = &o.time {
@@ -148,7 +144,13 @@ mod tests {
             mem: None,
             cpus_per_task: 1,
         };
-        let s = script(Path::new("/b/adcs-hil"), Path::new("/c d"), Path::new("/c d/l"), 7, &o);
+        let s = script(
+            Path::new("/b/adcs-hil"),
+            Path::new("/c d"),
+            Path::new("/c d/l"),
+            7,
+            &o,
+        );
         assert!(s.contains("#SBATCH --array=0-2%2\n"), "{s}");
         assert!(s.contains("'/b/adcs-hil' campaign run-one '/c d' --index \"$i\""));
         assert!(s.contains("#SBATCH --time=00:10:00\n"));

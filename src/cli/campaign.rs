@@ -115,19 +115,20 @@ fn abs(p: &Path) -> Result<PathBuf> {
 /// Flies run `index` (its folder's config) and writes its summary; a panic is a failed run.
 fn fly_one(dir: &Path, m: &Manifest, index: usize) -> Summary {
     let cfg = run_dir(dir, index).join(RUN_CONFIG);
-    let result = std::panic::catch_unwind(std::panic::AssertUnwindSafe(|| {
-        match adcs_hil::config::load(&cfg) {
-            Ok(loaded) => fly::fly(
-                &loaded,
-                index,
-                m.loop_kind,
-                m.duration_s,
-                m.detumble_rate_radps,
-                &m.requirements,
-            ),
-            Err(e) => Summary::failed(index, m.loop_kind, e.to_string()),
-        }
-    }));
+    let result =
+        std::panic::catch_unwind(std::panic::AssertUnwindSafe(
+            || match adcs_hil::config::load(&cfg) {
+                Ok(loaded) => fly::fly(
+                    &loaded,
+                    index,
+                    m.loop_kind,
+                    m.duration_s,
+                    m.detumble_rate_radps,
+                    &m.requirements,
+                ),
+                Err(e) => Summary::failed(index, m.loop_kind, e.to_string()),
+            },
+        ));
     result.unwrap_or_else(|p| {
         let msg = p
             .downcast_ref::<&str>()
@@ -250,7 +251,10 @@ fn new_campaign(a: NewArgs) -> Result<()> {
         manifest.loop_kind
     );
     if todo.is_empty() {
-        println!("  every run is done: `adcs-hil campaign report {}`", shown(&out));
+        println!(
+            "  every run is done: `adcs-hil campaign report {}`",
+            shown(&out)
+        );
         return Ok(());
     }
     match a.backend {
@@ -327,7 +331,7 @@ fn local(dir: &Path, m: &Manifest, todo: &[usize], jobs: Option<usize>) -> Resul
     bar.finish_and_clear();
     let wall = started.elapsed().as_secs_f64();
     println!(
-        "  local: {} runs on {jobs} threads in {wall:.1} s ({:.2} runs/min), {} failed",
+        "  local: {} runs on {jobs} thread(s) in {wall:.1} s ({:.2} runs/min), {} failed",
         todo.len(),
         todo.len() as f64 / wall * 60.0,
         failed.len()
@@ -386,11 +390,19 @@ fn submit(dir: &Path, todo: &[usize], o: &SlurmOptions, dry_run: bool, wait: boo
         cmd.arg("--wait");
     }
     cmd.arg(&script_path);
-    let out = cmd
-        .output()
-        .context("cannot run sbatch (is Slurm installed and SLURM_CONF set? scripts/slurm-local start)")?;
+    let out = cmd.output().context(
+        "cannot run sbatch (is Slurm installed and SLURM_CONF set? scripts/slurm-local start)",
+    )?;
     let stdout = String::from_utf8_lossy(&out.stdout);
-    let job = stdout.lines().next().unwrap_or("").split(';').next().unwrap_or("").trim().to_string();
+    let job = stdout
+        .lines()
+        .next()
+        .unwrap_or("")
+        .split(';')
+        .next()
+        .unwrap_or("")
+        .trim()
+        .to_string();
     if !job.is_empty() && job.chars().all(|c| c.is_ascii_digit()) {
         let jobs = sd.join("jobs.txt");
         let mut all = std::fs::read_to_string(&jobs).unwrap_or_default();
@@ -470,15 +482,20 @@ fn status(dir: &Path) -> Result<()> {
                 println!("  squeue: tasks {}", s.join(", "));
             }
         }
-        Ok(o) => println!(
-            "  squeue: {}",
-            String::from_utf8_lossy(&o.stderr).trim()
-        ),
+        Ok(o) => println!("  squeue: {}", String::from_utf8_lossy(&o.stderr).trim()),
         Err(e) => println!("  squeue: cannot run it: {e}"),
     }
     // Finished tasks: sacct when the cluster keeps accounting.
     match std::process::Command::new("sacct")
-        .args(["-n", "-P", "-X", "-o", "JobID,State,ExitCode", "-j", &ids.join(",")])
+        .args([
+            "-n",
+            "-P",
+            "-X",
+            "-o",
+            "JobID,State,ExitCode",
+            "-j",
+            &ids.join(","),
+        ])
         .output()
     {
         Ok(o) if o.status.success() => {
@@ -505,12 +522,22 @@ fn report_cmd(dir: &Path) -> Result<()> {
     let rd = dir.join("report");
     std::fs::create_dir_all(&rd).with_context(|| format!("cannot create {}", shown(&rd)))?;
     let mut made = Vec::new();
-    let ok: Vec<&Summary> = r.summaries.iter().filter(|s| s.status == Status::Ok).collect();
+    let ok: Vec<&Summary> = r
+        .summaries
+        .iter()
+        .filter(|s| s.status == Status::Ok)
+        .collect();
     for (name, label, get) in [
-        ("detumble_time", "detumble time (s)", (|s: &Summary| s.detumble_time_s) as fn(&Summary) -> Option<f64>),
-        ("pointing_rms", "pointing error rms (arcsec)", |s: &Summary| {
-            s.pointing_rms_rad.map(|r| r.to_degrees() * 3600.0)
-        }),
+        (
+            "detumble_time",
+            "detumble time (s)",
+            (|s: &Summary| s.detumble_time_s) as fn(&Summary) -> Option<f64>,
+        ),
+        (
+            "pointing_rms",
+            "pointing error rms (arcsec)",
+            |s: &Summary| s.pointing_rms_rad.map(|r| r.to_degrees() * 3600.0),
+        ),
     ] {
         let v: Vec<f64> = ok.iter().filter_map(|s| get(s)).collect();
         if v.is_empty() {
@@ -523,7 +550,11 @@ fn report_cmd(dir: &Path) -> Result<()> {
         made.push(h);
         made.push(c);
         let metric = format!("{name}_s");
-        if let Some(m) = r.metrics.iter().find(|m| m.name == metric || (name == "pointing_rms" && m.name == "pointing_rms_rad")) {
+        if let Some(m) = r
+            .metrics
+            .iter()
+            .find(|m| m.name == metric || (name == "pointing_rms" && m.name == "pointing_rms_rad"))
+        {
             if let Some((param, rho)) = &m.most_influential {
                 let pts: Vec<(f64, f64)> = r
                     .summaries
@@ -551,6 +582,10 @@ fn report_cmd(dir: &Path) -> Result<()> {
     write_atomic(&rd.join("report.md"), md.as_bytes())?;
     write_atomic(&rd.join("report.json"), r.to_json().as_bytes())?;
     print!("{md}");
-    println!("\n(written: {}/report.md, report.json and {} plots)", shown(&rd), made.len());
+    println!(
+        "\n(written: {}/report.md, report.json and {} plots)",
+        shown(&rd),
+        made.len()
+    );
     Ok(())
 }

@@ -310,4 +310,3 @@ impl RunStats {
         self.alt_max = self.alt_max.max(alt_m);
     }
 }
-

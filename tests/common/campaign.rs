@@ -73,7 +73,10 @@ pub fn write(dir: &Path, name: &str, text: &str) -> PathBuf {
 pub fn summaries(dir: &Path, runs: usize) -> Vec<String> {
     (0..runs)
         .map(|i| {
-            let p = dir.join("runs").join(format!("{i:04}")).join("summary.json");
+            let p = dir
+                .join("runs")
+                .join(format!("{i:04}"))
+                .join("summary.json");
             std::fs::read_to_string(&p).unwrap_or_else(|e| panic!("{}: {e}", p.display()))
         })
         .collect()
