@@ -502,185 +502,17 @@ impl Dispersions {
             }
         }
 
-        let mut dispersions = Vec::new();
+        let mut dispersions: Vec<Dispersion> = Vec::new();
         for (k, d) in de.disperse.into_iter().enumerate() {
-            let at = d.key.span().start;
-            let key = d.key.get_ref().clone();
-            let here = format!("disperse[{k}] `{key}`");
-            let fail = |m: String| bad(at, &key, m);
-            if key.is_empty() || key.split('.').any(|s| s.is_empty() || s.contains('[')) {
-                return Err(fail(format!(
-                    "{here}: a key is a dotted path of tables to a value (`spacecraft.mass_kg`); array elements (`a[1]`) are dispersed with `per_axis`"
-                )));
+            let (at, key) = (d.key.span().start, d.key.get_ref().clone());
+            if dispersions.iter().any(|o| o.key == key) {
+                return Err(bad(
+                    at,
+                    &key,
+                    format!("disperse[{k}] `{key}`: dispersed twice"),
+                ));
             }
-            if key == "scenario.seed" {
-                return Err(fail(format!(
-                    "{here}: the noise seed is set by `noise_seed = \"per_run\"`, not dispersed"
-                )));
-            }
-            if dispersions.iter().any(|o: &Dispersion| o.key == key) {
-                return Err(fail(format!("{here}: dispersed twice")));
-            }
-            let apply = match d.apply.as_ref().map(|a| a.get_ref().as_str()) {
-                None | Some("set") => Apply::Set,
-                Some("scale") => Apply::Scale,
-                Some("offset") => Apply::Offset,
-                Some("rotate") => Apply::Rotate,
-                Some(o) => {
-                    return Err(fail(format!(
-                        "{here}: apply `{o}` is not known: set, scale, offset, rotate"
-                    )))
-                }
-            };
-            let dist = match d.dist.get_ref().as_str() {
-                "uniform" => {
-                    let (Some(min), Some(max)) = (d.min, d.max) else {
-                        return Err(fail(format!(
-                            "{here}: a uniform distribution needs `min` and `max`"
-                        )));
-                    };
-                    if d.mean.is_some() || d.sigma.is_some() || d.truncate.is_some() {
-                        return Err(fail(format!(
-                            "{here}: a uniform distribution takes `min` and `max` only"
-                        )));
-                    }
-                    if !(min.is_finite() && max.is_finite() && min < max) {
-                        return Err(fail(format!(
-                            "{here}: needs finite min < max, got [{min}, {max}]"
-                        )));
-                    }
-                    Dist::Uniform { min, max }
-                }
-                "normal" => {
-                    let (Some(mean), Some(sigma)) = (d.mean, d.sigma) else {
-                        return Err(fail(format!(
-                            "{here}: a normal distribution needs `mean` and `sigma`"
-                        )));
-                    };
-                    if d.min.is_some() || d.max.is_some() {
-                        return Err(fail(format!("{here}: a normal distribution is bounded by `truncate = [lo, hi]`, not min/max")));
-                    }
-                    if !(mean.is_finite() && sigma.is_finite() && sigma > 0.0) {
-                        return Err(fail(format!("{here}: needs a finite mean and sigma > 0")));
-                    }
-                    let truncate = match d.truncate {
-                        Some([lo, hi]) => {
-                            if !(lo.is_finite() && hi.is_finite() && lo < hi) {
-                                return Err(fail(format!("{here}: truncate needs finite lo < hi")));
-                            }
-                            // The redraw loop must end: the window holds ≥ ~1e-4 of the mass.
-                            if hi < mean - 3.7 * sigma || lo > mean + 3.7 * sigma {
-                                return Err(fail(format!("{here}: truncate [{lo}, {hi}] lies beyond 3.7 σ of the mean: almost no draw falls in it")));
-                            }
-                            Some((lo, hi))
-                        }
-                        None => None,
-                    };
-                    Dist::Normal {
-                        mean,
-                        sigma,
-                        truncate,
-                    }
-                }
-                o => {
-                    return Err(bad(
-                        d.dist.span().start,
-                        &key,
-                        format!("{here}: dist `{o}` is not known: uniform, normal"),
-                    ))
-                }
-            };
-
-            // The key against the schema and the config's value.
-            let nominal = get(&base, &key).cloned();
-            let (lo, _) = dist.support();
-            let shape = match &nominal {
-                Some(v) => shape_of(v).ok_or_else(|| {
-                    fail(format!("{here}: the config's value is not a number, a vector or a square matrix of numbers"))
-                })?,
-                None => {
-                    // A key the config leaves to its default: its shape from the schema (the
-                    // first of scalar, 3-, 4-vector, 3×3 that deserialises).
-                    let probes = [
-                        (Shape::Scalar, Value::Float(lo)),
-                        (Shape::Vector(3), Value::Array(vec![Value::Float(lo); 3])),
-                        (Shape::Vector(4), Value::Array(vec![Value::Float(lo); 4])),
-                        (
-                            Shape::Matrix(3),
-                            Value::Array(vec![Value::Array(vec![Value::Float(lo); 3]); 3]),
-                        ),
-                    ];
-                    let mut found = None;
-                    let mut first_msg = None;
-                    for (shape, probe) in probes {
-                        match schema_message(&base, &key, probe) {
-                            None => {
-                                found = Some(shape);
-                                break;
-                            }
-                            Some(m) => {
-                                first_msg.get_or_insert(m);
-                            }
-                        }
-                    }
-                    let Some(shape) = found else {
-                        let m = first_msg.unwrap_or_default();
-                        let leaf = key.rsplit('.').next().unwrap_or(&key);
-                        let suggestion = m
-                            .strip_prefix("unknown field `")
-                            .and_then(|r| {
-                                let expected: Vec<&str> = r.split('`').skip(2).step_by(2).collect();
-                                config::suggest(leaf, &expected)
-                            })
-                            .map(|s| format!("; did you mean `{s}`?"))
-                            .unwrap_or_default();
-                        return Err(fail(format!(
-                            "{here}: not a key of the config schema, or not a number, vector or matrix ({m}){suggestion}"
-                        )));
-                    };
-                    if apply != Apply::Set {
-                        return Err(fail(format!(
-                            "{here}: apply = \"{}\" needs the config's value, but the config does not write this key (it is the built-in default): write it in the config, or use apply = \"set\"",
-                            apply.name()
-                        )));
-                    }
-                    shape
-                }
-            };
-            match (apply, shape) {
-                (Apply::Rotate, Shape::Vector(3)) if d.per_axis => {}
-                (Apply::Rotate, _) => {
-                    return Err(fail(format!("{here}: rotate turns a 3-vector by three draws (a rotation vector, rad): needs a vector of 3 and per_axis = true")))
-                }
-                (Apply::Set | Apply::Offset, Shape::Matrix(_)) => {
-                    return Err(fail(format!("{here}: a matrix is dispersed with apply = \"scale\" (per axis: I_ij √(s_i s_j))")))
-                }
-                (Apply::Scale, Shape::Matrix(_)) if lo <= 0.0 => {
-                    return Err(fail(format!("{here}: a matrix scale factor must stay > 0; the distribution reaches {lo}")))
-                }
-                _ => {}
-            }
-            if d.per_axis && shape == Shape::Scalar {
-                return Err(fail(format!(
-                    "{here}: per_axis needs a vector or matrix value"
-                )));
-            }
-            let disp = Dispersion {
-                key: key.clone(),
-                apply,
-                dist,
-                per_axis: d.per_axis,
-                nominal,
-                shape,
-                span: d.key.span(),
-            };
-            if disp.n_draws() > MAX_DRAWS {
-                return Err(fail(format!(
-                    "{here}: {} draws per run; at most {MAX_DRAWS}",
-                    disp.n_draws()
-                )));
-            }
-            dispersions.push(disp);
+            dispersions.push(dispersion(k, d, &base).map_err(|(at, m)| bad(at, &key, m))?);
         }
 
         let mut faults = Vec::new();
@@ -894,6 +726,184 @@ impl Dispersions {
     pub fn duration_or(&self, config_s: f64) -> f64 {
         self.duration_s.unwrap_or(config_s)
     }
+}
+
+/// One `[[disperse]]` entry (the `k`-th) checked against the config's resolved table: the
+/// dispersion, or the offset in the file and the message.
+fn dispersion(k: usize, d: DisperseDe, base: &Table) -> Result<Dispersion, (usize, String)> {
+    let at = d.key.span().start;
+    let key = d.key.get_ref().clone();
+    let here = format!("disperse[{k}] `{key}`");
+    let fail = |m: String| (at, m);
+    if key.is_empty() || key.split('.').any(|s| s.is_empty() || s.contains('[')) {
+        return Err(fail(format!(
+                "{here}: a key is a dotted path of tables to a value (`spacecraft.mass_kg`); array elements (`a[1]`) are dispersed with `per_axis`"
+            )));
+    }
+    if key == "scenario.seed" {
+        return Err(fail(format!(
+            "{here}: the noise seed is set by `noise_seed = \"per_run\"`, not dispersed"
+        )));
+    }
+    let apply = match d.apply.as_ref().map(|a| a.get_ref().as_str()) {
+        None | Some("set") => Apply::Set,
+        Some("scale") => Apply::Scale,
+        Some("offset") => Apply::Offset,
+        Some("rotate") => Apply::Rotate,
+        Some(o) => {
+            return Err(fail(format!(
+                "{here}: apply `{o}` is not known: set, scale, offset, rotate"
+            )))
+        }
+    };
+    let dist = match d.dist.get_ref().as_str() {
+        "uniform" => {
+            let (Some(min), Some(max)) = (d.min, d.max) else {
+                return Err(fail(format!(
+                    "{here}: a uniform distribution needs `min` and `max`"
+                )));
+            };
+            if d.mean.is_some() || d.sigma.is_some() || d.truncate.is_some() {
+                return Err(fail(format!(
+                    "{here}: a uniform distribution takes `min` and `max` only"
+                )));
+            }
+            if !(min.is_finite() && max.is_finite() && min < max) {
+                return Err(fail(format!(
+                    "{here}: needs finite min < max, got [{min}, {max}]"
+                )));
+            }
+            Dist::Uniform { min, max }
+        }
+        "normal" => {
+            let (Some(mean), Some(sigma)) = (d.mean, d.sigma) else {
+                return Err(fail(format!(
+                    "{here}: a normal distribution needs `mean` and `sigma`"
+                )));
+            };
+            if d.min.is_some() || d.max.is_some() {
+                return Err(fail(format!("{here}: a normal distribution is bounded by `truncate = [lo, hi]`, not min/max")));
+            }
+            if !(mean.is_finite() && sigma.is_finite() && sigma > 0.0) {
+                return Err(fail(format!("{here}: needs a finite mean and sigma > 0")));
+            }
+            let truncate = match d.truncate {
+                Some([lo, hi]) => {
+                    if !(lo.is_finite() && hi.is_finite() && lo < hi) {
+                        return Err(fail(format!("{here}: truncate needs finite lo < hi")));
+                    }
+                    // The redraw loop must end: the window holds ≥ ~1e-4 of the mass.
+                    if hi < mean - 3.7 * sigma || lo > mean + 3.7 * sigma {
+                        return Err(fail(format!("{here}: truncate [{lo}, {hi}] lies beyond 3.7 σ of the mean: almost no draw falls in it")));
+                    }
+                    Some((lo, hi))
+                }
+                None => None,
+            };
+            Dist::Normal {
+                mean,
+                sigma,
+                truncate,
+            }
+        }
+        o => {
+            return Err((
+                d.dist.span().start,
+                format!("{here}: dist `{o}` is not known: uniform, normal"),
+            ))
+        }
+    };
+
+    // The key against the schema and the config's value.
+    let nominal = get(base, &key).cloned();
+    let (lo, _) = dist.support();
+    let shape = match &nominal {
+            Some(v) => shape_of(v).ok_or_else(|| {
+                fail(format!("{here}: the config's value is not a number, a vector or a square matrix of numbers"))
+            })?,
+            None => {
+                // A key the config leaves to its default: its shape from the schema (the
+                // first of scalar, 3-, 4-vector, 3×3 that deserialises).
+                let probes = [
+                    (Shape::Scalar, Value::Float(lo)),
+                    (Shape::Vector(3), Value::Array(vec![Value::Float(lo); 3])),
+                    (Shape::Vector(4), Value::Array(vec![Value::Float(lo); 4])),
+                    (
+                        Shape::Matrix(3),
+                        Value::Array(vec![Value::Array(vec![Value::Float(lo); 3]); 3]),
+                    ),
+                ];
+                let mut found = None;
+                let mut first_msg = None;
+                for (shape, probe) in probes {
+                    match schema_message(base, &key, probe) {
+                        None => {
+                            found = Some(shape);
+                            break;
+                        }
+                        Some(m) => {
+                            first_msg.get_or_insert(m);
+                        }
+                    }
+                }
+                let Some(shape) = found else {
+                    let m = first_msg.unwrap_or_default();
+                    let leaf = key.rsplit('.').next().unwrap_or(&key);
+                    let suggestion = m
+                        .strip_prefix("unknown field `")
+                        .and_then(|r| {
+                            let expected: Vec<&str> = r.split('`').skip(2).step_by(2).collect();
+                            config::suggest(leaf, &expected)
+                        })
+                        .map(|s| format!("; did you mean `{s}`?"))
+                        .unwrap_or_default();
+                    return Err(fail(format!(
+                        "{here}: not a key of the config schema, or not a number, vector or matrix ({m}){suggestion}"
+                    )));
+                };
+                if apply != Apply::Set {
+                    return Err(fail(format!(
+                        "{here}: apply = \"{}\" needs the config's value, but the config does not write this key (it is the built-in default): write it in the config, or use apply = \"set\"",
+                        apply.name()
+                    )));
+                }
+                shape
+            }
+        };
+    match (apply, shape) {
+            (Apply::Rotate, Shape::Vector(3)) if d.per_axis => {}
+            (Apply::Rotate, _) => {
+                return Err(fail(format!("{here}: rotate turns a 3-vector by three draws (a rotation vector, rad): needs a vector of 3 and per_axis = true")))
+            }
+            (Apply::Set | Apply::Offset, Shape::Matrix(_)) => {
+                return Err(fail(format!("{here}: a matrix is dispersed with apply = \"scale\" (per axis: I_ij √(s_i s_j))")))
+            }
+            (Apply::Scale, Shape::Matrix(_)) if lo <= 0.0 => {
+                return Err(fail(format!("{here}: a matrix scale factor must stay > 0; the distribution reaches {lo}")))
+            }
+            _ => {}
+        }
+    if d.per_axis && shape == Shape::Scalar {
+        return Err(fail(format!(
+            "{here}: per_axis needs a vector or matrix value"
+        )));
+    }
+    let disp = Dispersion {
+        key: key.clone(),
+        apply,
+        dist,
+        per_axis: d.per_axis,
+        nominal,
+        shape,
+        span: d.key.span(),
+    };
+    if disp.n_draws() > MAX_DRAWS {
+        return Err(fail(format!(
+            "{here}: {} draws per run; at most {MAX_DRAWS}",
+            disp.n_draws()
+        )));
+    }
+    Ok(disp)
 }
 
 fn push_fault(t: &mut Table, entry: Table) {
