@@ -49,9 +49,6 @@ pub struct Summary {
     pub first_below_st_limit_s: Option<f64>,
     /// The first valid star-tracker frame (lost-in-space solved), s.
     pub acquisition_time_s: Option<f64>,
-    /// Pointing error rms and max after convergence, rad: only a pointing loop has them.
-    pub pointing_rms_rad: Option<f64>,
-    pub pointing_max_rad: Option<f64>,
     /// Largest |h| of any wheel over the run, N·m·s.
     pub peak_wheel_momentum_nms: f64,
     pub initial_rate_degps: f64,
@@ -78,8 +75,6 @@ impl Summary {
             detumble_time_s: None,
             first_below_st_limit_s: None,
             acquisition_time_s: None,
-            pointing_rms_rad: None,
-            pointing_max_rad: None,
             peak_wheel_momentum_nms: 0.0,
             initial_rate_degps: 0.0,
             final_rate_degps: 0.0,
@@ -217,8 +212,6 @@ fn fly_inner(
         detumble_time_s: settle.settled_s(end_s),
         first_below_st_limit_s: st_limit.first_below_s,
         acquisition_time_s: acquisition_s,
-        pointing_rms_rad: None,
-        pointing_max_rad: None,
         peak_wheel_momentum_nms: peak_h,
         initial_rate_degps: w0.to_degrees(),
         final_rate_degps: sim.rate_radps().to_degrees(),

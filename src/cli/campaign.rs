@@ -527,18 +527,13 @@ fn report_cmd(dir: &Path) -> Result<()> {
         .iter()
         .filter(|s| s.status == Status::Ok)
         .collect();
-    for (name, label, get) in [
-        (
-            "detumble_time",
-            "detumble time (s)",
-            (|s: &Summary| s.detumble_time_s) as fn(&Summary) -> Option<f64>,
-        ),
-        (
-            "pointing_rms",
-            "pointing error rms (arcsec)",
-            |s: &Summary| s.pointing_rms_rad.map(|r| r.to_degrees() * 3600.0),
-        ),
-    ] {
+    let metrics: [(&str, &str, fn(&Summary) -> Option<f64>); 2] = [
+        ("detumble_time", "detumble time (s)", |s| s.detumble_time_s),
+        ("acquisition_time", "first star-tracker solution (s)", |s| {
+            s.acquisition_time_s
+        }),
+    ];
+    for (name, label, get) in metrics {
         let v: Vec<f64> = ok.iter().filter_map(|s| get(s)).collect();
         if v.is_empty() {
             continue;
@@ -550,11 +545,7 @@ fn report_cmd(dir: &Path) -> Result<()> {
         made.push(h);
         made.push(c);
         let metric = format!("{name}_s");
-        if let Some(m) = r
-            .metrics
-            .iter()
-            .find(|m| m.name == metric || (name == "pointing_rms" && m.name == "pointing_rms_rad"))
-        {
+        if let Some(m) = r.metrics.iter().find(|m| m.name == metric) {
             if let Some((param, rho)) = &m.most_influential {
                 let pts: Vec<(f64, f64)> = r
                     .summaries
