@@ -517,6 +517,9 @@ fn status(dir: &Path) -> Result<()> {
     Ok(())
 }
 
+/// A summary's value of one plotted metric.
+type Metric = fn(&Summary) -> Option<f64>;
+
 fn report_cmd(dir: &Path) -> Result<()> {
     let r = report::build(dir)?;
     let rd = dir.join("report");
@@ -527,7 +530,7 @@ fn report_cmd(dir: &Path) -> Result<()> {
         .iter()
         .filter(|s| s.status == Status::Ok)
         .collect();
-    let metrics: [(&str, &str, fn(&Summary) -> Option<f64>); 2] = [
+    let metrics: [(&str, &str, Metric); 2] = [
         ("detumble_time", "detumble time (s)", |s| s.detumble_time_s),
         ("acquisition_time", "first star-tracker solution (s)", |s| {
             s.acquisition_time_s
