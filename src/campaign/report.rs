@@ -53,6 +53,12 @@ pub struct MetricStats {
     pub percentiles: Vec<Percentile>,
     /// The dispersed parameter with the largest |Spearman ρ| against the metric.
     pub most_influential: Option<(String, f64)>,
+    /// How many parameters were ranked, and the |ρ| that one uncorrelated parameter exceeds
+    /// with 5 % probability over these runs, 1.96/√(n−1) (under independence Spearman's ρ has
+    /// variance 1/(n−1), normal for large n: Kendall & Gibbons, *Rank Correlation Methods*,
+    /// 5th ed.): the largest of many parameters is often above it by chance.
+    pub parameters_ranked: usize,
+    pub rho_noise95: Option<f64>,
 }
 
 #[derive(Debug, Clone, PartialEq, Serialize)]
@@ -218,11 +224,15 @@ fn metric_stats(
         }
     }
     let mut best: Option<(String, f64)> = None;
+    let mut ranked = 0;
+    let mut n_ranked = 0;
     for (k, (x, y)) in params
         .iter()
         .filter(|(_, (x, _))| x.len() >= MIN_RUNS_FOR_INFLUENCE)
     {
         if let Some(r) = spearman(x, y) {
+            ranked += 1;
+            n_ranked = x.len();
             if best.as_ref().is_none_or(|(_, b)| r.abs() > b.abs()) {
                 best = Some((k.to_string(), r));
             }
@@ -247,6 +257,8 @@ fn metric_stats(
             })
             .collect(),
         most_influential: best,
+        parameters_ranked: ranked,
+        rho_noise95: (n_ranked > 1).then(|| Z95 / ((n_ranked - 1) as f64).sqrt()),
     }
 }
 
@@ -449,7 +461,9 @@ impl Report {
             }
             if let Some((k, r)) = &m.most_influential {
                 s.push_str(&format!(
-                    "\nMost influential dispersed parameter: `{k}` (Spearman ρ = {r:+.3})\n"
+                    "\nMost influential dispersed parameter: `{k}` (Spearman ρ = {r:+.3}; the largest |ρ| of {} parameters; one uncorrelated parameter exceeds |ρ| = {} with 5 % probability)\n",
+                    m.parameters_ranked,
+                    m.rho_noise95.map_or("—".into(), |v| format!("{v:.3}"))
                 ));
             }
             s.push('\n');
