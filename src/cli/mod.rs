@@ -1,5 +1,6 @@
 //! Subcommands, one file each. Errors are `anyhow` here only; the library uses `thiserror`.
 
+mod campaign;
 mod check_config;
 mod ctl;
 mod env;
@@ -49,6 +50,9 @@ enum Command {
     /// A live view of a running daemon (sim time, rates, links, faults); keys pause, step and
     /// inject faults.
     Top(top::Args),
+    /// Monte Carlo campaign: N dispersed runs on all local cores or as a Slurm job array;
+    /// `campaign status DIR`, `campaign report DIR`.
+    Campaign(campaign::Args),
 }
 
 fn init_tracing() {
@@ -77,6 +81,7 @@ pub fn run() -> ExitCode {
         Command::Top(a) => top::run(a),
         Command::Replay(a) => replay::run(a),
         Command::Plot(a) => plot::run(a),
+        Command::Campaign(a) => campaign::run(a),
     };
     match result {
         Ok(()) => ExitCode::SUCCESS,
