@@ -25,6 +25,9 @@ use std::time::Instant;
 
 #[derive(Debug, clap::Args)]
 #[command(args_conflicts_with_subcommands = true, subcommand_negates_reqs = true)]
+#[command(
+    after_help = "Examples:\n  adcs-hil campaign hil-config/picsat.toml --dispersions hil-config/picsat-dispersions.toml --runs 200 --out camp --jobs 2\n  adcs-hil campaign hil-config/picsat.toml --dispersions hil-config/picsat-dispersions.toml --runs 200 --out camp --backend slurm --chunk 5 --max-running 50 --dry-run\n  adcs-hil campaign status camp\n  adcs-hil campaign report camp"
+)]
 pub struct Args {
     #[command(subcommand)]
     sub: Option<Sub>,

@@ -76,7 +76,8 @@ mod tests {
         let mut files: Vec<String> = std::fs::read_dir(&dir)
             .unwrap()
             .map(|e| e.unwrap().file_name().into_string().unwrap())
-            .filter(|n| n.ends_with(".toml"))
+            // scenario configs only: a campaign's dispersions file is not one
+            .filter(|n| n.ends_with(".toml") && !n.ends_with("-dispersions.toml"))
             .collect();
         files.sort();
         let mut names: Vec<String> = BUILTINS.iter().map(|(n, _)| n.to_string()).collect();
