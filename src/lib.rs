@@ -31,6 +31,7 @@ pub mod devices;
 pub mod dynamics;
 pub mod env;
 pub mod frames;
+pub mod identify;
 pub mod link;
 pub mod payload;
 pub mod pcapng;

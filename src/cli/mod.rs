@@ -3,6 +3,7 @@
 mod check_config;
 mod ctl;
 mod env;
+mod identify;
 mod output;
 mod propagate;
 mod replay;
@@ -40,6 +41,9 @@ enum Command {
     Replay(replay::Args),
     /// Control a running daemon over its control port (status, pause, step, faults, stop).
     Ctl(ctl::Args),
+    /// Identify the flight model from telemetry (paper §5-6): inertia, gyro biases, residual
+    /// dipole, disturbance gains, detumble gain, validated with eq. 12.
+    Identify(Box<identify::Args>),
 }
 
 fn init_tracing() {
@@ -66,6 +70,7 @@ pub fn run() -> ExitCode {
         Command::Run(a) => run::run(a),
         Command::Ctl(a) => ctl::run(a),
         Command::Replay(a) => replay::run(a),
+        Command::Identify(a) => identify::run(*a),
     };
     match result {
         Ok(()) => ExitCode::SUCCESS,

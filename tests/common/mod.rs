@@ -16,6 +16,7 @@ pub mod exe;
 pub mod frames;
 pub mod fsw;
 pub mod gyro;
+pub mod identify;
 pub mod msis;
 pub mod orekit;
 pub mod pty;

@@ -1,0 +1,673 @@
+//! `adcs-hil identify`: the paper's model identification and validation from telemetry
+//! (§5.1 steps 1-4, §6.1), on a recorded `devices.csv` or any CSV of gyro time series.
+//!
+//! 1. Open-loop stretches (torquers off, wheels stopped) of at least N samples, cut into
+//!    100 s subsets; odd subsets identify, even ones validate ([`stretches`]).
+//! 2. Steps 1-2 ([`torque_free`]): inertia shape, gyro biases and each subset's initial rate by
+//!    Levenberg-Marquardt ([`lsq`]) on the torque-free eq. 8; the eq. 11 window
+//!    Δt ≤ ‖ω(t_i)‖ / (10 ‖I⁻¹T_dst,max‖) for the data given.
+//! 3. Steps 3-4 ([`disturbance`]): m_mag and K_dst of eq. 13 on whole stretches, alternately
+//!    identifying and validating, with the environment rebuilt along the config's orbit
+//!    ([`environment`]).
+//! 4. §6.1 ([`detumble`]): k_det of eq. 14 and the initial rate on one detumbling stretch,
+//!    validated on the others.
+//!
+//! Every fit reports standard errors and correlations from the Jacobian at the optimum, and
+//! eq. 12 per subset and axis ([`metric`]) for its identification and validation sets.
+//! [`report`] prints it and writes the `hil-config` TOML snippet; [`plot`] the figures.
+
+pub mod detumble;
+pub mod disturbance;
+pub mod environment;
+pub mod lsq;
+pub mod metric;
+pub mod model;
+pub mod plot;
+pub mod report;
+pub mod stretches;
+pub mod telemetry;
+pub mod torque_free;
+
+use crate::config::Config;
+use environment::EnvTable;
+use lsq::Fit;
+use metric::SubsetMetric;
+use model::Sampling;
+use nalgebra::{Matrix3, UnitQuaternion, Vector3};
+use std::path::Path;
+use stretches::{Span, SplitRule, StretchOptions};
+use telemetry::Telemetry;
+use torque_free::{InertiaShape, SubsetData, TorqueFreeModel};
+
+/// Why an identification could not run.
+#[derive(Debug, thiserror::Error)]
+pub enum IdentifyError {
+    #[error(transparent)]
+    Telemetry(#[from] telemetry::TelemetryError),
+    #[error("{file}: no usable open-loop stretch (torquers off, wheels stopped, at least {min} consecutive valid gyro samples without a gap): {detail}; nothing identified")]
+    NoOpenLoop {
+        file: String,
+        min: usize,
+        detail: String,
+    },
+    #[error("the environment along the orbit: {0}")]
+    Environment(#[from] crate::scenario::ScenarioError),
+    #[error("{0}")]
+    Invalid(String),
+}
+
+/// Identification settings.
+#[derive(Debug, Clone, PartialEq)]
+pub struct Options {
+    pub stretch: StretchOptions,
+    /// Subset length of steps 1-2, s (the paper: 100).
+    pub subset_s: f64,
+    pub rule: SplitRule,
+    /// Free products of inertia in steps 1-2.
+    pub products: bool,
+    pub sampling: Sampling,
+    /// Step of the rebuilt environment, s (a divisor of the config's orbit step).
+    pub env_step_s: f64,
+    /// Run steps 3-4.
+    pub disturbances: bool,
+    /// Run the detumble identification when detumbling stretches exist.
+    pub detumble: bool,
+    /// Time of a B-dot control-cycle start, s since the epoch.
+    pub bdot_phase_s: f64,
+}
+
+impl Options {
+    /// The defaults for a scenario config: the gyro's output period as its averaging interval.
+    pub fn for_config(c: &Config) -> Self {
+        Options {
+            stretch: StretchOptions::default(),
+            subset_s: 100.0,
+            rule: SplitRule::Odd,
+            products: false,
+            sampling: Sampling {
+                gyro_interval_s: c.devices.gyro1.sample_period_s,
+                max_step_s: 0.1,
+            },
+            env_step_s: 1.0,
+            disturbances: true,
+            detumble: true,
+            bdot_phase_s: 0.0,
+        }
+    }
+}
+
+/// One identified value with its standard error.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct Estimate {
+    pub value: f64,
+    pub se: f64,
+}
+
+/// A fit's identification and validation sets.
+#[derive(Debug, Clone)]
+pub struct Sets {
+    pub identification: Vec<SubsetMetric>,
+    pub validation: Vec<SubsetMetric>,
+}
+
+/// Steps 1-2.
+#[derive(Debug, Clone)]
+pub struct TorqueFreeResult {
+    pub inertia_s_kgm2: Matrix3<f64>,
+    /// [I_xx, I_yy, I_zz, I_xy, I_xz, I_yz] with standard errors (the products NaN-free only
+    /// when free).
+    pub moments: [Estimate; 6],
+    pub bias_s_radps: [Estimate; 3],
+    /// Correlation of the shared parameters (inertia shape, then the biases).
+    pub correlation: Option<nalgebra::DMatrix<f64>>,
+    pub parameter_names: Vec<String>,
+    pub fit: Fit,
+    pub weights: Vector3<f64>,
+    pub sets: Sets,
+    /// Eq. 11: min over the identification subsets of ‖ω(t_i)‖, rad/s …
+    pub omega_min_radps: f64,
+    /// … the largest ‖I⁻¹ T_dst‖ along the data with the config's disturbance values, s⁻² …
+    pub alpha_dst_max_ps2: f64,
+    /// … and the window Δt ≤ ‖ω(t_i)‖ / (10 ‖I⁻¹T_dst,max‖), s.
+    pub window_s: f64,
+}
+
+/// Steps 3-4.
+#[derive(Debug, Clone)]
+pub struct DisturbanceResult {
+    pub m_mag_s_am2: [Estimate; 3],
+    pub k_dst: [Estimate; 3],
+    pub correlation: Option<nalgebra::DMatrix<f64>>,
+    pub fit: Fit,
+    pub sets: Sets,
+    pub samples_without_attitude: usize,
+}
+
+/// §6.1.
+#[derive(Debug, Clone)]
+pub struct DetumbleResult {
+    pub k_det: Estimate,
+    pub fit: Fit,
+    pub sets: Sets,
+    /// Per stretch: Σ_k | ‖ω_meas − b‖ − ‖ω_model‖ | (the paper's Figure 20 compares norms).
+    pub norm_sums_radps: Vec<(bool, f64)>,
+}
+
+/// Everything `identify` found.
+#[derive(Debug, Clone)]
+pub struct Identification {
+    pub file: String,
+    pub samples: usize,
+    pub open_loop_stretches: Vec<(f64, f64)>,
+    pub subsets: usize,
+    pub torque_free: TorqueFreeResult,
+    pub disturbance: Option<DisturbanceResult>,
+    pub detumble: Option<DetumbleResult>,
+    /// Why a step was skipped.
+    pub notes: Vec<String>,
+    /// The gyro's mount (S → sensor), for the config snippet.
+    pub gyro_mount: UnitQuaternion<f64>,
+}
+
+fn est(fit: &Fit, i: usize) -> Estimate {
+    Estimate {
+        value: fit.x[i],
+        se: fit.se(i),
+    }
+}
+
+/// The samples of a span.
+fn span_len_s(tm: &Telemetry, s: &Span) -> (f64, f64) {
+    (tm.t_s[s.start], tm.t_s[s.end - 1])
+}
+
+/// Fits each validation block's own parameters with the shared ones fixed, and returns the
+/// model's eq. 12 per block.
+fn eq12_of<M: lsq::BlockModel>(
+    model: &M,
+    x: &[f64],
+    data: &SubsetData,
+    bias: &Vector3<f64>,
+    index: &[usize],
+    rates: impl Fn(usize, &[f64]) -> Vec<Vector3<f64>>,
+) -> Vec<SubsetMetric> {
+    let ng = model.n_global();
+    let nl = model.n_local();
+    (0..model.n_blocks())
+        .map(|j| {
+            let l = &x[ng + j * nl..ng + (j + 1) * nl];
+            let w = rates(j, l);
+            metric::eq12(index[j], &data.times[j], &data.meas[j], bias, &w)
+        })
+        .collect()
+}
+
+/// Runs the identification on `tm` (read from `file`) with the scenario config `c`.
+pub fn identify(
+    tm: &Telemetry,
+    file: &str,
+    c: &Config,
+    base_dir: &Path,
+    o: &Options,
+) -> Result<Identification, IdentifyError> {
+    let mut notes = Vec::new();
+    let open = stretches::open_loop_stretches(tm, &o.stretch);
+    if open.is_empty() {
+        let why = if tm.mtq_am2.is_none() && tm.wheel_radps.is_none() && tm.mode.is_none() {
+            format!("{} samples, none in a run of {} without a gap", tm.len(), o.stretch.min_samples)
+        } else {
+            format!(
+                "{} samples; in none of the runs of {} were the torquers off and the wheels stopped throughout",
+                tm.len(),
+                o.stretch.min_samples
+            )
+        };
+        return Err(IdentifyError::NoOpenLoop {
+            file: file.into(),
+            min: o.stretch.min_samples,
+            detail: why,
+        });
+    }
+    let dt = stretches::median_step_s(&tm.t_s).unwrap_or(1.0);
+    let m = (o.subset_s / dt).round().max(2.0) as usize;
+    let subsets = stretches::subsets(&open, m);
+    let (id, val) = stretches::split(&subsets, o.rule);
+    if id.is_empty() {
+        return Err(IdentifyError::NoOpenLoop {
+            file: file.into(),
+            min: o.stretch.min_samples,
+            detail: "no identification subset".into(),
+        });
+    }
+    let t_end = tm.t_s[tm.len() - 1] + 2.0 * o.sampling.gyro_interval_s + 1.0;
+    let env = EnvTable::build(c, base_dir, t_end, o.env_step_s)?;
+    let q_s_i = disturbance::attitudes(tm);
+
+    // ---- Steps 1-2 ----
+    let prior = c.spacecraft.inertia_s();
+    let shape = InertiaShape {
+        trace_kgm2: prior.trace(),
+        products: o.products,
+    };
+    let id_spans: Vec<Span> = id.iter().map(|(_, s)| *s).collect();
+    let id_index: Vec<usize> = id.iter().map(|(k, _)| *k).collect();
+    let val_spans: Vec<Span> = val.iter().map(|(_, s)| *s).collect();
+    let val_index: Vec<usize> = val.iter().map(|(k, _)| *k).collect();
+    let id_data = SubsetData::new(tm, &id_spans);
+    let val_data = SubsetData::new(tm, &val_spans);
+    let mut x0 = shape.params_of(&prior);
+    x0.extend([0.0; 3]);
+    x0.extend(id_data.omega0_guess(&Vector3::zeros()));
+    let (fit, weights) = torque_free::fit_reweighted(
+        |w| TorqueFreeModel {
+            shape,
+            data: &id_data,
+            sampling: o.sampling,
+            weights: w,
+            fixed: None,
+        },
+        &x0,
+    );
+    let n = shape.n();
+    let i_s = shape.matrix(&fit.x[..n]);
+    let (mom, mom_se) = shape.moments(&fit.x[..n], fit.cov.as_ref());
+    let bias = Vector3::new(fit.x[n], fit.x[n + 1], fit.x[n + 2]);
+    let shared = fit.x[..n + 3].to_vec();
+    let tf_model = TorqueFreeModel {
+        shape,
+        data: &id_data,
+        sampling: o.sampling,
+        weights,
+        fixed: None,
+    };
+    let body = model::body_s(&i_s)
+        .ok_or_else(|| IdentifyError::Invalid("the identified inertia is singular".into()))?;
+    let tf_rates = |data: &SubsetData| {
+        let body = body.clone();
+        let sampling = o.sampling;
+        let data_t: Vec<Vec<f64>> = data.times.clone();
+        move |j: usize, l: &[f64]| {
+            model::model_rates(
+                &body,
+                UnitQuaternion::identity(),
+                Vector3::new(l[0], l[1], l[2]),
+                &data_t[j],
+                &sampling,
+                &mut model::TorqueFree,
+            )
+        }
+    };
+    let id_metric = eq12_of(&tf_model, &fit.x, &id_data, &bias, &id_index, tf_rates(&id_data));
+    let val_metric = if val_data.times.is_empty() {
+        Vec::new()
+    } else {
+        let vm = TorqueFreeModel {
+            shape,
+            data: &val_data,
+            sampling: o.sampling,
+            weights,
+            fixed: Some(shared.clone()),
+        };
+        let vf = lsq::fit(&vm, &val_data.omega0_guess(&bias));
+        eq12_of(&vm, &vf.x, &val_data, &bias, &val_index, tf_rates(&val_data))
+    };
+    // Eq. 11 with the config's disturbance values along the data.
+    let prior_dist = disturbance::other_terms_model(&c.disturbances, c, &i_s)
+        .map_err(IdentifyError::Invalid)?;
+    let i_inv = i_s.try_inverse().unwrap_or_else(Matrix3::zeros);
+    let mut alpha_max: f64 = 0.0;
+    let mut alpha_seen = false;
+    for s in &id_spans {
+        for k in s.start..s.end {
+            let mag = tm.b_s_t.as_ref().and_then(|m| m[k]);
+            let t_dst = match q_s_i[k] {
+                Some(q) => {
+                    let inp = env.at(tm.t_s[k]).torque_inputs(&q, &prior_dist.q_a_s(), mag);
+                    let other = prior_dist.torques(&inp).total_s_nm;
+                    let m = Vector3::from(c.disturbances.m_mag_s_am2);
+                    Some(Vector3::from(c.disturbances.k_dst).component_mul(&(other + m.cross(&inp.b_s_t))))
+                }
+                None => mag.map(|b| {
+                    Vector3::from(c.disturbances.k_dst)
+                        .component_mul(&Vector3::from(c.disturbances.m_mag_s_am2).cross(&b))
+                }),
+            };
+            if let Some(t) = t_dst {
+                let a = (i_inv * t).norm();
+                if a.is_finite() {
+                    alpha_seen = true;
+                    if a > alpha_max {
+                        alpha_max = a;
+                    }
+                }
+            }
+        }
+    }
+    let omega_min = (0..id_spans.len())
+        .map(|j| {
+            let l = &fit.x[n + 3 + 3 * j..n + 6 + 3 * j];
+            Vector3::new(l[0], l[1], l[2]).norm()
+        })
+        .fold(f64::INFINITY, f64::min);
+    let window_s = if alpha_seen {
+        omega_min / (10.0 * alpha_max)
+    } else {
+        notes.push("eq. 11: no magnetometer or star tracker columns, so no T_dst along the data".into());
+        f64::NAN
+    };
+    let mut names: Vec<String> = vec!["I_yy/I_xx".into(), "I_zz/I_xx".into()];
+    if o.products {
+        names.extend(["I_xy/I_xx", "I_xz/I_xx", "I_yz/I_xx"].map(String::from));
+    }
+    names.extend(["b_x", "b_y", "b_z"].map(String::from));
+    let moments = std::array::from_fn(|i| Estimate {
+        value: mom[i],
+        se: if i < 3 || o.products { mom_se[i] } else { 0.0 },
+    });
+    let torque_free = TorqueFreeResult {
+        inertia_s_kgm2: i_s,
+        moments,
+        bias_s_radps: [est(&fit, n), est(&fit, n + 1), est(&fit, n + 2)],
+        correlation: fit.correlation(n + 3),
+        parameter_names: names,
+        fit,
+        weights,
+        sets: Sets {
+            identification: id_metric,
+            validation: val_metric,
+        },
+        omega_min_radps: omega_min,
+        alpha_dst_max_ps2: alpha_max,
+        window_s,
+    };
+
+    // ---- Steps 3-4 ----
+    let disturbance = if o.disturbances {
+        match steps_3_4(tm, &open, &q_s_i, &env, c, &i_s, &bias, weights, o) {
+            Ok(r) => Some(r),
+            Err(why) => {
+                notes.push(format!("steps 3-4 skipped: {why}"));
+                None
+            }
+        }
+    } else {
+        None
+    };
+
+    // ---- §6.1 ----
+    let detumble = if o.detumble {
+        let det = stretches::detumble_stretches(tm, &o.stretch);
+        if det.is_empty() {
+            notes.push("detumble: no detumbling stretch (torquers on, wheels stopped)".into());
+            None
+        } else {
+            let (m_mag, k_dst) = match &disturbance {
+                Some(d) => (d.m_mag_s_am2.map(|e| e.value), d.k_dst.map(|e| e.value)),
+                None => (c.disturbances.m_mag_s_am2, c.disturbances.k_dst),
+            };
+            match detumble_fit(tm, &det, &q_s_i, &env, c, &i_s, &bias, m_mag, k_dst, o) {
+                Ok(r) => Some(r),
+                Err(why) => {
+                    notes.push(format!("detumble skipped: {why}"));
+                    None
+                }
+            }
+        }
+    } else {
+        None
+    };
+
+    Ok(Identification {
+        file: file.into(),
+        samples: tm.len(),
+        open_loop_stretches: open.iter().map(|s| span_len_s(tm, s)).collect(),
+        subsets: subsets.len(),
+        torque_free,
+        disturbance,
+        detumble,
+        notes,
+        gyro_mount: telemetry::Mounts::from_config(c).gyro,
+    })
+}
+
+#[allow(clippy::too_many_arguments)]
+fn steps_3_4(
+    tm: &Telemetry,
+    open: &[Span],
+    q_s_i: &[Option<UnitQuaternion<f64>>],
+    env: &EnvTable,
+    c: &Config,
+    i_s: &Matrix3<f64>,
+    bias: &Vector3<f64>,
+    weights: Vector3<f64>,
+    o: &Options,
+) -> Result<DisturbanceResult, String> {
+    use disturbance::{Basis, DisturbanceModelFit};
+    let other = disturbance::other_terms_model(&c.disturbances, c, i_s)?;
+    let (id, val) = stretches::split(open, o.rule);
+    if id.is_empty() {
+        return Err("no identification stretch".into());
+    }
+    let bases = |v: &[(usize, Span)]| -> Vec<Basis> {
+        v.iter()
+            .map(|(_, s)| Basis::new(tm, s, q_s_i, env, &other))
+            .collect()
+    };
+    let (id_b, val_b) = (bases(&id), bases(&val));
+    if let Some(b) = id_b.iter().chain(val_b.iter()).find(|b| b.no_field > 0) {
+        return Err(format!(
+            "{} samples have neither a magnetometer reading nor a star-tracker attitude (the field in S is unknown there)",
+            b.no_field
+        ));
+    }
+    let no_att: usize = id_b.iter().chain(val_b.iter()).map(|b| b.no_attitude).sum();
+    let spans = |v: &[(usize, Span)]| v.iter().map(|(_, s)| *s).collect::<Vec<_>>();
+    let idx = |v: &[(usize, Span)]| v.iter().map(|(k, _)| *k).collect::<Vec<_>>();
+    let id_data = SubsetData::new(tm, &spans(&id));
+    let val_data = SubsetData::new(tm, &spans(&val));
+    let mut x0 = vec![0.0, 0.0, 0.0, 1.0, 1.0, 1.0];
+    x0.extend(id_data.omega0_guess(bias));
+    let m = DisturbanceModelFit {
+        i_s_kgm2: *i_s,
+        bias_s: *bias,
+        data: &id_data,
+        bases: &id_b,
+        sampling: o.sampling,
+        weights,
+        fixed: None,
+    };
+    let fit = lsq::fit(&m, &x0);
+    let body = model::body_s(i_s).ok_or("singular inertia")?;
+    let rates = |b: &[Basis], data: &SubsetData, g: Vec<f64>| {
+        let body = body.clone();
+        let b = b.to_vec();
+        let times = data.times.clone();
+        let sampling = o.sampling;
+        move |j: usize, l: &[f64]| {
+            let mut d = disturbance::Eq13 {
+                basis: &b[j],
+                m_mag_s_am2: Vector3::new(g[0], g[1], g[2]),
+                k_dst: Vector3::new(g[3], g[4], g[5]),
+            };
+            model::model_rates(
+                &body,
+                UnitQuaternion::identity(),
+                Vector3::new(l[0], l[1], l[2]),
+                &times[j],
+                &sampling,
+                &mut d,
+            )
+        }
+    };
+    let g = fit.x[..6].to_vec();
+    let id_metric = eq12_of(&m, &fit.x, &id_data, bias, &idx(&id), rates(&id_b, &id_data, g.clone()));
+    let val_metric = if val_data.times.is_empty() {
+        Vec::new()
+    } else {
+        let vm = DisturbanceModelFit {
+            i_s_kgm2: *i_s,
+            bias_s: *bias,
+            data: &val_data,
+            bases: &val_b,
+            sampling: o.sampling,
+            weights,
+            fixed: Some(g.clone()),
+        };
+        let vf = lsq::fit(&vm, &val_data.omega0_guess(bias));
+        eq12_of(&vm, &vf.x, &val_data, bias, &idx(&val), rates(&val_b, &val_data, g))
+    };
+    Ok(DisturbanceResult {
+        m_mag_s_am2: [est(&fit, 0), est(&fit, 1), est(&fit, 2)],
+        k_dst: [est(&fit, 3), est(&fit, 4), est(&fit, 5)],
+        correlation: fit.correlation(6),
+        fit,
+        sets: Sets {
+            identification: id_metric,
+            validation: val_metric,
+        },
+        samples_without_attitude: no_att,
+    })
+}
+
+#[allow(clippy::too_many_arguments)]
+fn detumble_fit(
+    tm: &Telemetry,
+    det: &[Span],
+    q_s_i: &[Option<UnitQuaternion<f64>>],
+    env: &EnvTable,
+    c: &Config,
+    i_s: &Matrix3<f64>,
+    bias: &Vector3<f64>,
+    m_mag: [f64; 3],
+    k_dst: [f64; 3],
+    o: &Options,
+) -> Result<DetumbleResult, String> {
+    use detumble::{BdotTiming, DetumbleFit};
+    let pa = crate::frames::principal_axes(i_s).map_err(|e| e.to_string())?;
+    let mut dcfg = c.disturbances.clone();
+    dcfg.m_mag_s_am2 = m_mag;
+    dcfg.k_dst = k_dst;
+    let surfaces = crate::scenario::surface_model(c).map_err(|e| e.to_string())?;
+    let dist = crate::dynamics::disturbances::DisturbanceModel::new(
+        &dcfg,
+        surfaces,
+        c.environment.solar_pressure,
+        pa.i_a_kgm2,
+        pa.q_a_s,
+    )
+    .map_err(|e| format!("{e:?}"))?;
+    // The stretch that identifies: the middle one (the paper: stretch 2 of 3).
+    let usable: Vec<Span> = det.iter().copied().filter(|s| q_s_i[s.start].is_some()).collect();
+    if usable.is_empty() {
+        return Err("no detumbling stretch starts with a star-tracker attitude".into());
+    }
+    let k_id = usable.len() / 2;
+    let tg = o.sampling.gyro_interval_s;
+    let q0 = |s: &Span| {
+        // Back from the first reading's time to the model start t_0 − T_g with that reading
+        // (eq. A9: q(t − T) = exp(+ω T) ⊗ q(t) in this convention).
+        let w = tm.omega_s_radps[s.start] - bias;
+        UnitQuaternion::from_scaled_axis(w * tg) * q_s_i[s.start].expect("usable")
+    };
+    let timing = BdotTiming {
+        period_s: c.unit.detumble.control_period_s,
+        relax_s: c.unit.detumble.mtq_relax_time_s,
+        phase_s: o.bdot_phase_s,
+        m_max_am2: [
+            c.devices.mtq_x.max_dipole_am2,
+            c.devices.mtq_y.max_dipole_am2,
+            c.devices.mtq_z.max_dipole_am2,
+        ],
+    };
+    let id_spans = vec![usable[k_id]];
+    let val_spans: Vec<Span> = usable
+        .iter()
+        .enumerate()
+        .filter(|(k, _)| *k != k_id)
+        .map(|(_, s)| *s)
+        .collect();
+    let id_data = SubsetData::new(tm, &id_spans);
+    let val_data = SubsetData::new(tm, &val_spans);
+    let k0 = c.unit.detumble.bdot_gain_am2s_per_t[0];
+    let q0s = |spans: &[Span]| spans.iter().map(q0).collect::<Vec<_>>();
+    fn mk<'a>(
+        i_s: &Matrix3<f64>,
+        bias: &Vector3<f64>,
+        data: &'a SubsetData,
+        q0_s_i: Vec<UnitQuaternion<f64>>,
+        env: &'a EnvTable,
+        dist: &'a crate::dynamics::disturbances::DisturbanceModel,
+        timing: BdotTiming,
+        sampling: Sampling,
+        fixed: Option<Vec<f64>>,
+    ) -> DetumbleFit<'a> {
+        DetumbleFit {
+            i_s_kgm2: *i_s,
+            bias_s: *bias,
+            data,
+            q0_s_i,
+            env,
+            disturbances: dist,
+            timing,
+            sampling,
+            weights: Vector3::repeat(1.0),
+            fixed,
+        }
+    }
+    let mut x0 = vec![k0];
+    x0.extend(id_data.omega0_guess(bias));
+    let m = mk(i_s, bias, &id_data, q0s(&id_spans), env, &dist, timing, o.sampling, None);
+    let fit = lsq::fit(&m, &x0);
+    let k_det = fit.x[0];
+    let id_metric = eq12_of(&m, &fit.x, &id_data, bias, &[k_id], |j, l| {
+        m.rates(j, k_det, Vector3::new(l[0], l[1], l[2]))
+    });
+    let norm_sum = |data: &SubsetData, j: usize, w: &[Vector3<f64>]| {
+        data.meas[j]
+            .iter()
+            .zip(w)
+            .map(|(a, b)| ((a - bias).norm() - b.norm()).abs())
+            .sum::<f64>()
+    };
+    let mut norms = vec![(true, {
+        let l = &fit.x[1..4];
+        norm_sum(&id_data, 0, &m.rates(0, k_det, Vector3::new(l[0], l[1], l[2])))
+    })];
+    let val_metric = if val_data.times.is_empty() {
+        Vec::new()
+    } else {
+        let vm = mk(
+            i_s,
+            bias,
+            &val_data,
+            q0s(&val_spans),
+            env,
+            &dist,
+            timing,
+            o.sampling,
+            Some(vec![k_det]),
+        );
+        let vf = lsq::fit(&vm, &val_data.omega0_guess(bias));
+        let val_index: Vec<usize> = (0..usable.len()).filter(|k| *k != k_id).collect();
+        let out = eq12_of(&vm, &vf.x, &val_data, bias, &val_index, |j, l| {
+            vm.rates(j, k_det, Vector3::new(l[0], l[1], l[2]))
+        });
+        for j in 0..val_spans.len() {
+            let l = &vf.x[3 * j..3 * j + 3];
+            norms.push((
+                false,
+                norm_sum(&val_data, j, &vm.rates(j, k_det, Vector3::new(l[0], l[1], l[2]))),
+            ));
+        }
+        out
+    };
+    Ok(DetumbleResult {
+        k_det: est(&fit, 0),
+        fit,
+        sets: Sets {
+            identification: id_metric,
+            validation: val_metric,
+        },
+        norm_sums_radps: norms,
+    })
+}

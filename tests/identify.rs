@@ -1,0 +1,78 @@
+//! `adcs_hil::identify` on a synthetic record made by our own simulator (tests/common/identify.rs):
+//! the paper's 10 open-loop stretches of 290-770 s at 1 Hz (§5.1) and three detumbling ones
+//! (§6.1), PicSat's identified m_mag and K_dst, the config's inertia, gyro biases of ~1e-3 rad/s
+//! and the noisier Z gyro. The issue's tolerances: inertia within 1 %, biases within 1e-4 rad/s,
+//! m_mag, K_dst and k_det within 5 %, eq. 12 sums of the order of the paper's (~7e-3 rad/s per
+//! 100 s on X/Y, §5.1.1). The 20-seed coverage check of the standard errors is
+//! `benches/identify.rs` (minutes; see there).
+
+mod common;
+
+use adcs_hil::identify::{self, telemetry::Mounts, telemetry::Telemetry, Options};
+use common::check::rel_close;
+use common::identify::{self as synth, Layout};
+
+fn identify_layout(l: &Layout) -> (identify::Identification, synth::Truth) {
+    let c = synth::config(l);
+    let csv = synth::record(l, &c);
+    let tm = Telemetry::parse(&csv, "synthetic.csv", &synth::columns(), true, &Mounts::from_config(&c))
+        .expect("the synthetic CSV parses");
+    let mut o = Options::for_config(&c);
+    o.products = true;
+    let r = identify::identify(&tm, "synthetic.csv", &c, std::path::Path::new("."), &o)
+        .expect("identification runs");
+    (r, synth::truth(&c))
+}
+
+#[test]
+fn synthetic_picsat_record_is_identified_within_the_issue_tolerances() {
+    let (r, truth) = identify_layout(&Layout::paper(7));
+    print!("{}", identify::report::text(&r));
+    let tf = &r.torque_free;
+    for a in 0..3 {
+        let got = tf.moments[a].value;
+        let want = truth.inertia_s_kgm2[(a, a)];
+        println!("I_{a}{a}: {got:.6e} vs {want:.6e} ({:+.3} %)", 100.0 * (got / want - 1.0));
+        assert!(rel_close(got, want, 0.01, 0.0), "inertia axis {a}: {got} vs {want}");
+    }
+    for a in 0..3 {
+        let got = tf.bias_s_radps[a].value;
+        let want = truth.bias_s_radps[a];
+        println!("bias {a}: {got:.4e} vs {want:.4e} ({:+.2e})", got - want);
+        assert!((got - want).abs() <= 1e-4, "bias axis {a}: {got} vs {want}");
+    }
+    let d = r.disturbance.as_ref().expect("steps 3-4 ran");
+    for a in 0..3 {
+        let (gm, wm) = (d.m_mag_s_am2[a].value, truth.m_mag_s_am2[a]);
+        let (gk, wk) = (d.k_dst[a].value, truth.k_dst[a]);
+        println!(
+            "m_mag {a}: {gm:.4e} vs {wm:.4e} ({:+.2} %); K_dst {a}: {gk:.4} vs {wk} ({:+.2} %)",
+            100.0 * (gm / wm - 1.0),
+            100.0 * (gk / wk - 1.0)
+        );
+        assert!(rel_close(gm, wm, 0.05, 0.0), "m_mag axis {a}: {gm} vs {wm}");
+        assert!(rel_close(gk, wk, 0.05, 0.0), "K_dst axis {a}: {gk} vs {wk}");
+    }
+    let det = r.detumble.as_ref().expect("the detumble ran");
+    println!(
+        "k_det: {:.5e} vs {:.5e} ({:+.2} %)",
+        det.k_det.value,
+        truth.k_det,
+        100.0 * (det.k_det.value / truth.k_det - 1.0)
+    );
+    assert!(rel_close(det.k_det.value, truth.k_det, 0.05, 0.0));
+    // Eq. 12 per 100 s subset, X/Y, of the order of the paper's 7e-3 rad/s (within 3x).
+    for (what, set) in [
+        ("identification", &tf.sets.identification),
+        ("validation", &tf.sets.validation),
+    ] {
+        let m = identify::metric::mean(set);
+        println!("steps 1-2 {what}: mean eq. 12 X/Y/Z {:.3e} {:.3e} {:.3e}", m[0], m[1], m[2]);
+        for (a, v) in m.iter().enumerate().take(2) {
+            assert!(
+                (7e-3 / 3.0..=7e-3 * 3.0).contains(v),
+                "steps 1-2 {what} axis {a}: eq. 12 mean {v}"
+            );
+        }
+    }
+}
