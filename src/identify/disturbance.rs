@@ -6,7 +6,7 @@
 //!
 //! The torque's inputs at each sample: the field in S from the magnetometer where it is
 //! valid (else the IGRF of the rebuilt environment rotated by the attitude); the attitude from
-//! the star tracker (slerped between valid samples up to [`MAX_ATTITUDE_GAP_S`] apart), which
+//! the star tracker, carried on the gyro between fixes ([`attitudes`]), which
 //! the drag, SRP and gravity-gradient terms need (`dynamics::disturbances`, with the
 //! identified inertia's principal axes). Without an attitude at a sample those three terms are
 //! zero there (counted in [`Basis::no_attitude`]). Between samples the torque is interpolated
@@ -21,27 +21,40 @@ use crate::dynamics::attitude::AttitudeState;
 use crate::dynamics::disturbances::{DisturbanceModel, DisturbancesConfig};
 use nalgebra::{Matrix3, UnitQuaternion, Vector3};
 
-/// Star-tracker samples farther apart than this are not interpolated, s.
-pub const MAX_ATTITUDE_GAP_S: f64 = 30.0;
+/// Longest time an attitude is carried on the gyro from the last star-tracker fix, s.
+pub const MAX_GYRO_PROPAGATION_S: f64 = 1800.0;
 
-/// The attitude at every telemetry sample (GCRF → S), from the star tracker.
-pub fn attitudes(tm: &Telemetry) -> Vec<Option<UnitQuaternion<f64>>> {
-    let Some(q) = &tm.q_s_i else {
+/// Longest gap between samples the carried attitude crosses (with the reading after it as the
+/// gap's mean rate), s.
+pub const MAX_CARRY_GAP_S: f64 = 10.0;
+
+/// The attitude at every telemetry sample (GCRF → S): the star tracker's where it is valid,
+/// else the last one carried forward on the bias-corrected gyro (eq. A9 over each sample
+/// interval with the reading, the interval's mean rate: q_k = exp(−ω Δt) ⊗ q_{k−1}) for up to
+/// [`MAX_GYRO_PROPAGATION_S`] and across gaps of at most [`MAX_CARRY_GAP_S`]; `None` beyond.
+pub fn attitudes(tm: &Telemetry, bias_s: &Vector3<f64>) -> Vec<Option<UnitQuaternion<f64>>> {
+    let Some(st) = &tm.q_s_i else {
         return vec![None; tm.len()];
     };
-    let mut out = q.clone();
-    let valid: Vec<usize> = (0..tm.len()).filter(|&k| q[k].is_some()).collect();
-    for w in valid.windows(2) {
-        let (a, b) = (w[0], w[1]);
-        let (ta, tb) = (tm.t_s[a], tm.t_s[b]);
-        if b - a < 2 || tb - ta > MAX_ATTITUDE_GAP_S {
+    let mut out = Vec::with_capacity(tm.len());
+    let mut carried: Option<(UnitQuaternion<f64>, f64)> = None; // (q, time of the last fix)
+    for k in 0..tm.len() {
+        if let Some(q) = st[k] {
+            carried = Some((q, tm.t_s[k]));
+            out.push(Some(q));
             continue;
         }
-        let (qa, qb) = (q[a].expect("valid"), q[b].expect("valid"));
-        for (k, o) in out.iter_mut().enumerate().take(b).skip(a + 1) {
-            let f = (tm.t_s[k] - ta) / (tb - ta);
-            *o = qa.try_slerp(&qb, f, 1e-9).or(Some(qa));
-        }
+        let dt = if k > 0 { tm.t_s[k] - tm.t_s[k - 1] } else { f64::INFINITY };
+        carried = carried.filter(|(_, t_fix)| {
+            dt <= MAX_CARRY_GAP_S
+                && tm.gyro_valid[k]
+                && tm.t_s[k] - t_fix <= MAX_GYRO_PROPAGATION_S
+        });
+        carried = carried.map(|(q, t_fix)| {
+            let w = tm.omega_s_radps[k] - bias_s;
+            (UnitQuaternion::from_scaled_axis(-w * dt) * q, t_fix)
+        });
+        out.push(carried.map(|(q, _)| q));
     }
     out
 }
@@ -157,14 +170,49 @@ pub struct DisturbanceModelFit<'a> {
     pub sampling: Sampling,
     pub weights: Vector3<f64>,
     pub fixed: Option<Vec<f64>>,
+    /// Stage A of the fit: K_dst held at 1 (only m_mag shared-free; see `identify::steps_3_4`).
+    pub unit_gain: bool,
+}
+
+impl DisturbanceModelFit<'_> {
+    /// The six shared values (m_mag, K_dst) of parameters `g`.
+    fn shared(&self, g: &[f64]) -> [f64; 6] {
+        let g = self.fixed.as_deref().unwrap_or(g);
+        if self.unit_gain {
+            [g[0], g[1], g[2], 1.0, 1.0, 1.0]
+        } else {
+            [g[0], g[1], g[2], g[3], g[4], g[5]]
+        }
+    }
+
+    /// The model's (bias-free) rates of stretch `j`.
+    pub fn rates(&self, j: usize, g: &[f64], l: &[f64]) -> Vec<Vector3<f64>> {
+        let g = self.shared(g);
+        let mut drive = Eq13 {
+            basis: &self.bases[j],
+            m_mag_s_am2: Vector3::new(g[0], g[1], g[2]),
+            k_dst: Vector3::new(g[3], g[4], g[5]),
+        };
+        match model::body_s(&self.i_s_kgm2) {
+            Some(b) => model::model_rates(
+                &b,
+                UnitQuaternion::identity(),
+                Vector3::new(l[0], l[1], l[2]),
+                &self.data.times[j],
+                &self.sampling,
+                &mut drive,
+            ),
+            None => vec![Vector3::repeat(f64::NAN); self.data.times[j].len()],
+        }
+    }
 }
 
 impl super::lsq::BlockModel for DisturbanceModelFit<'_> {
     fn n_global(&self) -> usize {
-        if self.fixed.is_some() {
-            0
-        } else {
-            6
+        match (&self.fixed, self.unit_gain) {
+            (Some(_), _) => 0,
+            (None, true) => 3,
+            (None, false) => 6,
         }
     }
 
@@ -181,7 +229,7 @@ impl super::lsq::BlockModel for DisturbanceModelFit<'_> {
     }
 
     fn residuals(&self, j: usize, g: &[f64], l: &[f64], out: &mut [f64]) {
-        let g = self.fixed.as_deref().unwrap_or(g);
+        let g = self.shared(g);
         let mut drive = Eq13 {
             basis: &self.bases[j],
             m_mag_s_am2: Vector3::new(g[0], g[1], g[2]),
@@ -202,11 +250,71 @@ impl super::lsq::BlockModel for DisturbanceModelFit<'_> {
     }
 
     fn scales(&self) -> (Vec<f64>, Vec<f64>) {
-        let g = if self.fixed.is_some() {
-            vec![]
-        } else {
-            vec![1e-2, 1e-2, 1e-2, 1.0, 1.0, 1.0]
+        let mut g = vec![1e-2, 1e-2, 1e-2, 1.0, 1.0, 1.0];
+        g.truncate(self.n_global());
+        (g, vec![1e-2; 3])
+    }
+}
+
+/// The joint refinement: everything of steps 1-4 at once on the step-3 stretches — the
+/// inertia shape, the biases, m_mag and K_dst shared, each stretch's ω0 its own — so that no
+/// torque the model neglects biases the others (steps 1-2 neglect eq. 13 over subsets longer
+/// than the eq. 11 window). Starts from the alternation's values.
+pub struct JointFit<'a> {
+    pub shape: super::torque_free::InertiaShape,
+    pub data: &'a SubsetData,
+    pub bases: &'a [Basis],
+    pub sampling: Sampling,
+    pub weights: Vector3<f64>,
+}
+
+impl super::lsq::BlockModel for JointFit<'_> {
+    fn n_global(&self) -> usize {
+        self.shape.n() + 9
+    }
+
+    fn n_local(&self) -> usize {
+        3
+    }
+
+    fn n_blocks(&self) -> usize {
+        self.data.times.len()
+    }
+
+    fn block_len(&self, j: usize) -> usize {
+        3 * self.data.times[j].len()
+    }
+
+    fn residuals(&self, j: usize, g: &[f64], l: &[f64], out: &mut [f64]) {
+        let n = self.shape.n();
+        let bias = Vector3::new(g[n], g[n + 1], g[n + 2]);
+        let mut drive = Eq13 {
+            basis: &self.bases[j],
+            m_mag_s_am2: Vector3::new(g[n + 3], g[n + 4], g[n + 5]),
+            k_dst: Vector3::new(g[n + 6], g[n + 7], g[n + 8]),
         };
+        model::rate_residuals(
+            model::body_s(&self.shape.matrix(&g[..n])),
+            UnitQuaternion::identity(),
+            Vector3::new(l[0], l[1], l[2]),
+            &self.data.times[j],
+            &self.data.meas[j],
+            &bias,
+            &self.weights,
+            &self.sampling,
+            &mut drive,
+            out,
+        );
+    }
+
+    fn scales(&self) -> (Vec<f64>, Vec<f64>) {
+        let mut g = vec![1.0; self.shape.n()];
+        if self.shape.products {
+            g[2..].fill(1e-2);
+        }
+        g.extend([1e-3; 3]);
+        g.extend([1e-2; 3]);
+        g.extend([1.0; 3]);
         (g, vec![1e-2; 3])
     }
 }

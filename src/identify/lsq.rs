@@ -214,7 +214,7 @@ pub fn fit<M: BlockModel>(model: &M, x0: &[f64]) -> Fit {
         h_l,
     };
     let (p, report) = LevenbergMarquardt::new()
-        .with_patience(200)
+        .with_patience(50)
         .with_ftol(1e-12)
         .with_xtol(1e-12)
         .minimize(p);

@@ -74,6 +74,11 @@ pub struct Options {
     pub detumble: bool,
     /// Time of a B-dot control-cycle start, s since the epoch.
     pub bdot_phase_s: f64,
+    /// Passes of steps 3-4; after each but the last, steps 1-2 are fitted again with the
+    /// identified eq. 13 torque in the model (the paper's "iterating modeling results against
+    /// in-orbit data", §5.1), since 100 s subsets exceed the eq. 11 window. 1: the paper's
+    /// single pass.
+    pub refine_rounds: usize,
 }
 
 impl Options {
@@ -92,6 +97,7 @@ impl Options {
             disturbances: true,
             detumble: true,
             bdot_phase_s: 0.0,
+            refine_rounds: 3,
         }
     }
 }
@@ -130,6 +136,8 @@ pub struct TorqueFreeResult {
     pub alpha_dst_max_ps2: f64,
     /// … and the window Δt ≤ ‖ω(t_i)‖ / (10 ‖I⁻¹T_dst,max‖), s.
     pub window_s: f64,
+    /// Passes of steps 1-2 repeated with the step-3 torque in the model.
+    pub refinement_rounds: usize,
 }
 
 /// Steps 3-4.
@@ -241,76 +249,129 @@ pub fn identify(
     }
     let t_end = tm.t_s[tm.len() - 1] + 2.0 * o.sampling.gyro_interval_s + 1.0;
     let env = EnvTable::build(c, base_dir, t_end, o.env_step_s)?;
-    let q_s_i = disturbance::attitudes(tm);
 
-    // ---- Steps 1-2 ----
+    // ---- Steps 1-2, then 3-4, alternately (see `Options::refine_rounds`) ----
     let prior = c.spacecraft.inertia_s();
     let shape = InertiaShape {
         trace_kgm2: prior.trace(),
         products: o.products,
     };
-    let id_spans: Vec<Span> = id.iter().map(|(_, s)| *s).collect();
-    let id_index: Vec<usize> = id.iter().map(|(k, _)| *k).collect();
-    let val_spans: Vec<Span> = val.iter().map(|(_, s)| *s).collect();
-    let val_index: Vec<usize> = val.iter().map(|(k, _)| *k).collect();
-    let id_data = SubsetData::new(tm, &id_spans);
-    let val_data = SubsetData::new(tm, &val_spans);
+    let spans = |v: &[(usize, Span)]| v.iter().map(|(_, s)| *s).collect::<Vec<_>>();
+    let idx = |v: &[(usize, Span)]| v.iter().map(|(k, _)| *k).collect::<Vec<_>>();
+    let (id_spans, val_spans) = (spans(&id), spans(&val));
+    let sets12 = Sets12 {
+        shape,
+        id: SubsetData::new(tm, &id_spans),
+        val: SubsetData::new(tm, &val_spans),
+        id_index: idx(&id),
+        val_index: idx(&val),
+        sampling: o.sampling,
+    };
     let mut x0 = shape.params_of(&prior);
     x0.extend([0.0; 3]);
-    x0.extend(id_data.omega0_guess(&Vector3::zeros()));
-    let (fit, weights) = torque_free::fit_reweighted(
-        |w| TorqueFreeModel {
-            shape,
-            data: &id_data,
-            sampling: o.sampling,
-            weights: w,
-            fixed: None,
-        },
-        &x0,
-    );
+    x0.extend(sets12.id.omega0_guess(&Vector3::zeros()));
+    let mut s12 = sets12.run(&x0, None);
+    let mut q_s_i = disturbance::attitudes(tm, &s12.bias);
+    let mut disturbance = None;
+    let mut rounds = 0;
+    if o.disturbances {
+        for round in 0..o.refine_rounds.max(1) {
+            match steps_3_4(tm, &open, &q_s_i, &env, c, &s12.i_s, &s12.bias, s12.weights, o) {
+                Ok(d) => disturbance = Some(d),
+                Err(why) => {
+                    notes.push(format!("steps 3-4 skipped: {why}"));
+                    break;
+                }
+            }
+            rounds = round + 1;
+            if round + 1 == o.refine_rounds.max(1) {
+                break;
+            }
+            // Steps 1-2 again with the identified eq. 13 torque in the model.
+            let d = disturbance.as_ref().expect("just set");
+            let m = Vector3::from(d.m_mag_s_am2.map(|e| e.value));
+            let k = Vector3::from(d.k_dst.map(|e| e.value));
+            let other = disturbance::other_terms_model(&c.disturbances, c, &s12.i_s)
+                .map_err(IdentifyError::Invalid)?;
+            let b_id: Vec<disturbance::Basis> = id_spans
+                .iter()
+                .map(|s| disturbance::Basis::new(tm, s, &q_s_i, &env, &other))
+                .collect();
+            let b_val: Vec<disturbance::Basis> = val_spans
+                .iter()
+                .map(|s| disturbance::Basis::new(tm, s, &q_s_i, &env, &other))
+                .collect();
+            s12 = sets12.run(&s12.fit.x, Some((&b_id, &b_val, m, k)));
+            q_s_i = disturbance::attitudes(tm, &s12.bias);
+        }
+        if rounds > 1 {
+            notes.push(format!(
+                "steps 1-2 refined {} time(s) with the eq. 13 torque of steps 3-4 in the model (their 100 s subsets exceed the eq. 11 window)",
+                rounds - 1
+            ));
+        }
+    }
+    // The joint refinement on the step-3 stretches (`disturbance::JointFit`).
     let n = shape.n();
-    let i_s = shape.matrix(&fit.x[..n]);
-    let (mom, mom_se) = shape.moments(&fit.x[..n], fit.cov.as_ref());
-    let bias = Vector3::new(fit.x[n], fit.x[n + 1], fit.x[n + 2]);
-    let shared = fit.x[..n + 3].to_vec();
-    let tf_model = TorqueFreeModel {
-        shape,
-        data: &id_data,
-        sampling: o.sampling,
-        weights,
-        fixed: None,
-    };
-    let body = model::body_s(&i_s)
-        .ok_or_else(|| IdentifyError::Invalid("the identified inertia is singular".into()))?;
-    let tf_rates = |data: &SubsetData| {
-        let body = body.clone();
-        let sampling = o.sampling;
-        let data_t: Vec<Vec<f64>> = data.times.clone();
-        move |j: usize, l: &[f64]| {
-            model::model_rates(
-                &body,
-                UnitQuaternion::identity(),
-                Vector3::new(l[0], l[1], l[2]),
-                &data_t[j],
-                &sampling,
-                &mut model::TorqueFree,
+    let mut joint: Option<Fit> = None;
+    if let Some(d) = disturbance.as_mut() {
+        let other = disturbance::other_terms_model(&c.disturbances, c, &s12.i_s)
+            .map_err(IdentifyError::Invalid)?;
+        let (jid, _) = stretches::split(&open, o.rule);
+        let jspans = spans(&jid);
+        let jdata = SubsetData::new(tm, &jspans);
+        let jb: Vec<disturbance::Basis> = jspans
+            .iter()
+            .map(|s| disturbance::Basis::new(tm, s, &q_s_i, &env, &other))
+            .collect();
+        let mut x0 = s12.fit.x[..n + 3].to_vec();
+        x0.extend(d.m_mag_s_am2.map(|e| e.value));
+        x0.extend(d.k_dst.map(|e| e.value));
+        x0.extend(jdata.omega0_guess(&s12.bias));
+        let jm = disturbance::JointFit {
+            shape,
+            data: &jdata,
+            bases: &jb,
+            sampling: o.sampling,
+            weights: s12.weights,
+        };
+        let jf = lsq::fit(&jm, &x0);
+        d.m_mag_s_am2 = [est(&jf, n + 3), est(&jf, n + 4), est(&jf, n + 5)];
+        d.k_dst = [est(&jf, n + 6), est(&jf, n + 7), est(&jf, n + 8)];
+        d.correlation = jf
+            .correlation(n + 9)
+            .map(|c| c.view((n + 3, n + 3), (6, 6)).into_owned());
+        notes.push(format!(
+            "final inertia, biases, m_mag and K_dst: one joint fit of all of them on the {} step-3 stretches, from the steps' values ({})",
+            jspans.len(),
+            jf.termination
+        ));
+        joint = Some(jf);
+    }
+    let (i_s, bias, mom, mom_se, bias_est) = match &joint {
+        Some(jf) => {
+            let (mom, se) = shape.moments(&jf.x[..n], jf.cov.as_ref());
+            (
+                shape.matrix(&jf.x[..n]),
+                Vector3::new(jf.x[n], jf.x[n + 1], jf.x[n + 2]),
+                mom,
+                se,
+                [est(jf, n), est(jf, n + 1), est(jf, n + 2)],
+            )
+        }
+        None => {
+            let (mom, se) = shape.moments(&s12.fit.x[..n], s12.fit.cov.as_ref());
+            (
+                s12.i_s,
+                s12.bias,
+                mom,
+                se,
+                [est(&s12.fit, n), est(&s12.fit, n + 1), est(&s12.fit, n + 2)],
             )
         }
     };
-    let id_metric = eq12_of(&tf_model, &fit.x, &id_data, &bias, &id_index, tf_rates(&id_data));
-    let val_metric = if val_data.times.is_empty() {
-        Vec::new()
-    } else {
-        let vm = TorqueFreeModel {
-            shape,
-            data: &val_data,
-            sampling: o.sampling,
-            weights,
-            fixed: Some(shared.clone()),
-        };
-        let vf = lsq::fit(&vm, &val_data.omega0_guess(&bias));
-        eq12_of(&vm, &vf.x, &val_data, &bias, &val_index, tf_rates(&val_data))
-    };
+    let fit = s12.fit;
+
     // Eq. 11 with the config's disturbance values along the data.
     let prior_dist = disturbance::other_terms_model(&c.disturbances, c, &i_s)
         .map_err(IdentifyError::Invalid)?;
@@ -320,17 +381,16 @@ pub fn identify(
     for s in &id_spans {
         for k in s.start..s.end {
             let mag = tm.b_s_t.as_ref().and_then(|m| m[k]);
+            let k_dst = Vector3::from(c.disturbances.k_dst);
+            let m_mag = Vector3::from(c.disturbances.m_mag_s_am2);
             let t_dst = match q_s_i[k] {
                 Some(q) => {
                     let inp = env.at(tm.t_s[k]).torque_inputs(&q, &prior_dist.q_a_s(), mag);
                     let other = prior_dist.torques(&inp).total_s_nm;
-                    let m = Vector3::from(c.disturbances.m_mag_s_am2);
-                    Some(Vector3::from(c.disturbances.k_dst).component_mul(&(other + m.cross(&inp.b_s_t))))
+                    // eq. 13
+                    Some(k_dst.component_mul(&(other + m_mag.cross(&inp.b_s_t))))
                 }
-                None => mag.map(|b| {
-                    Vector3::from(c.disturbances.k_dst)
-                        .component_mul(&Vector3::from(c.disturbances.m_mag_s_am2).cross(&b))
-                }),
+                None => mag.map(|b| k_dst.component_mul(&m_mag.cross(&b))),
             };
             if let Some(t) = t_dst {
                 let a = (i_inv * t).norm();
@@ -350,6 +410,7 @@ pub fn identify(
         })
         .fold(f64::INFINITY, f64::min);
     let window_s = if alpha_seen {
+        // eq. 11 and the criterion below it: Δt ≤ ‖ω(t_i)‖ / (10 ‖I⁻¹ T_dst,max‖)
         omega_min / (10.0 * alpha_max)
     } else {
         notes.push("eq. 11: no magnetometer or star tracker columns, so no T_dst along the data".into());
@@ -367,31 +428,22 @@ pub fn identify(
     let torque_free = TorqueFreeResult {
         inertia_s_kgm2: i_s,
         moments,
-        bias_s_radps: [est(&fit, n), est(&fit, n + 1), est(&fit, n + 2)],
-        correlation: fit.correlation(n + 3),
+        bias_s_radps: bias_est,
+        correlation: joint
+            .as_ref()
+            .unwrap_or(&fit)
+            .correlation(n + 3),
         parameter_names: names,
         fit,
-        weights,
+        weights: s12.weights,
         sets: Sets {
-            identification: id_metric,
-            validation: val_metric,
+            identification: s12.id_metric,
+            validation: s12.val_metric,
         },
         omega_min_radps: omega_min,
         alpha_dst_max_ps2: alpha_max,
         window_s,
-    };
-
-    // ---- Steps 3-4 ----
-    let disturbance = if o.disturbances {
-        match steps_3_4(tm, &open, &q_s_i, &env, c, &i_s, &bias, weights, o) {
-            Ok(r) => Some(r),
-            Err(why) => {
-                notes.push(format!("steps 3-4 skipped: {why}"));
-                None
-            }
-        }
-    } else {
-        None
+        refinement_rounds: rounds.saturating_sub(1),
     };
 
     // ---- §6.1 ----
@@ -430,6 +482,91 @@ pub fn identify(
     })
 }
 
+/// The subsets of steps 1-2.
+struct Sets12 {
+    shape: InertiaShape,
+    id: SubsetData,
+    val: SubsetData,
+    id_index: Vec<usize>,
+    val_index: Vec<usize>,
+    sampling: Sampling,
+}
+
+/// One pass of steps 1-2.
+struct Step12 {
+    fit: Fit,
+    weights: Vector3<f64>,
+    i_s: Matrix3<f64>,
+    bias: Vector3<f64>,
+    id_metric: Vec<SubsetMetric>,
+    val_metric: Vec<SubsetMetric>,
+}
+
+/// Each subset's eq. 13 inputs (identification, validation), m_mag and K_dst.
+type Refinement<'a> = (
+    &'a [disturbance::Basis],
+    &'a [disturbance::Basis],
+    Vector3<f64>,
+    Vector3<f64>,
+);
+
+impl Sets12 {
+    /// Steps 1 (fit, reweighted) and 2 (validation) from `x0`, with the eq. 13 torque of a
+    /// refinement round or none.
+    fn run(&self, x0: &[f64], dist: Option<Refinement<'_>>) -> Step12 {
+        let (fit, weights) = torque_free::fit_reweighted(
+            |w| TorqueFreeModel {
+                shape: self.shape,
+                data: &self.id,
+                sampling: self.sampling,
+                weights: w,
+                fixed: None,
+                disturbance: dist.map(|(b, _, m, k)| (b, m, k)),
+            },
+            x0,
+        );
+        let n = self.shape.n();
+        let i_s = self.shape.matrix(&fit.x[..n]);
+        let bias = Vector3::new(fit.x[n], fit.x[n + 1], fit.x[n + 2]);
+        let shared = fit.x[..n + 3].to_vec();
+        let m = TorqueFreeModel {
+            shape: self.shape,
+            data: &self.id,
+            sampling: self.sampling,
+            weights,
+            fixed: None,
+            disturbance: dist.map(|(b, _, m, k)| (b, m, k)),
+        };
+        let id_metric = eq12_of(&m, &fit.x, &self.id, &bias, &self.id_index, |j, l| {
+            m.rates(j, &shared, l)
+        });
+        let val_metric = if self.val.times.is_empty() {
+            Vec::new()
+        } else {
+            let vm = TorqueFreeModel {
+                shape: self.shape,
+                data: &self.val,
+                sampling: self.sampling,
+                weights,
+                fixed: Some(shared.clone()),
+                disturbance: dist.map(|(_, b, m, k)| (b, m, k)),
+            };
+            let vf = lsq::fit(&vm, &self.val.omega0_guess(&bias));
+            eq12_of(&vm, &vf.x, &self.val, &bias, &self.val_index, |j, l| {
+                vm.rates(j, &[], l)
+            })
+        };
+        Step12 {
+            fit,
+            weights,
+            i_s,
+            bias,
+            id_metric,
+            val_metric,
+        }
+    }
+}
+
 #[allow(clippy::too_many_arguments)]
 fn steps_3_4(
     tm: &Telemetry,
@@ -465,9 +602,13 @@ fn steps_3_4(
     let idx = |v: &[(usize, Span)]| v.iter().map(|(k, _)| *k).collect::<Vec<_>>();
     let id_data = SubsetData::new(tm, &spans(&id));
     let val_data = SubsetData::new(tm, &spans(&val));
-    let mut x0 = vec![0.0, 0.0, 0.0, 1.0, 1.0, 1.0];
-    x0.extend(id_data.omega0_guess(bias));
-    let m = DisturbanceModelFit {
+    // m_mag and K_dst enter eq. 13 mostly as the products K_i m_j (m × B dominates), which
+    // (K, m) → (cK, m/c) leaves unchanged: only the drag, SRP and gravity-gradient terms tell
+    // them apart. Stage A fits m_mag with K_dst = 1 (well posed) from the config's m_mag;
+    // stage B frees K_dst from there, inside the right valley.
+    let mut xa = c.disturbances.m_mag_s_am2.to_vec();
+    xa.extend(id_data.omega0_guess(bias));
+    let ma = DisturbanceModelFit {
         i_s_kgm2: *i_s,
         bias_s: *bias,
         data: &id_data,
@@ -475,32 +616,19 @@ fn steps_3_4(
         sampling: o.sampling,
         weights,
         fixed: None,
+        unit_gain: true,
+    };
+    let fa = lsq::fit(&ma, &xa);
+    let mut x0 = fa.x[..3].to_vec();
+    x0.extend([1.0, 1.0, 1.0]);
+    x0.extend_from_slice(&fa.x[3..]);
+    let m = DisturbanceModelFit {
+        unit_gain: false,
+        ..ma
     };
     let fit = lsq::fit(&m, &x0);
-    let body = model::body_s(i_s).ok_or("singular inertia")?;
-    let rates = |b: &[Basis], data: &SubsetData, g: Vec<f64>| {
-        let body = body.clone();
-        let b = b.to_vec();
-        let times = data.times.clone();
-        let sampling = o.sampling;
-        move |j: usize, l: &[f64]| {
-            let mut d = disturbance::Eq13 {
-                basis: &b[j],
-                m_mag_s_am2: Vector3::new(g[0], g[1], g[2]),
-                k_dst: Vector3::new(g[3], g[4], g[5]),
-            };
-            model::model_rates(
-                &body,
-                UnitQuaternion::identity(),
-                Vector3::new(l[0], l[1], l[2]),
-                &times[j],
-                &sampling,
-                &mut d,
-            )
-        }
-    };
     let g = fit.x[..6].to_vec();
-    let id_metric = eq12_of(&m, &fit.x, &id_data, bias, &idx(&id), rates(&id_b, &id_data, g.clone()));
+    let id_metric = eq12_of(&m, &fit.x, &id_data, bias, &idx(&id), |j, l| m.rates(j, &g, l));
     let val_metric = if val_data.times.is_empty() {
         Vec::new()
     } else {
@@ -512,9 +640,10 @@ fn steps_3_4(
             sampling: o.sampling,
             weights,
             fixed: Some(g.clone()),
+            unit_gain: false,
         };
         let vf = lsq::fit(&vm, &val_data.omega0_guess(bias));
-        eq12_of(&vm, &vf.x, &val_data, bias, &idx(&val), rates(&val_b, &val_data, g))
+        eq12_of(&vm, &vf.x, &val_data, bias, &idx(&val), |j, l| vm.rates(j, &[], l))
     };
     Ok(DisturbanceResult {
         m_mag_s_am2: [est(&fit, 0), est(&fit, 1), est(&fit, 2)],
@@ -557,7 +686,14 @@ fn detumble_fit(
     )
     .map_err(|e| format!("{e:?}"))?;
     // The stretch that identifies: the middle one (the paper: stretch 2 of 3).
-    let usable: Vec<Span> = det.iter().copied().filter(|s| q_s_i[s.start].is_some()).collect();
+    // Each stretch from its first sample with an attitude (the model's initial attitude).
+    let usable: Vec<Span> = det
+        .iter()
+        .filter_map(|s| {
+            let k = (s.start..s.end).find(|&k| q_s_i[k].is_some())?;
+            (s.end - k >= o.stretch.min_samples).then_some(Span { start: k, end: s.end })
+        })
+        .collect();
     if usable.is_empty() {
         return Err("no detumbling stretch starts with a star-tracker attitude".into());
     }
@@ -590,6 +726,7 @@ fn detumble_fit(
     let val_data = SubsetData::new(tm, &val_spans);
     let k0 = c.unit.detumble.bdot_gain_am2s_per_t[0];
     let q0s = |spans: &[Span]| spans.iter().map(q0).collect::<Vec<_>>();
+    #[allow(clippy::too_many_arguments)]
     fn mk<'a>(
         i_s: &Matrix3<f64>,
         bias: &Vector3<f64>,

@@ -93,14 +93,19 @@ pub fn readings<D: Drive>(
             break;
         }
         // Next node: the next multiple of h, a window start or a reading time.
-        let mut t_next = ((t / h).floor() + 1.0) * h;
+        // (k·h can round to t itself: step k until it is ahead.)
+        let mut k = (t / h).floor() + 1.0;
+        while k * h <= t + 1e-12 {
+            k += 1.0;
+        }
+        let mut t_next = k * h;
         if next_start < times.len() {
             t_next = t_next.min(times[next_start] - tg);
         }
         t_next = t_next.min(times[next_end]);
         let dt = t_next - t;
         if dt <= 1e-12 {
-            // A node within rounding of t: reached.
+            // A sample time within rounding of t: reached.
             t = t_next;
             continue;
         }

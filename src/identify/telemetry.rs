@@ -27,7 +27,8 @@ pub struct Columns {
     /// Scalar-first quaternion GCRF → star-tracker frame.
     pub st_q: Option<[String; 4]>,
     pub st_valid: Option<String>,
-    /// Magnetorquer actual dipoles (or commands), A·m², per rod.
+    /// Magnetorquer commands (or actual dipoles), A·m², per rod. The default is the
+    /// commands: an undriven rod's remanence keeps its actual dipole off zero.
     pub mtq: Option<[String; 3]>,
     /// Wheel speeds, rad/s.
     pub wheels: Option<[String; 3]>,
@@ -50,7 +51,7 @@ impl Default for Columns {
             mag_valid: Some("mag_valid".into()),
             st_q: Some(["st_q0", "st_q1", "st_q2", "st_q3"].map(String::from)),
             st_valid: Some("st_valid".into()),
-            mtq: Some(s3("mtq_", ["x_dipole_am2", "y_dipole_am2", "z_dipole_am2"])),
+            mtq: Some(s3("mtq_", ["x_cmd_am2", "y_cmd_am2", "z_cmd_am2"])),
             wheels: Some(s3(
                 "rw_",
                 [

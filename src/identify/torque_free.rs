@@ -13,6 +13,7 @@
 
 use super::lsq::{self, BlockModel, Fit};
 use super::model::{self, Sampling, TorqueFree};
+use super::disturbance::{Basis, Eq13};
 use super::stretches::Span;
 use super::telemetry::Telemetry;
 use nalgebra::{Matrix3, UnitQuaternion, Vector3};
@@ -128,6 +129,8 @@ pub struct TorqueFreeModel<'a> {
     pub weights: Vector3<f64>,
     /// When set, the shared parameters are fixed at these (validation: only ω0 is fitted).
     pub fixed: Option<Vec<f64>>,
+    /// The refinement's disturbance torque (eq. 13): each subset's inputs, m_mag, K_dst.
+    pub disturbance: Option<(&'a [Basis], Vector3<f64>, Vector3<f64>)>,
 }
 
 impl TorqueFreeModel<'_> {
@@ -137,6 +140,31 @@ impl TorqueFreeModel<'_> {
 
     fn shared<'b>(&'b self, g: &'b [f64]) -> &'b [f64] {
         self.fixed.as_deref().unwrap_or(g)
+    }
+
+    /// The inertia and bias of shared parameters `g`.
+    fn unpack(&self, g: &[f64]) -> (Matrix3<f64>, Vector3<f64>) {
+        let g = self.shared(g);
+        let n = self.shape.n();
+        (self.shape.matrix(&g[..n]), Vector3::new(g[n], g[n + 1], g[n + 2]))
+    }
+
+    /// The model's (bias-free) rates of subset `j`.
+    pub fn rates(&self, j: usize, g: &[f64], l: &[f64]) -> Vec<Vector3<f64>> {
+        let (i_s, _) = self.unpack(g);
+        let Some(body) = model::body_s(&i_s) else {
+            return vec![Vector3::repeat(f64::NAN); self.data.times[j].len()];
+        };
+        let w0 = Vector3::new(l[0], l[1], l[2]);
+        let (t, s) = (&self.data.times[j], &self.sampling);
+        let q0 = UnitQuaternion::identity();
+        match self.disturbance {
+            Some((b, m, k)) => {
+                let mut d = Eq13 { basis: &b[j], m_mag_s_am2: m, k_dst: k };
+                model::model_rates(&body, q0, w0, t, s, &mut d)
+            }
+            None => model::model_rates(&body, q0, w0, t, s, &mut TorqueFree),
+        }
     }
 }
 
@@ -162,22 +190,19 @@ impl BlockModel for TorqueFreeModel<'_> {
     }
 
     fn residuals(&self, j: usize, g: &[f64], l: &[f64], out: &mut [f64]) {
-        let g = self.shared(g);
-        let n = self.shape.n();
-        let body = model::body_s(&self.shape.matrix(&g[..n]));
-        let bias = Vector3::new(g[n], g[n + 1], g[n + 2]);
-        model::rate_residuals(
-            body,
-            UnitQuaternion::identity(),
-            Vector3::new(l[0], l[1], l[2]),
-            &self.data.times[j],
-            &self.data.meas[j],
-            &bias,
-            &self.weights,
-            &self.sampling,
-            &mut TorqueFree,
-            out,
-        );
+        let (i_s, bias) = self.unpack(g);
+        let body = model::body_s(&i_s);
+        let w0 = Vector3::new(l[0], l[1], l[2]);
+        let (t, meas) = (&self.data.times[j], &self.data.meas[j]);
+        let (w, s) = (&self.weights, &self.sampling);
+        let q0 = UnitQuaternion::identity();
+        match self.disturbance {
+            Some((b, m, k)) => {
+                let mut d = Eq13 { basis: &b[j], m_mag_s_am2: m, k_dst: k };
+                model::rate_residuals(body, q0, w0, t, meas, &bias, w, s, &mut d, out)
+            }
+            None => model::rate_residuals(body, q0, w0, t, meas, &bias, w, s, &mut TorqueFree, out),
+        }
     }
 
     fn scales(&self) -> (Vec<f64>, Vec<f64>) {

@@ -8,7 +8,7 @@
 //! - gyro 1 sampled at 1 s (the paper's data are ~1 Hz);
 //! - the torquer rods' remanence off (it would add to m_mag outside the K_dst of eq. 13);
 //! - the star tracker's rate limit raised to 0.5 rad/s, so that it tracks the tumble (the
-//!   attitude feeds the drag, SRP and gravity-gradient terms);
+//!   attitude feeds the drag, SRP and gravity-gradient terms) outside its exclusion zones;
 //! - `noise_factor` scales the gyro's angle random walk and the star tracker's noise.
 
 use adcs_hil::config::Config;
@@ -32,6 +32,10 @@ pub struct Layout {
     pub detumble_s: Vec<f64>,
     /// Unrecorded time between stretches, s.
     pub gap_s: f64,
+    /// The same between detumbling stretches, s: short, because the unit's Detumbling mode
+    /// leaves the star tracker unused, so each stretch's initial attitude is the one carried on
+    /// the gyro from the last fix (`identify::disturbance::attitudes`).
+    pub detumble_gap_s: f64,
 }
 
 impl Layout {
@@ -45,6 +49,7 @@ impl Layout {
             ],
             detumble_s: vec![400.0, 500.0, 400.0],
             gap_s: 60.0,
+            detumble_gap_s: 3.0,
         }
     }
 }
@@ -140,7 +145,7 @@ pub fn record(l: &Layout, c: &Config) -> String {
     let t_det = t;
     for d in &l.detumble_s {
         windows.push((t, t + d, true));
-        t += d + l.gap_s;
+        t += d + l.detumble_gap_s;
     }
     let end = t + 2.0;
     let mut sim = Simulation::new(c, Path::new("."), end, Some(ControllerMode::None))
