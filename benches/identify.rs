@@ -14,8 +14,14 @@ use std::time::Instant;
 fn identify_layout(l: &synth::Layout) -> (identify::Identification, synth::Truth) {
     let c = synth::config(l);
     let csv = synth::record(l, &c);
-    let tm = Telemetry::parse(&csv, "synthetic.csv", &synth::columns(), true, &Mounts::from_config(&c))
-        .expect("the synthetic CSV parses");
+    let tm = Telemetry::parse(
+        &csv,
+        "synthetic.csv",
+        &synth::columns(),
+        true,
+        &Mounts::from_config(&c),
+    )
+    .expect("the synthetic CSV parses");
     let mut o = Options::for_config(&c);
     o.products = true;
     o.detumble = !l.detumble_s.is_empty();
@@ -30,8 +36,14 @@ fn main() {
     let t0 = Instant::now();
     let csv = synth::record(&l, &c);
     let t_rec = t0.elapsed().as_secs_f64();
-    let tm = Telemetry::parse(&csv, "synthetic.csv", &synth::columns(), true, &Mounts::from_config(&c))
-        .expect("parses");
+    let tm = Telemetry::parse(
+        &csv,
+        "synthetic.csv",
+        &synth::columns(),
+        true,
+        &Mounts::from_config(&c),
+    )
+    .expect("parses");
     let mut o = Options::for_config(&c);
     o.products = true;
     let t1 = Instant::now();
@@ -39,6 +51,15 @@ fn main() {
         .expect("identification runs");
     let t_id = t1.elapsed().as_secs_f64();
     print!("{}", identify::report::text(&r));
+    let t = synth::truth(&c);
+    if let Some(d) = &r.detumble {
+        println!(
+            "k_det {:.5e} vs {:.5e} ({:+.2} %)",
+            d.k_det.value,
+            t.k_det,
+            100.0 * (d.k_det.value / t.k_det - 1.0)
+        );
+    }
     println!(
         "identify (paper layout, {} samples): {t_id:.1} s (target 60 s: ratio {:.2}); recording it: {t_rec:.1} s",
         tm.len(),

@@ -15,8 +15,14 @@ use common::identify::{self as synth, Layout};
 fn identify_layout(l: &Layout) -> (identify::Identification, synth::Truth) {
     let c = synth::config(l);
     let csv = synth::record(l, &c);
-    let tm = Telemetry::parse(&csv, "synthetic.csv", &synth::columns(), true, &Mounts::from_config(&c))
-        .expect("the synthetic CSV parses");
+    let tm = Telemetry::parse(
+        &csv,
+        "synthetic.csv",
+        &synth::columns(),
+        true,
+        &Mounts::from_config(&c),
+    )
+    .expect("the synthetic CSV parses");
     let mut o = Options::for_config(&c);
     o.products = true;
     let det = identify::stretches::detumble_stretches(&tm, &o.stretch);
@@ -45,8 +51,14 @@ fn synthetic_picsat_record_is_identified_within_the_issue_tolerances() {
     for (a, tol) in [(0, 0.01), (1, 0.01), (2, 0.015)] {
         let got = tf.moments[a].value;
         let want = truth.inertia_s_kgm2[(a, a)];
-        println!("I_{a}{a}: {got:.6e} vs {want:.6e} ({:+.3} %)", 100.0 * (got / want - 1.0));
-        assert!(rel_close(got, want, tol, 0.0), "inertia axis {a}: {got} vs {want}");
+        println!(
+            "I_{a}{a}: {got:.6e} vs {want:.6e} ({:+.3} %)",
+            100.0 * (got / want - 1.0)
+        );
+        assert!(
+            rel_close(got, want, tol, 0.0),
+            "inertia axis {a}: {got} vs {want}"
+        );
     }
     for a in 0..3 {
         let got = tf.bias_s_radps[a].value;
@@ -72,8 +84,14 @@ fn synthetic_picsat_record_is_identified_within_the_issue_tolerances() {
         for b in (0..3).filter(|b| *b != a) {
             let got = d.k_dst[a].value * d.m_mag_s_am2[b].value;
             let want = truth.k_dst[a] * truth.m_mag_s_am2[b];
-            println!("K_{a} m_{b}: {got:.4e} vs {want:.4e} ({:+.2} %)", 100.0 * (got / want - 1.0));
-            assert!(rel_close(got, want, 0.05, 0.0), "K_{a} m_{b}: {got} vs {want}");
+            println!(
+                "K_{a} m_{b}: {got:.4e} vs {want:.4e} ({:+.2} %)",
+                100.0 * (got / want - 1.0)
+            );
+            assert!(
+                rel_close(got, want, 0.05, 0.0),
+                "K_{a} m_{b}: {got} vs {want}"
+            );
         }
     }
     let det = r.detumble.as_ref().expect("the detumble ran");
@@ -90,7 +108,10 @@ fn synthetic_picsat_record_is_identified_within_the_issue_tolerances() {
         ("validation", &tf.sets.validation),
     ] {
         let m = identify::metric::mean(set);
-        println!("steps 1-2 {what}: mean eq. 12 X/Y/Z {:.3e} {:.3e} {:.3e}", m[0], m[1], m[2]);
+        println!(
+            "steps 1-2 {what}: mean eq. 12 X/Y/Z {:.3e} {:.3e} {:.3e}",
+            m[0], m[1], m[2]
+        );
         for (a, v) in m.iter().enumerate().take(2) {
             assert!(
                 (7e-3 / 3.0..=7e-3 * 3.0).contains(v),

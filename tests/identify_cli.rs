@@ -66,7 +66,12 @@ fn a_simulate_run_folder_is_identified_with_report_snippet_and_figures() {
     // The snippet parses as TOML with the config's keys.
     let snippet = std::fs::read_to_string(out.join("identified.toml")).expect("identified.toml");
     let v: toml::Value = toml::from_str(&snippet).expect("the snippet is TOML");
-    assert_eq!(v["spacecraft"]["inertia_s_kgm2"].as_array().map(|a| a.len()), Some(3));
+    assert_eq!(
+        v["spacecraft"]["inertia_s_kgm2"]
+            .as_array()
+            .map(|a| a.len()),
+        Some(3)
+    );
     for png in ["eq12_step1_identification.png", "eq12_step2_validation.png"] {
         let bytes = std::fs::read(out.join(png)).expect("figure written");
         assert!(bytes.starts_with(b"\x89PNG"), "{png} is a PNG");
@@ -148,7 +153,10 @@ fn a_cell_that_is_not_a_number_is_named_by_line_and_column() {
     let mut r = rows(50);
     r[20] = "21.0,0.03,abc,0.02".into();
     let csv = write_csv(&d, &r);
-    assert_refused(&identify_csv(&csv, &[]), &["tm.csv:22", "column `gy`", "`abc` is not a number"]);
+    assert_refused(
+        &identify_csv(&csv, &[]),
+        &["tm.csv:22", "column `gy`", "`abc` is not a number"],
+    );
 }
 
 #[test]
@@ -157,15 +165,24 @@ fn a_truncated_row_and_a_time_going_back_are_named_by_line() {
     let mut r = rows(50);
     r[9] = "10.0,0.03".into();
     let csv = write_csv(&d, &r);
-    assert_refused(&identify_csv(&csv, &[]), &["tm.csv:11", "2 cells, the header has 4"]);
+    assert_refused(
+        &identify_csv(&csv, &[]),
+        &["tm.csv:11", "2 cells, the header has 4"],
+    );
     let mut r = rows(50);
     r[30] = "5.0,0.03,-0.01,0.02".into();
     let csv = write_csv(&d, &r);
-    assert_refused(&identify_csv(&csv, &[]), &["tm.csv:32", "column `t`", "does not increase"]);
+    assert_refused(
+        &identify_csv(&csv, &[]),
+        &["tm.csv:32", "column `t`", "does not increase"],
+    );
     let mut r = rows(50);
     r[12] = "13.0,0.03,,0.02".into();
     let csv = write_csv(&d, &r);
-    assert_refused(&identify_csv(&csv, &[]), &["tm.csv:14", "column `gy`", "empty cell"]);
+    assert_refused(
+        &identify_csv(&csv, &[]),
+        &["tm.csv:14", "column `gy`", "empty cell"],
+    );
 }
 
 #[test]
@@ -176,7 +193,10 @@ fn a_record_without_a_usable_open_loop_stretch_says_so() {
         .map(|k| format!("{},0.03,-0.01,0.02", (k / 5) as f64 * 20.0 + (k % 5) as f64))
         .collect();
     let csv = write_csv(&d, &r);
-    assert_refused(&identify_csv(&csv, &[]), &["no usable open-loop stretch", "nothing identified"]);
+    assert_refused(
+        &identify_csv(&csv, &[]),
+        &["no usable open-loop stretch", "nothing identified"],
+    );
     // Torquers on throughout (a mode column saying so).
     let p = d.join("modes.csv");
     let mut s = String::from("t,gx,gy,gz,mode\n");

@@ -128,9 +128,15 @@ pub fn run(a: Args) -> Result<()> {
 impl Args {
     /// A mode list without a mode column is a usage mistake worth naming.
     fn mode_column_check(&self) -> Option<String> {
-        let has_mode = self.columns.iter().any(|c| c.trim_start().starts_with("mode="));
-        ((self.open_loop_modes.is_some() || self.detumble_modes.is_some()) && !has_mode).then(|| {
-            "--open-loop-modes / --detumble-modes need a mode column (--column mode=NAME)".into()
-        })
+        let has_mode = self
+            .columns
+            .iter()
+            .any(|c| c.trim_start().starts_with("mode="));
+        ((self.open_loop_modes.is_some() || self.detumble_modes.is_some()) && !has_mode).then(
+            || {
+                "--open-loop-modes / --detumble-modes need a mode column (--column mode=NAME)"
+                    .into()
+            },
+        )
     }
 }

@@ -1,6 +1,7 @@
 //! §6.1: the detumbling gain k_det of the B-dot law (eq. 14, m = −k_det Ḃ) and the initial
 //! rate, fitted on one detumbling stretch and validated on the others (the paper: stretch 2
-//! identifies, 1 and 3 validate).
+//! identifies, 1 and 3 validate; here the first stretch that starts on a star-tracker fix
+//! identifies, `identify::detumble_fit`).
 //!
 //! The model integrates the attitude too (the field in S is the rebuilt environment's IGRF
 //! rotated by the model's own attitude, eq. A23), starting from the star tracker's attitude at

@@ -38,17 +38,19 @@ pub fn attitudes(tm: &Telemetry, bias_s: &Vector3<f64>) -> Vec<Option<UnitQuater
     };
     let mut out = Vec::with_capacity(tm.len());
     let mut carried: Option<(UnitQuaternion<f64>, f64)> = None; // (q, time of the last fix)
-    for k in 0..tm.len() {
-        if let Some(q) = st[k] {
+    for (k, st_k) in st.iter().enumerate() {
+        if let Some(q) = *st_k {
             carried = Some((q, tm.t_s[k]));
             out.push(Some(q));
             continue;
         }
-        let dt = if k > 0 { tm.t_s[k] - tm.t_s[k - 1] } else { f64::INFINITY };
+        let dt = if k > 0 {
+            tm.t_s[k] - tm.t_s[k - 1]
+        } else {
+            f64::INFINITY
+        };
         carried = carried.filter(|(_, t_fix)| {
-            dt <= MAX_CARRY_GAP_S
-                && tm.gyro_valid[k]
-                && tm.t_s[k] - t_fix <= MAX_GYRO_PROPAGATION_S
+            dt <= MAX_CARRY_GAP_S && tm.gyro_valid[k] && tm.t_s[k] - t_fix <= MAX_GYRO_PROPAGATION_S
         });
         carried = carried.map(|(q, t_fix)| {
             let w = tm.omega_s_radps[k] - bias_s;
@@ -84,8 +86,14 @@ pub fn other_terms_model(
     d.residual_dipole = false;
     d.k_dst = [1.0; 3];
     let surfaces = crate::scenario::surface_model(c).map_err(|e| e.to_string())?;
-    DisturbanceModel::new(&d, surfaces, c.environment.solar_pressure, pa.i_a_kgm2, pa.q_a_s)
-        .map_err(|e| format!("{e:?}"))
+    DisturbanceModel::new(
+        &d,
+        surfaces,
+        c.environment.solar_pressure,
+        pa.i_a_kgm2,
+        pa.q_a_s,
+    )
+    .map_err(|e| format!("{e:?}"))
 }
 
 impl Basis {

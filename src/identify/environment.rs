@@ -58,9 +58,9 @@ impl EnvTable {
         let mut rows = Vec::with_capacity(n);
         let none = AttitudeInputs::default();
         for _ in 0..n {
-            let a = *plant.ambient().ok_or_else(|| {
-                ScenarioError::Invalid("the plant has no environment".into())
-            })?;
+            let a = *plant
+                .ambient()
+                .ok_or_else(|| ScenarioError::Invalid("the plant has no environment".into()))?;
             let tr = plant.truth();
             rows.push(Row {
                 t_s: crate::time::s_from_ns(tr.t_ns),

@@ -71,10 +71,7 @@ impl<M: BlockModel> Problem<'_, M> {
     fn split(&self, x: &[f64], j: usize) -> (Vec<f64>, Vec<f64>) {
         let ng = self.model.n_global();
         let nl = self.model.n_local();
-        (
-            x[..ng].to_vec(),
-            x[ng + j * nl..ng + (j + 1) * nl].to_vec(),
-        )
+        (x[..ng].to_vec(), x[ng + j * nl..ng + (j + 1) * nl].to_vec())
     }
 
     fn all_residuals(&self, x: &[f64]) -> DVector<f64> {
@@ -152,7 +149,8 @@ impl<M: BlockModel> Problem<'_, M> {
         for (j, jb) in blocks.iter().enumerate() {
             let r0 = self.offsets[j];
             let len = jb.nrows();
-            jac.view_mut((r0, 0), (len, ng)).copy_from(&jb.columns(0, ng));
+            jac.view_mut((r0, 0), (len, ng))
+                .copy_from(&jb.columns(0, ng));
             jac.view_mut((r0, ng + j * nl), (len, nl))
                 .copy_from(&jb.columns(ng, nl));
         }

@@ -28,8 +28,8 @@ pub fn eq12(
     let mut s = [0.0; 3];
     for (m, w) in meas.iter().zip(model) {
         let d = m - bias - w;
-        for a in 0..3 {
-            s[a] += d[a].abs();
+        for (s_a, d_a) in s.iter_mut().zip(d.iter()) {
+            *s_a += d_a.abs();
         }
     }
     SubsetMetric {
@@ -45,8 +45,8 @@ pub fn eq12(
 pub fn mean(ms: &[SubsetMetric]) -> [f64; 3] {
     let mut s = [0.0; 3];
     for m in ms {
-        for a in 0..3 {
-            s[a] += m.sum_abs_radps[a];
+        for (s_a, v) in s.iter_mut().zip(m.sum_abs_radps) {
+            *s_a += v;
         }
     }
     s.map(|v| v / ms.len().max(1) as f64)

@@ -222,7 +222,11 @@ pub fn identify(
     let open = stretches::open_loop_stretches(tm, &o.stretch);
     if open.is_empty() {
         let why = if tm.mtq_am2.is_none() && tm.wheel_radps.is_none() && tm.mode.is_none() {
-            format!("{} samples, none in a run of {} without a gap", tm.len(), o.stretch.min_samples)
+            format!(
+                "{} samples, none in a run of {} without a gap",
+                tm.len(),
+                o.stretch.min_samples
+            )
         } else {
             format!(
                 "{} samples; in none of the runs of {} were the torquers off and the wheels stopped throughout",
@@ -276,7 +280,17 @@ pub fn identify(
     let mut rounds = 0;
     if o.disturbances {
         for round in 0..o.refine_rounds.max(1) {
-            match steps_3_4(tm, &open, &q_s_i, &env, c, &s12.i_s, &s12.bias, s12.weights, o) {
+            match steps_3_4(
+                tm,
+                &open,
+                &q_s_i,
+                &env,
+                c,
+                &s12.i_s,
+                &s12.bias,
+                s12.weights,
+                o,
+            ) {
                 Ok(d) => disturbance = Some(d),
                 Err(why) => {
                     notes.push(format!("steps 3-4 skipped: {why}"));
@@ -373,8 +387,8 @@ pub fn identify(
     let fit = s12.fit;
 
     // Eq. 11 with the config's disturbance values along the data.
-    let prior_dist = disturbance::other_terms_model(&c.disturbances, c, &i_s)
-        .map_err(IdentifyError::Invalid)?;
+    let prior_dist =
+        disturbance::other_terms_model(&c.disturbances, c, &i_s).map_err(IdentifyError::Invalid)?;
     let i_inv = i_s.try_inverse().unwrap_or_else(Matrix3::zeros);
     let mut alpha_max: f64 = 0.0;
     let mut alpha_seen = false;
@@ -385,7 +399,9 @@ pub fn identify(
             let m_mag = Vector3::from(c.disturbances.m_mag_s_am2);
             let t_dst = match q_s_i[k] {
                 Some(q) => {
-                    let inp = env.at(tm.t_s[k]).torque_inputs(&q, &prior_dist.q_a_s(), mag);
+                    let inp = env
+                        .at(tm.t_s[k])
+                        .torque_inputs(&q, &prior_dist.q_a_s(), mag);
                     let other = prior_dist.torques(&inp).total_s_nm;
                     // eq. 13
                     Some(k_dst.component_mul(&(other + m_mag.cross(&inp.b_s_t))))
@@ -413,7 +429,9 @@ pub fn identify(
         // eq. 11 and the criterion below it: Δt ≤ ‖ω(t_i)‖ / (10 ‖I⁻¹ T_dst,max‖)
         omega_min / (10.0 * alpha_max)
     } else {
-        notes.push("eq. 11: no magnetometer or star tracker columns, so no T_dst along the data".into());
+        notes.push(
+            "eq. 11: no magnetometer or star tracker columns, so no T_dst along the data".into(),
+        );
         f64::NAN
     };
     let mut names: Vec<String> = vec!["I_yy/I_xx".into(), "I_zz/I_xx".into()];
@@ -429,10 +447,7 @@ pub fn identify(
         inertia_s_kgm2: i_s,
         moments,
         bias_s_radps: bias_est,
-        correlation: joint
-            .as_ref()
-            .unwrap_or(&fit)
-            .correlation(n + 3),
+        correlation: joint.as_ref().unwrap_or(&fit).correlation(n + 3),
         parameter_names: names,
         fit,
         weights: s12.weights,
@@ -628,7 +643,9 @@ fn steps_3_4(
     };
     let fit = lsq::fit(&m, &x0);
     let g = fit.x[..6].to_vec();
-    let id_metric = eq12_of(&m, &fit.x, &id_data, bias, &idx(&id), |j, l| m.rates(j, &g, l));
+    let id_metric = eq12_of(&m, &fit.x, &id_data, bias, &idx(&id), |j, l| {
+        m.rates(j, &g, l)
+    });
     let val_metric = if val_data.times.is_empty() {
         Vec::new()
     } else {
@@ -643,7 +660,9 @@ fn steps_3_4(
             unit_gain: false,
         };
         let vf = lsq::fit(&vm, &val_data.omega0_guess(bias));
-        eq12_of(&vm, &vf.x, &val_data, bias, &idx(&val), |j, l| vm.rates(j, &[], l))
+        eq12_of(&vm, &vf.x, &val_data, bias, &idx(&val), |j, l| {
+            vm.rates(j, &[], l)
+        })
     };
     Ok(DisturbanceResult {
         m_mag_s_am2: [est(&fit, 0), est(&fit, 1), est(&fit, 2)],
@@ -685,19 +704,28 @@ fn detumble_fit(
         pa.q_a_s,
     )
     .map_err(|e| format!("{e:?}"))?;
-    // The stretch that identifies: the middle one (the paper: stretch 2 of 3).
     // Each stretch from its first sample with an attitude (the model's initial attitude).
     let usable: Vec<Span> = det
         .iter()
         .filter_map(|s| {
             let k = (s.start..s.end).find(|&k| q_s_i[k].is_some())?;
-            (s.end - k >= o.stretch.min_samples).then_some(Span { start: k, end: s.end })
+            (s.end - k >= o.stretch.min_samples).then_some(Span {
+                start: k,
+                end: s.end,
+            })
         })
         .collect();
     if usable.is_empty() {
         return Err("no detumbling stretch starts with a star-tracker attitude".into());
     }
-    let k_id = usable.len() / 2;
+    // The identifying stretch: the first that starts on a star-tracker fix (an attitude
+    // carried on the gyro is a poorer initial condition), else the middle one (the paper's
+    // stretch 2 of 3).
+    let fixed_start = |s: &Span| tm.q_s_i.as_ref().is_some_and(|q| q[s.start].is_some());
+    let k_id = usable
+        .iter()
+        .position(fixed_start)
+        .unwrap_or(usable.len() / 2);
     let tg = o.sampling.gyro_interval_s;
     let q0 = |s: &Span| {
         // Back from the first reading's time to the model start t_0 − T_g with that reading
@@ -753,7 +781,17 @@ fn detumble_fit(
     }
     let mut x0 = vec![k0];
     x0.extend(id_data.omega0_guess(bias));
-    let m = mk(i_s, bias, &id_data, q0s(&id_spans), env, &dist, timing, o.sampling, None);
+    let m = mk(
+        i_s,
+        bias,
+        &id_data,
+        q0s(&id_spans),
+        env,
+        &dist,
+        timing,
+        o.sampling,
+        None,
+    );
     let fit = lsq::fit(&m, &x0);
     let k_det = fit.x[0];
     let id_metric = eq12_of(&m, &fit.x, &id_data, bias, &[k_id], |j, l| {
@@ -768,7 +806,11 @@ fn detumble_fit(
     };
     let mut norms = vec![(true, {
         let l = &fit.x[1..4];
-        norm_sum(&id_data, 0, &m.rates(0, k_det, Vector3::new(l[0], l[1], l[2])))
+        norm_sum(
+            &id_data,
+            0,
+            &m.rates(0, k_det, Vector3::new(l[0], l[1], l[2])),
+        )
     })];
     let val_metric = if val_data.times.is_empty() {
         Vec::new()
@@ -793,7 +835,11 @@ fn detumble_fit(
             let l = &vf.x[3 * j..3 * j + 3];
             norms.push((
                 false,
-                norm_sum(&val_data, j, &vm.rates(j, k_det, Vector3::new(l[0], l[1], l[2]))),
+                norm_sum(
+                    &val_data,
+                    j,
+                    &vm.rates(j, k_det, Vector3::new(l[0], l[1], l[2])),
+                ),
             ));
         }
         out

@@ -63,7 +63,11 @@ pub fn text(r: &Identification) -> String {
         r.subsets
     );
     let tf = &r.torque_free;
-    let _ = writeln!(out, "steps 1-2 (torque-free, eq. 8-10): {}", tf.fit.termination);
+    let _ = writeln!(
+        out,
+        "steps 1-2 (torque-free, eq. 8-10): {}",
+        tf.fit.termination
+    );
     let names = ["I_xx", "I_yy", "I_zz", "I_xy", "I_xz", "I_yz"];
     for (n, m) in names.iter().zip(tf.moments.iter()) {
         let _ = writeln!(out, "  {n} = {} kg m^2", e(m));
@@ -141,11 +145,7 @@ pub fn toml_snippet(r: &Identification) -> String {
     let _ = writeln!(out, "[spacecraft]");
     let _ = writeln!(out, "inertia_s_kgm2 = [");
     for row in 0..3 {
-        let _ = writeln!(
-            out,
-            "  {},",
-            arr(&[i[(row, 0)], i[(row, 1)], i[(row, 2)]])
-        );
+        let _ = writeln!(out, "  {},", arr(&[i[(row, 0)], i[(row, 1)], i[(row, 2)]]));
     }
     let _ = writeln!(out, "]");
     let b = nalgebra::Vector3::from(r.torque_free.bias_s_radps.map(|e| e.value));
@@ -154,7 +154,11 @@ pub fn toml_snippet(r: &Identification) -> String {
     let _ = writeln!(out, "initial_bias_radps = {}", arr(b_g.as_slice()));
     if let Some(d) = &r.disturbance {
         let _ = writeln!(out, "\n[disturbances]");
-        let _ = writeln!(out, "m_mag_s_am2 = {}", arr(&d.m_mag_s_am2.map(|e| e.value)));
+        let _ = writeln!(
+            out,
+            "m_mag_s_am2 = {}",
+            arr(&d.m_mag_s_am2.map(|e| e.value))
+        );
         let _ = writeln!(out, "k_dst = {}", arr(&d.k_dst.map(|e| e.value)));
     }
     if let Some(d) = &r.detumble {

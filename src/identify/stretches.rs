@@ -44,8 +44,8 @@ impl SplitRule {
     /// Whether the `k`-th (0-based) subset identifies.
     pub fn identifies(self, k: usize) -> bool {
         match self {
-            SplitRule::Odd => k % 2 == 0,
-            SplitRule::Even => k % 2 == 1,
+            SplitRule::Odd => k.is_multiple_of(2),
+            SplitRule::Even => !k.is_multiple_of(2),
         }
     }
 }
@@ -115,11 +115,11 @@ fn kind(tm: &Telemetry, k: usize, o: &StretchOptions) -> Kind {
     let mtq_on = tm
         .mtq_am2
         .as_ref()
-        .is_some_and(|m| m[k].iter().any(|d| !(d.abs() <= o.mtq_off_am2)));
-    let wheels_on = tm
-        .wheel_radps
-        .as_ref()
-        .is_some_and(|w| w[k].iter().any(|s| !(s.abs() <= o.wheel_stopped_radps)));
+        .is_some_and(|m| m[k].iter().any(|d| d.abs() > o.mtq_off_am2 || d.is_nan()));
+    let wheels_on = tm.wheel_radps.as_ref().is_some_and(|w| {
+        w[k].iter()
+            .any(|s| s.abs() > o.wheel_stopped_radps || s.is_nan())
+    });
     match (mtq_on, wheels_on) {
         (false, false) => Kind::OpenLoop,
         (true, false) => Kind::Detumble,
@@ -184,7 +184,10 @@ pub fn subsets(stretches: &[Span], subset_samples: usize) -> Vec<Span> {
         }
         let mut a = s.start;
         while a + m <= s.end {
-            out.push(Span { start: a, end: a + m });
+            out.push(Span {
+                start: a,
+                end: a + m,
+            });
             a += m;
         }
         if a < s.end {
@@ -198,8 +201,11 @@ pub fn subsets(stretches: &[Span], subset_samples: usize) -> Vec<Span> {
     out
 }
 
+/// Items with their indices.
+pub type Indexed<T> = Vec<(usize, T)>;
+
 /// Splits `items` by `rule` into (identification, validation), keeping their indices.
-pub fn split<T: Copy>(items: &[T], rule: SplitRule) -> (Vec<(usize, T)>, Vec<(usize, T)>) {
+pub fn split<T: Copy>(items: &[T], rule: SplitRule) -> (Indexed<T>, Indexed<T>) {
     let (mut id, mut val) = (Vec::new(), Vec::new());
     for (k, x) in items.iter().enumerate() {
         if rule.identifies(k) {
@@ -231,7 +237,13 @@ mod tests {
         assert_eq!(sub.len(), 63);
         assert!(sub.iter().all(|s| s.len() == 100));
         // 290 s: 0-100, 100-200, 190-290.
-        assert_eq!(sub[2], Span { start: 190, end: 290 });
+        assert_eq!(
+            sub[2],
+            Span {
+                start: 190,
+                end: 290
+            }
+        );
         let (id, val) = split(&sub, SplitRule::Odd);
         assert_eq!((id.len(), val.len()), (32, 31));
     }

@@ -325,20 +325,12 @@ impl Telemetry {
             r.index(&cols.gyro[1])?,
             r.index(&cols.gyro[2])?,
         ];
-        let i_gv = r.opt_index(&cols.gyro_valid).or_else(|e| {
-            if explicit {
-                Err(e)
-            } else {
-                Ok(None)
-            }
-        })?;
-        let i_gf = r.opt_index(&cols.gyro_fresh).or_else(|e| {
-            if explicit {
-                Err(e)
-            } else {
-                Ok(None)
-            }
-        })?;
+        let i_gv =
+            r.opt_index(&cols.gyro_valid)
+                .or_else(|e| if explicit { Err(e) } else { Ok(None) })?;
+        let i_gf =
+            r.opt_index(&cols.gyro_fresh)
+                .or_else(|e| if explicit { Err(e) } else { Ok(None) })?;
         let i_mag = r.group(&cols.mag, explicit)?;
         let i_mv = if i_mag.is_some() {
             r.opt_index(&cols.mag_valid).ok().flatten()
@@ -383,7 +375,13 @@ impl Telemetry {
             }
             let f = |name: &str, i: usize| cell_f64(file, line, name, &cells, i);
             if let Some(i) = i_gf {
-                if !flag(file, line, cols.gyro_fresh.as_deref().unwrap_or(""), &cells, i)? {
+                if !flag(
+                    file,
+                    line,
+                    cols.gyro_fresh.as_deref().unwrap_or(""),
+                    &cells,
+                    i,
+                )? {
                     continue;
                 }
             }
@@ -410,7 +408,13 @@ impl Telemetry {
                 }
             }
             let valid = match i_gv {
-                Some(i) => flag(file, line, cols.gyro_valid.as_deref().unwrap_or(""), &cells, i)?,
+                Some(i) => flag(
+                    file,
+                    line,
+                    cols.gyro_valid.as_deref().unwrap_or(""),
+                    &cells,
+                    i,
+                )?,
                 None => true,
             };
             let mut w = [0.0; 3];
@@ -432,7 +436,13 @@ impl Telemetry {
             if let (Some(ix), Some(v)) = (i_mag, tm.b_s_t.as_mut()) {
                 let names = cols.mag.as_ref().expect("group read");
                 let ok = match i_mv {
-                    Some(i) => flag(file, line, cols.mag_valid.as_deref().unwrap_or(""), &cells, i)?,
+                    Some(i) => flag(
+                        file,
+                        line,
+                        cols.mag_valid.as_deref().unwrap_or(""),
+                        &cells,
+                        i,
+                    )?,
                     None => true,
                 };
                 let b = Vector3::new(
@@ -445,7 +455,13 @@ impl Telemetry {
             if let (Some(ix), Some(v)) = (i_st, tm.q_s_i.as_mut()) {
                 let names = cols.st_q.as_ref().expect("group read");
                 let ok = match i_sv {
-                    Some(i) => flag(file, line, cols.st_valid.as_deref().unwrap_or(""), &cells, i)?,
+                    Some(i) => flag(
+                        file,
+                        line,
+                        cols.st_valid.as_deref().unwrap_or(""),
+                        &cells,
+                        i,
+                    )?,
                     None => true,
                 };
                 let mut q = [0.0; 4];

@@ -11,9 +11,9 @@
 //! repeated with weights 1/σ_a (the noisier Z gyro counts less), so s² ≈ 1 and the standard
 //! errors of `lsq` hold per axis.
 
+use super::disturbance::{Basis, Eq13};
 use super::lsq::{self, BlockModel, Fit};
 use super::model::{self, Sampling, TorqueFree};
-use super::disturbance::{Basis, Eq13};
 use super::stretches::Span;
 use super::telemetry::Telemetry;
 use nalgebra::{Matrix3, UnitQuaternion, Vector3};
@@ -62,7 +62,14 @@ impl InertiaShape {
     pub fn moments(&self, p: &[f64], cov: Option<&nalgebra::DMatrix<f64>>) -> ([f64; 6], [f64; 6]) {
         let f = |p: &[f64]| {
             let m = self.matrix(p);
-            [m[(0, 0)], m[(1, 1)], m[(2, 2)], m[(0, 1)], m[(0, 2)], m[(1, 2)]]
+            [
+                m[(0, 0)],
+                m[(1, 1)],
+                m[(2, 2)],
+                m[(0, 1)],
+                m[(0, 2)],
+                m[(1, 2)],
+            ]
         };
         let v = f(p);
         let mut se = [f64::NAN; 6];
@@ -146,7 +153,10 @@ impl TorqueFreeModel<'_> {
     fn unpack(&self, g: &[f64]) -> (Matrix3<f64>, Vector3<f64>) {
         let g = self.shared(g);
         let n = self.shape.n();
-        (self.shape.matrix(&g[..n]), Vector3::new(g[n], g[n + 1], g[n + 2]))
+        (
+            self.shape.matrix(&g[..n]),
+            Vector3::new(g[n], g[n + 1], g[n + 2]),
+        )
     }
 
     /// The model's (bias-free) rates of subset `j`.
@@ -160,7 +170,11 @@ impl TorqueFreeModel<'_> {
         let q0 = UnitQuaternion::identity();
         match self.disturbance {
             Some((b, m, k)) => {
-                let mut d = Eq13 { basis: &b[j], m_mag_s_am2: m, k_dst: k };
+                let mut d = Eq13 {
+                    basis: &b[j],
+                    m_mag_s_am2: m,
+                    k_dst: k,
+                };
                 model::model_rates(&body, q0, w0, t, s, &mut d)
             }
             None => model::model_rates(&body, q0, w0, t, s, &mut TorqueFree),
@@ -198,7 +212,11 @@ impl BlockModel for TorqueFreeModel<'_> {
         let q0 = UnitQuaternion::identity();
         match self.disturbance {
             Some((b, m, k)) => {
-                let mut d = Eq13 { basis: &b[j], m_mag_s_am2: m, k_dst: k };
+                let mut d = Eq13 {
+                    basis: &b[j],
+                    m_mag_s_am2: m,
+                    k_dst: k,
+                };
                 model::rate_residuals(body, q0, w0, t, meas, &bias, w, s, &mut d, out)
             }
             None => model::rate_residuals(body, q0, w0, t, meas, &bias, w, s, &mut TorqueFree, out),
@@ -239,7 +257,7 @@ pub fn axis_rms(model: &impl BlockModel, x: &[f64], weights: &Vector3<f64>) -> V
 
 /// Fits with unit weights, then again with 1/σ_a from the first fit's residuals; returns the
 /// second fit and the weights.
-pub fn fit_reweighted<'a, M: BlockModel>(
+pub fn fit_reweighted<M: BlockModel>(
     make: impl Fn(Vector3<f64>) -> M,
     x0: &[f64],
 ) -> (Fit, Vector3<f64>) {
@@ -247,7 +265,13 @@ pub fn fit_reweighted<'a, M: BlockModel>(
     let m1 = make(w1);
     let f1 = lsq::fit(&m1, x0);
     let rms = axis_rms(&m1, &f1.x, &w1);
-    let w2 = rms.map(|s| if s > 0.0 && s.is_finite() { 1.0 / s } else { 1.0 });
+    let w2 = rms.map(|s| {
+        if s > 0.0 && s.is_finite() {
+            1.0 / s
+        } else {
+            1.0
+        }
+    });
     let m2 = make(w2);
     let f2 = lsq::fit(&m2, &f1.x);
     (f2, w2)
