@@ -4,6 +4,7 @@ mod campaign;
 mod check_config;
 mod ctl;
 mod env;
+mod identify;
 mod output;
 mod plot;
 mod progress;
@@ -53,6 +54,9 @@ enum Command {
     /// Monte Carlo campaign: N dispersed runs on all local cores or as a Slurm job array;
     /// `campaign status DIR`, `campaign report DIR`.
     Campaign(campaign::Args),
+    /// Identify the flight model from telemetry (paper §5-6): inertia, gyro biases, residual
+    /// dipole, disturbance gains, detumble gain, validated with eq. 12.
+    Identify(Box<identify::Args>),
 }
 
 fn init_tracing() {
@@ -82,6 +86,7 @@ pub fn run() -> ExitCode {
         Command::Replay(a) => replay::run(a),
         Command::Plot(a) => plot::run(a),
         Command::Campaign(a) => campaign::run(a),
+        Command::Identify(a) => identify::run(*a),
     };
     match result {
         Ok(()) => ExitCode::SUCCESS,

@@ -1,0 +1,328 @@
+//! Steps 3-4 of §5.1: with the inertia and the biases of steps 1-2 fixed, the residual dipole
+//! m_mag and the disturbance gain K_dst of eq. 13,
+//! `T_dst = K_dst ⊙ (T_d + T_srp + T_gg + m_mag × B)` (in S),
+//! fitted over whole open-loop stretches (each with its own initial rate) and validated on the
+//! others.
+//!
+//! The torque's inputs at each sample: the field in S from the magnetometer where it is
+//! valid (else the IGRF of the rebuilt environment rotated by the attitude); the attitude from
+//! the star tracker, carried on the gyro between fixes ([`attitudes`]), which
+//! the drag, SRP and gravity-gradient terms need (`dynamics::disturbances`, with the
+//! identified inertia's principal axes). Without an attitude at a sample those three terms are
+//! zero there (counted in [`Basis::no_attitude`]). Between samples the torque is interpolated
+//! linearly.
+
+use super::environment::EnvTable;
+use super::model::{self, Drive, Sampling};
+use super::stretches::Span;
+use super::telemetry::Telemetry;
+use super::torque_free::SubsetData;
+use crate::dynamics::attitude::AttitudeState;
+use crate::dynamics::disturbances::{DisturbanceModel, DisturbancesConfig};
+use nalgebra::{Matrix3, UnitQuaternion, Vector3};
+
+/// Longest time an attitude is carried on the gyro from the last star-tracker fix, s.
+pub const MAX_GYRO_PROPAGATION_S: f64 = 1800.0;
+
+/// Longest gap between samples the carried attitude crosses (with the reading after it as the
+/// gap's mean rate), s.
+pub const MAX_CARRY_GAP_S: f64 = 10.0;
+
+/// The attitude at every telemetry sample (GCRF → S): the star tracker's where it is valid,
+/// else the last one carried forward on the bias-corrected gyro (eq. A9 over each sample
+/// interval with the reading, the interval's mean rate: q_k = exp(−ω Δt) ⊗ q_{k−1}) for up to
+/// [`MAX_GYRO_PROPAGATION_S`] and across gaps of at most [`MAX_CARRY_GAP_S`]; `None` beyond.
+pub fn attitudes(tm: &Telemetry, bias_s: &Vector3<f64>) -> Vec<Option<UnitQuaternion<f64>>> {
+    let Some(st) = &tm.q_s_i else {
+        return vec![None; tm.len()];
+    };
+    let mut out = Vec::with_capacity(tm.len());
+    let mut carried: Option<(UnitQuaternion<f64>, f64)> = None; // (q, time of the last fix)
+    for (k, st_k) in st.iter().enumerate() {
+        if let Some(q) = *st_k {
+            carried = Some((q, tm.t_s[k]));
+            out.push(Some(q));
+            continue;
+        }
+        let dt = if k > 0 {
+            tm.t_s[k] - tm.t_s[k - 1]
+        } else {
+            f64::INFINITY
+        };
+        carried = carried.filter(|(_, t_fix)| {
+            dt <= MAX_CARRY_GAP_S && tm.gyro_valid[k] && tm.t_s[k] - t_fix <= MAX_GYRO_PROPAGATION_S
+        });
+        carried = carried.map(|(q, t_fix)| {
+            let w = tm.omega_s_radps[k] - bias_s;
+            (UnitQuaternion::from_scaled_axis(-w * dt) * q, t_fix)
+        });
+        out.push(carried.map(|(q, _)| q));
+    }
+    out
+}
+
+/// The torque's inputs along one stretch: per sample, the gain-free sum of drag, SRP and
+/// gravity gradient, and the field, in S.
+#[derive(Debug, Clone)]
+pub struct Basis {
+    pub t_s: Vec<f64>,
+    pub t_other_s_nm: Vec<Vector3<f64>>,
+    pub b_s_t: Vec<Vector3<f64>>,
+    /// Samples without an attitude (drag, SRP, gravity gradient zero there).
+    pub no_attitude: usize,
+    /// Samples without a field (no magnetometer and no attitude): the stretch is unusable.
+    pub no_field: usize,
+}
+
+/// The disturbance model of `cfg` without the residual dipole and with unit gain, for the
+/// inertia `i_s` (its principal axes for the gravity gradient).
+pub fn other_terms_model(
+    cfg: &DisturbancesConfig,
+    c: &crate::config::Config,
+    i_s: &Matrix3<f64>,
+) -> Result<DisturbanceModel, String> {
+    let pa = crate::frames::principal_axes(i_s).map_err(|e| e.to_string())?;
+    let mut d = cfg.clone();
+    d.residual_dipole = false;
+    d.k_dst = [1.0; 3];
+    let surfaces = crate::scenario::surface_model(c).map_err(|e| e.to_string())?;
+    DisturbanceModel::new(
+        &d,
+        surfaces,
+        c.environment.solar_pressure,
+        pa.i_a_kgm2,
+        pa.q_a_s,
+    )
+    .map_err(|e| format!("{e:?}"))
+}
+
+impl Basis {
+    pub fn new(
+        tm: &Telemetry,
+        span: &Span,
+        q_s_i: &[Option<UnitQuaternion<f64>>],
+        env: &EnvTable,
+        other: &DisturbanceModel,
+    ) -> Self {
+        let mut b = Basis {
+            t_s: Vec::with_capacity(span.len()),
+            t_other_s_nm: Vec::with_capacity(span.len()),
+            b_s_t: Vec::with_capacity(span.len()),
+            no_attitude: 0,
+            no_field: 0,
+        };
+        for k in span.start..span.end {
+            let t = tm.t_s[k];
+            let e = env.at(t);
+            let mag = tm.b_s_t.as_ref().and_then(|m| m[k]);
+            let (t_other, field) = match q_s_i[k] {
+                Some(q) => {
+                    let inp = e.torque_inputs(&q, &other.q_a_s(), mag);
+                    (other.torques(&inp).total_s_nm, Some(inp.b_s_t))
+                }
+                None => {
+                    b.no_attitude += 1;
+                    (Vector3::zeros(), mag)
+                }
+            };
+            if field.is_none() {
+                b.no_field += 1;
+            }
+            b.t_s.push(t);
+            b.t_other_s_nm.push(t_other);
+            b.b_s_t.push(field.unwrap_or_else(Vector3::zeros));
+        }
+        b
+    }
+
+    /// Linear interpolation of (T_other, B) at `t` (clamped to the stretch).
+    fn at(&self, t: f64) -> (Vector3<f64>, Vector3<f64>) {
+        let n = self.t_s.len();
+        if n == 1 || t <= self.t_s[0] {
+            return (self.t_other_s_nm[0], self.b_s_t[0]);
+        }
+        if t >= self.t_s[n - 1] {
+            return (self.t_other_s_nm[n - 1], self.b_s_t[n - 1]);
+        }
+        let i = self.t_s.partition_point(|&x| x <= t) - 1;
+        let f = (t - self.t_s[i]) / (self.t_s[i + 1] - self.t_s[i]);
+        (
+            self.t_other_s_nm[i] + (self.t_other_s_nm[i + 1] - self.t_other_s_nm[i]) * f,
+            self.b_s_t[i] + (self.b_s_t[i + 1] - self.b_s_t[i]) * f,
+        )
+    }
+}
+
+/// Eq. 13's torque along a stretch for m_mag and K_dst.
+pub struct Eq13<'a> {
+    pub basis: &'a Basis,
+    pub m_mag_s_am2: Vector3<f64>,
+    pub k_dst: Vector3<f64>,
+}
+
+impl Drive for Eq13<'_> {
+    fn torque_s(&self, t_s: f64, _s: &AttitudeState) -> Vector3<f64> {
+        let (t_other, b) = self.basis.at(t_s);
+        // eq. 13: K_dst ⊙ (T_d + T_srp + T_gg + m_mag × B)
+        self.k_dst
+            .component_mul(&(t_other + self.m_mag_s_am2.cross(&b)))
+    }
+}
+
+/// Steps 3-4: shared (m_mag, K_dst), own ω0; inertia and bias fixed.
+pub struct DisturbanceModelFit<'a> {
+    pub i_s_kgm2: Matrix3<f64>,
+    pub bias_s: Vector3<f64>,
+    pub data: &'a SubsetData,
+    pub bases: &'a [Basis],
+    pub sampling: Sampling,
+    pub weights: Vector3<f64>,
+    pub fixed: Option<Vec<f64>>,
+    /// Stage A of the fit: K_dst held at 1 (only m_mag shared-free; see `identify::steps_3_4`).
+    pub unit_gain: bool,
+}
+
+impl DisturbanceModelFit<'_> {
+    /// The six shared values (m_mag, K_dst) of parameters `g`.
+    fn shared(&self, g: &[f64]) -> [f64; 6] {
+        let g = self.fixed.as_deref().unwrap_or(g);
+        if self.unit_gain {
+            [g[0], g[1], g[2], 1.0, 1.0, 1.0]
+        } else {
+            [g[0], g[1], g[2], g[3], g[4], g[5]]
+        }
+    }
+
+    /// The model's (bias-free) rates of stretch `j`.
+    pub fn rates(&self, j: usize, g: &[f64], l: &[f64]) -> Vec<Vector3<f64>> {
+        let g = self.shared(g);
+        let mut drive = Eq13 {
+            basis: &self.bases[j],
+            m_mag_s_am2: Vector3::new(g[0], g[1], g[2]),
+            k_dst: Vector3::new(g[3], g[4], g[5]),
+        };
+        match model::body_s(&self.i_s_kgm2) {
+            Some(b) => model::model_rates(
+                &b,
+                UnitQuaternion::identity(),
+                Vector3::new(l[0], l[1], l[2]),
+                &self.data.times[j],
+                &self.sampling,
+                &mut drive,
+            ),
+            None => vec![Vector3::repeat(f64::NAN); self.data.times[j].len()],
+        }
+    }
+}
+
+impl super::lsq::BlockModel for DisturbanceModelFit<'_> {
+    fn n_global(&self) -> usize {
+        match (&self.fixed, self.unit_gain) {
+            (Some(_), _) => 0,
+            (None, true) => 3,
+            (None, false) => 6,
+        }
+    }
+
+    fn n_local(&self) -> usize {
+        3
+    }
+
+    fn n_blocks(&self) -> usize {
+        self.data.times.len()
+    }
+
+    fn block_len(&self, j: usize) -> usize {
+        3 * self.data.times[j].len()
+    }
+
+    fn residuals(&self, j: usize, g: &[f64], l: &[f64], out: &mut [f64]) {
+        let g = self.shared(g);
+        let mut drive = Eq13 {
+            basis: &self.bases[j],
+            m_mag_s_am2: Vector3::new(g[0], g[1], g[2]),
+            k_dst: Vector3::new(g[3], g[4], g[5]),
+        };
+        model::rate_residuals(
+            model::body_s(&self.i_s_kgm2),
+            UnitQuaternion::identity(),
+            Vector3::new(l[0], l[1], l[2]),
+            &self.data.times[j],
+            &self.data.meas[j],
+            &self.bias_s,
+            &self.weights,
+            &self.sampling,
+            &mut drive,
+            out,
+        );
+    }
+
+    fn scales(&self) -> (Vec<f64>, Vec<f64>) {
+        let mut g = vec![1e-2, 1e-2, 1e-2, 1.0, 1.0, 1.0];
+        g.truncate(self.n_global());
+        (g, vec![1e-2; 3])
+    }
+}
+
+/// The joint refinement: everything of steps 1-4 at once on the step-3 stretches — the
+/// inertia shape, the biases, m_mag and K_dst shared, each stretch's ω0 its own — so that no
+/// torque the model neglects biases the others (steps 1-2 neglect eq. 13 over subsets longer
+/// than the eq. 11 window). Starts from the alternation's values.
+pub struct JointFit<'a> {
+    pub shape: super::torque_free::InertiaShape,
+    pub data: &'a SubsetData,
+    pub bases: &'a [Basis],
+    pub sampling: Sampling,
+    pub weights: Vector3<f64>,
+}
+
+impl super::lsq::BlockModel for JointFit<'_> {
+    fn n_global(&self) -> usize {
+        self.shape.n() + 9
+    }
+
+    fn n_local(&self) -> usize {
+        3
+    }
+
+    fn n_blocks(&self) -> usize {
+        self.data.times.len()
+    }
+
+    fn block_len(&self, j: usize) -> usize {
+        3 * self.data.times[j].len()
+    }
+
+    fn residuals(&self, j: usize, g: &[f64], l: &[f64], out: &mut [f64]) {
+        let n = self.shape.n();
+        let bias = Vector3::new(g[n], g[n + 1], g[n + 2]);
+        let mut drive = Eq13 {
+            basis: &self.bases[j],
+            m_mag_s_am2: Vector3::new(g[n + 3], g[n + 4], g[n + 5]),
+            k_dst: Vector3::new(g[n + 6], g[n + 7], g[n + 8]),
+        };
+        model::rate_residuals(
+            model::body_s(&self.shape.matrix(&g[..n])),
+            UnitQuaternion::identity(),
+            Vector3::new(l[0], l[1], l[2]),
+            &self.data.times[j],
+            &self.data.meas[j],
+            &bias,
+            &self.weights,
+            &self.sampling,
+            &mut drive,
+            out,
+        );
+    }
+
+    fn scales(&self) -> (Vec<f64>, Vec<f64>) {
+        let mut g = vec![1.0; self.shape.n()];
+        if self.shape.products {
+            g[2..].fill(1e-2);
+        }
+        g.extend([1e-3; 3]);
+        g.extend([1e-2; 3]);
+        g.extend([1.0; 3]);
+        (g, vec![1e-2; 3])
+    }
+}
