@@ -267,6 +267,11 @@ M.types = {
     { name = "flags", ty = "u32", count = 10, unit = "", doc = "Gyro 1, gyro 2, magnetometer, star tracker, MTQ X, Y, Z, RW X, Y, Z: the simulator's fault-slot bits (its recorder names them)." },
     { name = "live", ty = "u32", count = 1, unit = "", doc = "Live faults injected through `InjectFault` and not yet ended." },
   } },
+  ["AdcsSummary"] = { size = 9, doc = "The attitude at a glance (9 bytes): the unit's mode, the true body rate and the unit's pointing error, as the step thread last published them.", fields = {
+    { name = "mode", ty = "u8", count = 1, unit = "", doc = "The unit's operation mode (a unit-set `OperationMode` value, §6)." },
+    { name = "omega_radps", ty = "f32", count = 1, unit = "rad/s", doc = "|ω|, the magnitude of the true body rate (the plant's, not the unit's estimate)." },
+    { name = "pointing_error_rad", ty = "f32", count = 1, unit = "rad", doc = "The unit's own pointing error estimate (0 while no pointing mode is engaged)." },
+  } },
   ["FaultSpec"] = { size = 35, doc = "A fault to inject (35 bytes).", fields = {
     { name = "device", ty = "DeviceKind", count = 1, unit = "", doc = "Device class." },
     { name = "index", ty = "u8", count = 1, unit = "", doc = "Device index within its class." },
@@ -415,6 +420,7 @@ M.sim = {
   [0xE009] = { name = "GetTiming", request = nil, response = "Timing", doc = "The step thread's timing and lateness." },
   [0xE00A] = { name = "GetLinkCounters", request = "LinkSelect", response = "LinkCounters", doc = "A link's counters." },
   [0xE00B] = { name = "GetActiveFaults", request = nil, response = "ActiveFaults", doc = "Every device's active faults." },
+  [0xE00C] = { name = "GetAdcs", request = nil, response = "AdcsSummary", doc = "The unit's mode, |ω| and pointing error." },
   [0xE010] = { name = "InjectFault", request = "FaultSpec", response = "FaultHandle", doc = "Inject a fault." },
   [0xE011] = { name = "ClearFault", request = "FaultHandle", response = nil, doc = "Clear a fault (or all)." },
   [0xE020] = { name = "Snapshot", request = "SnapshotRequest", response = "SnapshotInfo", doc = "Snapshot the state into the recording." },

@@ -29,6 +29,7 @@ pub fn histogram(
     not_reached: usize,
     bins: usize,
 ) -> Result<(), CampaignError> {
+    crate::plot::register_font();
     let (lo, hi) = span(values);
     let w = (hi - lo) / bins as f64;
     let mut counts = vec![0u32; bins];
@@ -74,6 +75,7 @@ pub fn cdf(
     values: &[f64],
     n_all: usize,
 ) -> Result<(), CampaignError> {
+    crate::plot::register_font();
     let mut v = values.to_vec();
     v.sort_by(f64::total_cmp);
     let (lo, hi) = span(&v);
@@ -116,6 +118,7 @@ pub fn scatter(
     y_label: &str,
     pts: &[(f64, f64)],
 ) -> Result<(), CampaignError> {
+    crate::plot::register_font();
     let xs: Vec<f64> = pts.iter().map(|p| p.0).collect();
     let ys: Vec<f64> = pts.iter().map(|p| p.1).collect();
     let ((x0, x1), (y0, y1)) = (span(&xs), span(&ys));

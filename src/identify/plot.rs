@@ -18,6 +18,7 @@ const AXES: [(&str, RGBColor); 3] = [("X", RED), ("Y", GREEN), ("Z", BLUE)];
 
 /// Draws eq. 12 of `ms` (index on x, Σ|Δω| per axis on y) into `path`.
 pub fn eq12_png(path: &Path, title: &str, ms: &[SubsetMetric]) -> Result<(), PlotError> {
+    crate::plot::register_font();
     let err = |e: String| PlotError {
         path: crate::record::shown(path),
         message: e,

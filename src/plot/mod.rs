@@ -21,8 +21,22 @@ pub mod wheels;
 
 /// Pixel size of every figure (the SVG's too).
 pub const SIZE: (u32, u32) = (1000, 600);
-/// The font family (resolved by fontconfig).
+/// The font family every text is drawn in (plotters' default family, so axis labels too).
 pub const FONT: &str = "sans-serif";
+/// The figures' font, compiled in (`data/fonts/DejaVuSans.ttf`, see `data/README.md`):
+/// plotters' `ab_glyph` text backend draws with it, so no font is looked up at run time.
+const FONT_TTF: &[u8] = include_bytes!("../../data/fonts/DejaVuSans.ttf");
+
+/// Registers [`FONT_TTF`] as [`FONT`] (bold and italic fall back to it), once; every entry
+/// point that draws calls it first. Without it `ab_glyph` has no font and text fails to draw.
+pub fn register_font() {
+    static ONCE: std::sync::Once = std::sync::Once::new();
+    ONCE.call_once(|| {
+        // A parse error cannot happen for the embedded file; if it did, every text draw
+        // would return "no font data" and the figure's error would say so.
+        let _ = plotters::style::register_font(FONT, FontStyle::Normal, FONT_TTF);
+    });
+}
 pub const TITLE_PX: u32 = 24;
 pub const LABEL_PX: u32 = 17;
 pub const TICK_PX: u32 = 14;
@@ -69,6 +83,7 @@ pub trait Figure {
 
 /// Renders `fig` into `dir` as PNG and SVG, [`SIZE`] pixels; returns both paths.
 pub fn save(dir: &Path, fig: &impl Figure) -> Result<[PathBuf; 2], PlotError> {
+    register_font();
     let png = dir.join(format!("{}.png", fig.name()));
     let svg = dir.join(format!("{}.svg", fig.name()));
     let err = |p: &Path, e: DrawError| PlotError::Draw {
