@@ -14,8 +14,8 @@
 //!
 //! * [`dispersions`]: the dispersions file (keys resolved against the config schema, every
 //!   distribution's whole support checked before any run starts) and the per-run draws.
-//! * [`fly`]: one run (the library's [`crate::simulation::Simulation`], as `simulate`) and its
-//!   [`fly::Summary`].
+//! * [`fly`]: one run (the library's [`crate::simulation::Simulation`], as `simulate`, or the
+//!   daemon with the flight software: [`fly_daemon`]) and its [`fly::Summary`].
 //! * [`report`]: percentiles, confidence intervals, the Wilson pass-rate interval, worst runs,
 //!   the most influential dispersed parameter.
 //! * [`plots`]: the report's histograms, CDFs and scatter (PNG).
@@ -28,6 +28,7 @@
 
 pub mod dispersions;
 pub mod fly;
+pub mod fly_daemon;
 pub mod plots;
 pub mod report;
 pub mod slurm;
@@ -63,18 +64,28 @@ pub enum LoopKind {
     /// The unit's own Detumbling mode (B-dot, paper eq. 14) in-process from t = 0: what
     /// `adcs-hil simulate --controller bdot` flies.
     UnitDetumble,
+    /// The product's closed loop: the daemon (`adcs-hil run`, lockstep, a child process)
+    /// served over UDP to the reference flight software (`adcs_fsw`, in this process, with its
+    /// PicSat defaults: the flight software does not know the dispersed truth). Detumble, rate
+    /// damping, acquisition and pointing; what `scripts/run` flies.
+    DaemonFsw,
 }
 
 impl LoopKind {
-    pub const NAMES: &'static [&'static str] = &["unit_detumble"];
+    pub const NAMES: &'static [&'static str] = &["unit_detumble", "daemon_fsw"];
+
+    /// The name the dispersions file gives it.
+    pub fn name(self) -> &'static str {
+        match self {
+            LoopKind::UnitDetumble => "unit_detumble",
+            LoopKind::DaemonFsw => "daemon_fsw",
+        }
+    }
 
     pub fn parse(s: &str) -> Result<Self, String> {
         match s {
             "unit_detumble" => Ok(LoopKind::UnitDetumble),
-            "daemon_fsw" => Err(
-                "`daemon_fsw` (the daemon with adcs-fsw in lockstep) is not supported by campaigns yet; use `unit_detumble`"
-                    .into(),
-            ),
+            "daemon_fsw" => Ok(LoopKind::DaemonFsw),
             _ => Err(format!(
                 "`{s}` is not a loop; known: {}",
                 Self::NAMES.join(", ")
@@ -95,6 +106,9 @@ pub struct Requirements {
     pub peak_wheel_momentum_max_nms: Option<f64>,
     /// |ω| at the end of the run at most this, deg/s.
     pub final_rate_max_degps: Option<f64>,
+    /// Pointing error rms after convergence (tracker valid) at most this, arcsec
+    /// (`daemon_fsw` only: the unit's B-dot does not point).
+    pub pointing_rms_max_arcsec: Option<f64>,
 }
 
 /// `DIR/campaign.json`: what the campaign is. A second `campaign` into the same folder must

@@ -127,7 +127,7 @@ pub const DEVICES_CSV: &str = "devices.csv";
 pub const FAULT_EVENTS_CSV: &str = "fault_events.csv";
 
 /// Short column prefix of each device, in [`DeviceId::DEVICES`] order.
-fn prefix(id: DeviceId) -> &'static str {
+pub(crate) fn prefix(id: DeviceId) -> &'static str {
     match id {
         DeviceId::Gyro1 => "g1",
         DeviceId::Gyro2 => "g2",

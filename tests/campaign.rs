@@ -281,9 +281,9 @@ fn bad_dispersions_are_refused_before_any_run() {
         ),
         (
             "unknown loop",
-            "seed = 1\nloop = \"daemon_fsw\"\n".to_string(),
+            "seed = 1\nloop = \"hardware\"\n".to_string(),
             2,
-            &["`loop`", "not supported"],
+            &["`loop`", "not a loop", "daemon_fsw"],
         ),
     ];
     for (what, text, line, needles) in cases {

@@ -2,7 +2,7 @@
 //!
 //! ```toml
 //! seed = 2026                   # campaign seed: run i's draws come from (seed, i, key)
-//! loop = "unit_detumble"        # the closed loop (see `LoopKind`)
+//! loop = "unit_detumble"        # the closed loop: "unit_detumble" or "daemon_fsw" (`LoopKind`)
 //! duration_s = 5683.0           # optional: overrides scenario.duration_s
 //! detumble_rate_degps = 0.5     # optional: detumbled = |ω| below it to the end (default: the
 //!                               # star tracker's rate limit, devices.star_tracker.max_rate_radps)
@@ -694,6 +694,8 @@ impl Dispersions {
         // The loop in the file too: `simulate` on it flies what the campaign flew.
         match self.loop_kind {
             LoopKind::UnitDetumble => set(&mut t, "controller.mode", Value::String("bdot".into())),
+            // the daemon's unit starts idle; the flight software commands its modes
+            LoopKind::DaemonFsw => set(&mut t, "controller.mode", Value::String("none".into())),
         }
         config::from_table(&t, &self.file).map_err(|e| {
             CampaignError::Invalid(format!(

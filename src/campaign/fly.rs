@@ -51,6 +51,13 @@ pub struct Summary {
     pub acquisition_time_s: Option<f64>,
     /// Largest |h| of any wheel over the run, N·m·s.
     pub peak_wheel_momentum_nms: f64,
+    /// The flight software's pointing converged (its own error below its hold threshold),
+    /// s (`daemon_fsw`; `None` otherwise or never).
+    pub pointing_converged_s: Option<f64>,
+    /// Pointing error of the payload boresight to the target's apparent direction (truth),
+    /// rms and max from convergence while the star tracker is valid, arcsec (`daemon_fsw`).
+    pub pointing_rms_arcsec: Option<f64>,
+    pub pointing_max_arcsec: Option<f64>,
     pub initial_rate_degps: f64,
     pub final_rate_degps: f64,
     /// Devices with a fault active at some step, in `DeviceId::DEVICES` order.
@@ -76,6 +83,9 @@ impl Summary {
             first_below_st_limit_s: None,
             acquisition_time_s: None,
             peak_wheel_momentum_nms: 0.0,
+            pointing_converged_s: None,
+            pointing_rms_arcsec: None,
+            pointing_max_arcsec: None,
             initial_rate_degps: 0.0,
             final_rate_degps: 0.0,
             faults_seen: Vec::new(),
@@ -124,26 +134,46 @@ fn judge(r: &Requirements, s: &Summary) -> Vec<Verdict> {
         r.final_rate_max_degps,
         Some(s.final_rate_degps),
     );
+    add(
+        "pointing_rms_max_arcsec",
+        r.pointing_rms_max_arcsec,
+        s.pointing_rms_arcsec,
+    );
     v
 }
 
-/// Flies run `index` (its config loaded) for `duration_s`; an error ends it as a failed run.
+/// Judges `s` against `r` and sets its verdicts and `pass`.
+pub fn finish(mut s: Summary, r: &Requirements) -> Summary {
+    s.requirements = judge(r, &s);
+    s.pass = s.requirements.iter().all(|v| v.pass);
+    s
+}
+
+/// Flies run `index` (its config loaded from `run_dir/config.toml`) for `duration_s`; an
+/// error ends it as a failed run. `daemon_fsw` records the daemon's run in `run_dir/daemon/`.
 pub fn fly(
     loaded: &LoadedConfig,
+    run_dir: &std::path::Path,
     index: usize,
     loop_kind: LoopKind,
     duration_s: f64,
     detumble_rate_radps: f64,
     req: &Requirements,
 ) -> Summary {
-    match fly_inner(
-        loaded,
-        index,
-        loop_kind,
-        duration_s,
-        detumble_rate_radps,
-        req,
-    ) {
+    let result = match loop_kind {
+        LoopKind::UnitDetumble => fly_inner(
+            loaded,
+            index,
+            loop_kind,
+            duration_s,
+            detumble_rate_radps,
+            req,
+        ),
+        LoopKind::DaemonFsw => {
+            super::fly_daemon::fly(loaded, run_dir, index, duration_s, detumble_rate_radps, req)
+        }
+    };
+    match result {
         Ok(s) => s,
         Err(e) => Summary::failed(index, loop_kind, e),
     }
@@ -161,6 +191,7 @@ fn fly_inner(
     let built = scenario::build_for_run(loaded, duration_s).map_err(|e| e.to_string())?;
     let mode = match loop_kind {
         LoopKind::UnitDetumble => ControllerMode::Bdot,
+        LoopKind::DaemonFsw => return Err("the daemon loop is flown by fly_daemon".into()),
     };
     let mut sim = Simulation::from_parts(c, built.spacecraft, built.plant, Some(mode))
         .map_err(|e| e.to_string())?;
@@ -202,7 +233,7 @@ fn fly_inner(
         st_limit.rate(t, w);
     }
     let end_s = sim.time().as_seconds();
-    let mut summary = Summary {
+    let summary = Summary {
         index,
         status: Status::Ok,
         error: None,
@@ -213,6 +244,9 @@ fn fly_inner(
         first_below_st_limit_s: st_limit.first_below_s,
         acquisition_time_s: acquisition_s,
         peak_wheel_momentum_nms: peak_h,
+        pointing_converged_s: None,
+        pointing_rms_arcsec: None,
+        pointing_max_arcsec: None,
         initial_rate_degps: w0.to_degrees(),
         final_rate_degps: sim.rate_radps().to_degrees(),
         faults_seen: DeviceId::DEVICES
@@ -225,7 +259,5 @@ fn fly_inner(
         requirements: Vec::new(),
         pass: false,
     };
-    summary.requirements = judge(req, &summary);
-    summary.pass = summary.requirements.iter().all(|v| v.pass);
-    Ok(summary)
+    Ok(finish(summary, req))
 }

@@ -178,10 +178,13 @@ pub fn spearman(x: &[f64], y: &[f64]) -> Option<f64> {
 
 /// The metrics reported: name, unit, accessor.
 type Metric = (&'static str, &'static str, fn(&Summary) -> Option<f64>);
-pub const METRICS: [Metric; 5] = [
+pub const METRICS: [Metric; 8] = [
     ("detumble_time_s", "s", |s| s.detumble_time_s),
     ("first_below_st_limit_s", "s", |s| s.first_below_st_limit_s),
     ("acquisition_time_s", "s", |s| s.acquisition_time_s),
+    ("pointing_converged_s", "s", |s| s.pointing_converged_s),
+    ("pointing_rms_arcsec", "arcsec", |s| s.pointing_rms_arcsec),
+    ("pointing_max_arcsec", "arcsec", |s| s.pointing_max_arcsec),
     ("peak_wheel_momentum_nms", "N·m·s", |s| {
         Some(s.peak_wheel_momentum_nms)
     }),

@@ -117,12 +117,14 @@ fn abs(p: &Path) -> Result<PathBuf> {
 
 /// Flies run `index` (its folder's config) and writes its summary; a panic is a failed run.
 fn fly_one(dir: &Path, m: &Manifest, index: usize) -> Summary {
-    let cfg = run_dir(dir, index).join(RUN_CONFIG);
+    let rdir = run_dir(dir, index);
+    let cfg = rdir.join(RUN_CONFIG);
     let result =
         std::panic::catch_unwind(std::panic::AssertUnwindSafe(
             || match adcs_hil::config::load(&cfg) {
                 Ok(loaded) => fly::fly(
                     &loaded,
+                    &rdir,
                     index,
                     m.loop_kind,
                     m.duration_s,
@@ -247,11 +249,11 @@ fn new_campaign(a: NewArgs) -> Result<()> {
         write_atomic(&rd.join(DISPERSED), j.as_bytes())?;
     }
     println!(
-        "adcs-hil campaign: {} ({} runs, {} to fly, loop {:?}, {duration_s} s each)",
+        "adcs-hil campaign: {} ({} runs, {} to fly, loop {}, {duration_s} s each)",
         shown(&out),
         runs,
         todo.len(),
-        manifest.loop_kind
+        manifest.loop_kind.name()
     );
     if todo.is_empty() {
         println!(
@@ -533,13 +535,28 @@ fn report_cmd(dir: &Path) -> Result<()> {
         .iter()
         .filter(|s| s.status == Status::Ok)
         .collect();
-    let metrics: [(&str, &str, Metric); 2] = [
-        ("detumble_time", "detumble time (s)", |s| s.detumble_time_s),
-        ("acquisition_time", "first star-tracker solution (s)", |s| {
-            s.acquisition_time_s
-        }),
+    // (file stem, axis label, the report's metric, the value)
+    let metrics: [(&str, &str, &str, Metric); 3] = [
+        (
+            "detumble_time",
+            "detumble time (s)",
+            "detumble_time_s",
+            |s| s.detumble_time_s,
+        ),
+        (
+            "acquisition_time",
+            "first star-tracker solution (s)",
+            "acquisition_time_s",
+            |s| s.acquisition_time_s,
+        ),
+        (
+            "pointing_rms",
+            "pointing error rms after convergence (arcsec)",
+            "pointing_rms_arcsec",
+            |s| s.pointing_rms_arcsec,
+        ),
     ];
-    for (name, label, get) in metrics {
+    for (name, label, metric, get) in metrics {
         let v: Vec<f64> = ok.iter().filter_map(|s| get(s)).collect();
         if v.is_empty() {
             continue;
@@ -550,7 +567,6 @@ fn report_cmd(dir: &Path) -> Result<()> {
         plots::cdf(&rd.join(&c), name, label, &v, ok.len())?;
         made.push(h);
         made.push(c);
-        let metric = format!("{name}_s");
         if let Some(m) = r.metrics.iter().find(|m| m.name == metric) {
             if let Some((param, rho)) = &m.most_influential {
                 let pts: Vec<(f64, f64)> = r

@@ -11,6 +11,9 @@ use anyhow::{Context, Result};
 use std::path::PathBuf;
 
 #[derive(Debug, clap::Args)]
+#[command(
+    after_help = "Examples:\n  adcs-hil simulate hil-config/picsat.toml --out run --controller none --duration 1200\n  adcs-hil identify run --config hil-config/picsat.toml --out id      # id/report.txt, identified.toml, eq12_*.png\n  adcs-hil identify flight.csv --config my-sat.toml --column time=utc_s --column gyro_x=wx"
+)]
 pub struct Args {
     /// Telemetry CSV (`devices.csv`, or a run folder holding one).
     pub csv: PathBuf,

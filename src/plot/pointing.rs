@@ -40,6 +40,8 @@ pub struct PointingError {
     /// rms over the window, arcsec, and how many rows it holds.
     pub rms_arcsec: f64,
     pub rms_rows: usize,
+    /// The largest error in the window, arcsec (NaN when the window is empty or holds a NaN).
+    pub max_arcsec: f64,
     pub marks: Vec<Mark>,
 }
 
@@ -105,10 +107,18 @@ impl PointingError {
             _ => vec![true; t.len()],
         };
         let (mut sum2, mut n) = (0.0, 0usize);
+        let mut max = f64::NAN;
         for i in 0..t.len() {
             if t[i] >= window.from_s && valid[i] {
                 sum2 += err[i] * err[i];
                 n += 1;
+                // (not `f64::max`: a NaN error must not vanish from the maximum)
+                if n == 1 || err[i] > max || err[i].is_nan() {
+                    max = err[i];
+                }
+                if max.is_nan() {
+                    break;
+                }
             }
         }
         let idx = decimated(t.len(), MAX_POINTS);
@@ -121,6 +131,7 @@ impl PointingError {
                 f64::NAN
             },
             rms_rows: n,
+            max_arcsec: max,
             window,
             marks: run.marks()?,
         }))
