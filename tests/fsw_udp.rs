@@ -369,10 +369,12 @@ fn fsw_follows_a_paced_daemon_and_gives_up_when_it_vanishes() {
     );
     let cmds = std::fs::read_to_string(dir.join("run/commands.csv")).unwrap();
     // SetDipoleAllMtqs is AA 90 (the `id` column): one relax (zero) and one law command per
-    // 1 s cycle (the last second may be missing: the daemon was killed).
+    // 1 s cycle, 200 in 100 s. Less: the rows of the last unflushed half second of wall time
+    // (10 s, 20 commands at 20×: the daemon was killed), and on the wall clock a cycle whose
+    // telemetry comes late is skipped (measured 149-165 on a loaded 2-core machine).
     let dipoles = cmds.lines().filter(|l| l.contains(",aa90,")).count();
     println!("paced: {dipoles} dipole commands in 100 s");
-    assert!(dipoles >= 150, "{dipoles} dipole commands in 100 s");
+    assert!(dipoles >= 130, "{dipoles} dipole commands in 100 s");
 }
 
 /// The flight software with `cfg` on a lockstep daemon of `extra`: the session's parts.

@@ -48,7 +48,7 @@ fn identify_layout(l: &Layout) -> (identify::Identification, synth::Truth) {
 }
 
 #[test]
-fn synthetic_picsat_record_is_identified_within_the_issue_tolerances() {
+fn synthetic_picsat_record_gives_inertia_biases_k_det_and_the_dipole_products_within_tolerance() {
     let (r, truth) = identify_layout(&Layout::paper(7));
     print!("{}", identify::report::text(&r));
     let tf = &r.torque_free;
