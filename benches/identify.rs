@@ -8,20 +8,13 @@
 #[path = "../tests/common/identify.rs"]
 mod synth;
 
-use adcs_hil::identify::{self, telemetry::Mounts, telemetry::Telemetry, Options};
+use adcs_hil::identify::{self, Options};
 use std::time::Instant;
 
 fn identify_layout(l: &synth::Layout) -> (identify::Identification, synth::Truth) {
     let c = synth::config(l);
     let csv = synth::record(l, &c);
-    let tm = Telemetry::parse(
-        &csv,
-        "synthetic.csv",
-        &synth::columns(),
-        true,
-        &Mounts::from_config(&c),
-    )
-    .expect("the synthetic CSV parses");
+    let tm = synth::telemetry(&csv, &c);
     let mut o = Options::for_config(&c);
     o.products = true;
     o.detumble = !l.detumble_s.is_empty();
@@ -36,14 +29,7 @@ fn main() {
     let t0 = Instant::now();
     let csv = synth::record(&l, &c);
     let t_rec = t0.elapsed().as_secs_f64();
-    let tm = Telemetry::parse(
-        &csv,
-        "synthetic.csv",
-        &synth::columns(),
-        true,
-        &Mounts::from_config(&c),
-    )
-    .expect("parses");
+    let tm = synth::telemetry(&csv, &c);
     let mut o = Options::for_config(&c);
     o.products = true;
     let t1 = Instant::now();

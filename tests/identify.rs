@@ -9,21 +9,14 @@
 
 mod common;
 
-use adcs_hil::identify::{self, telemetry::Mounts, telemetry::Telemetry, Options};
+use adcs_hil::identify::{self, Options};
 use common::check::rel_close;
 use common::identify::{self as synth, Layout};
 
 fn identify_layout(l: &Layout) -> (identify::Identification, synth::Truth) {
     let c = synth::config(l);
     let csv = synth::record(l, &c);
-    let tm = Telemetry::parse(
-        &csv,
-        "synthetic.csv",
-        &synth::columns(),
-        true,
-        &Mounts::from_config(&c),
-    )
-    .expect("the synthetic CSV parses");
+    let tm = synth::telemetry(&csv, &c);
     let mut o = Options::for_config(&c);
     o.products = true;
     // One refinement of steps 1-2 before the joint fit (the default is two), for time. The

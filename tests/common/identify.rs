@@ -13,7 +13,7 @@
 
 use adcs_hil::config::Config;
 use adcs_hil::frames::quat_to_wire;
-use adcs_hil::identify::telemetry::Columns;
+use adcs_hil::identify::telemetry::{Columns, Mounts, Telemetry};
 use adcs_hil::simulation::Simulation;
 use adcs_hil::unit::firmware::Window;
 use adcs_hil::unit::ControllerMode;
@@ -196,4 +196,17 @@ pub fn record(l: &Layout, c: &Config) -> String {
         );
     }
     out
+}
+
+/// The synthetic record `csv` of config `c` read as `identify` reads a CSV (its columns, the
+/// config's sensor mounts).
+pub fn telemetry(csv: &str, c: &Config) -> Telemetry {
+    Telemetry::parse(
+        csv,
+        "synthetic.csv",
+        &columns(),
+        true,
+        &Mounts::from_config(c),
+    )
+    .expect("the synthetic CSV parses")
 }
