@@ -9,15 +9,10 @@ fn err(path: &Path, e: impl std::fmt::Display) -> CampaignError {
     CampaignError::Invalid(format!("plot {}: {e}", path.display()))
 }
 
-/// An axis range holding every value, padded 5 % (a single value: ±1 around it).
+/// An axis range holding every finite value, padded 5 % (`adcs-hil plot`'s axis helpers).
 fn span(v: &[f64]) -> (f64, f64) {
-    let lo = v.iter().copied().fold(f64::INFINITY, f64::min);
-    let hi = v.iter().copied().fold(f64::NEG_INFINITY, f64::max);
-    if hi.partial_cmp(&lo) != Some(std::cmp::Ordering::Greater) {
-        return (lo - 1.0, lo + 1.0);
-    }
-    let pad = 0.05 * (hi - lo);
-    (lo - pad, hi + pad)
+    let r = crate::plot::finite_range(v.iter().copied()).unwrap_or((0.0, 0.0));
+    crate::plot::padded(r, 0.05)
 }
 
 /// Histogram of `values` (finite ones; the count of the others in the caption) in `bins` bins.
