@@ -299,10 +299,16 @@ impl Telemetry {
             file: file.clone(),
             message: format!("cannot read: {e}"),
         })?;
-        Self::parse(&text, &file, cols, explicit, mounts)
+        Self::parse(
+            without_torn_row(&text, &file),
+            &file,
+            cols,
+            explicit,
+            mounts,
+        )
     }
 
-    /// As [`Telemetry::read`] from the text of a file named `file`.
+    /// As [`Telemetry::read`] from the text of a file named `file` (taken as it is).
     pub fn parse(
         text: &str,
         file: &str,
@@ -510,5 +516,37 @@ impl Telemetry {
 
     pub fn is_empty(&self) -> bool {
         self.t_s.is_empty()
+    }
+}
+
+/// `text` without a last line the recorder's `kill -9` tore (`crate::record::whole_rows`): one
+/// with no newline and fewer fields than the header, dropped with a warning. A last line that
+/// is only missing its newline (another tool's file) is kept.
+fn without_torn_row<'a>(text: &'a str, file: &str) -> &'a str {
+    let (whole, torn) = crate::record::whole_rows(text);
+    let fields = |l: &str| l.split(',').count();
+    let header = whole.lines().next().map_or(0, fields);
+    if torn.is_empty() || whole.is_empty() || fields(torn) >= header {
+        return text;
+    }
+    tracing::warn!(
+        "{file}:{}: the last row is cut (the recorder was killed while writing it); dropped",
+        whole.lines().count() + 1
+    );
+    whole
+}
+
+#[cfg(test)]
+mod tests {
+    use super::without_torn_row;
+
+    #[test]
+    fn a_torn_last_row_is_dropped_and_a_whole_one_without_newline_kept() {
+        assert_eq!(without_torn_row("t,a,b\n1,2,3\n4,5", "f"), "t,a,b\n1,2,3\n");
+        assert_eq!(
+            without_torn_row("t,a,b\n1,2,3\n4,5,6", "f"),
+            "t,a,b\n1,2,3\n4,5,6"
+        );
+        assert_eq!(without_torn_row("t,a,b\n1,2,3\n", "f"), "t,a,b\n1,2,3\n");
     }
 }
