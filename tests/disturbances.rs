@@ -5,8 +5,8 @@ mod common;
 
 use adcs_hil::constants::{GM_EARTH_EGM2008_M3S2 as MU_EARTH_M3S2, SRP_D_REF_M, SRP_P_REF_NPM2};
 use adcs_hil::dynamics::disturbances::{
-    gravity_gradient_torque_a, residual_dipole_torque, DisturbanceModel, DisturbancesConfig,
-    TorqueInputs,
+    gravity_gradient_torque, gravity_gradient_torque_a, residual_dipole_torque, DisturbanceModel,
+    DisturbancesConfig, TorqueInputs,
 };
 use adcs_hil::dynamics::forces::{
     cannonball_drag_accel, cannonball_srp_accel, panel_drag_accel, panel_srp_accel,
@@ -85,6 +85,29 @@ fn gravity_gradient_vanishes_on_principal_axes_and_peaks_at_45_degrees() {
     for d in directions(50) {
         assert!(gravity_gradient_torque_a(MU_EARTH_M3S2, &(d * r), &sym).norm() < 1e-22);
     }
+}
+
+/// The full-matrix form (what `identify` fits with a trial inertia in S) is the principal-axes
+/// form (A22) rotated: for PicSat's inertia in S with its products, T_S = q_a_s⁻¹ T_A(q_a_s r_S).
+#[test]
+fn gravity_gradient_of_a_full_inertia_matrix_is_the_principal_axes_torque_rotated() {
+    let i_s = nalgebra::Matrix3::new(
+        0.03610, -0.00002, 0.00004, -0.00002, 0.03715, -0.00008, 0.00004, -0.00008, 0.00610,
+    );
+    let pa = adcs_hil::frames::principal_axes(&i_s).expect("symmetric");
+    let r = 6_883_137.0;
+    let mut worst = Worst::new("full-matrix vs principal-axes gravity gradient");
+    for d in directions(50) {
+        let t_s = gravity_gradient_torque(MU_EARTH_M3S2, &(d * r), &i_s);
+        let t_a = gravity_gradient_torque_a(MU_EARTH_M3S2, &(pa.q_a_s * (d * r)), &pa.i_a_kgm2);
+        let want = pa.q_a_s.inverse_transform_vector(&t_a);
+        worst.push((t_s - want).norm() / want.norm().max(1e-12));
+    }
+    assert!(worst.finite_max() <= 1e-9, "relative difference {worst:?}");
+    assert_eq!(
+        gravity_gradient_torque(MU_EARTH_M3S2, &Vector3::zeros(), &i_s),
+        Vector3::zeros()
+    );
 }
 
 #[test]

@@ -120,6 +120,21 @@ pub fn gravity_gradient_torque_a(
     u.cross(&iu) * (3.0 * mu_m3s2 / (r * r * r))
 }
 
+/// Gravity-gradient torque (paper A22) for a full inertia matrix: `3μ/r³ r̂ × (I r̂)`, with
+/// `i_kgm2` and `r_m` in the same body frame. Zero at r = 0.
+pub fn gravity_gradient_torque(
+    mu_m3s2: f64,
+    r_m: &Vector3<f64>,
+    i_kgm2: &nalgebra::Matrix3<f64>,
+) -> Vector3<f64> {
+    let r = r_m.norm();
+    if !(r.is_finite() && r > 0.0) {
+        return Vector3::zeros();
+    }
+    let u = r_m / r;
+    u.cross(&(i_kgm2 * u)) * (3.0 * mu_m3s2 / (r * r * r))
+}
+
 /// Residual-dipole torque (paper A23): `m × B` (any frame, both in the same one).
 pub fn residual_dipole_torque(m_am2: &Vector3<f64>, b_t: &Vector3<f64>) -> Vector3<f64> {
     m_am2.cross(b_t)

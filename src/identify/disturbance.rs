@@ -12,13 +12,16 @@
 //! zero there (counted in [`Basis::no_attitude`]). Between samples the torque is interpolated
 //! linearly.
 
-use super::environment::EnvTable;
+use super::environment::{EnvSample, EnvTable};
 use super::model::{self, Drive, Sampling};
 use super::stretches::Span;
 use super::telemetry::Telemetry;
 use super::torque_free::SubsetData;
+use crate::constants::GM_EARTH_EGM2008_M3S2;
 use crate::dynamics::attitude::AttitudeState;
-use crate::dynamics::disturbances::{DisturbanceModel, DisturbancesConfig};
+use crate::dynamics::disturbances::{
+    gravity_gradient_torque, DisturbanceModel, DisturbancesConfig,
+};
 use nalgebra::{Matrix3, UnitQuaternion, Vector3};
 
 /// Longest time an attitude is carried on the gyro from the last star-tracker fix, s.
@@ -61,12 +64,18 @@ pub fn attitudes(tm: &Telemetry, bias_s: &Vector3<f64>) -> Vec<Option<UnitQuater
     out
 }
 
-/// The torque's inputs along one stretch: per sample, the gain-free sum of drag, SRP and
-/// gravity gradient, and the field, in S.
+/// The torque's inputs along one stretch: per sample, the gain-free sum of drag and SRP, the
+/// gravity gradient's geometry, and the field, in S. The gravity gradient is kept as geometry
+/// because it depends on the inertia being fitted (a basis built with steps 1-2's inertia made
+/// it 13 % wrong once the joint fit moved the inertia, and K_dst 22 % wrong with it).
 #[derive(Debug, Clone)]
 pub struct Basis {
     pub t_s: Vec<f64>,
+    /// Drag + SRP, N·m.
     pub t_other_s_nm: Vec<Vector3<f64>>,
+    /// The geocentric position in S for the gravity gradient, m (zero without an attitude or
+    /// with the term off).
+    pub r_s_m: Vec<Vector3<f64>>,
     pub b_s_t: Vec<Vector3<f64>>,
     /// Samples without an attitude (drag, SRP, gravity gradient zero there).
     pub no_attitude: usize,
@@ -74,26 +83,71 @@ pub struct Basis {
     pub no_field: usize,
 }
 
-/// The disturbance model of `cfg` without the residual dipole and with unit gain, for the
-/// inertia `i_s` (its principal axes for the gravity gradient).
+/// The disturbance terms of eq. 13 other than the residual dipole, with unit gain.
+pub struct OtherTerms {
+    /// Drag and SRP (`dynamics::disturbances`; its gravity gradient and dipole off).
+    pub model: DisturbanceModel,
+    pub gravity_gradient: bool,
+}
+
+impl OtherTerms {
+    /// Drag + SRP, the geocentric position (zero with the gravity gradient off) and the field,
+    /// in S, at one sample with attitude `q_s_i` and (optionally) a magnetometer reading.
+    fn inputs(
+        &self,
+        e: &EnvSample,
+        q_s_i: &UnitQuaternion<f64>,
+        mag: Option<Vector3<f64>>,
+    ) -> (Vector3<f64>, Vector3<f64>, Vector3<f64>) {
+        let inp = e.torque_inputs(q_s_i, &UnitQuaternion::identity(), mag);
+        let r_s = if self.gravity_gradient {
+            inp.r_a_m
+        } else {
+            Vector3::zeros()
+        };
+        (self.model.torques(&inp).total_s_nm, r_s, inp.b_s_t)
+    }
+
+    /// Drag + SRP + gravity gradient for inertia `i_s_kgm2` (S, N·m), and the field in S.
+    pub fn torque_s(
+        &self,
+        e: &EnvSample,
+        q_s_i: &UnitQuaternion<f64>,
+        mag: Option<Vector3<f64>>,
+        i_s_kgm2: &Matrix3<f64>,
+    ) -> (Vector3<f64>, Vector3<f64>) {
+        let (t, r_s, b) = self.inputs(e, q_s_i, mag);
+        (t + gravity_gradient_s(&r_s, i_s_kgm2), b)
+    }
+}
+
+/// The gravity gradient (A22) in S for the position `r_s_m` in S (zero at r = 0).
+fn gravity_gradient_s(r_s_m: &Vector3<f64>, i_s_kgm2: &Matrix3<f64>) -> Vector3<f64> {
+    gravity_gradient_torque(GM_EARTH_EGM2008_M3S2, r_s_m, i_s_kgm2)
+}
+
+/// The terms of `cfg` other than the residual dipole, with unit gain.
 pub fn other_terms_model(
     cfg: &DisturbancesConfig,
     c: &crate::config::Config,
-    i_s: &Matrix3<f64>,
-) -> Result<DisturbanceModel, String> {
-    let pa = crate::frames::principal_axes(i_s).map_err(|e| e.to_string())?;
+) -> Result<OtherTerms, String> {
     let mut d = cfg.clone();
     d.residual_dipole = false;
+    d.gravity_gradient = false;
     d.k_dst = [1.0; 3];
     let surfaces = crate::scenario::surface_model(c).map_err(|e| e.to_string())?;
-    DisturbanceModel::new(
+    let model = DisturbanceModel::new(
         &d,
         surfaces,
         c.environment.solar_pressure,
-        pa.i_a_kgm2,
-        pa.q_a_s,
+        Vector3::repeat(1.0),
+        UnitQuaternion::identity(),
     )
-    .map_err(|e| format!("{e:?}"))
+    .map_err(|e| format!("{e:?}"))?;
+    Ok(OtherTerms {
+        model,
+        gravity_gradient: cfg.gravity_gradient,
+    })
 }
 
 impl Basis {
@@ -102,11 +156,12 @@ impl Basis {
         span: &Span,
         q_s_i: &[Option<UnitQuaternion<f64>>],
         env: &EnvTable,
-        other: &DisturbanceModel,
+        other: &OtherTerms,
     ) -> Self {
         let mut b = Basis {
             t_s: Vec::with_capacity(span.len()),
             t_other_s_nm: Vec::with_capacity(span.len()),
+            r_s_m: Vec::with_capacity(span.len()),
             b_s_t: Vec::with_capacity(span.len()),
             no_attitude: 0,
             no_field: 0,
@@ -115,14 +170,14 @@ impl Basis {
             let t = tm.t_s[k];
             let e = env.at(t);
             let mag = tm.b_s_t.as_ref().and_then(|m| m[k]);
-            let (t_other, field) = match q_s_i[k] {
+            let (t_other, r_s, field) = match q_s_i[k] {
                 Some(q) => {
-                    let inp = e.torque_inputs(&q, &other.q_a_s(), mag);
-                    (other.torques(&inp).total_s_nm, Some(inp.b_s_t))
+                    let (t, r_s, b) = other.inputs(&e, &q, mag);
+                    (t, r_s, Some(b))
                 }
                 None => {
                     b.no_attitude += 1;
-                    (Vector3::zeros(), mag)
+                    (Vector3::zeros(), Vector3::zeros(), mag)
                 }
             };
             if field.is_none() {
@@ -130,42 +185,45 @@ impl Basis {
             }
             b.t_s.push(t);
             b.t_other_s_nm.push(t_other);
+            b.r_s_m.push(r_s);
             b.b_s_t.push(field.unwrap_or_else(Vector3::zeros));
         }
         b
     }
 
-    /// Linear interpolation of (T_other, B) at `t` (clamped to the stretch).
-    fn at(&self, t: f64) -> (Vector3<f64>, Vector3<f64>) {
+    /// Linear interpolation of (drag + SRP, position, B) at `t` (clamped to the stretch).
+    fn at(&self, t: f64) -> (Vector3<f64>, Vector3<f64>, Vector3<f64>) {
         let n = self.t_s.len();
+        let pick = |i: usize| (self.t_other_s_nm[i], self.r_s_m[i], self.b_s_t[i]);
         if n == 1 || t <= self.t_s[0] {
-            return (self.t_other_s_nm[0], self.b_s_t[0]);
+            return pick(0);
         }
         if t >= self.t_s[n - 1] {
-            return (self.t_other_s_nm[n - 1], self.b_s_t[n - 1]);
+            return pick(n - 1);
         }
         let i = self.t_s.partition_point(|&x| x <= t) - 1;
         let f = (t - self.t_s[i]) / (self.t_s[i + 1] - self.t_s[i]);
-        (
-            self.t_other_s_nm[i] + (self.t_other_s_nm[i + 1] - self.t_other_s_nm[i]) * f,
-            self.b_s_t[i] + (self.b_s_t[i + 1] - self.b_s_t[i]) * f,
-        )
+        let l = |a: &[Vector3<f64>]| a[i] + (a[i + 1] - a[i]) * f;
+        (l(&self.t_other_s_nm), l(&self.r_s_m), l(&self.b_s_t))
     }
 }
 
-/// Eq. 13's torque along a stretch for m_mag and K_dst.
+/// Eq. 13's torque along a stretch for m_mag and K_dst, with the gravity gradient of the
+/// inertia `i_s_kgm2`.
 pub struct Eq13<'a> {
     pub basis: &'a Basis,
     pub m_mag_s_am2: Vector3<f64>,
     pub k_dst: Vector3<f64>,
+    pub i_s_kgm2: Matrix3<f64>,
 }
 
 impl Drive for Eq13<'_> {
     fn torque_s(&self, t_s: f64, _s: &AttitudeState) -> Vector3<f64> {
-        let (t_other, b) = self.basis.at(t_s);
+        let (t_ds, r_s, b) = self.basis.at(t_s);
+        let t_gg = gravity_gradient_s(&r_s, &self.i_s_kgm2);
         // eq. 13: K_dst ⊙ (T_d + T_srp + T_gg + m_mag × B)
         self.k_dst
-            .component_mul(&(t_other + self.m_mag_s_am2.cross(&b)))
+            .component_mul(&(t_ds + t_gg + self.m_mag_s_am2.cross(&b)))
     }
 }
 
@@ -200,6 +258,7 @@ impl DisturbanceModelFit<'_> {
             basis: &self.bases[j],
             m_mag_s_am2: Vector3::new(g[0], g[1], g[2]),
             k_dst: Vector3::new(g[3], g[4], g[5]),
+            i_s_kgm2: self.i_s_kgm2,
         };
         match model::body_s(&self.i_s_kgm2) {
             Some(b) => model::model_rates(
@@ -242,6 +301,7 @@ impl super::lsq::BlockModel for DisturbanceModelFit<'_> {
             basis: &self.bases[j],
             m_mag_s_am2: Vector3::new(g[0], g[1], g[2]),
             k_dst: Vector3::new(g[3], g[4], g[5]),
+            i_s_kgm2: self.i_s_kgm2,
         };
         model::rate_residuals(
             model::body_s(&self.i_s_kgm2),
@@ -264,10 +324,52 @@ impl super::lsq::BlockModel for DisturbanceModelFit<'_> {
     }
 }
 
+/// Eq. 13's m_mag and K_dst in coordinates where the fit's valley is straight:
+/// `g = (K_x K_y K_z)^⅓`, `a = ln(K_x/g)`, `b = ln(K_y/g)` (so `K_z/g = e^{−a−b}`) and
+/// `m' = g m_mag`. Then `K ⊙ (T_o + m × B) = k̂ ⊙ (g T_o + m' × B)` with `k̂ = K/g`: the
+/// dominant `m × B` term fixes `m'`, `a` and `b`, and `g` enters only through the small drag,
+/// SRP and gravity-gradient terms, linearly. In (m_mag, K_dst) the same valley is the curved
+/// `K m = const`, which a Levenberg-Marquardt step (a straight line) can only follow in short
+/// steps.
+pub mod gains {
+    use nalgebra::{DMatrix, Vector3};
+
+    /// `[m'_x, m'_y, m'_z, a, b, g]` of `m_mag`, `k_dst` (all K_dst > 0).
+    pub fn to_fit(m: &Vector3<f64>, k: &Vector3<f64>) -> [f64; 6] {
+        let g = (k.x * k.y * k.z).cbrt();
+        [m.x * g, m.y * g, m.z * g, (k.x / g).ln(), (k.y / g).ln(), g]
+    }
+
+    /// `(m_mag, K_dst)` of the fit coordinates `p` (see [`to_fit`]).
+    pub fn from_fit(p: &[f64]) -> (Vector3<f64>, Vector3<f64>) {
+        let g = p[5];
+        let k = Vector3::new(p[3].exp(), p[4].exp(), (-p[3] - p[4]).exp()) * g;
+        (Vector3::new(p[0], p[1], p[2]) / g, k)
+    }
+
+    /// ∂(m_mag, K_dst)/∂p at `p`: 6×6, for the covariance by the delta method.
+    pub fn jacobian(p: &[f64]) -> DMatrix<f64> {
+        let g = p[5];
+        let e = [p[3].exp(), p[4].exp(), (-p[3] - p[4]).exp()];
+        let mut j = DMatrix::zeros(6, 6);
+        for i in 0..3 {
+            j[(i, i)] = 1.0 / g;
+            j[(i, 5)] = -p[i] / (g * g);
+            j[(3 + i, 5)] = e[i];
+        }
+        j[(3, 3)] = g * e[0];
+        j[(4, 4)] = g * e[1];
+        j[(5, 3)] = -g * e[2];
+        j[(5, 4)] = -g * e[2];
+        j
+    }
+}
+
 /// The joint refinement: everything of steps 1-4 at once on the step-3 stretches — the
-/// inertia shape, the biases, m_mag and K_dst shared, each stretch's ω0 its own — so that no
-/// torque the model neglects biases the others (steps 1-2 neglect eq. 13 over subsets longer
-/// than the eq. 11 window). Starts from the alternation's values.
+/// inertia shape, the biases, m_mag and K_dst shared (in [`gains`] coordinates), each
+/// stretch's ω0 its own — so that no torque the model neglects biases the others (steps 1-2
+/// neglect eq. 13 over subsets longer than the eq. 11 window). Starts from the alternation's
+/// values.
 pub struct JointFit<'a> {
     pub shape: super::torque_free::InertiaShape,
     pub data: &'a SubsetData,
@@ -296,13 +398,16 @@ impl super::lsq::BlockModel for JointFit<'_> {
     fn residuals(&self, j: usize, g: &[f64], l: &[f64], out: &mut [f64]) {
         let n = self.shape.n();
         let bias = Vector3::new(g[n], g[n + 1], g[n + 2]);
+        let (m_mag_s_am2, k_dst) = gains::from_fit(&g[n + 3..n + 9]);
+        let i_s_kgm2 = self.shape.matrix(&g[..n]);
         let mut drive = Eq13 {
             basis: &self.bases[j],
-            m_mag_s_am2: Vector3::new(g[n + 3], g[n + 4], g[n + 5]),
-            k_dst: Vector3::new(g[n + 6], g[n + 7], g[n + 8]),
+            m_mag_s_am2,
+            k_dst,
+            i_s_kgm2,
         };
         model::rate_residuals(
-            model::body_s(&self.shape.matrix(&g[..n])),
+            model::body_s(&i_s_kgm2),
             UnitQuaternion::identity(),
             Vector3::new(l[0], l[1], l[2]),
             &self.data.times[j],
@@ -321,8 +426,26 @@ impl super::lsq::BlockModel for JointFit<'_> {
             g[2..].fill(1e-2);
         }
         g.extend([1e-3; 3]);
-        g.extend([1e-2; 3]);
-        g.extend([1.0; 3]);
+        g.extend([1e-2, 1e-2, 1e-2, 0.1, 0.1, 1.0]);
         (g, vec![1e-2; 3])
+    }
+}
+
+impl JointFit<'_> {
+    /// The fit's parameters and covariance with [`gains`] coordinates mapped back to
+    /// `[shape, bias, m_mag, K_dst, ω0…]` (covariance by the delta method).
+    pub fn to_mk(&self, f: &super::lsq::Fit) -> super::lsq::Fit {
+        let o = self.shape.n() + 3;
+        let p = &f.x[o..o + 6];
+        let (m, k) = gains::from_fit(p);
+        let mut out = f.clone();
+        out.x[o..o + 3].copy_from_slice(m.as_slice());
+        out.x[o + 3..o + 6].copy_from_slice(k.as_slice());
+        if let Some(c) = &f.cov {
+            let mut g = nalgebra::DMatrix::identity(c.nrows(), c.ncols());
+            g.view_mut((o, o), (6, 6)).copy_from(&gains::jacobian(p));
+            out.cov = Some(&g * c * g.transpose());
+        }
+        out
     }
 }

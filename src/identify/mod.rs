@@ -305,7 +305,7 @@ pub fn identify(
             let d = disturbance.as_ref().expect("just set");
             let m = Vector3::from(d.m_mag_s_am2.map(|e| e.value));
             let k = Vector3::from(d.k_dst.map(|e| e.value));
-            let other = disturbance::other_terms_model(&c.disturbances, c, &s12.i_s)
+            let other = disturbance::other_terms_model(&c.disturbances, c)
                 .map_err(IdentifyError::Invalid)?;
             let b_id: Vec<disturbance::Basis> = id_spans
                 .iter()
@@ -329,8 +329,8 @@ pub fn identify(
     let n = shape.n();
     let mut joint: Option<Fit> = None;
     if let Some(d) = disturbance.as_mut() {
-        let other = disturbance::other_terms_model(&c.disturbances, c, &s12.i_s)
-            .map_err(IdentifyError::Invalid)?;
+        let other =
+            disturbance::other_terms_model(&c.disturbances, c).map_err(IdentifyError::Invalid)?;
         let (jid, _) = stretches::split(&open, o.rule);
         let jspans = spans(&jid);
         let jdata = SubsetData::new(tm, &jspans);
@@ -339,9 +339,16 @@ pub fn identify(
             .map(|s| disturbance::Basis::new(tm, s, &q_s_i, &env, &other))
             .collect();
         let mut x0 = s12.fit.x[..n + 3].to_vec();
-        x0.extend(d.m_mag_s_am2.map(|e| e.value));
-        x0.extend(d.k_dst.map(|e| e.value));
-        x0.extend(jdata.omega0_guess(&s12.bias));
+        let (m0, k0) = (
+            Vector3::from(d.m_mag_s_am2.map(|e| e.value)),
+            Vector3::from(d.k_dst.map(|e| e.value)),
+        );
+        if k0.iter().any(|k| !(*k > 0.0 && k.is_finite())) {
+            return Err(IdentifyError::Invalid(format!(
+                "steps 3-4 gave a K_dst of {k0:?}: eq. 13's gains must be positive"
+            )));
+        }
+        x0.extend(disturbance::gains::to_fit(&m0, &k0));
         let jm = disturbance::JointFit {
             shape,
             data: &jdata,
@@ -349,7 +356,9 @@ pub fn identify(
             sampling: o.sampling,
             weights: s12.weights,
         };
+        x0.extend(jdata.omega0_guess(&s12.bias));
         let jf = lsq::fit(&jm, &x0);
+        let jf = jm.to_mk(&jf);
         d.m_mag_s_am2 = [est(&jf, n + 3), est(&jf, n + 4), est(&jf, n + 5)];
         d.k_dst = [est(&jf, n + 6), est(&jf, n + 7), est(&jf, n + 8)];
         d.correlation = jf
@@ -388,7 +397,7 @@ pub fn identify(
 
     // Eq. 11 with the config's disturbance values along the data.
     let prior_dist =
-        disturbance::other_terms_model(&c.disturbances, c, &i_s).map_err(IdentifyError::Invalid)?;
+        disturbance::other_terms_model(&c.disturbances, c).map_err(IdentifyError::Invalid)?;
     let i_inv = i_s.try_inverse().unwrap_or_else(Matrix3::zeros);
     let mut alpha_max: f64 = 0.0;
     let mut alpha_seen = false;
@@ -399,12 +408,9 @@ pub fn identify(
             let m_mag = Vector3::from(c.disturbances.m_mag_s_am2);
             let t_dst = match q_s_i[k] {
                 Some(q) => {
-                    let inp = env
-                        .at(tm.t_s[k])
-                        .torque_inputs(&q, &prior_dist.q_a_s(), mag);
-                    let other = prior_dist.torques(&inp).total_s_nm;
+                    let (other, b_s) = prior_dist.torque_s(&env.at(tm.t_s[k]), &q, mag, &i_s);
                     // eq. 13
-                    Some(k_dst.component_mul(&(other + m_mag.cross(&inp.b_s_t))))
+                    Some(k_dst.component_mul(&(other + m_mag.cross(&b_s))))
                 }
                 None => mag.map(|b| k_dst.component_mul(&m_mag.cross(&b))),
             };
@@ -595,7 +601,7 @@ fn steps_3_4(
     o: &Options,
 ) -> Result<DisturbanceResult, String> {
     use disturbance::{Basis, DisturbanceModelFit};
-    let other = disturbance::other_terms_model(&c.disturbances, c, i_s)?;
+    let other = disturbance::other_terms_model(&c.disturbances, c)?;
     let (id, val) = stretches::split(open, o.rule);
     if id.is_empty() {
         return Err("no identification stretch".into());

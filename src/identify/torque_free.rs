@@ -174,6 +174,7 @@ impl TorqueFreeModel<'_> {
                     basis: &b[j],
                     m_mag_s_am2: m,
                     k_dst: k,
+                    i_s_kgm2: i_s,
                 };
                 model::model_rates(&body, q0, w0, t, s, &mut d)
             }
@@ -216,6 +217,7 @@ impl BlockModel for TorqueFreeModel<'_> {
                     basis: &b[j],
                     m_mag_s_am2: m,
                     k_dst: k,
+                    i_s_kgm2: i_s,
                 };
                 model::rate_residuals(body, q0, w0, t, meas, &bias, w, s, &mut d, out)
             }
