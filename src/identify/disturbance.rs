@@ -8,9 +8,10 @@
 //! valid (else the IGRF of the rebuilt environment rotated by the attitude); the attitude from
 //! the star tracker, carried on the gyro between fixes ([`attitudes`]), which
 //! the drag, SRP and gravity-gradient terms need (`dynamics::disturbances`, with the
-//! identified inertia's principal axes). Without an attitude at a sample those three terms are
-//! zero there (counted in [`Basis::no_attitude`]). Between samples the torque is interpolated
-//! linearly.
+//! identified inertia's principal axes). Samples without an attitude are left out of the fits
+//! (`identify::attitude_spans`): those three terms are unknown there, and taking them as zero
+//! biased K_dst (-66 % on a synthetic record whose tracker needed 13 s to its first fix). Between
+//! samples the torque is interpolated linearly.
 
 use super::environment::{EnvSample, EnvTable};
 use super::model::{self, Drive, Sampling};
@@ -32,9 +33,11 @@ pub const MAX_GYRO_PROPAGATION_S: f64 = 1800.0;
 pub const MAX_CARRY_GAP_S: f64 = 10.0;
 
 /// The attitude at every telemetry sample (GCRF → S): the star tracker's where it is valid,
-/// else the last one carried forward on the bias-corrected gyro (eq. A9 over each sample
-/// interval with the reading, the interval's mean rate: q_k = exp(−ω Δt) ⊗ q_{k−1}) for up to
-/// [`MAX_GYRO_PROPAGATION_S`] and across gaps of at most [`MAX_CARRY_GAP_S`]; `None` beyond.
+/// turned from the solution's own time to the sample's on the bias-corrected gyro (the
+/// tracker's latency: its 0.2-0.4 s at ~0.03 rad/s was a 9e-3 rad error); else the last one
+/// carried forward on the gyro (eq. A9 over each sample interval with the reading, the
+/// interval's mean rate: q_k = exp(−ω Δt) ⊗ q_{k−1}) for up to [`MAX_GYRO_PROPAGATION_S`]
+/// and across gaps of at most [`MAX_CARRY_GAP_S`]; `None` beyond.
 pub fn attitudes(tm: &Telemetry, bias_s: &Vector3<f64>) -> Vec<Option<UnitQuaternion<f64>>> {
     let Some(st) = &tm.q_s_i else {
         return vec![None; tm.len()];
@@ -42,7 +45,10 @@ pub fn attitudes(tm: &Telemetry, bias_s: &Vector3<f64>) -> Vec<Option<UnitQuater
     let mut out = Vec::with_capacity(tm.len());
     let mut carried: Option<(UnitQuaternion<f64>, f64)> = None; // (q, time of the last fix)
     for (k, st_k) in st.iter().enumerate() {
-        if let Some(q) = *st_k {
+        let age = tm.st_t_s.as_ref().map_or(0.0, |ts| tm.t_s[k] - ts[k]);
+        if let Some(q) = st_k.filter(|_| age.is_finite() && age.abs() <= MAX_CARRY_GAP_S) {
+            let w = tm.omega_s_radps[k] - bias_s;
+            let q = UnitQuaternion::from_scaled_axis(-w * age) * q;
             carried = Some((q, tm.t_s[k]));
             out.push(Some(q));
             continue;
@@ -91,6 +97,11 @@ pub struct OtherTerms {
 }
 
 impl OtherTerms {
+    /// Whether any term needs the attitude (drag, SRP, gravity gradient).
+    pub fn needs_attitude(&self) -> bool {
+        self.gravity_gradient || self.model.any_term()
+    }
+
     /// Drag + SRP, the geocentric position (zero with the gravity gradient off) and the field,
     /// in S, at one sample with attitude `q_s_i` and (optionally) a magnetometer reading.
     fn inputs(
@@ -447,5 +458,46 @@ impl JointFit<'_> {
             out.cov = Some(&g * c * g.transpose());
         }
         out
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::attitudes;
+    use crate::identify::telemetry::Telemetry;
+    use nalgebra::{UnitQuaternion, Vector3};
+
+    /// A tracker solution 0.3 s older than its row is turned to the row's time on the gyro
+    /// (constant rate: exact), and without the solution times the row's time is assumed.
+    #[test]
+    fn a_tracker_solution_is_turned_from_its_own_time_to_the_rows() {
+        let w = Vector3::new(0.01, -0.02, 0.03);
+        let bias = Vector3::new(1e-3, 0.0, -1e-3);
+        // q_s_i(t) = exp(−ω t) ⊗ q0 for a constant body rate ω (the module's convention).
+        let q0 = UnitQuaternion::from_euler_angles(0.3, -0.2, 1.0);
+        let q_at = |t: f64| UnitQuaternion::from_scaled_axis(-w * t) * q0;
+        let t_s: Vec<f64> = (0..5).map(|k| 10.0 + k as f64).collect();
+        let st_t: Vec<f64> = t_s.iter().map(|t| t - 0.3).collect();
+        let tm = Telemetry {
+            t_s: t_s.clone(),
+            omega_s_radps: vec![w + bias; 5],
+            gyro_valid: vec![true; 5],
+            q_s_i: Some(st_t.iter().map(|t| Some(q_at(*t))).collect()),
+            st_t_s: Some(st_t),
+            line: (2..7).collect(),
+            ..Default::default()
+        };
+        let q = attitudes(&tm, &bias);
+        for (k, t) in t_s.iter().enumerate() {
+            let err = q[k].expect("a fix").angle_to(&q_at(*t));
+            assert!(err < 1e-12, "row {k}: {err} rad");
+        }
+        let untimed = Telemetry {
+            st_t_s: None,
+            ..tm.clone()
+        };
+        let q = attitudes(&untimed, &bias);
+        let err = q[0].expect("a fix").angle_to(&q_at(t_s[0]));
+        assert!((err - 0.3 * w.norm()).abs() < 1e-9, "{err}");
     }
 }

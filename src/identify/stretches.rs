@@ -217,9 +217,62 @@ pub fn split<T: Copy>(items: &[T], rule: SplitRule) -> (Indexed<T>, Indexed<T>) 
     (id, val)
 }
 
+/// Each span of `items` cut into its maximal runs of samples `keep` accepts, of at least `min`
+/// samples, each with its span's index; and the number of samples left out.
+pub fn cut_where(
+    items: &Indexed<Span>,
+    keep: impl Fn(usize) -> bool,
+    min: usize,
+) -> (Indexed<Span>, usize) {
+    let mut out = Vec::new();
+    let mut dropped = 0;
+    for (i, s) in items {
+        let mut k = s.start;
+        while k < s.end {
+            if !keep(k) {
+                dropped += 1;
+                k += 1;
+                continue;
+            }
+            let start = k;
+            while k < s.end && keep(k) {
+                k += 1;
+            }
+            if k - start >= min.max(1) {
+                out.push((*i, Span { start, end: k }));
+            } else {
+                dropped += k - start;
+            }
+        }
+    }
+    (out, dropped)
+}
+
 #[cfg(test)]
 mod tests {
     use super::*;
+
+    #[test]
+    fn cut_where_keeps_the_runs_of_accepted_samples_with_their_stretch() {
+        let items = vec![
+            (0, Span { start: 0, end: 10 }),
+            (1, Span { start: 20, end: 30 }),
+        ];
+        // Drop samples 3 and 4, 21 and 25; runs shorter than 3 go too.
+        let keep = |k: usize| ![3, 4, 21, 25].contains(&k);
+        let (cut, dropped) = cut_where(&items, keep, 3);
+        assert_eq!(
+            cut,
+            vec![
+                (0, Span { start: 0, end: 3 }),
+                (0, Span { start: 5, end: 10 }),
+                (1, Span { start: 22, end: 25 }),
+                (1, Span { start: 26, end: 30 }),
+            ]
+        );
+        // 3, 4, 21, 25, and the run 20..21.
+        assert_eq!(dropped, 5);
+    }
 
     #[test]
     fn the_papers_stretches_give_63_subsets() {

@@ -24,9 +24,13 @@ pub struct Columns {
     pub gyro_fresh: Option<String>,
     pub mag: Option<[String; 3]>,
     pub mag_valid: Option<String>,
+    /// The magnetometer reading's own measurement time, s (optional: without it, the row's).
+    pub mag_time: Option<String>,
     /// Scalar-first quaternion GCRF → star-tracker frame.
     pub st_q: Option<[String; 4]>,
     pub st_valid: Option<String>,
+    /// The star-tracker solution's own (exposure) time, s (optional: without it, the row's).
+    pub st_time: Option<String>,
     /// Magnetorquer commands (or actual dipoles), A·m², per rod. The default is the
     /// commands: an undriven rod's remanence keeps its actual dipole off zero.
     pub mtq: Option<[String; 3]>,
@@ -49,8 +53,10 @@ impl Default for Columns {
             gyro_fresh: Some("g1_fresh".into()),
             mag: Some(s3("mag_", ["bx_t", "by_t", "bz_t"])),
             mag_valid: Some("mag_valid".into()),
+            mag_time: Some("mag_t_meas_s".into()),
             st_q: Some(["st_q0", "st_q1", "st_q2", "st_q3"].map(String::from)),
             st_valid: Some("st_valid".into()),
+            st_time: Some("st_t_meas_s".into()),
             mtq: Some(s3("mtq_", ["x_cmd_am2", "y_cmd_am2", "z_cmd_am2"])),
             wheels: Some(s3(
                 "rw_",
@@ -67,8 +73,8 @@ impl Default for Columns {
 
 impl Columns {
     /// Sets one column from `KEY=NAME` (keys: time, gyro_x/y/z, gyro_valid, gyro_fresh,
-    /// mag_x/y/z, mag_valid, st_q0..3, st_valid, mtq_x/y/z, rw_x/y/z, mode). An empty NAME
-    /// drops an optional column (and its group).
+    /// mag_x/y/z, mag_valid, mag_time, st_q0..3, st_valid, st_time, mtq_x/y/z, rw_x/y/z, mode).
+    /// An empty NAME drops an optional column (and its group).
     pub fn set(&mut self, spec: &str) -> Result<(), String> {
         let (k, v) = spec
             .split_once('=')
@@ -93,6 +99,8 @@ impl Columns {
             "gyro_fresh" => self.gyro_fresh = opt(&v),
             "mag_valid" => self.mag_valid = opt(&v),
             "st_valid" => self.st_valid = opt(&v),
+            "mag_time" => self.mag_time = opt(&v),
+            "st_time" => self.st_time = opt(&v),
             "mode" => self.mode = opt(&v),
             k => {
                 if let Some(i) = axis(k, "gyro_") {
@@ -116,7 +124,8 @@ impl Columns {
                 } else {
                     return Err(format!(
                         "column key `{k}`: expected time, gyro_x/y/z, gyro_valid, gyro_fresh, \
-                         mag_x/y/z, mag_valid, st_q0..3, st_valid, mtq_x/y/z, rw_x/y/z or mode"
+                         mag_x/y/z, mag_valid, mag_time, st_q0..3, st_valid, st_time, \
+                         mtq_x/y/z, rw_x/y/z or mode"
                     ));
                 }
             }
@@ -154,8 +163,11 @@ pub struct Telemetry {
     pub gyro_valid: Vec<bool>,
     /// Magnetometer field in S, T (`None` where absent or invalid).
     pub b_s_t: Option<Vec<Option<Vector3<f64>>>>,
-    /// Attitude GCRF → S from the star tracker (`None` where absent or invalid).
+    /// Attitude GCRF → S from the star tracker (`None` where absent or invalid), at its own
+    /// time [`Telemetry::st_t_s`].
     pub q_s_i: Option<Vec<Option<UnitQuaternion<f64>>>>,
+    /// The star-tracker solution's time, s (with a time column; else the row's time).
+    pub st_t_s: Option<Vec<f64>>,
     /// Magnetorquer dipoles, A·m².
     pub mtq_am2: Option<Vec<[f64; 3]>>,
     /// Wheel speeds, rad/s.
@@ -349,6 +361,17 @@ impl Telemetry {
         } else {
             None
         };
+        // The sensors' own times: optional unless named explicitly with their group.
+        let own_time = |group: bool, name: &Option<String>| {
+            if group {
+                r.opt_index(name)
+                    .or_else(|e| if explicit { Err(e) } else { Ok(None) })
+            } else {
+                Ok(None)
+            }
+        };
+        let i_mt = own_time(i_mag.is_some(), &cols.mag_time)?;
+        let i_stt = own_time(i_st.is_some(), &cols.st_time)?;
         let i_mtq = r.group(&cols.mtq, explicit)?;
         let i_rw = r.group(&cols.wheels, explicit)?;
         let i_mode = r.opt_index(&cols.mode)?;
@@ -356,6 +379,7 @@ impl Telemetry {
         let mut tm = Telemetry {
             b_s_t: i_mag.map(|_| Vec::new()),
             q_s_i: i_st.map(|_| Vec::new()),
+            st_t_s: i_stt.map(|_| Vec::new()),
             mtq_am2: i_mtq.map(|_| Vec::new()),
             wheel_radps: i_rw.map(|_| Vec::new()),
             mode: i_mode.map(|_| Vec::new()),
@@ -456,7 +480,26 @@ impl Telemetry {
                     f(&names[1], ix[1])?,
                     f(&names[2], ix[2])?,
                 );
-                v.push((ok && b.iter().all(|x| x.is_finite())).then(|| q_m * b));
+                let mut b_s = q_m * b;
+                let mut fresh = true;
+                if let Some(i) = i_mt {
+                    // The field a reading of age dt (≤ 1 s) ago, turned to the row's time on
+                    // the row's (raw) gyro rate: B_S(t) = exp(−ω dt) B_S(t − dt) (eq. A9 with
+                    // B fixed in GCRF over dt; the bias, ~1e-3 rad/s, errs by ~1e-4 rad). An
+                    // older reading counts as absent (the environment's IGRF stands in).
+                    let t_m = f(cols.mag_time.as_deref().unwrap_or(""), i)?;
+                    let dt = t - t_m;
+                    let w = tm
+                        .omega_s_radps
+                        .last()
+                        .copied()
+                        .unwrap_or_else(Vector3::zeros);
+                    fresh = dt.is_finite() && dt.abs() <= 1.0 && w.iter().all(|x| x.is_finite());
+                    if ok && fresh {
+                        b_s = UnitQuaternion::from_scaled_axis(-w * dt) * b_s;
+                    }
+                }
+                v.push((ok && fresh && b.iter().all(|x| x.is_finite())).then_some(b_s));
             }
             if let (Some(ix), Some(v)) = (i_st, tm.q_s_i.as_mut()) {
                 let names = cols.st_q.as_ref().expect("group read");
@@ -480,6 +523,10 @@ impl Telemetry {
                         .flatten()
                         .map(|q_st_i| q_st.inverse() * q_st_i),
                 );
+                if let (Some(i), Some(ts)) = (i_stt, tm.st_t_s.as_mut()) {
+                    let t_st = f(cols.st_time.as_deref().unwrap_or(""), i)?;
+                    ts.push(t_st);
+                }
             }
             if let (Some(ix), Some(v)) = (i_mtq, tm.mtq_am2.as_mut()) {
                 let names = cols.mtq.as_ref().expect("group read");
