@@ -25,8 +25,8 @@ pub struct Args {
     #[arg(long)]
     pub out: Option<PathBuf>,
     /// A column name, KEY=NAME (time, gyro_x/y/z, gyro_valid, gyro_fresh, mag_x/y/z,
-    /// mag_valid, st_q0..3, st_valid, mtq_x/y/z, rw_x/y/z, mode); repeatable. Default:
-    /// devices.csv's names.
+    /// mag_valid, mag_time, st_q0..3, st_valid, st_time, mtq_x/y/z, rw_x/y/z, mode);
+    /// repeatable. Default: devices.csv's names.
     #[arg(long = "column")]
     pub columns: Vec<String>,
     /// Fewest consecutive samples in an open-loop stretch (the paper: 10).
@@ -56,6 +56,10 @@ pub struct Args {
     /// Skip the detumble identification.
     #[arg(long)]
     pub no_detumble: bool,
+    /// Take the gyro residuals as white (the paper's plain least squares) even when the config's
+    /// gyro has a Gauss-Markov bias (bias instability), which is otherwise whitened out.
+    #[arg(long)]
+    pub white_noise: bool,
     /// Time of a B-dot control-cycle start, s since the epoch.
     #[arg(long, default_value_t = 0.0)]
     pub bdot_phase_s: f64,
@@ -103,6 +107,9 @@ pub fn run(a: Args) -> Result<()> {
     o.disturbances = !a.no_disturbances;
     o.detumble = !a.no_detumble;
     o.bdot_phase_s = a.bdot_phase_s;
+    if a.white_noise {
+        o.sampling.noise = None;
+    }
     anyhow::ensure!(
         o.subset_s.is_finite() && o.subset_s > 0.0,
         "--subset-s must be > 0, got {}",

@@ -96,7 +96,8 @@ impl Drive for BdotDrive<'_> {
     }
 }
 
-/// The detumble fit: shared k_det, own ω0; inertia, bias and disturbances fixed.
+/// The detumble fit: shared k_det, own ω0 and initial-attitude correction; inertia, bias and
+/// disturbances fixed.
 pub struct DetumbleFit<'a> {
     pub i_s_kgm2: Matrix3<f64>,
     pub bias_s: Vector3<f64>,
@@ -112,13 +113,23 @@ pub struct DetumbleFit<'a> {
 }
 
 impl DetumbleFit<'_> {
-    /// The model's rates of stretch `j` for k_det and ω0.
-    pub fn rates(&self, j: usize, k_det: f64, omega0: Vector3<f64>) -> Vec<Vector3<f64>> {
+    /// Stretch `j`'s initial attitude turned by the rotation vector `dtheta` (its own
+    /// parameters 4-6: the attitude at the start is carried on the gyro from the last
+    /// star-tracker fix, the unit leaving the tracker unused while detumbling, so it is fitted
+    /// with the initial rate: q0 = exp(δθ) ⊗ q0,carried).
+    fn q0(&self, j: usize, dtheta: &[f64]) -> UnitQuaternion<f64> {
+        UnitQuaternion::from_scaled_axis(Vector3::new(dtheta[0], dtheta[1], dtheta[2]))
+            * self.q0_s_i[j]
+    }
+
+    /// The model's rates of stretch `j` for k_det and its own parameters (ω0, δθ0).
+    pub fn rates(&self, j: usize, k_det: f64, l: &[f64]) -> Vec<Vector3<f64>> {
         let mut drive = BdotDrive::new(self.env, self.disturbances, k_det, self.timing);
+        let omega0 = Vector3::new(l[0], l[1], l[2]);
         match model::body_s(&self.i_s_kgm2) {
             Some(b) => model::model_rates(
                 &b,
-                self.q0_s_i[j],
+                self.q0(j, &l[3..6]),
                 omega0,
                 &self.data.times[j],
                 &self.sampling,
@@ -139,7 +150,7 @@ impl BlockModel for DetumbleFit<'_> {
     }
 
     fn n_local(&self) -> usize {
-        3
+        6
     }
 
     fn n_blocks(&self) -> usize {
@@ -155,7 +166,7 @@ impl BlockModel for DetumbleFit<'_> {
         let mut drive = BdotDrive::new(self.env, self.disturbances, g[0], self.timing);
         model::rate_residuals(
             model::body_s(&self.i_s_kgm2),
-            self.q0_s_i[j],
+            self.q0(j, &l[3..6]),
             Vector3::new(l[0], l[1], l[2]),
             &self.data.times[j],
             &self.data.meas[j],
@@ -173,6 +184,6 @@ impl BlockModel for DetumbleFit<'_> {
         } else {
             vec![1.0]
         };
-        (g, vec![1e-2; 3])
+        (g, vec![1e-2, 1e-2, 1e-2, 1e-2, 1e-2, 1e-2])
     }
 }

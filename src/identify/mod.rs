@@ -91,7 +91,10 @@ impl Options {
             products: false,
             sampling: Sampling {
                 gyro_interval_s: c.devices.gyro1.sample_period_s,
-                max_step_s: 0.1,
+                // RK4 at 0.25 s: on a noise-free record the residual at the truth is 2.74e-7
+                // rad/s (2.73e-7 at 0.1 s), against 8.7e-5 of gyro noise.
+                max_step_s: 0.25,
+                noise: gyro_noise(&c.devices.gyro1),
             },
             env_step_s: 1.0,
             disturbances: true,
@@ -100,6 +103,24 @@ impl Options {
             refine_rounds: 3,
         }
     }
+}
+
+/// The gyro noise of a config's gyro, if it has a Gauss-Markov bias to whiten (white noise
+/// alone needs no whitening: the per-axis reweighting of steps 1-2 covers it): the angle random
+/// walk over the output period (`devices::gyro`) and the bias instability's stationary σ.
+pub fn gyro_noise(g: &crate::devices::config::GyroConfig) -> Option<model::GyroNoise> {
+    let gm = Vector3::from(g.bias_instability_radps) / crate::devices::gyro::GM_ADEV_PEAK_FACTOR;
+    let t = g.sample_period_s;
+    let white = Vector3::from(g.arw_rad_per_sqrt_s) / t.sqrt();
+    let usable = gm.iter().all(|s| *s > 0.0)
+        && g.bias_correlation_time_s > 0.0
+        && t > 0.0
+        && white.iter().all(|s| *s > 0.0 && s.is_finite());
+    usable.then_some(model::GyroNoise {
+        white_radps: white,
+        gm_sigma_radps: gm,
+        gm_tau_s: g.bias_correlation_time_s,
+    })
 }
 
 /// One identified value with its standard error.
@@ -148,6 +169,7 @@ pub struct DisturbanceResult {
     pub correlation: Option<nalgebra::DMatrix<f64>>,
     pub fit: Fit,
     pub sets: Sets,
+    /// Samples of the stretches left out for want of an attitude.
     pub samples_without_attitude: usize,
 }
 
@@ -175,6 +197,8 @@ pub struct Identification {
     pub notes: Vec<String>,
     /// The gyro's mount (S → sensor), for the config snippet.
     pub gyro_mount: UnitQuaternion<f64>,
+    /// The correlated gyro noise whitened out of the residuals (`None`: taken as white).
+    pub noise: Option<model::GyroNoise>,
 }
 
 fn est(fit: &Fit, i: usize) -> Estimate {
@@ -332,6 +356,7 @@ pub fn identify(
         let other =
             disturbance::other_terms_model(&c.disturbances, c).map_err(IdentifyError::Invalid)?;
         let (jid, _) = stretches::split(&open, o.rule);
+        let (jid, _) = attitude_spans(jid, &q_s_i, &other, o.stretch.min_samples);
         let jspans = spans(&jid);
         let jdata = SubsetData::new(tm, &jspans);
         let jb: Vec<disturbance::Basis> = jspans
@@ -339,14 +364,20 @@ pub fn identify(
             .map(|s| disturbance::Basis::new(tm, s, &q_s_i, &env, &other))
             .collect();
         let mut x0 = s12.fit.x[..n + 3].to_vec();
-        let (m0, k0) = (
+        let (mut m0, mut k0) = (
             Vector3::from(d.m_mag_s_am2.map(|e| e.value)),
             Vector3::from(d.k_dst.map(|e| e.value)),
         );
         if k0.iter().any(|k| !(*k > 0.0 && k.is_finite())) {
-            return Err(IdentifyError::Invalid(format!(
-                "steps 3-4 gave a K_dst of {k0:?}: eq. 13's gains must be positive"
-            )));
+            // Eq. 13's gains are positive: start from the config's, with the dipole whose
+            // products K_i m_j steps 3-4 found (their well-determined part).
+            notes.push(format!(
+                "steps 3-4 gave K_dst = [{:.3}, {:.3}, {:.3}] (not all positive); the joint fit starts from the config's",
+                k0.x, k0.y, k0.z
+            ));
+            let kc = Vector3::from(c.disturbances.k_dst);
+            m0 *= (k0.abs().iter().product::<f64>() / kc.iter().product::<f64>()).cbrt();
+            k0 = kc;
         }
         x0.extend(disturbance::gains::to_fit(&m0, &k0));
         let jm = disturbance::JointFit {
@@ -358,6 +389,17 @@ pub fn identify(
         };
         x0.extend(jdata.omega0_guess(&s12.bias));
         let jf = lsq::fit(&jm, &x0);
+        // Reweighted with the joint model's own per-axis residual RMS: steps 1-2's weights
+        // came from a torque-free fit whose residuals hold the disturbance torque's effect too.
+        let w = torque_free::axis_rms(&jm, &jf.x, &jm.weights).map(|s| {
+            if s > 0.0 && s.is_finite() {
+                1.0 / s
+            } else {
+                1.0
+            }
+        });
+        let jm = disturbance::JointFit { weights: w, ..jm };
+        let jf = lsq::fit(&jm, &jf.x);
         let jf = jm.to_mk(&jf);
         d.m_mag_s_am2 = [est(&jf, n + 3), est(&jf, n + 4), est(&jf, n + 5)];
         d.k_dst = [est(&jf, n + 6), est(&jf, n + 7), est(&jf, n + 8)];
@@ -392,6 +434,28 @@ pub fn identify(
                 [est(&s12.fit, n), est(&s12.fit, n + 1), est(&s12.fit, n + 2)],
             )
         }
+    };
+    // Eq. 12 on the 100 s subsets for the identified model: after the joint fit, its inertia,
+    // biases and eq. 13 torque (each subset's initial rate fitted), not the intermediate steps
+    // 1-2 pass's.
+    let (id_metric, val_metric) = match (&joint, &disturbance) {
+        (Some(_), Some(d)) => {
+            let other = disturbance::other_terms_model(&c.disturbances, c)
+                .map_err(IdentifyError::Invalid)?;
+            let q_final = disturbance::attitudes(tm, &bias);
+            let b = |v: &[Span]| -> Vec<disturbance::Basis> {
+                v.iter()
+                    .map(|s| disturbance::Basis::new(tm, s, &q_final, &env, &other))
+                    .collect()
+            };
+            let (b_id, b_val) = (b(&id_spans), b(&val_spans));
+            let m = Vector3::from(d.m_mag_s_am2.map(|e| e.value));
+            let k = Vector3::from(d.k_dst.map(|e| e.value));
+            let mut shared = shape.params_of(&i_s);
+            shared.extend(bias.iter());
+            sets12.evaluate(&shared, s12.weights, (&b_id, &b_val, m, k))
+        }
+        _ => (s12.id_metric, s12.val_metric),
     };
     let fit = s12.fit;
 
@@ -458,8 +522,8 @@ pub fn identify(
         fit,
         weights: s12.weights,
         sets: Sets {
-            identification: s12.id_metric,
-            validation: s12.val_metric,
+            identification: id_metric,
+            validation: val_metric,
         },
         omega_min_radps: omega_min,
         alpha_dst_max_ps2: alpha_max,
@@ -500,7 +564,23 @@ pub fn identify(
         detumble,
         notes,
         gyro_mount: telemetry::Mounts::from_config(c).gyro,
+        noise: o.sampling.noise,
     })
+}
+
+/// The stretches `v` cut to their samples with an attitude when eq. 13's other terms need one
+/// (see `disturbance`), and the samples left out.
+fn attitude_spans(
+    v: stretches::Indexed<Span>,
+    q_s_i: &[Option<UnitQuaternion<f64>>],
+    other: &disturbance::OtherTerms,
+    min: usize,
+) -> (stretches::Indexed<Span>, usize) {
+    if other.needs_attitude() {
+        stretches::cut_where(&v, |k| q_s_i[k].is_some(), min)
+    } else {
+        (v, 0)
+    }
 }
 
 /// The subsets of steps 1-2.
@@ -532,6 +612,37 @@ type Refinement<'a> = (
 );
 
 impl Sets12 {
+    /// Eq. 12 of both sets for fixed shared parameters and eq. 13 torque (each subset's
+    /// initial rate fitted).
+    fn evaluate(
+        &self,
+        shared: &[f64],
+        weights: Vector3<f64>,
+        dist: Refinement<'_>,
+    ) -> (Vec<SubsetMetric>, Vec<SubsetMetric>) {
+        let n = self.shape.n();
+        let bias = Vector3::new(shared[n], shared[n + 1], shared[n + 2]);
+        let one = |data: &SubsetData, bases: &[disturbance::Basis], index: &[usize]| {
+            if data.times.is_empty() {
+                return Vec::new();
+            }
+            let m = TorqueFreeModel {
+                shape: self.shape,
+                data,
+                sampling: self.sampling,
+                weights,
+                fixed: Some(shared.to_vec()),
+                disturbance: Some((bases, dist.2, dist.3)),
+            };
+            let f = lsq::fit(&m, &data.omega0_guess(&bias));
+            eq12_of(&m, &f.x, data, &bias, index, |j, l| m.rates(j, &[], l))
+        };
+        (
+            one(&self.id, dist.0, &self.id_index),
+            one(&self.val, dist.1, &self.val_index),
+        )
+    }
+
     /// Steps 1 (fit, reweighted) and 2 (validation) from `x0`, with the eq. 13 torque of a
     /// refinement round or none.
     fn run(&self, x0: &[f64], dist: Option<Refinement<'_>>) -> Step12 {
@@ -603,8 +714,10 @@ fn steps_3_4(
     use disturbance::{Basis, DisturbanceModelFit};
     let other = disturbance::other_terms_model(&c.disturbances, c)?;
     let (id, val) = stretches::split(open, o.rule);
+    let (id, d_id) = attitude_spans(id, q_s_i, &other, o.stretch.min_samples);
+    let (val, d_val) = attitude_spans(val, q_s_i, &other, o.stretch.min_samples);
     if id.is_empty() {
-        return Err("no identification stretch".into());
+        return Err("no identification stretch (with a star-tracker attitude throughout)".into());
     }
     let bases = |v: &[(usize, Span)]| -> Vec<Basis> {
         v.iter()
@@ -618,7 +731,7 @@ fn steps_3_4(
             b.no_field
         ));
     }
-    let no_att: usize = id_b.iter().chain(val_b.iter()).map(|b| b.no_attitude).sum();
+    let no_att = d_id + d_val;
     let spans = |v: &[(usize, Span)]| v.iter().map(|(_, s)| *s).collect::<Vec<_>>();
     let idx = |v: &[(usize, Span)]| v.iter().map(|(k, _)| *k).collect::<Vec<_>>();
     let id_data = SubsetData::new(tm, &spans(&id));
@@ -749,6 +862,12 @@ fn detumble_fit(
             c.devices.mtq_z.max_dipole_am2,
         ],
     };
+    // The B-dot cycle's events (starts, field samples after the relax time) fall on the grid
+    // only with a step that divides them: 0.1 s for the unit's 1 s period and 0.1 s relax.
+    let sampling = Sampling {
+        max_step_s: o.sampling.max_step_s.min(0.1),
+        ..o.sampling
+    };
     let id_spans = vec![usable[k_id]];
     let val_spans: Vec<Span> = usable
         .iter()
@@ -785,8 +904,15 @@ fn detumble_fit(
             fixed,
         }
     }
+    // Each stretch's own parameters: ω0 (from its first reading), δθ0 = 0.
+    let locals = |data: &SubsetData| -> Vec<f64> {
+        data.omega0_guess(bias)
+            .chunks(3)
+            .flat_map(|w| [w[0], w[1], w[2], 0.0, 0.0, 0.0])
+            .collect()
+    };
     let mut x0 = vec![k0];
-    x0.extend(id_data.omega0_guess(bias));
+    x0.extend(locals(&id_data));
     let m = mk(
         i_s,
         bias,
@@ -795,13 +921,13 @@ fn detumble_fit(
         env,
         &dist,
         timing,
-        o.sampling,
+        sampling,
         None,
     );
     let fit = lsq::fit(&m, &x0);
     let k_det = fit.x[0];
     let id_metric = eq12_of(&m, &fit.x, &id_data, bias, &[k_id], |j, l| {
-        m.rates(j, k_det, Vector3::new(l[0], l[1], l[2]))
+        m.rates(j, k_det, l)
     });
     let norm_sum = |data: &SubsetData, j: usize, w: &[Vector3<f64>]| {
         data.meas[j]
@@ -810,14 +936,10 @@ fn detumble_fit(
             .map(|(a, b)| ((a - bias).norm() - b.norm()).abs())
             .sum::<f64>()
     };
-    let mut norms = vec![(true, {
-        let l = &fit.x[1..4];
-        norm_sum(
-            &id_data,
-            0,
-            &m.rates(0, k_det, Vector3::new(l[0], l[1], l[2])),
-        )
-    })];
+    let mut norms = vec![(
+        true,
+        norm_sum(&id_data, 0, &m.rates(0, k_det, &fit.x[1..7])),
+    )];
     let val_metric = if val_data.times.is_empty() {
         Vec::new()
     } else {
@@ -829,24 +951,17 @@ fn detumble_fit(
             env,
             &dist,
             timing,
-            o.sampling,
+            sampling,
             Some(vec![k_det]),
         );
-        let vf = lsq::fit(&vm, &val_data.omega0_guess(bias));
+        let vf = lsq::fit(&vm, &locals(&val_data));
         let val_index: Vec<usize> = (0..usable.len()).filter(|k| *k != k_id).collect();
         let out = eq12_of(&vm, &vf.x, &val_data, bias, &val_index, |j, l| {
-            vm.rates(j, k_det, Vector3::new(l[0], l[1], l[2]))
+            vm.rates(j, k_det, l)
         });
         for j in 0..val_spans.len() {
-            let l = &vf.x[3 * j..3 * j + 3];
-            norms.push((
-                false,
-                norm_sum(
-                    &val_data,
-                    j,
-                    &vm.rates(j, k_det, Vector3::new(l[0], l[1], l[2])),
-                ),
-            ));
+            let l = &vf.x[6 * j..6 * j + 6];
+            norms.push((false, norm_sum(&val_data, j, &vm.rates(j, k_det, l))));
         }
         out
     };

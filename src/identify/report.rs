@@ -62,6 +62,23 @@ pub fn text(r: &Identification) -> String {
             .join(", "),
         r.subsets
     );
+    let _ = match &r.noise {
+        Some(n) => writeln!(
+            out,
+            "gyro residuals whitened for the config's noise: white {:.2e}/{:.2e}/{:.2e} rad/s per reading plus a Gauss-Markov bias of σ {:.2e}/{:.2e}/{:.2e} rad/s, {} s (--white-noise: take them as white)",
+            n.white_radps.x,
+            n.white_radps.y,
+            n.white_radps.z,
+            n.gm_sigma_radps.x,
+            n.gm_sigma_radps.y,
+            n.gm_sigma_radps.z,
+            n.gm_tau_s
+        ),
+        None => writeln!(
+            out,
+            "gyro residuals taken as white, weighted per axis by their RMS"
+        ),
+    };
     let tf = &r.torque_free;
     let _ = writeln!(
         out,
@@ -85,7 +102,11 @@ pub fn text(r: &Identification) -> String {
         "  eq. 11: min ||omega(t_i)|| = {:.4e} rad/s, max ||I^-1 T_dst|| = {:.3e} s^-2 (config's disturbance values), Δt <= ||omega|| / (10 ||I^-1 T_max||) = {:.1} s",
         tf.omega_min_radps, tf.alpha_dst_max_ps2, tf.window_s
     );
-    sets(&mut out, "  steps 1-2", &tf.sets);
+    sets(
+        &mut out,
+        "  the identified model (inertia, biases and, with steps 3-4, eq. 13's torque) on the 100 s subsets",
+        &tf.sets,
+    );
     if let Some(d) = &r.disturbance {
         let _ = writeln!(out, "steps 3-4 (eq. 13): {}", d.fit.termination);
         for (a, m) in ["x", "y", "z"].iter().zip(d.m_mag_s_am2.iter()) {
@@ -97,7 +118,7 @@ pub fn text(r: &Identification) -> String {
         if d.samples_without_attitude > 0 {
             let _ = writeln!(
                 out,
-                "  {} samples without a star-tracker attitude: drag, SRP and gravity gradient zero there",
+                "  {} samples without a star-tracker attitude left out (drag, SRP and gravity gradient need it)",
                 d.samples_without_attitude
             );
         }
