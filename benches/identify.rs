@@ -1,8 +1,9 @@
 //! `adcs-hil identify` on the synthetic PicSat record (tests/common/identify.rs, the paper's 10
 //! open-loop stretches and 3 detumbling ones): the time of one identification (target: under a
-//! minute here), then the standard-error coverage with the star tracker's and the gyro's noise
-//! doubled: on `ADCS_HIL_IDENTIFY_SEEDS` seeds (default 20), how many of the identified values
-//! (inertia moments, biases, m_mag, K_dst) lie within 3 σ of the truth. Prints the figures; not
+//! minute here); then on `ADCS_HIL_IDENTIFY_SEEDS` seeds (default 20), at nominal noise and with
+//! the star tracker's and the gyro's noise doubled, how many of the identified values (inertia
+//! moments, biases, m_mag, K_dst) lie within the tolerance and within 3 σ of the truth;
+//! and the same with the config's Gauss-Markov gyro bias, which `identify` whitens. Prints the figures; not
 //! a criterion benchmark (one run takes seconds to a minute, so it is timed once).
 
 #[path = "../tests/common/identify.rs"]
@@ -56,38 +57,66 @@ fn main() {
         .ok()
         .and_then(|s| s.parse().ok())
         .unwrap_or(20);
-    let (mut covered, mut total) = (0usize, 0usize);
-    for seed in 1..=seeds {
-        let mut l = synth::Layout::paper(100 + seed);
-        l.noise_factor = 2.0;
-        l.detumble_s.clear();
-        let (r, t) = identify_layout(&l);
-        let mut checks: Vec<(String, f64, f64, f64)> = Vec::new();
-        for a in 0..3 {
-            let m = r.torque_free.moments[a];
-            checks.push((format!("I_{a}{a}"), m.value, m.se, t.inertia_s_kgm2[(a, a)]));
-            let b = r.torque_free.bias_s_radps[a];
-            checks.push((format!("b_{a}"), b.value, b.se, t.bias_s_radps[a]));
-        }
-        if let Some(d) = &r.disturbance {
+    // Nominal noise: how often each value is within the tolerance (inertia 1 %, bias
+    // 1e-4 rad/s, m_mag and K_dst 5 %), and the error in units of the reported σ.
+    // Doubled noise: how many values the reported 3σ covers.
+    // Then the config's Gauss-Markov gyro bias (whitened by `identify`) at nominal noise, on
+    // `ADCS_HIL_IDENTIFY_GM_SEEDS` seeds (default 10).
+    let gm_seeds: u64 = std::env::var("ADCS_HIL_IDENTIFY_GM_SEEDS")
+        .ok()
+        .and_then(|s| s.parse().ok())
+        .unwrap_or(10);
+    for (factor, gm, what, seeds) in [
+        (1.0, false, "nominal", seeds),
+        (2.0, false, "noise x2", seeds),
+        (1.0, true, "Gauss-Markov gyro", gm_seeds),
+    ] {
+        let (mut covered, mut total, mut within) = (0usize, 0usize, 0usize);
+        for seed in 1..=seeds {
+            let mut l = synth::Layout::paper(100 + seed);
+            l.noise_factor = factor;
+            l.gauss_markov = gm;
+            l.detumble_s.clear();
+            let (r, t) = identify_layout(&l);
+            let mut checks: Vec<(String, f64, f64, f64, f64)> = Vec::new();
             for a in 0..3 {
-                let m = d.m_mag_s_am2[a];
-                checks.push((format!("m_{a}"), m.value, m.se, t.m_mag_s_am2[a]));
-                let k = d.k_dst[a];
-                checks.push((format!("K_{a}"), k.value, k.se, t.k_dst[a]));
+                let m = r.torque_free.moments[a];
+                let want = t.inertia_s_kgm2[(a, a)];
+                checks.push((format!("I_{a}{a}"), m.value, m.se, want, 0.01 * want));
+                let b = r.torque_free.bias_s_radps[a];
+                checks.push((format!("b_{a}"), b.value, b.se, t.bias_s_radps[a], 1e-4));
             }
-        }
-        let mut line = format!("seed {seed}:");
-        for (name, v, se, truth) in &checks {
-            let z = (v - truth) / se;
-            let ok = z.abs() <= 3.0;
-            total += 1;
-            covered += usize::from(ok);
-            if !ok {
-                line.push_str(&format!(" {name} off {z:+.1}σ"));
+            if let Some(d) = &r.disturbance {
+                for a in 0..3 {
+                    let m = d.m_mag_s_am2[a];
+                    let want = t.m_mag_s_am2[a];
+                    checks.push((format!("m_{a}"), m.value, m.se, want, 0.05 * want));
+                    let k = d.k_dst[a];
+                    checks.push((
+                        format!("K_{a}"),
+                        k.value,
+                        k.se,
+                        t.k_dst[a],
+                        0.05 * t.k_dst[a],
+                    ));
+                }
             }
+            let mut line = format!("{what} seed {seed}:");
+            for (name, v, se, truth, tol) in &checks {
+                let z = (v - truth) / se;
+                total += 1;
+                // NaN (a missing standard error) counts as not covered.
+                let (cov, ok) = (z.abs() <= 3.0, (v - truth).abs() <= *tol);
+                covered += usize::from(cov);
+                within += usize::from(ok);
+                if !(cov && ok) {
+                    line.push_str(&format!(" {name} {:+.2e} ({z:+.1}σ)", v - truth));
+                }
+            }
+            println!("{line}");
         }
-        println!("{line}");
+        println!(
+            "{what}, {seeds} seeds: within the issue's tolerance {within} of {total} values; within 3σ {covered} of {total}"
+        );
     }
-    println!("3σ coverage, noise x2, {seeds} seeds: {covered} of {total} values");
 }

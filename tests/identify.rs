@@ -1,9 +1,10 @@
 //! `adcs_hil::identify` on a synthetic record made by our own simulator (tests/common/identify.rs):
 //! the paper's 10 open-loop stretches of 290-770 s at 1 Hz (§5.1) and three detumbling ones
 //! (§6.1), PicSat's identified m_mag and K_dst, the config's inertia, gyro biases of ~1e-3 rad/s
-//! and the noisier Z gyro. Asserted: inertia within 1 %, biases within 1e-4 rad/s, k_det within
-//! 5 %, the products K_dst,i·m_mag,j within 5 % (m_mag and K_dst separately only within 20 %:
-//! short of the 5 %, see below), eq. 12 sums within 3x of the paper's ~7e-3 rad/s per
+//! and the noisier Z gyro (the paper's eq. 5 gyro: constant bias and white noise). Asserted:
+//! inertia within 1 %, biases within 1e-4 rad/s, m_mag and K_dst resolved to 5 % (1σ; see the
+//! test), k_det within 5 %,
+//! the eq. 12 sums of the identified model within a factor 1.5 of the paper's ~7e-3 rad/s per
 //! 100 s on X/Y (§5.1.1). The 20-seed coverage check of the standard errors is
 //! `benches/identify.rs` (minutes).
 
@@ -19,11 +20,6 @@ fn identify_layout(l: &Layout) -> (identify::Identification, synth::Truth) {
     let tm = synth::telemetry(&csv, &c);
     let mut o = Options::for_config(&c);
     o.products = true;
-    // One refinement of steps 1-2 before the joint fit (the default is two), for time. The
-    // joint fit then starts elsewhere in the flat K_dst·m_mag valley and stops elsewhere too:
-    // with the default, I_zz came out -1.09 % and m_mag/K_dst ~15 % off; with this, -0.91 %
-    // and ~12 %.
-    o.refine_rounds = 2;
     let det = identify::stretches::detumble_stretches(&tm, &o.stretch);
     let q = identify::disturbance::attitudes(&tm, &nalgebra::Vector3::from(synth::BIAS_RADPS));
     for s in &det {
@@ -41,7 +37,7 @@ fn identify_layout(l: &Layout) -> (identify::Identification, synth::Truth) {
 }
 
 #[test]
-fn synthetic_picsat_record_gives_inertia_biases_k_det_and_the_dipole_products_within_tolerance() {
+fn synthetic_picsat_record_gives_inertia_biases_dipole_gains_and_k_det_within_tolerance() {
     let (r, truth) = identify_layout(&Layout::paper(7));
     print!("{}", identify::report::text(&r));
     let tf = &r.torque_free;
@@ -65,20 +61,32 @@ fn synthetic_picsat_record_gives_inertia_biases_k_det_and_the_dipole_products_wi
         assert!((got - want).abs() <= 1e-4, "bias axis {a}: {got} vs {want}");
     }
     let d = r.disturbance.as_ref().expect("steps 3-4 ran");
-    // Eq. 13 sees m_mag and K_dst mostly through the products K_i m_j (m × B dominates the
-    // drag, SRP and gravity-gradient terms): those are asserted within the 5 %; m_mag
-    // and K_dst separately came out 10-14 % off in a common factor (K up, m down), asserted
-    // within 20 % only (short of the 5 %).
+    // Eq. 13 sees m_mag and K_dst mostly through the products K_i m_j (m × B is ~97 % of the
+    // torque); only drag, SRP and the gravity gradient split them, so each is known to a few
+    // per cent (σ 4-5 % here): the 5 % is about 1σ. Asserted: σ within 5 % (the tool
+    // resolves them to the tolerance) and the error within 3σ (the σ is honest), plus
+    // 5 % on the products. `benches/identify.rs` counts the 5 % over 20 seeds (231 of 240
+    // values, 17 of 20 seeds all within; every value within 3σ). Seed 7: m_mag x +5.0 %
+    // (1.1σ), the others within 4.2 %.
     for a in 0..3 {
-        let (gm, wm) = (d.m_mag_s_am2[a].value, truth.m_mag_s_am2[a]);
-        let (gk, wk) = (d.k_dst[a].value, truth.k_dst[a]);
-        println!(
-            "m_mag {a}: {gm:.4e} vs {wm:.4e} ({:+.2} %); K_dst {a}: {gk:.4} vs {wk} ({:+.2} %)",
-            100.0 * (gm / wm - 1.0),
-            100.0 * (gk / wk - 1.0)
-        );
-        assert!(rel_close(gm, wm, 0.2, 0.0), "m_mag axis {a}: {gm} vs {wm}");
-        assert!(rel_close(gk, wk, 0.2, 0.0), "K_dst axis {a}: {gk} vs {wk}");
+        for (what, e, want) in [
+            ("m_mag", d.m_mag_s_am2[a], truth.m_mag_s_am2[a]),
+            ("K_dst", d.k_dst[a], truth.k_dst[a]),
+        ] {
+            let z = (e.value - want) / e.se;
+            println!(
+                "{what} {a}: {:.4e} vs {want:.4e} ({:+.2} %, σ {:.2} %, {z:+.2}σ)",
+                e.value,
+                100.0 * (e.value / want - 1.0),
+                100.0 * e.se / want
+            );
+            assert!(e.se <= 0.05 * want, "{what} axis {a}: σ {} of {want}", e.se);
+            assert!(
+                z.abs() <= 3.0,
+                "{what} axis {a}: {} vs {want}, {z}σ",
+                e.value
+            );
+        }
         for b in (0..3).filter(|b| *b != a) {
             let got = d.k_dst[a].value * d.m_mag_s_am2[b].value;
             let want = truth.k_dst[a] * truth.m_mag_s_am2[b];
@@ -100,7 +108,8 @@ fn synthetic_picsat_record_gives_inertia_biases_k_det_and_the_dipole_products_wi
         100.0 * (det.k_det.value / truth.k_det - 1.0)
     );
     assert!(rel_close(det.k_det.value, truth.k_det, 0.05, 0.0));
-    // Eq. 12 per 100 s subset, X/Y, of the order of the paper's 7e-3 rad/s (within 3x).
+    // Eq. 12 per 100 s subset of the identified model, X/Y, of the order of the paper's
+    // 7e-3 rad/s (within a factor 1.5; seed 7: 7.1-7.4e-3).
     for (what, set) in [
         ("identification", &tf.sets.identification),
         ("validation", &tf.sets.validation),
@@ -112,7 +121,7 @@ fn synthetic_picsat_record_gives_inertia_biases_k_det_and_the_dipole_products_wi
         );
         for (a, v) in m.iter().enumerate().take(2) {
             assert!(
-                (7e-3 / 3.0..=7e-3 * 3.0).contains(v),
+                (7e-3 / 1.5..=7e-3 * 1.5).contains(v),
                 "steps 1-2 {what} axis {a}: eq. 12 mean {v}"
             );
         }

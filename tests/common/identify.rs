@@ -9,6 +9,11 @@
 //! - the torquer rods' remanence off (it would add to m_mag outside the K_dst of eq. 13);
 //! - the star tracker's rate limit raised to 0.5 rad/s, so that it tracks the tumble (the
 //!   attitude feeds the drag, SRP and gravity-gradient terms) outside its exclusion zones;
+//! - the gyro as the paper's eq. 5 models it, a constant bias plus white noise, unless
+//!   `Layout::gauss_markov`: the config's bias instability (10 deg/h, an assumed MEMS figure) is
+//!   off. The paper's eq. 12 sums (~7e-3 rad/s per 100 s on X/Y, §5.1.1) are what the config's
+//!   angle random walk alone gives at 1 Hz (0.8 × 8.7e-5 rad/s × 100); the Gauss-Markov bias
+//!   doubles them (1.3e-2 measured);
 //! - `noise_factor` scales the gyro's angle random walk and the star tracker's noise.
 
 use adcs_hil::config::Config;
@@ -26,6 +31,9 @@ use std::path::Path;
 pub struct Layout {
     pub seed: u64,
     pub noise_factor: f64,
+    /// Keep the config's Gauss-Markov gyro bias (bias instability); false: the paper's eq. 5
+    /// gyro, a constant bias plus white noise (see [`config`]).
+    pub gauss_markov: bool,
     /// Open-loop stretch lengths, s.
     pub open_s: Vec<f64>,
     /// Detumbling stretch lengths, s (detumbling starts after the open-loop stretches).
@@ -44,6 +52,7 @@ impl Layout {
         Layout {
             seed,
             noise_factor: 1.0,
+            gauss_markov: false,
             open_s: vec![
                 290.0, 680.0, 570.0, 300.0, 770.0, 600.0, 690.0, 750.0, 720.0, 620.0,
             ],
@@ -75,6 +84,9 @@ pub fn config(l: &Layout) -> Config {
     let g = &mut c.devices.gyro1;
     g.sample_period_s = 1.0;
     g.initial_bias_radps = BIAS_RADPS;
+    if !l.gauss_markov {
+        g.bias_instability_radps = [0.0; 3];
+    }
     for a in g.arw_rad_per_sqrt_s.iter_mut() {
         *a *= l.noise_factor;
     }
@@ -116,11 +128,13 @@ pub fn columns() -> Columns {
         "mag_y=by",
         "mag_z=bz",
         "mag_valid=b_valid",
+        "mag_time=b_t",
         "st_q0=q0",
         "st_q1=q1",
         "st_q2=q2",
         "st_q3=q3",
         "st_valid=q_valid",
+        "st_time=q_t",
         "mtq_x=mx",
         "mtq_y=my",
         "mtq_z=mz",
@@ -151,7 +165,7 @@ pub fn record(l: &Layout, c: &Config) -> String {
     let mut sim = Simulation::new(c, Path::new("."), end, Some(ControllerMode::None))
         .expect("the synthetic scenario builds");
     let mut out = String::from(
-        "t_s,gx,gy,gz,g_valid,bx,by,bz,b_valid,q0,q1,q2,q3,q_valid,mx,my,mz,wx,wy,wz,mode\n",
+        "t_s,gx,gy,gz,g_valid,bx,by,bz,b_valid,b_t,q0,q1,q2,q3,q_valid,q_t,mx,my,mz,wx,wy,wz,mode\n",
     );
     let mut detumbling = false;
     while sim.time().as_seconds() < end - 1.0 {
@@ -173,7 +187,7 @@ pub fn record(l: &Layout, c: &Config) -> String {
         let mode = format!("{:?}", sim.unit().mode()).to_lowercase();
         let _ = writeln!(
             out,
-            "{tm},{},{},{},{},{},{},{},{},{},{},{},{},{},{},{},{},{},{},{},{mode}",
+            "{tm},{},{},{},{},{},{},{},{},{},{},{},{},{},{},{},{},{},{},{},{},{},{mode}",
             g.x,
             g.y,
             g.z,
@@ -182,11 +196,13 @@ pub fn record(l: &Layout, c: &Config) -> String {
             b.y,
             b.z,
             u8::from(s.magnetometer.valid),
+            s.magnetometer.t_meas.as_seconds(),
             q[0],
             q[1],
             q[2],
             q[3],
             u8::from(s.star_tracker.valid),
+            s.star_tracker.t_meas.as_seconds(),
             s.mtq.rods[0].end_am2,
             s.mtq.rods[1].end_am2,
             s.mtq.rods[2].end_am2,
