@@ -2,11 +2,10 @@
 //! the paper's 10 open-loop stretches of 290-770 s at 1 Hz (§5.1) and three detumbling ones
 //! (§6.1), PicSat's identified m_mag and K_dst, the config's inertia, gyro biases of ~1e-3 rad/s
 //! and the noisier Z gyro (the paper's eq. 5 gyro: constant bias and white noise). Asserted:
-//! inertia within 1 %, biases within 1e-4 rad/s, m_mag and K_dst resolved to 5 % (1σ; see the
-//! test), k_det within 5 %,
-//! the eq. 12 sums of the identified model within a factor 1.5 of the paper's ~7e-3 rad/s per
-//! 100 s on X/Y (§5.1.1). The 20-seed coverage check of the standard errors is
-//! `benches/identify.rs` (minutes).
+//! inertia within 1 %, biases within 1e-4 rad/s, m_mag and K_dst resolved to 5 % (their σ; the
+//! error within 3σ, see the test), k_det within 5 %, the eq. 12 sums of the identified model
+//! within a factor 1.5 of the paper's ~7e-3 rad/s per 100 s on X/Y (§5.1.1). The 20-seed
+//! coverage check of the standard errors is `benches/identify.rs` (minutes).
 
 mod common;
 
@@ -41,7 +40,7 @@ fn synthetic_picsat_record_gives_inertia_biases_dipole_gains_and_k_det_within_to
     let (r, truth) = identify_layout(&Layout::paper(7));
     print!("{}", identify::report::text(&r));
     let tf = &r.torque_free;
-    // The 1 % (Z, the smallest moment, is the least determined: -0.91 % here).
+    // The 1 % (Z, the smallest moment, is the least determined: -0.32 % here).
     for (a, tol) in [(0, 0.01), (1, 0.01), (2, 0.01)] {
         let got = tf.moments[a].value;
         let want = truth.inertia_s_kgm2[(a, a)];
@@ -65,9 +64,11 @@ fn synthetic_picsat_record_gives_inertia_biases_dipole_gains_and_k_det_within_to
     // torque); only drag, SRP and the gravity gradient split them, so each is known to a few
     // per cent (σ 4-5 % here): the 5 % is about 1σ. Asserted: σ within 5 % (the tool
     // resolves them to the tolerance) and the error within 3σ (the σ is honest), plus
-    // 5 % on the products. `benches/identify.rs` counts the 5 % over 20 seeds (231 of 240
-    // values, 17 of 20 seeds all within; every value within 3σ). Seed 7: m_mag x +5.0 %
-    // (1.1σ), the others within 4.2 %.
+    // 5 % on the products. The errors of the six move together (the one scale K → cK,
+    // m → m/c that only those terms fix), so 5 % is ~1.1σ of that scale and holds on ~3 records
+    // in 4: `benches/identify.rs` found every m_mag and K_dst within 5 % on 34 of 50 seeds
+    // (17 of 20 on seeds 101-120, 17 of 30 on 201-230, RMS z 1.02 there: the σ is honest).
+    // Seed 7: m_mag x +5.04 % (1.04σ), the others within 4.4 %.
     for a in 0..3 {
         for (what, e, want) in [
             ("m_mag", d.m_mag_s_am2[a], truth.m_mag_s_am2[a]),
