@@ -48,3 +48,28 @@ impl Drop for OneCpu {
         }
     }
 }
+
+/// Pins the calling thread to `cpu` (sched_setaffinity(2) on thread id 0, the caller).
+///
+/// Why: vcan hands every frame to `netif_rx`, which queues it on the backlog of the CPU the
+/// writer runs on, and each CPU's softirq drains its own backlog. A sender thread that migrates
+/// between CPUs can therefore have a later frame delivered before an earlier one still queued
+/// on a busy CPU (seen under a cangen flood on two TCG vCPUs: one swap in 6382 frames). A node on
+/// a real bus cannot be overtaken by itself; a pinned sender on vcan cannot either.
+pub fn pin_current_thread(cpu: usize) -> Result<()> {
+    // SAFETY: cpu_set_t is plain data, zero is a valid (empty) set, and the pointer and size
+    // passed are those of a live local.
+    let rc = unsafe {
+        let mut set: libc::cpu_set_t = std::mem::zeroed();
+        libc::CPU_SET(cpu, &mut set);
+        libc::sched_setaffinity(0, std::mem::size_of::<libc::cpu_set_t>(), &set)
+    };
+    io_ctx(
+        format!("pin this thread to CPU {cpu}"),
+        if rc == 0 {
+            Ok(())
+        } else {
+            Err(std::io::Error::last_os_error())
+        },
+    )
+}

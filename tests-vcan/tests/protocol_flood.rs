@@ -12,7 +12,9 @@
 //! - junk aimed at the unit (cangen with a fixed request id, random length and data): every
 //!   frame whose length is not the command's is a `BadLength` for that id, exactly;
 //! - every valid message sent is decoded, in order (unless the kernel dropped frames, which it
-//!   reports; the test then requires at least sent − dropped).
+//!   reports; the test then requires at least sent − dropped). The single-frame sender is
+//!   pinned to one CPU: vcan queues a frame on its writer's CPU, so a migrating writer could
+//!   overtake itself, which no node on a real bus can.
 //!
 //! The cangen processes run at nice 19: each still writes as fast as it can (`-g 0`), but the
 //! receiver and the valid senders get a CPU whenever they have work, as the daemon's CAN thread
@@ -23,6 +25,7 @@
 //! (default 5) the CAN FD one.
 
 use adcs_hil_vcan_tests::bus::{from_proto, write_any};
+use adcs_hil_vcan_tests::cpus;
 use adcs_hil_vcan_tests::isotp::{KernelIsoTp, KernelIsoTpOpts};
 use adcs_hil_vcan_tests::proc::Tool;
 use adcs_hil_vcan_tests::rxq::CountingReceiver;
@@ -352,6 +355,9 @@ fn run(fl: &Flood) -> Outcome {
         }
         // ---- valid single-frame requests, about one per millisecond
         let single = s.spawn(|| {
+            // One CPU, as one node on a bus: vcan queues each frame on the writer's CPU, so a
+            // migrating sender could be overtaken by itself (`cpus::pin_current_thread`).
+            cpus::pin_current_thread(0).expect("pin the single-frame sender");
             let sock = CanFdSocket::open(&fl.iface).expect("obc socket");
             let reqs: Vec<(Kind, CommandId)> = can::single_frame_messages(fl.fd)
                 .filter(|(k, _)| *k == Kind::Request)
