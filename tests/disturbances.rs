@@ -13,7 +13,7 @@ use adcs_hil::dynamics::forces::{
     v_rel_corotating, SurfaceForceGeometry, SurfaceForceInputs, SurfaceForces, SurfaceForcesConfig,
 };
 use adcs_hil::dynamics::surfaces::{PanelConfig, SolarPressure, SurfaceModel, SurfacesConfig};
-use common::check::Worst;
+use common::check::{finite, Worst};
 use nalgebra::{UnitQuaternion, Vector3};
 
 /// Deterministic pseudo-random unit vectors (no RNG dependency).
@@ -101,7 +101,8 @@ fn gravity_gradient_of_a_full_inertia_matrix_is_the_principal_axes_torque_rotate
         let t_s = gravity_gradient_torque(MU_EARTH_M3S2, &(d * r), &i_s);
         let t_a = gravity_gradient_torque_a(MU_EARTH_M3S2, &(pa.q_a_s * (d * r)), &pa.i_a_kgm2);
         let want = pa.q_a_s.inverse_transform_vector(&t_a);
-        worst.push((t_s - want).norm() / want.norm().max(1e-12));
+        let scale = finite("principal-axes gravity gradient", want.norm()).max(1e-12);
+        worst.push((t_s - want).norm() / scale);
     }
     assert!(worst.finite_max() <= 1e-9, "relative difference {worst:?}");
     assert_eq!(
