@@ -111,13 +111,7 @@ pub fn gravity_gradient_torque_a(
     r_a_m: &Vector3<f64>,
     i_a_kgm2: &Vector3<f64>,
 ) -> Vector3<f64> {
-    let r = r_a_m.norm();
-    if !(r.is_finite() && r > 0.0) {
-        return Vector3::zeros();
-    }
-    let u = r_a_m / r;
-    let iu = i_a_kgm2.component_mul(&u);
-    u.cross(&iu) * (3.0 * mu_m3s2 / (r * r * r))
+    gravity_gradient_torque(mu_m3s2, r_a_m, &nalgebra::Matrix3::from_diagonal(i_a_kgm2))
 }
 
 /// Gravity-gradient torque (paper A22) for a full inertia matrix: `3μ/r³ r̂ × (I r̂)`, with

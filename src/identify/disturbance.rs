@@ -83,8 +83,6 @@ pub struct Basis {
     /// with the term off).
     pub r_s_m: Vec<Vector3<f64>>,
     pub b_s_t: Vec<Vector3<f64>>,
-    /// Samples without an attitude (drag, SRP, gravity gradient zero there).
-    pub no_attitude: usize,
     /// Samples without a field (no magnetometer and no attitude): the stretch is unusable.
     pub no_field: usize,
 }
@@ -162,6 +160,23 @@ pub fn other_terms_model(
 }
 
 impl Basis {
+    /// One basis per span of `spans` (see [`Basis::new`]).
+    pub fn along<'s>(
+        tm: &Telemetry,
+        spans: impl IntoIterator<Item = &'s Span>,
+        q_s_i: &[Option<UnitQuaternion<f64>>],
+        env: &EnvTable,
+        other: &OtherTerms,
+    ) -> Vec<Self> {
+        spans
+            .into_iter()
+            .map(|s| Basis::new(tm, s, q_s_i, env, other))
+            .collect()
+    }
+
+    /// The inputs along `span`. Where a sample has no attitude, drag, SRP and the gravity
+    /// gradient are zero (the eq. 13 fits cut such samples out first,
+    /// `identify::attitude_spans`; the 100 s subsets of steps 1-2 keep them).
     pub fn new(
         tm: &Telemetry,
         span: &Span,
@@ -174,7 +189,6 @@ impl Basis {
             t_other_s_nm: Vec::with_capacity(span.len()),
             r_s_m: Vec::with_capacity(span.len()),
             b_s_t: Vec::with_capacity(span.len()),
-            no_attitude: 0,
             no_field: 0,
         };
         for k in span.start..span.end {
@@ -186,10 +200,7 @@ impl Basis {
                     let (t, r_s, b) = other.inputs(&e, &q, mag);
                     (t, r_s, Some(b))
                 }
-                None => {
-                    b.no_attitude += 1;
-                    (Vector3::zeros(), Vector3::zeros(), mag)
-                }
+                None => (Vector3::zeros(), Vector3::zeros(), mag),
             };
             if field.is_none() {
                 b.no_field += 1;

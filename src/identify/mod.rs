@@ -300,6 +300,9 @@ pub fn identify(
     x0.extend(sets12.id.omega0_guess(&Vector3::zeros()));
     let mut s12 = sets12.run(&x0, None);
     let mut q_s_i = disturbance::attitudes(tm, &s12.bias);
+    // Eq. 13's terms other than the dipole (drag, SRP, gravity gradient), unit gain.
+    let other =
+        disturbance::other_terms_model(&c.disturbances, c).map_err(IdentifyError::Invalid)?;
     let mut disturbance = None;
     let mut rounds = 0;
     if o.disturbances {
@@ -309,6 +312,7 @@ pub fn identify(
                 &open,
                 &q_s_i,
                 &env,
+                &other,
                 c,
                 &s12.i_s,
                 &s12.bias,
@@ -329,16 +333,8 @@ pub fn identify(
             let d = disturbance.as_ref().expect("just set");
             let m = Vector3::from(d.m_mag_s_am2.map(|e| e.value));
             let k = Vector3::from(d.k_dst.map(|e| e.value));
-            let other = disturbance::other_terms_model(&c.disturbances, c)
-                .map_err(IdentifyError::Invalid)?;
-            let b_id: Vec<disturbance::Basis> = id_spans
-                .iter()
-                .map(|s| disturbance::Basis::new(tm, s, &q_s_i, &env, &other))
-                .collect();
-            let b_val: Vec<disturbance::Basis> = val_spans
-                .iter()
-                .map(|s| disturbance::Basis::new(tm, s, &q_s_i, &env, &other))
-                .collect();
+            let b_id = disturbance::Basis::along(tm, &id_spans, &q_s_i, &env, &other);
+            let b_val = disturbance::Basis::along(tm, &val_spans, &q_s_i, &env, &other);
             s12 = sets12.run(&s12.fit.x, Some((&b_id, &b_val, m, k)));
             q_s_i = disturbance::attitudes(tm, &s12.bias);
         }
@@ -353,16 +349,11 @@ pub fn identify(
     let n = shape.n();
     let mut joint: Option<Fit> = None;
     if let Some(d) = disturbance.as_mut() {
-        let other =
-            disturbance::other_terms_model(&c.disturbances, c).map_err(IdentifyError::Invalid)?;
         let (jid, _) = stretches::split(&open, o.rule);
         let (jid, _) = attitude_spans(jid, &q_s_i, &other, o.stretch.min_samples);
         let jspans = spans(&jid);
         let jdata = SubsetData::new(tm, &jspans);
-        let jb: Vec<disturbance::Basis> = jspans
-            .iter()
-            .map(|s| disturbance::Basis::new(tm, s, &q_s_i, &env, &other))
-            .collect();
+        let jb = disturbance::Basis::along(tm, &jspans, &q_s_i, &env, &other);
         let mut x0 = s12.fit.x[..n + 3].to_vec();
         let (mut m0, mut k0) = (
             Vector3::from(d.m_mag_s_am2.map(|e| e.value)),
@@ -440,15 +431,9 @@ pub fn identify(
     // 1-2 pass's.
     let (id_metric, val_metric) = match (&joint, &disturbance) {
         (Some(_), Some(d)) => {
-            let other = disturbance::other_terms_model(&c.disturbances, c)
-                .map_err(IdentifyError::Invalid)?;
             let q_final = disturbance::attitudes(tm, &bias);
-            let b = |v: &[Span]| -> Vec<disturbance::Basis> {
-                v.iter()
-                    .map(|s| disturbance::Basis::new(tm, s, &q_final, &env, &other))
-                    .collect()
-            };
-            let (b_id, b_val) = (b(&id_spans), b(&val_spans));
+            let b_id = disturbance::Basis::along(tm, &id_spans, &q_final, &env, &other);
+            let b_val = disturbance::Basis::along(tm, &val_spans, &q_final, &env, &other);
             let m = Vector3::from(d.m_mag_s_am2.map(|e| e.value));
             let k = Vector3::from(d.k_dst.map(|e| e.value));
             let mut shared = shape.params_of(&i_s);
@@ -460,8 +445,6 @@ pub fn identify(
     let fit = s12.fit;
 
     // Eq. 11 with the config's disturbance values along the data.
-    let prior_dist =
-        disturbance::other_terms_model(&c.disturbances, c).map_err(IdentifyError::Invalid)?;
     let i_inv = i_s.try_inverse().unwrap_or_else(Matrix3::zeros);
     let mut alpha_max: f64 = 0.0;
     let mut alpha_seen = false;
@@ -472,7 +455,7 @@ pub fn identify(
             let m_mag = Vector3::from(c.disturbances.m_mag_s_am2);
             let t_dst = match q_s_i[k] {
                 Some(q) => {
-                    let (other, b_s) = prior_dist.torque_s(&env.at(tm.t_s[k]), &q, mag, &i_s);
+                    let (other, b_s) = other.torque_s(&env.at(tm.t_s[k]), &q, mag, &i_s);
                     // eq. 13
                     Some(k_dst.component_mul(&(other + m_mag.cross(&b_s))))
                 }
@@ -705,6 +688,7 @@ fn steps_3_4(
     open: &[Span],
     q_s_i: &[Option<UnitQuaternion<f64>>],
     env: &EnvTable,
+    other: &disturbance::OtherTerms,
     c: &Config,
     i_s: &Matrix3<f64>,
     bias: &Vector3<f64>,
@@ -712,18 +696,13 @@ fn steps_3_4(
     o: &Options,
 ) -> Result<DisturbanceResult, String> {
     use disturbance::{Basis, DisturbanceModelFit};
-    let other = disturbance::other_terms_model(&c.disturbances, c)?;
     let (id, val) = stretches::split(open, o.rule);
-    let (id, d_id) = attitude_spans(id, q_s_i, &other, o.stretch.min_samples);
-    let (val, d_val) = attitude_spans(val, q_s_i, &other, o.stretch.min_samples);
+    let (id, d_id) = attitude_spans(id, q_s_i, other, o.stretch.min_samples);
+    let (val, d_val) = attitude_spans(val, q_s_i, other, o.stretch.min_samples);
     if id.is_empty() {
         return Err("no identification stretch (with a star-tracker attitude throughout)".into());
     }
-    let bases = |v: &[(usize, Span)]| -> Vec<Basis> {
-        v.iter()
-            .map(|(_, s)| Basis::new(tm, s, q_s_i, env, &other))
-            .collect()
-    };
+    let bases = |v: &[(usize, Span)]| Basis::along(tm, v.iter().map(|(_, s)| s), q_s_i, env, other);
     let (id_b, val_b) = (bases(&id), bases(&val));
     if let Some(b) = id_b.iter().chain(val_b.iter()).find(|b| b.no_field > 0) {
         return Err(format!(
